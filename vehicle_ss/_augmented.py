@@ -1,0 +1,512 @@
+"""The vehicle driven by one road filter per axle, and its covariance solvers.
+
+The augmented system (MODEL.md section 6) keeps its block structure: the
+vehicle block, and ``n`` identical filter blocks each driven by a delayed copy
+``w(t - tau_j)`` of one unit-intensity white noise::
+
+    xv'  = Av xv + sum_j (F_j xf_j + bv_j w_j)
+    xf_j' = Af xf_j + bf w_j
+    y     = Cv xv + sum_j (Cf_j xf_j + Dw_j w_j)
+
+Every array may carry leading batch dimensions (one design per index): the
+sweeps of :mod:`vehicle_ss.sweep` call the same solvers as
+:func:`vehicle_ss.random_response`.
+
+This module trusts its inputs; the public functions check them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.linalg
+
+__all__ = []  # private
+
+# Relative size of a white-noise feedthrough below which it is taken as zero.
+_FEEDTHROUGH_TOL = 1e-12
+# Eigenvector conditioning beyond which the modal solution loses more than
+# about 1e-8 relative accuracy; such designs go to the Schur-based fallback.
+_CONDITION_LIMIT = 1e8
+
+
+@dataclass(frozen=True, eq=False)
+class Augmented:
+    """Block arrays of the filter-augmented system (see the module docstring).
+
+    Shapes (after any batch dimensions): ``Av (nx, nx)``, ``F (n, nx, m)``,
+    ``bv (n, nx)``, ``Af (m, m)``, ``bf (m,)``, ``tau (n,)`` in s,
+    ``Cv (ny, nx)``, ``Cf (ny, n, m)``, ``Dw (ny, n)``.
+    """
+
+    Av: np.ndarray
+    F: np.ndarray
+    bv: np.ndarray
+    Af: np.ndarray
+    bf: np.ndarray
+    tau: np.ndarray
+    Cv: np.ndarray
+    Cf: np.ndarray
+    Dw: np.ndarray
+
+    def rate(self):
+        """The same system with each output replaced by its time derivative."""
+        Cv = self.Cv @ self.Av
+        Cf = np.einsum("...ix,...jxm->...ijm", self.Cv, self.F) + np.einsum("...ijm,...mp->...ijp", self.Cf, self.Af)
+        Dw = np.einsum("...ix,...jx->...ij", self.Cv, self.bv) + np.einsum("...ijm,...m->...ij", self.Cf, self.bf)
+        return replace(self, Cv=Cv, Cf=Cf, Dw=Dw)
+
+    def select(self, rows):
+        """The same system keeping only the output rows ``rows``."""
+        return replace(self, Cv=self.Cv[..., rows, :], Cf=self.Cf[..., rows, :, :], Dw=self.Dw[..., rows, :])
+
+    def stack_outputs(self, other):
+        """Outputs of ``self`` followed by those of ``other`` (same dynamics)."""
+        return replace(
+            self,
+            Cv=np.concatenate([self.Cv, other.Cv], axis=-2),
+            Cf=np.concatenate([self.Cf, other.Cf], axis=-3),
+            Dw=np.concatenate([self.Dw, other.Dw], axis=-2),
+        )
+
+
+def augment(vm, road_filter, tau):
+    """Build :class:`Augmented` from vehicle arrays, a road filter and delays.
+
+    Parameters
+    ----------
+    vm : VehicleMatrices-like
+        Attributes ``A, B_u, B_du, C, D_u, D_du`` (batch dimensions allowed).
+    road_filter : RoadFilter-like
+        Attributes ``A, b, c_u, d_u, c_du, d_du``.
+    tau : ndarray, (n,)
+        Delay of each axle behind the leading one, s.
+    """
+    f = road_filter
+    F = np.einsum("...xj,m->...jxm", vm.B_u, f.c_u) + np.einsum("...xj,m->...jxm", vm.B_du, f.c_du)
+    bv = np.swapaxes(vm.B_u * f.d_u + vm.B_du * f.d_du, -1, -2)
+    Cf = np.einsum("...ij,m->...ijm", vm.D_u, f.c_u) + np.einsum("...ij,m->...ijm", vm.D_du, f.c_du)
+    Dw = vm.D_u * f.d_u + vm.D_du * f.d_du
+    return Augmented(Av=vm.A, F=F, bv=bv, Af=f.A, bf=f.b, tau=np.asarray(tau, dtype=float), Cv=vm.C, Cf=Cf, Dw=Dw)
+
+
+def infinite_rows(aug):
+    """Boolean mask of outputs with a white-noise feedthrough (infinite variance).
+
+    Noise copies at equal delays add up, so their feedthroughs are summed
+    before the test; different delays cannot cancel.
+    """
+    Dw = aug.Dw
+    scale = np.max(np.abs(Dw), axis=-1)
+    tau = aug.tau
+    same = np.abs(tau[..., :, None] - tau[..., None, :]) <= 1e-12 * (1.0 + np.max(np.abs(tau), axis=-1))[..., None, None]
+    # Row i, axle j: total feedthrough of all copies at axle j's delay.
+    grouped = np.abs(Dw @ np.swapaxes(same, -1, -2).astype(float))
+    return np.any(grouped > _FEEDTHROUGH_TOL * scale[..., None], axis=-1)
+
+
+def full_arrays(aug):
+    """The augmented system as plain arrays ``(A, B, C)`` for one design.
+
+    ``A`` is ``(N, N)`` with ``N = nx + n m``; column ``j`` of ``B`` is the
+    input of the noise copy ``w_j``; ``C`` is ``(ny, N)``.
+    """
+    nx = aug.Av.shape[-1]
+    n, m = aug.F.shape[0], aug.Af.shape[-1]
+    N = nx + n * m
+    A = np.zeros((N, N))
+    B = np.zeros((N, n))
+    A[:nx, :nx] = aug.Av
+    for j in range(n):
+        block = slice(nx + j * m, nx + (j + 1) * m)
+        A[:nx, block] = aug.F[j]
+        A[block, block] = aug.Af
+        B[:nx, j] = aug.bv[j]
+        B[block, j] = aug.bf
+    C = np.concatenate([aug.Cv, aug.Cf.reshape(aug.Cf.shape[0], n * m)], axis=1)
+    return A, B, C
+
+
+# ---------------------------------------------------------------- exact, modal
+
+
+def exact_covariance(aug, diagonal_only=False, vehicle_eig=None):
+    """Exact wheelbase-delay output covariance, batched over designs.
+
+    The augmented state matrix is diagonalised from its blocks (the vehicle's
+    ``nx x nx`` eigendecomposition and the filter's ``m x m`` one, joined by
+    an elementwise Sylvester solve), so every axle pair shares one modal
+    basis: with ``g_j = V^-1 b_j`` and modal eigenvalues ``L``,
+    ``P = V Y V^T`` where ``Y_ab = -sum_jk g_ja g_kb E_jk(a, b) / (L_a + L_b)``
+    and ``E_jk`` carries ``expm(A^T d)`` (``d = tau_j - tau_k >= 0``) or
+    ``expm(-A d)`` (``d < 0``) as ``exp(L_b d)`` or ``exp(L_a |d|)``.
+
+    Designs whose modal basis is ill-conditioned are recomputed with
+    :func:`direct_covariance` (Schur-based Sylvester solves and ``expm``).
+
+    Parameters
+    ----------
+    aug : Augmented
+        Must have no infinite-variance outputs (see :func:`infinite_rows`)
+        and a Hurwitz vehicle block.
+    diagonal_only : bool
+        Return only the variances (cheaper for sweeps).
+    vehicle_eig : (ndarray, ndarray), optional
+        ``np.linalg.eig(aug.Av)`` if the caller already has it.
+
+    Returns
+    -------
+    ndarray
+        ``(..., ny, ny)`` covariance, or ``(..., ny)`` variances.
+    """
+    lam, Vv = np.linalg.eig(aug.Av) if vehicle_eig is None else vehicle_eig
+    mu, Vf = np.linalg.eig(aug.Af)
+    Vv_inv = np.linalg.inv(Vv)
+    Vf_inv = np.linalg.inv(Vf)
+    n = aug.F.shape[-3]
+    m = aug.Af.shape[-1]
+    nx = lam.shape[-1]
+    batch = np.broadcast_shapes(lam.shape[:-1], mu.shape[:-1], aug.tau.shape[:-1], aug.Cv.shape[:-2])
+
+    # Sylvester for the coupling block in modal coordinates (diagonal blocks).
+    coupling = Vv_inv[..., None, :, :] @ aug.F @ Vf[..., None, :, :]
+    Zhat = -coupling / (lam[..., None, :, None] - mu[..., None, None, :])
+    phi = (Vf_inv @ aug.bf[..., None])[..., 0]
+    g_vehicle = np.swapaxes(Vv_inv @ np.swapaxes(aug.bv, -1, -2), -1, -2) - (Zhat @ phi[..., None, :, None])[..., 0]
+
+    CVv = aug.Cv @ Vv
+    # Output rows on filter block j: Cv Vv Zhat_j + Cf_j Vf, shape (..., n, ny, m).
+    CV_filter = CVv[..., None, :, :] @ Zhat + np.swapaxes(aug.Cf, -3, -2) @ Vf[..., None, :, :]
+    ny = CVv.shape[-2]
+    CV = np.concatenate(
+        [np.broadcast_to(CVv, batch + (ny, nx)), np.broadcast_to(np.swapaxes(CV_filter, -3, -2), batch + (ny, n, m)).reshape(batch + (ny, n * m))],
+        axis=-1,
+    )
+    mu = np.broadcast_to(mu, batch + (m,))
+    L = np.concatenate([np.broadcast_to(lam, batch + (nx,)), np.tile(mu, n)], axis=-1)
+    N = L.shape[-1]
+    g = np.zeros(batch + (n, N), dtype=complex)
+    g[..., :nx] = g_vehicle
+    for j in range(n):
+        g[..., j, nx + j * m : nx + (j + 1) * m] = phi
+
+    d = aug.tau[..., :, None] - aug.tau[..., None, :]
+    e_right = np.exp(L[..., None, None, :] * np.maximum(d, 0.0)[..., None])
+    e_left = np.exp(L[..., None, None, :] * np.maximum(-d, 0.0)[..., None])
+    left = (g[..., :, None, :] * e_left).reshape(batch + (n * n, N))
+    right = (g[..., None, :, :] * e_right).reshape(batch + (n * n, N))
+    Y = -(np.swapaxes(left, -1, -2) @ right) / (L[..., :, None] + L[..., None, :])
+
+    if diagonal_only:
+        result = np.sum((CV @ Y) * CV, axis=-1).real
+    else:
+        result = (CV @ Y @ np.swapaxes(CV, -1, -2)).real
+        result = 0.5 * (result + np.swapaxes(result, -1, -2))
+
+    # Conditioning of the joint modal basis V = [[Vv, Vv Zhat], [0, Vf]]
+    # (Frobenius norms; the eigenvector columns have unit norm).
+    size = np.max(np.abs(Zhat), axis=(-3, -2, -1))
+    condition = (
+        np.sqrt(nx * np.sum(np.abs(Vv_inv) ** 2, axis=(-2, -1)))
+        * np.sqrt(m * np.sum(np.abs(Vf_inv) ** 2, axis=(-2, -1)))
+        * (1.0 + size) ** 2
+    )
+    core_axes = tuple(range(len(batch), result.ndim))
+    bad = np.broadcast_to(~(condition < _CONDITION_LIMIT), batch) | ~np.all(np.isfinite(result), axis=core_axes)
+    if np.any(bad):
+        for index in (zip(*np.nonzero(bad)) if batch else [()]):
+            full = direct_covariance(_take(aug, index))
+            result[index] = np.diag(full) if diagonal_only else full
+    return result
+
+
+def _take(aug, index):
+    """One design of a batched :class:`Augmented`."""
+    batch_ndim = aug.Av.ndim - 2
+
+    def pick(array, core_ndim):
+        array = np.asarray(array)
+        extra = array.ndim - core_ndim
+        if extra <= 0:
+            return array
+        # Arrays may be broadcast over fewer batch dimensions than Av has.
+        return array[tuple(index[batch_ndim - extra :])]
+
+    return Augmented(
+        Av=pick(aug.Av, 2), F=pick(aug.F, 3), bv=pick(aug.bv, 2), Af=pick(aug.Af, 2), bf=pick(aug.bf, 1),
+        tau=pick(aug.tau, 1), Cv=pick(aug.Cv, 2), Cf=pick(aug.Cf, 3), Dw=pick(aug.Dw, 2),
+    )
+
+
+def direct_covariance(aug):
+    """Exact output covariance by the formula as written, for one design.
+
+    ``P = sum_jk P_jk`` with ``A X_jk + X_jk A^T + b_j b_k^T = 0`` solved by
+    ``scipy.linalg.solve_sylvester`` (Schur-based, robust for defective or
+    ill-conditioned modal bases) and one matrix exponential per axle pair.
+    """
+    A, B, C = full_arrays(aug)
+    P = np.zeros_like(A)
+    n = B.shape[1]
+    for j in range(n):
+        for k in range(n):
+            X = scipy.linalg.solve_sylvester(A, A.T, -np.outer(B[:, j], B[:, k]))
+            d = aug.tau[j] - aug.tau[k]
+            if d >= 0.0:
+                P += X @ scipy.linalg.expm(A.T * d)
+            else:
+                P += scipy.linalg.expm(-A * d) @ X
+    P = 0.5 * (P + P.T)
+    cov = C @ P @ C.T
+    return 0.5 * (cov + cov.T)
+
+
+# ----------------------------------------------------------------------- Pade
+
+
+def pade_section(delay, order):
+    """State-space arrays ``(A, b, c, d)`` of a (1,1) or (2,2) Pade delay.
+
+    Realised in a scaled form whose entries are all of size ``1/delay``, so
+    that long cascades of short sections stay well conditioned.
+    """
+    if order == 1:
+        # (1 - sT/2) / (1 + sT/2) = -1 + (4/T) / (s + 2/T)
+        gain = np.sqrt(4.0 / delay)
+        return np.array([[-2.0 / delay]]), np.array([gain]), np.array([gain]), -1.0
+    # (1 - sT/2 + (sT)^2/12) / (1 + sT/2 + (sT)^2/12) = 1 - (12/T) s / (s^2 + 6 s/T + 12/T^2)
+    omega = np.sqrt(12.0) / delay
+    gain = np.sqrt(12.0 / delay)
+    A = np.array([[0.0, omega], [-omega, -6.0 / delay]])
+    return A, np.array([0.0, gain]), np.array([0.0, -gain]), 1.0
+
+
+def pade_cascade(delay, order):
+    """Arrays ``(A, b, c, d)`` approximating ``exp(-s delay)`` with ``order`` states.
+
+    ``order // 2`` second-order (2,2) Pade sections and, for an odd order,
+    one first-order (1,1) section, each covering a share of the delay
+    proportional to its order.
+    """
+    sections = [2] * (order // 2) + [1] * (order % 2)
+    A = np.zeros((order, order))
+    b = np.zeros(order)
+    c = np.zeros(order)
+    # Running output of the cascade so far, as (c, d) over the states filled.
+    out_c = np.zeros(order)
+    out_d = 1.0
+    start = 0
+    for k in sections:
+        As, bs, cs, ds = pade_section(delay * k / order, k)
+        block = slice(start, start + k)
+        A[block, block] = As
+        # Section input is the cascade output so far: out_c x + out_d w.
+        A[block, :] += np.outer(bs, out_c)
+        b[block] = bs * out_d
+        out_c = ds * out_c
+        out_c[block] += cs
+        out_d = ds * out_d
+        start += k
+    c[:] = out_c
+    return A, b, c, out_d
+
+
+def pade_arrays(aug, order):
+    """The augmented system with each delay replaced by a Pade cascade.
+
+    Returns ``(A, b, C, d)``: one white-noise input ``b`` of unit intensity,
+    outputs ``C``, and the noise feedthrough ``d`` per output.
+    """
+    nx = aug.Av.shape[-1]
+    n, m = aug.F.shape[0], aug.Af.shape[-1]
+    delayed = [j for j in range(n) if aug.tau[j] > 0.0]
+    N = nx + n * m + order * len(delayed)
+    A = np.zeros((N, N))
+    b = np.zeros(N)
+    C = np.zeros((aug.Cv.shape[0], N))
+    d = np.zeros(aug.Cv.shape[0])
+    A[:nx, :nx] = aug.Av
+    C[:, :nx] = aug.Cv
+    line_start = nx + n * m
+    for j in range(n):
+        block = slice(nx + j * m, nx + (j + 1) * m)
+        A[:nx, block] = aug.F[j]
+        A[block, block] = aug.Af
+        C[:, block] = aug.Cf[:, j, :]
+        # The noise copy seen by axle j: w itself, or a Pade line's output.
+        if j in delayed:
+            Ap, bp, cp, dp = pade_cascade(aug.tau[j], order)
+            line = slice(line_start, line_start + order)
+            line_start += order
+            A[line, line] = Ap
+            b[line] = bp
+            copy_c = np.zeros(N)
+            copy_c[line] = cp
+            copy_d = dp
+        else:
+            copy_c = np.zeros(N)
+            copy_d = 1.0
+        A[:nx, :] += np.outer(aug.bv[j], copy_c)
+        A[block, :] += np.outer(aug.bf, copy_c)
+        b[:nx] += aug.bv[j] * copy_d
+        b[block] += aug.bf * copy_d
+        C += np.outer(aug.Dw[:, j], copy_c)
+        d += aug.Dw[:, j] * copy_d
+    return A, b, C, d
+
+
+def pade_covariance(aug, order):
+    """Output covariance with Pade-approximated delays (one Lyapunov solve)."""
+    A, b, C, _ = pade_arrays(aug, order)
+    P = scipy.linalg.solve_continuous_lyapunov(A, -np.outer(b, b))
+    P = 0.5 * (P + P.T)
+    cov = C @ P @ C.T
+    return 0.5 * (cov + cov.T)
+
+
+# ------------------------------------------------------------------ frequency
+
+
+def axle_transfer(aug, s):
+    """Transfer functions from each noise copy ``w_j`` to the outputs.
+
+    Parameters
+    ----------
+    aug : Augmented
+        One design.
+    s : ndarray of complex, (K,)
+        Laplace variable, rad/s.
+
+    Returns
+    -------
+    ndarray, (K, ny, n)
+        Without the delays ``exp(-s tau_j)``.
+    """
+    s = np.asarray(s, dtype=complex)
+    nx = aug.Av.shape[-1]
+    m = aug.Af.shape[-1]
+    filt = np.linalg.solve(s[:, None, None] * np.eye(m) - aug.Af, np.broadcast_to(aug.bf[:, None], (s.size, m, 1)))[..., 0]
+    # Vehicle driving per axle: F_j xf_j + bv_j, shape (K, nx, n).
+    drive = np.einsum("jxm,km->kxj", aug.F, filt) + aug.bv.T[None]
+    xv = np.linalg.solve(s[:, None, None] * np.eye(nx) - aug.Av, drive)
+    return aug.Cv @ xv + np.einsum("ijm,km->kij", aug.Cf, filt) + aug.Dw[None]
+
+
+def delayed_transfer(aug, omega):
+    """Total output response to the noise at angular frequency ``omega``.
+
+    ``H(i w) = sum_j H_j(i w) exp(-i w tau_j)``, shape ``(K, ny)``.
+    """
+    omega = np.asarray(omega, dtype=float)
+    H = axle_transfer(aug, 1j * omega)
+    return np.einsum("kij,kj->ki", H, np.exp(-1j * omega[:, None] * aug.tau[None, :]))
+
+
+_GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(16)
+_TAIL_NODES, _TAIL_WEIGHTS = np.polynomial.legendre.leggauss(48)
+_LAGUERRE_NODES, _LAGUERRE_WEIGHTS = np.polynomial.laguerre.laggauss(40)
+
+
+def _panel_edges(poles, upper, half_period):
+    """Panel edges on ``[0, upper]`` for 16-point Gauss-Legendre panels.
+
+    A panel is no wider than half its distance to the nearest pole of the
+    integrand (so each panel's Bernstein ellipse is large and the rule
+    converges to near machine precision) and no wider than half a period of
+    the fastest delay oscillation.
+    """
+    pole_re = np.abs(poles.real)
+    pole_im = np.abs(poles.imag)
+    edges = [0.0]
+    omega = 0.0
+    while omega < upper:
+        distance = np.min(np.hypot(omega - pole_im, pole_re))
+        width = min(0.5 * distance, half_period)
+        omega = min(omega + width, upper)
+        edges.append(omega)
+    return np.array(edges)
+
+
+def frequency_covariance(aug, chunk=4096):
+    """Output covariance by integrating ``H(iw) S H(iw)^*`` over frequency.
+
+    The delays enter exactly as ``exp(-i w tau_j)``. ``[0, W]`` with ``W``
+    above every pole is covered by Gauss-Legendre panels fitted to the poles
+    and to the delay oscillation. The tail ``[W, inf)`` is split by axle
+    pair: pairs at equal delays are integrated on ``t = W / w``; for the
+    others the contour is turned into the half-plane where
+    ``exp(-i w (tau_j - tau_k))`` decays, which holds no pole beyond ``W``,
+    and integrated with Gauss-Laguerre.
+
+    Parameters
+    ----------
+    aug : Augmented
+        One design, finite-variance outputs only.
+
+    Returns
+    -------
+    ndarray, (ny, ny)
+    """
+    A, _, _ = full_arrays(aug)
+    poles = np.linalg.eigvals(A)
+    tau = aug.tau
+    d = tau[:, None] - tau[None, :]
+    nonzero = np.abs(d[np.abs(d) > 1e-12])
+    upper = 2.0 * np.max(np.abs(poles))
+    if nonzero.size:
+        upper = max(upper, 20.0 / nonzero.min())
+    half_period = np.pi / np.max(np.abs(tau)) if np.max(np.abs(tau)) > 0 else np.inf
+
+    edges = _panel_edges(poles, upper, half_period)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    half = 0.5 * (edges[1:] - edges[:-1])
+    omega = (mid[:, None] + half[:, None] * _GAUSS_NODES[None, :]).ravel()
+    weight = (half[:, None] * _GAUSS_WEIGHTS[None, :]).ravel()
+
+    ny = aug.Cv.shape[0]
+    total = np.zeros((ny, ny), dtype=complex)
+    for start in range(0, omega.size, chunk):
+        H = delayed_transfer(aug, omega[start : start + chunk])
+        total += (H * weight[start : start + chunk, None]).T @ H.conj()
+    total += _frequency_tail(aug, upper, d)
+    cov = total.real / np.pi
+    return 0.5 * (cov + cov.T)
+
+
+def _frequency_tail(aug, upper, d):
+    """``sum_jk int_W^inf H_j(iw) H_k(iw)^* exp(-i w d_jk) dw`` (see above)."""
+    n = aug.tau.size
+    ny = aug.Cv.shape[0]
+    tail = np.zeros((ny, ny), dtype=complex)
+    # Equal delays: real axis, w = W / t with t in (0, 1].
+    t = 0.5 * (_TAIL_NODES + 1.0)
+    w_t = 0.5 * _TAIL_WEIGHTS
+    omega = upper / t
+    H = axle_transfer(aug, 1j * omega)  # (K, ny, n)
+    jacobian = w_t * upper / t**2
+    equal = np.abs(d) <= 1e-12
+    for j in range(n):
+        for k in range(n):
+            if equal[j, k]:
+                tail += (H[:, :, j] * jacobian[:, None]).T @ H[:, :, k].conj()
+    # Unequal delays: turn the contour; exp(-s |d|) decay, Gauss-Laguerre in s |d|.
+    for j in range(n):
+        for k in range(n):
+            if equal[j, k]:
+                continue
+            dj = d[j, k]
+            s = _LAGUERRE_NODES / abs(dj)
+            if dj > 0.0:
+                # w = W - i s: H_j(iW + s) H_k(-iW - s), dw = -i ds
+                Hj = axle_transfer(aug, 1j * upper + s)[:, :, j]
+                Hk = axle_transfer(aug, -1j * upper - s)[:, :, k]
+                factor = -1j
+            else:
+                # w = W + i s: H_j(iW - s) H_k(-iW + s), dw = i ds
+                Hj = axle_transfer(aug, 1j * upper - s)[:, :, j]
+                Hk = axle_transfer(aug, -1j * upper + s)[:, :, k]
+                factor = 1j
+            weights = _LAGUERRE_WEIGHTS / abs(dj) * factor * np.exp(-1j * upper * dj)
+            tail += (Hj * weights[:, None]).T @ Hk
+    return tail

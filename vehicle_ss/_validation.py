@@ -1,0 +1,55 @@
+"""Checks applied at the public boundary; the numerical core trusts its inputs."""
+
+import math
+
+import numpy as np
+
+__all__ = []  # private helpers, not re-exported
+
+
+def finite(name, value):
+    """Return ``value`` as a float, or raise naming ``name`` if it is not finite."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{name} must be finite, got {number!r}")
+    return number
+
+
+def positive(name, value, unit=""):
+    """Return ``value`` as a float, or raise naming ``name`` unless it is > 0 and finite."""
+    number = finite(name, value)
+    if number <= 0.0:
+        raise ValueError(f"{name} must be positive{_unit(unit)}, got {number!r}")
+    return number
+
+
+def non_negative(name, value, unit=""):
+    """Return ``value`` as a float, or raise naming ``name`` unless it is >= 0 and finite."""
+    number = finite(name, value)
+    if number < 0.0:
+        raise ValueError(f"{name} must be non-negative{_unit(unit)}, got {number!r}")
+    return number
+
+
+def speed(value):
+    """Return a vehicle speed in m/s, or raise unless it is positive and finite."""
+    return positive("speed", value, "m/s")
+
+
+def frequencies(name, values):
+    """Return a 1-D float array of non-negative finite frequencies, or raise naming ``name``."""
+    array = np.atleast_1d(np.asarray(values, dtype=float))
+    if array.ndim != 1:
+        raise ValueError(f"{name} must be a 1-D array of frequencies, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite")
+    if np.any(array < 0.0):
+        raise ValueError(f"{name} must be non-negative (one-sided spectra)")
+    return array
+
+
+def _unit(unit):
+    return f" (in {unit})" if unit else ""

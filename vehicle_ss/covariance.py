@@ -1,0 +1,407 @@
+"""Random response of a vehicle on a random road: covariances, RMS, PSDs.
+
+:func:`random_response` gives the steady-state covariance of every output by
+one of three methods (MODEL.md section 6):
+
+``"exact"``
+    the wheelbase delays handled exactly (Lyapunov/Sylvester solves sharing
+    one modal basis, plus matrix exponentials);
+``"pade"``
+    the delays replaced by well-conditioned Pade cascades, one Lyapunov solve;
+``"frequency"``
+    ``H(iw) S H(iw)^*`` integrated over frequency with the exact delays
+    ``exp(-i w tau_j)``, tails included.
+"""
+
+from __future__ import annotations
+
+import functools
+import warnings
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Mapping
+
+import numpy as np
+
+from . import _augmented
+from . import _validation as check
+from . import metrics
+from .road import _Road
+from .statespace import vehicle_matrices
+from .vehicle import Vehicle
+
+__all__ = [
+    "METHODS",
+    "UnstableDesignError",
+    "InfiniteVarianceWarning",
+    "RandomResponse",
+    "random_response",
+    "psd",
+    "kmh",
+    "pade_delay",
+]
+
+METHODS = ("exact", "pade", "frequency")
+"""Covariance methods of :func:`random_response`."""
+
+DEFAULT_PADE_ORDER = 64
+"""Default states per delay for ``method="pade"``."""
+
+
+class UnstableDesignError(ValueError):
+    """A design with an unstable or undamped mode: no stationary response exists."""
+
+
+class InfiniteVarianceWarning(UserWarning):
+    """Some outputs have infinite variance on this road (named in the message)."""
+
+
+def kmh(speed_kmh):
+    """Convert a speed from km/h (the user-facing unit) to m/s.
+
+    Parameters
+    ----------
+    speed_kmh : float
+        Speed, km/h; positive and finite.
+
+    Returns
+    -------
+    float
+        Speed, m/s.
+    """
+    return check.positive("speed_kmh", speed_kmh, "km/h") / 3.6
+
+
+def pade_delay(delay, order):
+    """A Pade cascade approximating a pure delay, as a ``control.StateSpace``.
+
+    ``order // 2`` second-order (2,2) sections and, for odd ``order``, one
+    (1,1) section, each covering a share of the delay proportional to its
+    order; scaled so that high orders stay well conditioned (unlike
+    ``ss(tf(*pade(T, n)))``).
+
+    Parameters
+    ----------
+    delay : float
+        Delay, s (positive).
+    order : int
+        Number of states (>= 1).
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``w``, output ``w_delayed``.
+    """
+    import control
+
+    delay = check.positive("delay", delay, "s")
+    order = _check_order(order)
+    A, b, c, d = _augmented.pade_cascade(delay, order)
+    return control.ss(A, b[:, None], c[None, :], [[d]], inputs=["w"], outputs=["w_delayed"], name="pade_delay")
+
+
+@dataclass(frozen=True, eq=False)
+class RandomResponse:
+    """Stationary random response of a vehicle at one speed on one road.
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+    road : road model
+    speed : float
+        m/s.
+    method : str
+    names : tuple of str
+        Outputs in the order of ``covariance`` (the finite-variance ones).
+    covariance : ndarray
+        Output covariance, SI units squared.
+    rms : Mapping[str, float]
+        RMS of every output (``inf`` for those in ``infinite_variance``),
+        including ``tyre_force_rate_j`` (N/s), the rate of the tyre force.
+    infinite_variance : Mapping[str, str]
+        Outputs whose variance is infinite on this road, with the cause.
+    static_tyre_loads : ndarray
+        N, index 0 is axle 1.
+    dlc : ndarray
+        Dynamic load coefficient per axle, ``rms(F_j) / Ps_j``.
+    lift_off_probability, log_lift_off_probability : ndarray
+        ``Phi(-1/DLC_j)`` and its natural logarithm (NaN where the tyre force
+        variance is infinite).
+    linear_model_valid : ndarray of bool
+        False where ``DLC_j`` exceeds :data:`~vehicle_ss.metrics.DLC_VALIDITY_LIMIT`
+        (the always-in-contact model is stretched: use the nonlinear
+        simulation) or is infinite.
+    lift_off_rate_per_km : ndarray
+        Expected lift-off events per km (Rice); ``inf`` where ``dF_j/dt`` has
+        infinite variance.
+    mean_lift_off_duration : ndarray
+        Mean duration of a lift-off, s.
+    """
+
+    vehicle: Vehicle = field(repr=False)
+    road: object
+    speed: float
+    method: str
+    names: tuple
+    covariance: np.ndarray = field(repr=False)
+    rms: Mapping[str, float] = field(repr=False)
+    infinite_variance: Mapping[str, str]
+    static_tyre_loads: np.ndarray
+    dlc: np.ndarray
+    lift_off_probability: np.ndarray
+    log_lift_off_probability: np.ndarray
+    linear_model_valid: np.ndarray
+    lift_off_rate_per_km: np.ndarray
+    mean_lift_off_duration: np.ndarray
+
+    def variance(self, name):
+        """Variance of output ``name`` (``inf`` if infinite on this road)."""
+        return self.rms[name] ** 2
+
+    def to_dict(self):
+        """A JSON-ready summary: RMS values, per-axle measures, infinite outputs."""
+        def plain(values):
+            return [None if not np.isfinite(v) else float(v) for v in np.asarray(values, dtype=float)]
+
+        return {
+            "vehicle": self.vehicle.name,
+            "road": repr(self.road),
+            "speed_m_s": self.speed,
+            "method": self.method,
+            "rms": {k: (float(v) if np.isfinite(v) else "inf") for k, v in self.rms.items()},
+            "infinite_variance": dict(self.infinite_variance),
+            "static_tyre_loads_N": plain(self.static_tyre_loads),
+            "dlc": plain(self.dlc),
+            "lift_off_probability": plain(self.lift_off_probability),
+            "log10_lift_off_probability": plain(np.asarray(self.log_lift_off_probability) / np.log(10.0)),
+            "linear_model_valid": [bool(v) for v in self.linear_model_valid],
+            "lift_off_rate_per_km": [("inf" if np.isinf(v) else float(v)) for v in self.lift_off_rate_per_km],
+        }
+
+
+@functools.lru_cache(maxsize=256)
+def _vehicle_arrays(vehicle):
+    # Vehicles are immutable and hash by identity, so their arrays can be kept.
+    return vehicle_matrices(vehicle)
+
+
+def _check_vehicle_road(vehicle, road):
+    if not isinstance(vehicle, Vehicle):
+        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle (from a preset or build_vehicle), got {type(vehicle).__name__}")
+    if not isinstance(road, _Road):
+        raise TypeError(
+            f"road must be a road model (FirstOrderRoad, BandLimitedRoad, paper_road()), got {type(road).__name__}"
+        )
+
+
+def _check_order(order):
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
+        raise ValueError(f"pade_order must be a whole number >= 1 (states per delay), got {order!r}")
+    return int(order)
+
+
+def check_stable(Av, vehicle_name="design"):
+    """Raise :class:`UnstableDesignError` unless every vehicle mode is damped.
+
+    Parameters
+    ----------
+    Av : ndarray, (..., nx, nx)
+        Vehicle state matrices.
+    """
+    eigenvalues, vectors = np.linalg.eig(Av)
+    size = np.max(np.abs(eigenvalues), axis=-1, keepdims=True)
+    margin = eigenvalues.real + 1e-9 * size
+    if np.all(margin < 0.0):
+        return eigenvalues, vectors
+    index = np.unravel_index(np.argmax(margin), margin.shape)
+    lam = eigenvalues[index]
+    zeta = -lam.real / abs(lam) if abs(lam) > 0 else 0.0
+    where = "" if margin.ndim == 1 else f" (design {index[:-1]})"
+    raise UnstableDesignError(
+        f"{vehicle_name}{where} is not asymptotically stable: the mode at {abs(lam) / (2 * np.pi):.4g} Hz "
+        f"has real part {lam.real:.3g} 1/s (damping ratio {zeta:.3g}); an undamped or unstable design has "
+        "no stationary random response (its variance would be infinite): add suspension or tyre damping"
+    )
+
+
+def _system(vehicle, road, speed):
+    """Augmented system with all outputs plus the tyre force rates, and names."""
+    vm = _vehicle_arrays(vehicle)
+    road_filter = road.filter(speed)
+    aug = _augmented.augment(vm, road_filter, np.asarray(vehicle.axle_positions) / speed)
+    force_rows = [vm.output_names.index(f"tyre_force_{j + 1}") for j in range(vehicle.n_axles)]
+    rates = aug.select(force_rows).rate()
+    names = vm.output_names + tuple(f"tyre_force_rate_{j + 1}" for j in range(vehicle.n_axles))
+    return aug.stack_outputs(rates), names, vm, road_filter
+
+
+def _causes(names, infinite, vm, road_filter, n_outputs):
+    """Explain each infinite-variance output."""
+    causes = {}
+    for i in np.flatnonzero(infinite):
+        name = names[i]
+        if i < n_outputs:
+            inputs = []
+            for j in range(vm.D_u.shape[1]):
+                if vm.D_du[i, j] != 0.0 and road_filter.d_du != 0.0:
+                    inputs.append(f"du{j + 1}")
+                if vm.D_u[i, j] != 0.0 and road_filter.d_u != 0.0:
+                    inputs.append(f"u{j + 1}")
+            causes[name] = (
+                f"{name} has infinite variance: it depends directly on the road input "
+                f"{', '.join(inputs)}, which contains white noise on this road (the road filter's "
+                "rate has a direct white-noise term, as for FirstOrderRoad); use a road that rolls off "
+                "(BandLimitedRoad) or an output without tyre damping"
+            )
+        else:
+            base = name.replace("_rate_", "_")
+            causes[name] = (
+                f"{name} (d/dt of {base}) has infinite variance: it contains the road acceleration "
+                "through the tyre damping (or the road rate without it), which has a white-noise term "
+                "unless the road filter's relative degree is at least 3; the lift-off rate and duration "
+                "are therefore not finite for this road"
+            )
+    return causes
+
+
+def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PADE_ORDER):
+    """Stationary random response of a vehicle on a random road.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    road : FirstOrderRoad or BandLimitedRoad
+        One track: every axle runs in the same wheel path, axle ``j`` delayed
+        by ``L_j / speed``.
+    speed : float
+        Vehicle speed, m/s (use :func:`kmh` to convert from km/h).
+    method : {"exact", "pade", "frequency"}
+    pade_order : int
+        States per delay for ``method="pade"``.
+
+    Returns
+    -------
+    RandomResponse
+
+    Raises
+    ------
+    UnstableDesignError
+        If any vehicle mode is undamped or unstable.
+
+    Warns
+    -----
+    InfiniteVarianceWarning
+        If some outputs have infinite variance on this road; they are listed
+        with their cause in ``RandomResponse.infinite_variance``.
+
+    Examples
+    --------
+    >>> import vehicle_ss as vs
+    >>> import warnings
+    >>> warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)  # tyre force rates
+    >>> r = vs.random_response(vs.tractor_semitrailer(), vs.paper_road(), vs.kmh(90))
+    >>> r.dlc.round(3)
+    array([0.098, 0.365, 0.381])
+    """
+    _check_vehicle_road(vehicle, road)
+    speed = check.speed(speed)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if method == "pade":
+        pade_order = _check_order(pade_order)
+
+    aug, names, vm, road_filter = _system(vehicle, road, speed)
+    vehicle_eig = check_stable(aug.Av, vehicle.name)
+    infinite = _augmented.infinite_rows(aug)
+    finite_rows = np.flatnonzero(~infinite)
+    finite = aug.select(finite_rows)
+    if method == "exact":
+        cov = _augmented.exact_covariance(finite, vehicle_eig=vehicle_eig)
+    elif method == "pade":
+        cov = _augmented.pade_covariance(finite, pade_order)
+    else:
+        cov = _augmented.frequency_covariance(finite)
+
+    variances = np.full(len(names), np.inf)
+    variances[finite_rows] = np.maximum(np.diag(cov), 0.0)
+    rms_values = np.sqrt(variances)
+    rms = dict(zip(names, rms_values.tolist()))
+    causes = _causes(names, infinite, vm, road_filter, len(vm.output_names))
+    if causes:
+        warnings.warn(
+            "infinite variance on this road for " + ", ".join(causes) + "; see RandomResponse.infinite_variance",
+            InfiniteVarianceWarning,
+            stacklevel=2,
+        )
+
+    n = vehicle.n_axles
+    force = np.array([rms[f"tyre_force_{j + 1}"] for j in range(n)])
+    force_rate = np.array([rms[f"tyre_force_rate_{j + 1}"] for j in range(n)])
+    loads = np.asarray(vehicle.static_tyre_loads)
+    dlc = metrics.dynamic_load_coefficient(force, loads)
+    probability = metrics.lift_off_probability(dlc)
+    rate = metrics.lift_off_rate(force, force_rate, loads)
+
+    covariance = cov
+    covariance.setflags(write=False)
+    return RandomResponse(
+        vehicle=vehicle,
+        road=road,
+        speed=speed,
+        method=method,
+        names=tuple(names[i] for i in finite_rows),
+        covariance=covariance,
+        rms=MappingProxyType(rms),
+        infinite_variance=MappingProxyType(causes),
+        static_tyre_loads=loads,
+        dlc=dlc,
+        lift_off_probability=probability,
+        log_lift_off_probability=metrics.log_lift_off_probability(dlc),
+        linear_model_valid=np.isfinite(dlc) & (dlc <= metrics.DLC_VALIDITY_LIMIT),
+        lift_off_rate_per_km=rate * 1000.0 / speed,
+        mean_lift_off_duration=metrics.mean_lift_off_duration(probability, rate),
+    )
+
+
+def psd(vehicle, road, speed, outputs=None, f=None):
+    """One-sided output PSDs with the exact wheelbase delays.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    road : road model
+    speed : float
+        m/s.
+    outputs : sequence of str, optional
+        Output names (default: all of the vehicle's outputs).
+    f : array_like
+        Frequencies, Hz (non-negative).
+
+    Returns
+    -------
+    dict[str, ndarray]
+        One-sided PSD of each output on ``f``, in its SI unit squared per Hz
+        (e.g. N^2/Hz for ``tyre_force_j``), so that its integral over
+        ``f >= 0`` is the variance.
+    """
+    _check_vehicle_road(vehicle, road)
+    speed = check.speed(speed)
+    if f is None:
+        raise ValueError("f (frequencies in Hz) is required")
+    f = check.frequencies("f", f)
+    aug, names, _, _ = _system(vehicle, road, speed)
+    check_stable(aug.Av, vehicle.name)
+    if outputs is None:
+        outputs = names[: len(names) - vehicle.n_axles]
+    elif isinstance(outputs, str):
+        outputs = [outputs]
+    rows = []
+    for name in outputs:
+        if name not in names:
+            raise ValueError(f"unknown output {name!r}; known outputs: {list(names)}")
+        rows.append(names.index(name))
+    H = _augmented.delayed_transfer(aug.select(rows), 2.0 * np.pi * f)
+    # Unit-intensity noise: two-sided PSD 1/(2 pi) per rad/s, so the
+    # one-sided PSD per Hz is 2 |H|^2.
+    spectra = 2.0 * np.abs(H) ** 2
+    return {name: spectra[:, i] for i, name in enumerate(outputs)}

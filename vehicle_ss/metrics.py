@@ -1,0 +1,107 @@
+"""Road-holding measures from Gaussian tyre-force statistics (MODEL.md section 4)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import special
+
+__all__ = [
+    "DLC_VALIDITY_LIMIT",
+    "dynamic_load_coefficient",
+    "lift_off_probability",
+    "log_lift_off_probability",
+    "lift_off_rate",
+    "mean_lift_off_duration",
+]
+
+DLC_VALIDITY_LIMIT = 0.3
+"""DLC above which the linear, always-in-contact model is stretched.
+
+At DLC 0.3 a wheel is off the road 0.04 % of the time (``Phi(-1/0.3)``);
+beyond it lift-off is frequent enough that the nonlinear simulation (wheel
+lift-off) should be consulted.
+"""
+
+
+def dynamic_load_coefficient(rms_tyre_force, static_tyre_load):
+    """Dynamic load coefficient ``DLC = rms(F) / Ps`` (dimensionless).
+
+    Parameters
+    ----------
+    rms_tyre_force : array_like
+        RMS dynamic tyre force, N.
+    static_tyre_load : array_like
+        Static tyre load, N (positive).
+    """
+    return np.asarray(rms_tyre_force, dtype=float) / np.asarray(static_tyre_load, dtype=float)
+
+
+def lift_off_probability(dlc):
+    """Probability that a wheel leaves the road, ``Phi(-1/DLC)``.
+
+    Equal to ``0.5 erfc(Ps / (sqrt(2) rms(F)))`` for a Gaussian tyre force
+    (MODEL.md section 4). A DLC of 0 gives 0; an infinite DLC gives NaN,
+    since the Gaussian model then says nothing.
+    """
+    dlc = np.asarray(dlc, dtype=float)
+    with np.errstate(divide="ignore"):
+        result = special.ndtr(-1.0 / dlc)
+    return np.where(np.isinf(dlc), np.nan, result)
+
+
+def log_lift_off_probability(dlc):
+    """Natural logarithm of :func:`lift_off_probability`, exact far into the tail.
+
+    ``log Phi(-1/DLC)`` stays finite (about ``-1/(2 DLC^2)``) where the
+    probability itself underflows to 0.
+    """
+    dlc = np.asarray(dlc, dtype=float)
+    with np.errstate(divide="ignore"):
+        result = special.log_ndtr(-1.0 / dlc)
+    return np.where(np.isinf(dlc), np.nan, result)
+
+
+def lift_off_rate(rms_tyre_force, rms_tyre_force_rate, static_tyre_load):
+    """Expected lift-off events per second (Rice's level-crossing rate).
+
+    The rate at which the Gaussian dynamic tyre force ``F`` down-crosses
+    ``-Ps``: ``(1/2pi) (rms(dF/dt) / rms(F)) exp(-Ps^2 / (2 rms(F)^2))``.
+
+    Parameters
+    ----------
+    rms_tyre_force : array_like
+        N.
+    rms_tyre_force_rate : array_like
+        N/s; infinite where ``dF/dt`` has infinite variance.
+    static_tyre_load : array_like
+        N.
+
+    Returns
+    -------
+    ndarray
+        Events per second (``inf`` where ``rms(dF/dt)`` is infinite).
+    """
+    sigma = np.asarray(rms_tyre_force, dtype=float)
+    sigma_rate = np.asarray(rms_tyre_force_rate, dtype=float)
+    load = np.asarray(static_tyre_load, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rate = sigma_rate / (2.0 * np.pi * sigma) * np.exp(-0.5 * (load / sigma) ** 2)
+    rate = np.where(sigma == 0.0, 0.0, rate)
+    return np.where(np.isinf(sigma_rate) & (sigma > 0.0), np.inf, rate)
+
+
+def mean_lift_off_duration(probability, rate):
+    """Mean duration of one lift-off, s: time fraction off the road / event rate.
+
+    Parameters
+    ----------
+    probability : array_like
+        Fraction of time the wheel is off the road.
+    rate : array_like
+        Lift-off events per second.
+    """
+    probability = np.asarray(probability, dtype=float)
+    rate = np.asarray(rate, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        duration = probability / rate
+    return np.where(rate == 0.0, 0.0, duration)

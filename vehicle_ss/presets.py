@@ -1,0 +1,287 @@
+"""Ready-made vehicles: the paper's tractor-semitrailer, a quarter car, a half car.
+
+Each preset is a frozen parameter dataclass (validated at construction, SI
+units) with a ``build()`` method, and a function that builds it in one call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from . import _validation as check
+from .vehicle import Axle, Body, DriverSeat, Hitch, build_vehicle, replace_checked
+
+__all__ = [
+    "TractorSemitrailerParameters",
+    "QuarterCarParameters",
+    "HalfCarParameters",
+    "tractor_semitrailer",
+    "quarter_car",
+    "half_car",
+    "LOAD_CASES",
+]
+
+LOAD_CASES = ("loaded", "unloaded")
+"""Load cases of the paper's Table 1."""
+
+# Rules per parameter kind: lengths may be any finite number (a1 and a2 are
+# negative in Table 1), the rest must be positive, damping may be zero.
+_LENGTHS = ("b1", "b2", "b3", "b4", "b5", "a1", "a2", "bd", "ad")
+_DAMPINGS = ("c1", "c2", "c3", "ct1", "ct2", "ct3")
+_UNITS = {
+    "Mt": "kg", "Ms": "kg", "M1": "kg", "M2": "kg", "M3": "kg",
+    "It": "kg m^2", "Is": "kg m^2",
+    "k1": "N/m", "k2": "N/m", "k3": "N/m", "kt1": "N/m", "kt2": "N/m", "kt3": "N/m",
+    "c1": "N s/m", "c2": "N s/m", "c3": "N s/m", "ct1": "N s/m", "ct2": "N s/m", "ct3": "N s/m",
+}
+
+
+@dataclass(frozen=True)
+class TractorSemitrailerParameters:
+    """The paper's tractor-semitrailer (Table 1, MODEL.md section 2), SI units.
+
+    Lengths in m, masses in kg, inertias in kg m^2, stiffnesses in N/m,
+    damping in N s/m. ``b1``: tractor CG to front axle (ahead); ``b2``: to
+    rear axle (behind); ``b5``: to fifth wheel (behind); ``b3``: trailer CG to
+    kingpin (ahead); ``b4``: to trailer axle (behind); ``a1``: height of the
+    tractor CG above the fifth wheel; ``a2``: height of the trailer CG above
+    the kingpin; ``bd``, ``ad``: driver seat ahead of / above the tractor CG.
+    ``longitudinal_coupling`` adds the hitch longitudinal coupling of MODEL.md
+    section 3 (off in the paper's model).
+    """
+
+    b1: float = 1.37
+    b2: float = 3.01
+    b5: float = 1.5
+    b3: float = 4.6
+    b4: float = 5.6
+    a1: float = -0.4
+    a2: float = 1.04
+    bd: float = 0.63
+    ad: float = 0.99
+    Mt: float = 7550.0
+    It: float = 4480.0
+    Ms: float = 16190.0
+    Is: float = 162000.0
+    M1: float = 370.0
+    M2: float = 1560.0
+    M3: float = 1560.0
+    k1: float = 385e3
+    k2: float = 640e3
+    k3: float = 640e3
+    c1: float = 12.4e3
+    c2: float = 30e3
+    c3: float = 30e3
+    kt1: float = 1660e3
+    kt2: float = 6260e3
+    kt3: float = 6260e3
+    ct1: float = 0.8e3
+    ct2: float = 1.3e3
+    ct3: float = 1.3e3
+    longitudinal_coupling: bool = False
+
+    def __post_init__(self):
+        for f in fields(self):
+            if f.name == "longitudinal_coupling":
+                if not isinstance(self.longitudinal_coupling, bool):
+                    raise TypeError(f"longitudinal_coupling must be True or False, got {self.longitudinal_coupling!r}")
+                continue
+            value = getattr(self, f.name)
+            if f.name in _LENGTHS:
+                value = check.finite(f.name, value)
+            elif f.name in _DAMPINGS:
+                value = check.non_negative(f.name, value, _UNITS[f.name])
+            else:
+                value = check.positive(f.name, value, _UNITS[f.name])
+            object.__setattr__(self, f.name, value)
+
+    @classmethod
+    def load_case(cls, load="loaded"):
+        """Table 1 parameters for ``load`` in ``LOAD_CASES``."""
+        if load == "loaded":
+            return cls()
+        if load == "unloaded":
+            return cls(b3=4.1, b4=5.5, a2=-0.33, Ms=4330.0, Is=54150.0)
+        raise ValueError(f"load must be one of {LOAD_CASES}, got {load!r}")
+
+    def replace(self, **changes):
+        """Return a copy with some parameters changed (validated)."""
+        return replace_checked(self, changes, "tractor-semitrailer")
+
+    def build(self):
+        """Build the :class:`~vehicle_ss.Vehicle` (6 DOF, 3 axles)."""
+        p = self
+        bodies = (Body("tractor", p.Mt, p.It), Body("trailer", p.Ms, p.Is))
+        axles = (
+            Axle("tractor", p.b1, p.M1, p.k1, p.c1, p.kt1, p.ct1),
+            Axle("tractor", -p.b2, p.M2, p.k2, p.c2, p.kt2, p.ct2),
+            Axle("trailer", -p.b4, p.M3, p.k3, p.c3, p.kt3, p.ct3),
+        )
+        # a1, a2 are CG heights above the coupling; the hitch wants the
+        # coupling's height above each CG.
+        hitch = Hitch("pin", "tractor", "trailer", front_x=-p.b5, rear_x=p.b3, front_height=-p.a1, rear_height=-p.a2)
+        return build_vehicle(
+            bodies,
+            axles,
+            (hitch,),
+            driver_seat=DriverSeat("tractor", p.bd, p.ad),
+            longitudinal_coupling=p.longitudinal_coupling,
+            name="tractor-semitrailer",
+            parameters=self,
+        )
+
+
+@dataclass(frozen=True)
+class QuarterCarParameters:
+    """A quarter car: sprung mass on a suspension on an unsprung mass on a tyre.
+
+    ``ms``, ``mu`` in kg; ``ks``, ``kt`` in N/m; ``cs``, ``ct`` in N s/m.
+    """
+
+    ms: float
+    mu: float
+    ks: float
+    cs: float
+    kt: float
+    ct: float = 0.0
+
+    def __post_init__(self):
+        for name, unit, rule in (
+            ("ms", "kg", check.positive), ("mu", "kg", check.positive),
+            ("ks", "N/m", check.positive), ("cs", "N s/m", check.non_negative),
+            ("kt", "N/m", check.positive), ("ct", "N s/m", check.non_negative),
+        ):
+            object.__setattr__(self, name, rule(name, getattr(self, name), unit))
+
+    def replace(self, **changes):
+        """Return a copy with some parameters changed (validated)."""
+        return replace_checked(self, changes, "quarter-car")
+
+    def build(self):
+        """Build the :class:`~vehicle_ss.Vehicle` (2 DOF, 1 axle)."""
+        return build_vehicle(
+            (Body("body", self.ms),),
+            (Axle("body", 0.0, self.mu, self.ks, self.cs, self.kt, self.ct),),
+            name="quarter car",
+            parameters=self,
+        )
+
+
+@dataclass(frozen=True)
+class HalfCarParameters:
+    """A half car: one body in bounce and pitch on a front and a rear axle.
+
+    ``ms`` (kg) and ``iy`` (kg m^2) are the body's mass and pitch inertia;
+    ``a`` and ``b`` (m) the distances from the CG ahead to the front axle and
+    behind to the rear axle. Per axle (``_f`` front, ``_r`` rear): unsprung
+    mass ``mu`` (kg), suspension ``ks`` (N/m) and ``cs`` (N s/m), tyre ``kt``
+    (N/m) and ``ct`` (N s/m). ``seat_x``/``seat_height`` (m), if given, place
+    a driver seat and add the ``driver_acc`` output.
+    """
+
+    ms: float
+    iy: float
+    a: float
+    b: float
+    mu_f: float
+    mu_r: float
+    ks_f: float
+    ks_r: float
+    cs_f: float
+    cs_r: float
+    kt_f: float
+    kt_r: float
+    ct_f: float = 0.0
+    ct_r: float = 0.0
+    seat_x: float | None = None
+    seat_height: float = 0.0
+
+    def __post_init__(self):
+        for name in ("ms", "iy", "a", "b", "mu_f", "mu_r", "ks_f", "ks_r", "kt_f", "kt_r"):
+            unit = {"m": "kg", "i": "kg m^2", "a": "m", "b": "m", "k": "N/m"}[name[0]]
+            object.__setattr__(self, name, check.positive(name, getattr(self, name), unit))
+        for name in ("cs_f", "cs_r", "ct_f", "ct_r"):
+            object.__setattr__(self, name, check.non_negative(name, getattr(self, name), "N s/m"))
+        if self.seat_x is not None:
+            object.__setattr__(self, "seat_x", check.finite("seat_x", self.seat_x))
+        object.__setattr__(self, "seat_height", check.finite("seat_height", self.seat_height))
+
+    def replace(self, **changes):
+        """Return a copy with some parameters changed (validated)."""
+        return replace_checked(self, changes, "half-car")
+
+    def build(self):
+        """Build the :class:`~vehicle_ss.Vehicle` (4 DOF, 2 axles)."""
+        seat = None if self.seat_x is None else DriverSeat("body", self.seat_x, self.seat_height)
+        return build_vehicle(
+            (Body("body", self.ms, self.iy),),
+            (
+                Axle("body", self.a, self.mu_f, self.ks_f, self.cs_f, self.kt_f, self.ct_f),
+                Axle("body", -self.b, self.mu_r, self.ks_r, self.cs_r, self.kt_r, self.ct_r),
+            ),
+            driver_seat=seat,
+            name="half car",
+            parameters=self,
+        )
+
+
+def tractor_semitrailer(load="loaded", **overrides):
+    """The paper's tractor-semitrailer, Table 1, with optional overrides.
+
+    Parameters
+    ----------
+    load : {"loaded", "unloaded"}
+        Table 1 load case.
+    **overrides
+        MODEL.md symbols in SI units (``c2=45e3``, ``kt3=5e6``,
+        ``Ms=12000.0``, ...) and ``longitudinal_coupling=True``.
+
+    Returns
+    -------
+    Vehicle
+        Coordinates ``[tractor_bounce, tractor_pitch, trailer_pitch, axle_1,
+        axle_2, axle_3]``.
+
+    Examples
+    --------
+    >>> import vehicle_ss as vs
+    >>> truck = vs.tractor_semitrailer("unloaded", c2=45e3)
+    >>> truck.static_tyre_loads.round(-2)
+    array([62900., 54400., 33400.])
+    """
+    return TractorSemitrailerParameters.load_case(load).replace(**overrides).build()
+
+
+def quarter_car(ms, mu, ks, cs, kt, ct=0.0):
+    """A quarter-car vehicle (body bounce and axle hop).
+
+    Parameters
+    ----------
+    ms, mu : float
+        Sprung and unsprung mass, kg.
+    ks, kt : float
+        Suspension and tyre stiffness, N/m.
+    cs, ct : float
+        Suspension and tyre damping, N s/m.
+
+    Returns
+    -------
+    Vehicle
+        Outputs include ``body_acc``, ``susp_defl_1``, ``tyre_defl_1`` and
+        ``tyre_force_1``.
+    """
+    return QuarterCarParameters(ms, mu, ks, cs, kt, ct).build()
+
+
+def half_car(ms, iy, a, b, mu_f, mu_r, ks_f, ks_r, cs_f, cs_r, kt_f, kt_r, ct_f=0.0, ct_r=0.0, seat_x=None, seat_height=0.0):
+    """A half-car vehicle (body bounce and pitch on two axles).
+
+    See :class:`HalfCarParameters` for the parameters and their units.
+
+    Returns
+    -------
+    Vehicle
+    """
+    return HalfCarParameters(
+        ms, iy, a, b, mu_f, mu_r, ks_f, ks_r, cs_f, cs_r, kt_f, kt_r, ct_f, ct_r, seat_x, seat_height
+    ).build()
