@@ -1,0 +1,21 @@
+"""The examples in the docstrings run and give what they say."""
+
+import doctest
+import importlib
+
+import pytest
+
+MODULES = ["vehicle_ss.presets", "vehicle_ss.covariance", "vehicle_ss.modal"]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    result = doctest.testmod(importlib.import_module(name), optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0
+    assert result.failed == 0
+
+
+def test_model_spec_is_readable_when_shared_is_present(shared_dir):
+    text = (shared_dir / "MODEL.md").read_text()
+    # The numbers this package pins in its tests come from this file.
+    assert "84.6, 95.6, 86.9" in text and "62.9, 54.4, 33.4" in text
