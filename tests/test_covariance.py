@@ -150,7 +150,9 @@ def test_infinite_variance_is_reported_by_name_and_cause(loaded):
 
 
 def test_tyre_force_rate_needs_a_fast_roll_off(loaded):
-    r = quiet_response(loaded, vs.paper_road(), 25.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the rates alone do not warn
+        r = vs.random_response(loaded, vs.paper_road(), 25.0)
     assert "tyre_force_rate_1" in r.infinite_variance
     assert "relative degree" in r.infinite_variance["tyre_force_rate_1"]
     assert np.all(np.isinf(r.lift_off_rate_per_km))
@@ -238,7 +240,7 @@ def test_tractor_against_python_control_pade_pipeline(loaded):
     outputs = ["tyre_defl_1", "tyre_defl_2", "tyre_defl_3", "susp_defl_3", "tractor_acc", "trailer_pitch"]
     system = control.interconnect(
         systems, connections=connections, inplist=inplist, outlist=[f"{name}.{o}" for o in outputs],
-        inputs=["w"], outputs=outputs,
+        inputs=["w"], outputs=outputs, check_unused=False,
     )
     Q = system.B @ system.B.T
     P = control.lyap(system.A, 0.5 * (Q + Q.T))

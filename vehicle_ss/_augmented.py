@@ -131,7 +131,7 @@ def full_arrays(aug):
 # ---------------------------------------------------------------- exact, modal
 
 
-def exact_covariance(aug, diagonal_only=False, vehicle_eig=None):
+def exact_covariance(aug, diagonal_only=False, vehicle_eig=None, filter_eig=None):
     """Exact wheelbase-delay output covariance, batched over designs.
 
     The augmented state matrix is diagonalised from its blocks (the vehicle's
@@ -152,8 +152,9 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None):
         and a Hurwitz vehicle block.
     diagonal_only : bool
         Return only the variances (cheaper for sweeps).
-    vehicle_eig : (ndarray, ndarray), optional
-        ``np.linalg.eig(aug.Av)`` if the caller already has it.
+    vehicle_eig, filter_eig : (ndarray, ndarray), optional
+        ``np.linalg.eig(aug.Av)`` and ``np.linalg.eig(aug.Af)`` if the caller
+        already has them.
 
     Returns
     -------
@@ -161,7 +162,7 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None):
         ``(..., ny, ny)`` covariance, or ``(..., ny)`` variances.
     """
     lam, Vv = np.linalg.eig(aug.Av) if vehicle_eig is None else vehicle_eig
-    mu, Vf = np.linalg.eig(aug.Af)
+    mu, Vf = np.linalg.eig(aug.Af) if filter_eig is None else filter_eig
     Vv_inv = np.linalg.inv(Vv)
     Vf_inv = np.linalg.inv(Vf)
     n = aug.F.shape[-3]
@@ -179,12 +180,15 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None):
     # Output rows on filter block j: Cv Vv Zhat_j + Cf_j Vf, shape (..., n, ny, m).
     CV_filter = CVv[..., None, :, :] @ Zhat + np.swapaxes(aug.Cf, -3, -2) @ Vf[..., None, :, :]
     ny = CVv.shape[-2]
-    CV = np.concatenate(
-        [np.broadcast_to(CVv, batch + (ny, nx)), np.broadcast_to(np.swapaxes(CV_filter, -3, -2), batch + (ny, n, m)).reshape(batch + (ny, n * m))],
-        axis=-1,
-    )
-    mu = np.broadcast_to(mu, batch + (m,))
-    L = np.concatenate([np.broadcast_to(lam, batch + (nx,)), np.tile(mu, n)], axis=-1)
+    CV_filter = np.swapaxes(CV_filter, -3, -2)
+    if batch:
+        # Parts may be shared by all designs (a common road, say).
+        CVv = np.broadcast_to(CVv, batch + (ny, nx))
+        CV_filter = np.broadcast_to(CV_filter, batch + (ny, n, m))
+        mu = np.broadcast_to(mu, batch + (m,))
+        lam = np.broadcast_to(lam, batch + (nx,))
+    CV = np.concatenate([CVv, CV_filter.reshape(batch + (ny, n * m))], axis=-1)
+    L = np.concatenate([lam, np.tile(mu, n)], axis=-1)
     N = L.shape[-1]
     g = np.zeros(batch + (n, N), dtype=complex)
     g[..., :nx] = g_vehicle

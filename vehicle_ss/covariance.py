@@ -185,6 +185,14 @@ def _vehicle_arrays(vehicle):
     return vehicle_matrices(vehicle)
 
 
+@functools.lru_cache(maxsize=1024)
+def _road_filter(road, speed):
+    # Roads are frozen and compare by value: the filter and its modal
+    # decomposition at a speed can be kept.
+    road_filter = road.filter(speed)
+    return road_filter, np.linalg.eig(road_filter.A)
+
+
 def _check_vehicle_road(vehicle, road):
     if not isinstance(vehicle, Vehicle):
         raise TypeError(f"vehicle must be a vehicle_ss.Vehicle (from a preset or build_vehicle), got {type(vehicle).__name__}")
@@ -227,7 +235,7 @@ def check_stable(Av, vehicle_name="design"):
 def _system(vehicle, road, speed):
     """Augmented system with all outputs plus the tyre force rates, and names."""
     vm = _vehicle_arrays(vehicle)
-    road_filter = road.filter(speed)
+    road_filter, _ = _road_filter(road, speed)
     aug = _augmented.augment(vm, road_filter, np.asarray(vehicle.axle_positions) / speed)
     force_rows = [vm.output_names.index(f"tyre_force_{j + 1}") for j in range(vehicle.n_axles)]
     rates = aug.select(force_rows).rate()
@@ -291,14 +299,13 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     Warns
     -----
     InfiniteVarianceWarning
-        If some outputs have infinite variance on this road; they are listed
-        with their cause in ``RandomResponse.infinite_variance``.
+        If some state-space outputs have infinite variance on this road; they
+        are listed with their cause in ``RandomResponse.infinite_variance``
+        (which also lists infinite tyre force rates, without a warning).
 
     Examples
     --------
     >>> import vehicle_ss as vs
-    >>> import warnings
-    >>> warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)  # tyre force rates
     >>> r = vs.random_response(vs.tractor_semitrailer(), vs.paper_road(), vs.kmh(90))
     >>> r.dlc.round(3)
     array([0.098, 0.365, 0.381])
@@ -316,7 +323,7 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     finite_rows = np.flatnonzero(~infinite)
     finite = aug.select(finite_rows)
     if method == "exact":
-        cov = _augmented.exact_covariance(finite, vehicle_eig=vehicle_eig)
+        cov = _augmented.exact_covariance(finite, vehicle_eig=vehicle_eig, filter_eig=_road_filter(road, speed)[1])
     elif method == "pade":
         cov = _augmented.pade_covariance(finite, pade_order)
     else:
@@ -327,9 +334,12 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     rms_values = np.sqrt(variances)
     rms = dict(zip(names, rms_values.tolist()))
     causes = _causes(names, infinite, vm, road_filter, len(vm.output_names))
-    if causes:
+    # The tyre force rates only feed the lift-off rate, which says "inf"
+    # itself; a warning is kept for the outputs a user asks for by name.
+    primary = [name for name in causes if not name.startswith("tyre_force_rate_")]
+    if primary:
         warnings.warn(
-            "infinite variance on this road for " + ", ".join(causes) + "; see RandomResponse.infinite_variance",
+            "infinite variance on this road for " + ", ".join(primary) + "; see RandomResponse.infinite_variance",
             InfiniteVarianceWarning,
             stacklevel=2,
         )

@@ -1,0 +1,26 @@
+"""Helpers shared by the benchmark scripts."""
+
+import os
+
+# Small matrices: one BLAS thread avoids stalls on a 2-core machine. Must be
+# set before numpy is imported.
+for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(variable, "1")
+
+import time  # noqa: E402
+
+
+def best_time(function, repeat=5, number=None, budget=0.3):
+    """Best wall time per call, s: ``repeat`` rounds of ``number`` calls."""
+    if number is None:
+        start = time.perf_counter()
+        function()
+        once = max(time.perf_counter() - start, 1e-7)
+        number = max(1, int(budget / once / repeat))
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            function()
+        best = min(best, (time.perf_counter() - start) / number)
+    return best

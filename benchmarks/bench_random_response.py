@@ -1,0 +1,53 @@
+"""Time one random_response on the tractor-semitrailer, by method.
+
+Prints the time per call and the ratio of a direct implementation of the
+exact formula (one Sylvester solve and one matrix exponential per axle pair,
+MODEL.md section 6) to the package's exact method.
+
+Run: python benchmarks/bench_random_response.py
+"""
+
+import _common  # noqa: F401  (pins BLAS threads)
+
+import warnings
+
+import numpy as np
+
+import vehicle_ss as vs
+from vehicle_ss import _augmented
+from vehicle_ss.covariance import _system
+
+warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
+
+
+def main():
+    truck = vs.tractor_semitrailer()
+    road = vs.paper_road()
+    speed = vs.kmh(90)
+    aug, _, _, _ = _system(truck, road, speed)
+    finite = aug.select(np.flatnonzero(~_augmented.infinite_rows(aug)))
+
+    exact = _common.best_time(lambda: vs.random_response(truck, road, speed))
+    core = _common.best_time(lambda: _augmented.exact_covariance(finite))
+    direct = _common.best_time(lambda: _augmented.direct_covariance(finite))
+    # The same public call with the direct formula in place of the modal solver.
+    modal_solver = _augmented.exact_covariance
+    _augmented.exact_covariance = lambda aug, **_: _augmented.direct_covariance(aug)
+    try:
+        direct_call = _common.best_time(lambda: vs.random_response(truck, road, speed))
+    finally:
+        _augmented.exact_covariance = modal_solver
+    pade = _common.best_time(lambda: vs.random_response(truck, road, speed, method="pade"), repeat=3)
+    frequency = _common.best_time(lambda: vs.random_response(truck, road, speed, method="frequency"), repeat=3)
+
+    print("tractor-semitrailer, paper road, 90 km/h")
+    print(f"  random_response(method='exact')      {exact * 1e3:8.3f} ms per call")
+    print(f"    its covariance solve alone         {core * 1e3:8.3f} ms")
+    print(f"  direct formula (Sylvester+expm/pair) {direct * 1e3:8.3f} ms   ratio to the modal solve {direct / core:6.1f}x")
+    print(f"  random_response with the direct one  {direct_call * 1e3:8.3f} ms   ratio to the exact call  {direct_call / exact:6.1f}x")
+    print(f"  random_response(method='pade', {vs.covariance.DEFAULT_PADE_ORDER})  {pade * 1e3:8.3f} ms   ratio {pade / exact:6.1f}x")
+    print(f"  random_response(method='frequency')  {frequency * 1e3:8.3f} ms   ratio {frequency / exact:6.1f}x")
+
+
+if __name__ == "__main__":
+    main()
