@@ -7,23 +7,27 @@ Build a vehicle (:func:`tractor_semitrailer`, :func:`quarter_car`,
 (:func:`kmh` converts). SI units throughout.
 """
 
-from . import covariance, metrics, modal, presets, road, statespace, vehicle
+from . import covariance as _covariance
+from . import metrics as _metrics
+from . import modal as _modal
+from . import presets as _presets
+from . import road as _road
+from . import statespace as _statespace
+from . import sweeps as _sweeps
+from . import vehicle as _vehicle
 from .covariance import *  # noqa: F401,F403
 from .metrics import *  # noqa: F401,F403
 from .modal import *  # noqa: F401,F403
 from .presets import *  # noqa: F401,F403
 from .road import *  # noqa: F401,F403
 from .statespace import *  # noqa: F401,F403
+from .sweeps import *  # noqa: F401,F403
 from .vehicle import *  # noqa: F401,F403
 
 __version__ = "0.1.0"
 
-__all__ = (
-    covariance.__all__
-    + metrics.__all__
-    + modal.__all__
-    + presets.__all__
-    + road.__all__
-    + statespace.__all__
-    + vehicle.__all__
-)
+__all__ = [
+    name
+    for module in (_covariance, _metrics, _modal, _presets, _road, _statespace, _sweeps, _vehicle)
+    for name in module.__all__
+]

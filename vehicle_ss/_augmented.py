@@ -9,7 +9,7 @@ vehicle block, and ``n`` identical filter blocks each driven by a delayed copy
     y     = Cv xv + sum_j (Cf_j xf_j + Dw_j w_j)
 
 Every array may carry leading batch dimensions (one design per index): the
-sweeps of :mod:`vehicle_ss.sweep` call the same solvers as
+sweeps of :mod:`vehicle_ss.sweeps` call the same solvers as
 :func:`vehicle_ss.random_response`.
 
 This module trusts its inputs; the public functions check them.
@@ -79,15 +79,18 @@ def augment(vm, road_filter, tau):
     vm : VehicleMatrices-like
         Attributes ``A, B_u, B_du, C, D_u, D_du`` (batch dimensions allowed).
     road_filter : RoadFilter-like
-        Attributes ``A, b, c_u, d_u, c_du, d_du``.
-    tau : ndarray, (n,)
+        Attributes ``A, b, c_u, d_u, c_du, d_du`` (batch dimensions allowed,
+        broadcasting against the vehicle's).
+    tau : ndarray, (..., n)
         Delay of each axle behind the leading one, s.
     """
     f = road_filter
-    F = np.einsum("...xj,m->...jxm", vm.B_u, f.c_u) + np.einsum("...xj,m->...jxm", vm.B_du, f.c_du)
-    bv = np.swapaxes(vm.B_u * f.d_u + vm.B_du * f.d_du, -1, -2)
-    Cf = np.einsum("...ij,m->...ijm", vm.D_u, f.c_u) + np.einsum("...ij,m->...ijm", vm.D_du, f.c_du)
-    Dw = vm.D_u * f.d_u + vm.D_du * f.d_du
+    d_u = np.asarray(f.d_u, dtype=float)[..., None, None]
+    d_du = np.asarray(f.d_du, dtype=float)[..., None, None]
+    F = np.einsum("...xj,...m->...jxm", vm.B_u, f.c_u) + np.einsum("...xj,...m->...jxm", vm.B_du, f.c_du)
+    bv = np.swapaxes(vm.B_u * d_u + vm.B_du * d_du, -1, -2)
+    Cf = np.einsum("...ij,...m->...ijm", vm.D_u, f.c_u) + np.einsum("...ij,...m->...ijm", vm.D_du, f.c_du)
+    Dw = vm.D_u * d_u + vm.D_du * d_du
     return Augmented(Av=vm.A, F=F, bv=bv, Af=f.A, bf=f.b, tau=np.asarray(tau, dtype=float), Cv=vm.C, Cf=Cf, Dw=Dw)
 
 
@@ -170,40 +173,55 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None, filter_eig=None
     nx = lam.shape[-1]
     batch = np.broadcast_shapes(lam.shape[:-1], mu.shape[:-1], aug.tau.shape[:-1], aug.Cv.shape[:-2])
 
+    # Vehicle inputs in modal coordinates: Vv^-1 F_j and Vv^-1 bv_j at once.
+    inputs = np.concatenate([np.swapaxes(aug.F, -3, -2).reshape(aug.F.shape[:-3] + (nx, n * m)), np.swapaxes(aug.bv, -1, -2)], axis=-1)
+    modal_inputs = np.swapaxes(_real_times_complex(np.swapaxes(inputs, -1, -2), np.swapaxes(Vv_inv, -1, -2)), -1, -2)
+    modal_F = np.swapaxes(modal_inputs[..., : n * m].reshape(modal_inputs.shape[:-1] + (n, m)), -3, -2)
     # Sylvester for the coupling block in modal coordinates (diagonal blocks).
-    coupling = Vv_inv[..., None, :, :] @ aug.F @ Vf[..., None, :, :]
+    coupling = modal_F @ Vf[..., None, :, :]
     Zhat = -coupling / (lam[..., None, :, None] - mu[..., None, None, :])
     phi = (Vf_inv @ aug.bf[..., None])[..., 0]
-    g_vehicle = np.swapaxes(Vv_inv @ np.swapaxes(aug.bv, -1, -2), -1, -2) - (Zhat @ phi[..., None, :, None])[..., 0]
+    g_vehicle = np.swapaxes(modal_inputs[..., n * m :], -1, -2) - (Zhat @ phi[..., None, :, None])[..., 0]
 
-    CVv = aug.Cv @ Vv
-    # Output rows on filter block j: Cv Vv Zhat_j + Cf_j Vf, shape (..., n, ny, m).
-    CV_filter = CVv[..., None, :, :] @ Zhat + np.swapaxes(aug.Cf, -3, -2) @ Vf[..., None, :, :]
-    ny = CVv.shape[-2]
-    CV_filter = np.swapaxes(CV_filter, -3, -2)
+    ny = aug.Cv.shape[-2]
+    N = nx + n * m
     if batch:
         # Parts may be shared by all designs (a common road, say).
-        CVv = np.broadcast_to(CVv, batch + (ny, nx))
-        CV_filter = np.broadcast_to(CV_filter, batch + (ny, n, m))
         mu = np.broadcast_to(mu, batch + (m,))
         lam = np.broadcast_to(lam, batch + (nx,))
-    CV = np.concatenate([CVv, CV_filter.reshape(batch + (ny, n * m))], axis=-1)
     L = np.concatenate([lam, np.tile(mu, n)], axis=-1)
-    N = L.shape[-1]
+    # Output rows in the modal basis, CV = C V, written block by block:
+    # vehicle part Cv Vv, filter block j Cv Vv Zhat_j + Cf_j Vf.
+    CV = np.empty(batch + (ny, N), dtype=complex)
+    CVv = _real_times_complex(aug.Cv, Vv)
+    CV[..., :nx] = CVv
+    CV_filter = CVv[..., None, :, :] @ Zhat + np.swapaxes(aug.Cf, -3, -2) @ Vf[..., None, :, :]
+    CV[..., nx:] = np.swapaxes(CV_filter, -3, -2).reshape(batch + (ny, n * m))
     g = np.zeros(batch + (n, N), dtype=complex)
     g[..., :nx] = g_vehicle
     for j in range(n):
         g[..., j, nx + j * m : nx + (j + 1) * m] = phi
 
-    d = aug.tau[..., :, None] - aug.tau[..., None, :]
-    e_right = np.exp(L[..., None, None, :] * np.maximum(d, 0.0)[..., None])
-    e_left = np.exp(L[..., None, None, :] * np.maximum(-d, 0.0)[..., None])
-    left = (g[..., :, None, :] * e_left).reshape(batch + (n * n, N))
-    right = (g[..., None, :, :] * e_right).reshape(batch + (n * n, N))
-    Y = -(np.swapaxes(left, -1, -2) @ right) / (L[..., :, None] + L[..., None, :])
+    # Sum over axle pairs of g_j g_k^T E_jk. The pairs (j, k) and (k, j)
+    # together give p (r o exp(L |d|))^T and its transpose, where p is the
+    # noise copy of the later axle (d = tau_j - tau_k >= 0: p = g_j) and r the
+    # earlier one: S = sum_j g_j g_j^T + T + T^T.
+    S = np.swapaxes(g, -1, -2) @ g
+    pairs = [(j, k) for j in range(n) for k in range(j)]
+    if pairs:
+        tau = np.broadcast_to(aug.tau, batch + (n,))
+        d = np.stack([tau[..., j] - tau[..., k] for j, k in pairs], axis=-1)[..., None]
+        gj = np.stack([g[..., j, :] for j, k in pairs], axis=-2)
+        gk = np.stack([g[..., k, :] for j, k in pairs], axis=-2)
+        later = d >= 0.0
+        p = np.where(later, gj, gk)
+        r = np.where(later, gk, gj) * np.exp(L[..., None, :] * np.abs(d))
+        T = np.swapaxes(p, -1, -2) @ r
+        S = S + T + np.swapaxes(T, -1, -2)
+    Y = -S / (L[..., :, None] + L[..., None, :])
 
     if diagonal_only:
-        result = np.sum((CV @ Y) * CV, axis=-1).real
+        result = np.einsum("...ia,...ia->...i", CV @ Y, CV).real
     else:
         result = (CV @ Y @ np.swapaxes(CV, -1, -2)).real
         result = 0.5 * (result + np.swapaxes(result, -1, -2))
@@ -225,17 +243,22 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None, filter_eig=None
     return result
 
 
+def _real_times_complex(real, complex_):
+    """``real @ complex_`` with real BLAS: the complex matrix's columns as
+    interleaved real and imaginary parts (about 10x faster than numpy's
+    mixed-type product for these small matrices)."""
+    complex_ = np.ascontiguousarray(complex_)
+    return (real @ complex_.view(np.float64)).view(np.complex128)
+
+
 def _take(aug, index):
-    """One design of a batched :class:`Augmented`."""
-    batch_ndim = aug.Av.ndim - 2
+    """One design of a batched :class:`Augmented` (arrays may be broadcast)."""
 
     def pick(array, core_ndim):
         array = np.asarray(array)
-        extra = array.ndim - core_ndim
-        if extra <= 0:
-            return array
-        # Arrays may be broadcast over fewer batch dimensions than Av has.
-        return array[tuple(index[batch_ndim - extra :])]
+        batch_shape = array.shape[: array.ndim - core_ndim]
+        offset = len(index) - len(batch_shape)
+        return array[tuple(index[offset + i] if size > 1 else 0 for i, size in enumerate(batch_shape))]
 
     return Augmented(
         Av=pick(aug.Av, 2), F=pick(aug.F, 3), bv=pick(aug.bv, 2), Af=pick(aug.Af, 2), bf=pick(aug.bf, 1),

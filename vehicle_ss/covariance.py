@@ -208,13 +208,17 @@ def _check_order(order):
     return int(order)
 
 
-def check_stable(Av, vehicle_name="design"):
+def check_stable(Av, vehicle_name="design", offset=0):
     """Raise :class:`UnstableDesignError` unless every vehicle mode is damped.
 
     Parameters
     ----------
     Av : ndarray, (..., nx, nx)
         Vehicle state matrices.
+    vehicle_name : str
+        Used in the message.
+    offset : int
+        Added to the first batch index in the message (chunked batches).
     """
     eigenvalues, vectors = np.linalg.eig(Av)
     size = np.max(np.abs(eigenvalues), axis=-1, keepdims=True)
@@ -224,7 +228,7 @@ def check_stable(Av, vehicle_name="design"):
     index = np.unravel_index(np.argmax(margin), margin.shape)
     lam = eigenvalues[index]
     zeta = -lam.real / abs(lam) if abs(lam) > 0 else 0.0
-    where = "" if margin.ndim == 1 else f" (design {index[:-1]})"
+    where = "" if margin.ndim == 1 else f" (design {(index[0] + offset,) + tuple(index[1:-1])})"
     raise UnstableDesignError(
         f"{vehicle_name}{where} is not asymptotically stable: the mode at {abs(lam) / (2 * np.pi):.4g} Hz "
         f"has real part {lam.real:.3g} 1/s (damping ratio {zeta:.3g}); an undamped or unstable design has "

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 
 from . import _validation as check
-from .vehicle import Axle, Body, DriverSeat, Hitch, build_vehicle, replace_checked
+from .vehicle import PARTS, build_vehicle, replace_checked
 
 __all__ = [
     "TractorSemitrailerParameters",
@@ -110,24 +110,23 @@ class TractorSemitrailerParameters:
 
     def build(self):
         """Build the :class:`~vehicle_ss.Vehicle` (6 DOF, 3 axles)."""
-        p = self
-        bodies = (Body("tractor", p.Mt, p.It), Body("trailer", p.Ms, p.Is))
-        axles = (
-            Axle("tractor", p.b1, p.M1, p.k1, p.c1, p.kt1, p.ct1),
-            Axle("tractor", -p.b2, p.M2, p.k2, p.c2, p.kt2, p.ct2),
-            Axle("trailer", -p.b4, p.M3, p.k3, p.c3, p.kt3, p.ct3),
-        )
+        return build_vehicle(**self.describe(self, PARTS), name="tractor-semitrailer", parameters=self)
+
+    @staticmethod
+    def describe(p, parts):
+        """Bodies, axles, hitch and seat of parameters ``p`` made with ``parts``."""
         # a1, a2 are CG heights above the coupling; the hitch wants the
         # coupling's height above each CG.
-        hitch = Hitch("pin", "tractor", "trailer", front_x=-p.b5, rear_x=p.b3, front_height=-p.a1, rear_height=-p.a2)
-        return build_vehicle(
-            bodies,
-            axles,
-            (hitch,),
-            driver_seat=DriverSeat("tractor", p.bd, p.ad),
+        return dict(
+            bodies=(parts.Body("tractor", p.Mt, p.It), parts.Body("trailer", p.Ms, p.Is)),
+            axles=(
+                parts.Axle("tractor", p.b1, p.M1, p.k1, p.c1, p.kt1, p.ct1),
+                parts.Axle("tractor", -p.b2, p.M2, p.k2, p.c2, p.kt2, p.ct2),
+                parts.Axle("trailer", -p.b4, p.M3, p.k3, p.c3, p.kt3, p.ct3),
+            ),
+            hitches=(parts.Hitch("pin", "tractor", "trailer", -p.b5, p.b3, -p.a1, -p.a2),),
+            driver_seat=parts.DriverSeat("tractor", p.bd, p.ad),
             longitudinal_coupling=p.longitudinal_coupling,
-            name="tractor-semitrailer",
-            parameters=self,
         )
 
 
@@ -159,11 +158,14 @@ class QuarterCarParameters:
 
     def build(self):
         """Build the :class:`~vehicle_ss.Vehicle` (2 DOF, 1 axle)."""
-        return build_vehicle(
-            (Body("body", self.ms),),
-            (Axle("body", 0.0, self.mu, self.ks, self.cs, self.kt, self.ct),),
-            name="quarter car",
-            parameters=self,
+        return build_vehicle(**self.describe(self, PARTS), name="quarter car", parameters=self)
+
+    @staticmethod
+    def describe(p, parts):
+        """Body and axle of parameters ``p`` made with ``parts``."""
+        return dict(
+            bodies=(parts.Body("body", p.ms),),
+            axles=(parts.Axle("body", 0.0, p.mu, p.ks, p.cs, p.kt, p.ct),),
         )
 
 
@@ -212,16 +214,18 @@ class HalfCarParameters:
 
     def build(self):
         """Build the :class:`~vehicle_ss.Vehicle` (4 DOF, 2 axles)."""
-        seat = None if self.seat_x is None else DriverSeat("body", self.seat_x, self.seat_height)
-        return build_vehicle(
-            (Body("body", self.ms, self.iy),),
-            (
-                Axle("body", self.a, self.mu_f, self.ks_f, self.cs_f, self.kt_f, self.ct_f),
-                Axle("body", -self.b, self.mu_r, self.ks_r, self.cs_r, self.kt_r, self.ct_r),
+        return build_vehicle(**self.describe(self, PARTS), name="half car", parameters=self)
+
+    @staticmethod
+    def describe(p, parts):
+        """Body, axles and seat of parameters ``p`` made with ``parts``."""
+        return dict(
+            bodies=(parts.Body("body", p.ms, p.iy),),
+            axles=(
+                parts.Axle("body", p.a, p.mu_f, p.ks_f, p.cs_f, p.kt_f, p.ct_f),
+                parts.Axle("body", -p.b, p.mu_r, p.ks_r, p.cs_r, p.kt_r, p.ct_r),
             ),
-            driver_seat=seat,
-            name="half car",
-            parameters=self,
+            driver_seat=None if p.seat_x is None else parts.DriverSeat("body", p.seat_x, p.seat_height),
         )
 
 

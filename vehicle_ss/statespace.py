@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["VehicleMatrices", "vehicle_matrices", "vehicle_system", "output_names"]
+__all__ = ["VehicleMatrices", "vehicle_matrices", "state_space_arrays", "vehicle_system", "output_names"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,75 +60,96 @@ def vehicle_matrices(vehicle):
         ``axle_j_rate``, ``axle_j_acc``; with a driver seat ``driver_acc``
         (vertical, m/s^2) and ``driver_fore_aft_acc`` (m/s^2).
     """
-    nq = vehicle.n_coordinates
-    n = vehicle.n_axles
-    M = vehicle.mass_matrix
-    K = vehicle.stiffness_matrix
-    Cd = vehicle.damping_matrix
-    # q'' = Minv (-K q - C q' + Kf u + Cf du)
-    acc_x = np.linalg.solve(M, np.hstack([-K, -Cd]))
-    acc_u = np.linalg.solve(M, vehicle.road_stiffness_matrix)
-    acc_du = np.linalg.solve(M, vehicle.road_damping_matrix)
+    return state_space_arrays(vehicle.mechanics, [body.name for body in vehicle.bodies])
 
-    A = np.zeros((2 * nq, 2 * nq))
-    A[:nq, nq:] = np.eye(nq)
-    A[nq:] = acc_x
-    B_u = np.vstack([np.zeros((nq, n)), acc_u])
-    B_du = np.vstack([np.zeros((nq, n)), acc_du])
+
+def state_space_arrays(mech, body_names):
+    """State-space arrays from :class:`~vehicle_ss.vehicle.Mechanics`, batched like it.
+
+    Parameters
+    ----------
+    mech : Mechanics
+    body_names : sequence of str
+
+    Returns
+    -------
+    VehicleMatrices
+        Arrays with the batch dimensions of ``mech`` in front.
+    """
+    nq = len(mech.coordinate_names)
+    n = mech.road_stiffness.shape[-1]
+    M = mech.mass
+    batch = M.shape[:-2]
+    # q'' = Minv (-K q - C q' + Kf u + Cf du), one factorisation for all.
+    acc = np.linalg.solve(M, np.concatenate([-mech.stiffness, -mech.damping, mech.road_stiffness, mech.road_damping], axis=-1))
+    acc_x, acc_u, acc_du = acc[..., : 2 * nq], acc[..., 2 * nq : 2 * nq + n], acc[..., 2 * nq + n :]
+
+    A = np.zeros(batch + (2 * nq, 2 * nq))
+    A[..., :nq, nq:] = np.eye(nq)
+    A[..., nq:, :] = acc_x
+    B_u = np.concatenate([np.zeros(batch + (nq, n)), acc_u], axis=-2)
+    B_du = np.concatenate([np.zeros(batch + (nq, n)), acc_du], axis=-2)
 
     names, C_rows, Du_rows, Ddu_rows = [], [], [], []
+    zero_x = np.zeros(batch + (2 * nq,))
+    zero_n = np.zeros(batch + (n,))
 
-    def add(name, c, du=None, ddu=None):
+    def add(name, c, du=zero_n, ddu=zero_n):
         names.append(name)
-        C_rows.append(c)
-        Du_rows.append(np.zeros(n) if du is None else du)
-        Ddu_rows.append(np.zeros(n) if ddu is None else ddu)
+        C_rows.append(np.broadcast_to(c, batch + (2 * nq,)))
+        Du_rows.append(np.broadcast_to(du, batch + (n,)))
+        Ddu_rows.append(np.broadcast_to(ddu, batch + (n,)))
+
+    def through_acceleration(row):
+        return (
+            np.einsum("...q,...qx->...x", row, acc_x),
+            np.einsum("...q,...qj->...j", row, acc_u),
+            np.einsum("...q,...qj->...j", row, acc_du),
+        )
 
     def add_kinematic(name, row, rate_name, acc_name):
-        zeros = np.zeros(nq)
-        add(name, np.concatenate([row, zeros]))
-        add(rate_name, np.concatenate([zeros, row]))
-        add(acc_name, row @ acc_x, row @ acc_u, row @ acc_du)
+        zeros = np.zeros(batch + (nq,))
+        add(name, np.concatenate([row, zeros], axis=-1))
+        add(rate_name, np.concatenate([zeros, row], axis=-1))
+        add(acc_name, *through_acceleration(row))
 
-    rows = vehicle.point_rows
-    for j, axle in enumerate(vehicle.axles):
-        slot = vehicle.coordinate_names.index(f"axle_{j + 1}")
-        e = np.zeros(2 * nq)
-        e[slot] = 1.0
-        e_rate = np.zeros(2 * nq)
-        e_rate[nq + slot] = 1.0
+    rows = mech.point_rows
+    kt, ct = mech.tyre_stiffness, mech.tyre_damping
+    for j, slot in enumerate(mech.axle_slots):
+        position = np.zeros(2 * nq)
+        position[slot] = 1.0
+        rate = np.zeros(2 * nq)
+        rate[nq + slot] = 1.0
         unit_u = np.zeros(n)
         unit_u[j] = 1.0
         add(
             f"tyre_force_{j + 1}",
-            -axle.tyre_stiffness * e - axle.tyre_damping * e_rate,
-            axle.tyre_stiffness * unit_u,
-            axle.tyre_damping * unit_u,
+            -kt[..., j, None] * position - ct[..., j, None] * rate,
+            kt[..., j, None] * unit_u,
+            ct[..., j, None] * unit_u,
         )
-        add(f"tyre_defl_{j + 1}", e, -unit_u)
-        add(f"susp_defl_{j + 1}", np.concatenate([rows[f"susp_defl_{j + 1}"], np.zeros(nq)]))
-    for body in vehicle.bodies:
-        add_kinematic(f"{body.name}_bounce", rows[f"{body.name}_bounce"], f"{body.name}_bounce_rate", f"{body.name}_acc")
-        if body.pitches:
-            add_kinematic(
-                f"{body.name}_pitch", rows[f"{body.name}_pitch"], f"{body.name}_pitch_rate", f"{body.name}_pitch_acc"
-            )
-    for j in range(n):
-        row = np.zeros(nq)
-        row[vehicle.coordinate_names.index(f"axle_{j + 1}")] = 1.0
+        add(f"tyre_defl_{j + 1}", position, -unit_u)
+        add(f"susp_defl_{j + 1}", np.concatenate([rows[f"susp_defl_{j + 1}"], np.zeros(batch + (nq,))], axis=-1))
+    for body in body_names:
+        add_kinematic(f"{body}_bounce", rows[f"{body}_bounce"], f"{body}_bounce_rate", f"{body}_acc")
+        if f"{body}_pitch" in rows:
+            add_kinematic(f"{body}_pitch", rows[f"{body}_pitch"], f"{body}_pitch_rate", f"{body}_pitch_acc")
+    for j, slot in enumerate(mech.axle_slots):
+        row = np.zeros(batch + (nq,))
+        row[..., slot] = 1.0
         add_kinematic(f"axle_{j + 1}", row, f"axle_{j + 1}_rate", f"axle_{j + 1}_acc")
-    if vehicle.driver_seat is not None:
-        for name, key in (("driver_acc", "driver_vertical"), ("driver_fore_aft_acc", "driver_fore_aft")):
-            add(name, rows[key] @ acc_x, rows[key] @ acc_u, rows[key] @ acc_du)
+    if "driver_vertical" in rows:
+        add("driver_acc", *through_acceleration(rows["driver_vertical"]))
+        add("driver_fore_aft_acc", *through_acceleration(rows["driver_fore_aft"]))
 
-    states = tuple(vehicle.coordinate_names) + tuple(f"{c}_rate" for c in vehicle.coordinate_names)
+    states = tuple(mech.coordinate_names) + tuple(f"{c}_rate" for c in mech.coordinate_names)
     return VehicleMatrices(
         A=A,
         B_u=B_u,
         B_du=B_du,
-        C=np.array(C_rows),
-        D_u=np.array(Du_rows),
-        D_du=np.array(Ddu_rows),
+        C=np.stack(C_rows, axis=-2),
+        D_u=np.stack(Du_rows, axis=-2),
+        D_du=np.stack(Ddu_rows, axis=-2),
         state_names=states,
         output_names=tuple(names),
     )

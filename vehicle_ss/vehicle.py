@@ -19,8 +19,9 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from types import MappingProxyType
-from typing import Mapping
+from collections import namedtuple
+from types import MappingProxyType, SimpleNamespace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -33,7 +34,10 @@ __all__ = [
     "Hitch",
     "DriverSeat",
     "Vehicle",
+    "Mechanics",
     "build_vehicle",
+    "mechanics",
+    "static_tyre_loads",
 ]
 
 GRAVITY = 9.81
@@ -214,6 +218,8 @@ class Vehicle:
         suspension deflections (``"susp_defl_j"``, extension positive), and
         for a vehicle with a driver seat ``"driver_vertical"`` and
         ``"driver_fore_aft"``.
+    mechanics : Mechanics
+        The same arrays as one named tuple.
     parameters : object or None
         The preset's parameter set, when built by a preset.
     """
@@ -224,16 +230,18 @@ class Vehicle:
     hitches: tuple
     driver_seat: DriverSeat | None
     longitudinal_coupling: bool
-    coordinate_names: tuple
-    mass_matrix: np.ndarray
-    damping_matrix: np.ndarray
-    stiffness_matrix: np.ndarray
-    road_damping_matrix: np.ndarray
-    road_stiffness_matrix: np.ndarray
-    axle_positions: np.ndarray
+    mechanics: Mechanics = field(repr=False)
     static_tyre_loads: np.ndarray
-    point_rows: Mapping[str, np.ndarray] = field(repr=False)
     parameters: object = None
+
+    coordinate_names = property(lambda self: self.mechanics.coordinate_names)
+    mass_matrix = property(lambda self: self.mechanics.mass)
+    damping_matrix = property(lambda self: self.mechanics.damping)
+    stiffness_matrix = property(lambda self: self.mechanics.stiffness)
+    road_damping_matrix = property(lambda self: self.mechanics.road_damping)
+    road_stiffness_matrix = property(lambda self: self.mechanics.road_stiffness)
+    axle_positions = property(lambda self: self.mechanics.axle_positions)
+    point_rows = property(lambda self: self.mechanics.point_rows)
 
     @property
     def n_axles(self):
@@ -272,6 +280,179 @@ class Vehicle:
         )
 
 
+class Mechanics(NamedTuple):
+    """Equations of motion as arrays, possibly batched over designs.
+
+    Every array may carry leading batch dimensions (one design per index);
+    :func:`build_vehicle` makes a single design, :mod:`vehicle_ss.sweeps`
+    many at once from the same code.
+    """
+
+    coordinate_names: tuple
+    mass: np.ndarray  # (..., nq, nq) kg, kg m^2
+    damping: np.ndarray  # (..., nq, nq) N s/m
+    stiffness: np.ndarray  # (..., nq, nq) N/m
+    road_damping: np.ndarray  # (..., nq, n) N s/m
+    road_stiffness: np.ndarray  # (..., nq, n) N/m
+    gravity_force: np.ndarray  # (..., nq) N
+    point_rows: dict  # name -> (..., nq)
+    axle_positions: np.ndarray  # (..., n) m behind the leading axle
+    axle_slots: tuple  # coordinate index of each axle
+    tyre_stiffness: np.ndarray  # (..., n) N/m
+    tyre_damping: np.ndarray  # (..., n) N s/m
+
+
+def _fields(part):
+    return tuple(part) if isinstance(part, tuple) else tuple(getattr(part, f.name) for f in dataclasses.fields(part))
+
+
+def _outer(a, b):
+    return a[..., :, None] * b[..., None, :]
+
+
+def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False):
+    """Derive ``M, C, K, Cf, Kf`` and the kinematic rows from a description.
+
+    Trusts its input (see :func:`build_vehicle` for the checks). Numeric
+    fields may be numpy arrays with common batch dimensions; the structure
+    (body names, which axle hangs where, hitch kinds) is shared.
+
+    Returns
+    -------
+    Mechanics
+    """
+    index = {body.name: i for i, body in enumerate(bodies)}
+    towing_hitch = {index[h.rear]: h for h in hitches}
+    batch = np.broadcast_shapes(
+        *(np.shape(v) for part in (*bodies, *axles, *hitches, driver_seat) if part is not None for v in _fields(part) if v is not None and not isinstance(v, str))
+    )
+
+    # Independent coordinates: bodies in order (bounce unless pinned, then
+    # pitch), then the axles; MODEL.md's q = [z_t, th_t, th_s, z_1, z_2, z_3].
+    names = []
+    bounce_slot, pitch_slot = {}, {}
+    for i, body in enumerate(bodies):
+        if not (i in towing_hitch and towing_hitch[i].kind == "pin"):
+            bounce_slot[i] = len(names)
+            names.append(f"{body.name}_bounce")
+        if body.pitch_inertia is not None:
+            pitch_slot[i] = len(names)
+            names.append(f"{body.name}_pitch")
+    axle_slot = []
+    for j in range(len(axles)):
+        axle_slot.append(len(names))
+        names.append(f"axle_{j + 1}")
+    nq = len(names)
+
+    def unit(slot):
+        row = np.zeros(nq)
+        row[slot] = 1.0
+        return row
+
+    def scalar(value):
+        return np.asarray(value, dtype=float)[..., None]
+
+    # Rows over q of each body's bounce and pitch, and of each body CG's
+    # longitudinal position relative to the leading body's (rigid rotation:
+    # a point at height h above the CG moves back by h*theta).
+    bounce = [None] * len(bodies)
+    pitch = [unit(pitch_slot[i]) if i in pitch_slot else np.zeros(nq) for i in range(len(bodies))]
+    longitudinal = [None] * len(bodies)
+    cg_position = [0.0] * len(bodies)
+    for i in range(len(bodies)):
+        if i not in towing_hitch:
+            bounce[i] = unit(bounce_slot[i])
+            longitudinal[i] = np.zeros(nq)
+            continue
+        hitch = towing_hitch[i]
+        front = index[hitch.front]
+        if hitch.kind == "pin":
+            hitch_point = bounce[front] + scalar(hitch.front_x) * pitch[front]
+            bounce[i] = hitch_point - scalar(hitch.rear_x) * pitch[i]
+        else:
+            bounce[i] = unit(bounce_slot[i])
+        longitudinal[i] = longitudinal[front] - scalar(hitch.front_height) * pitch[front] + scalar(hitch.rear_height) * pitch[i]
+        cg_position[i] = cg_position[front] + np.asarray(hitch.front_x, dtype=float) - hitch.rear_x
+
+    zeros = np.zeros(batch + (nq, nq))
+    mass, stiffness, damping = zeros.copy(), zeros.copy(), zeros.copy()
+    road_stiffness = np.zeros(batch + (nq, len(axles)))
+    road_damping = np.zeros(batch + (nq, len(axles)))
+    gravity_force = np.zeros(batch + (nq,))
+    point_rows = {}
+
+    for i, body in enumerate(bodies):
+        mass = mass + scalar(body.mass)[..., None] * _outer(bounce[i], bounce[i])
+        gravity_force = gravity_force - GRAVITY * scalar(body.mass) * bounce[i]
+        point_rows[f"{body.name}_bounce"] = np.broadcast_to(bounce[i], batch + (nq,))
+        if body.pitch_inertia is not None:
+            mass = mass + scalar(body.pitch_inertia)[..., None] * _outer(pitch[i], pitch[i])
+            point_rows[f"{body.name}_pitch"] = np.broadcast_to(pitch[i], batch + (nq,))
+
+    position = []
+    for j, axle in enumerate(axles):
+        b = index[axle.body]
+        slot = axle_slot[j]
+        deflection = bounce[b] + scalar(axle.x) * pitch[b] - unit(slot)
+        point_rows[f"susp_defl_{j + 1}"] = np.broadcast_to(deflection, batch + (nq,))
+        spring = _outer(deflection, deflection)
+        stiffness = stiffness + scalar(axle.suspension_stiffness)[..., None] * spring
+        damping = damping + scalar(axle.suspension_damping)[..., None] * spring
+        stiffness[..., slot, slot] += axle.tyre_stiffness
+        damping[..., slot, slot] += axle.tyre_damping
+        road_stiffness[..., slot, j] = axle.tyre_stiffness
+        road_damping[..., slot, j] = axle.tyre_damping
+        mass[..., slot, slot] += axle.unsprung_mass
+        gravity_force[..., slot] -= GRAVITY * np.asarray(axle.unsprung_mass, dtype=float)
+        position.append(np.broadcast_to(cg_position[b] + np.asarray(axle.x, dtype=float), batch))
+    position = np.stack(position, axis=-1)
+
+    if longitudinal_coupling and hitches:
+        # Eliminating the free common longitudinal coordinate (zero total
+        # longitudinal momentum) leaves R^T (diag(m) - m m^T / sum(m)) R.
+        unit_mass = [np.asarray(body.mass, dtype=float) for body in bodies]
+        for axle in axles:
+            unit_mass[index[axle.body]] = unit_mass[index[axle.body]] + axle.unsprung_mass
+        unit_mass = np.stack([np.broadcast_to(m, batch) for m in unit_mass], axis=-1)  # (..., nb)
+        rows = np.stack([np.broadcast_to(r, batch + (nq,)) for r in longitudinal], axis=-2)  # (..., nb, nq)
+        total = unit_mass.sum(axis=-1)[..., None]
+        momentum = np.einsum("...b,...bq->...q", unit_mass, rows)
+        mass = mass + np.einsum("...bq,...b,...bp->...qp", rows, unit_mass, rows) - _outer(momentum, momentum) / total[..., None]
+        # Longitudinal displacement of each CG in the zero-momentum frame.
+        longitudinal = [rows[..., i, :] - momentum / total for i in range(len(bodies))]
+    else:
+        longitudinal = [np.zeros(nq) for _ in bodies]
+
+    if driver_seat is not None:
+        b = index[driver_seat.body]
+        point_rows["driver_vertical"] = np.broadcast_to(bounce[b] + scalar(driver_seat.x) * pitch[b], batch + (nq,))
+        point_rows["driver_fore_aft"] = np.broadcast_to(longitudinal[b] - scalar(driver_seat.height) * pitch[b], batch + (nq,))
+
+    def per_axle(attribute):
+        return np.stack([np.broadcast_to(np.asarray(getattr(a, attribute), dtype=float), batch) for a in axles], axis=-1)
+
+    return Mechanics(
+        coordinate_names=tuple(names),
+        mass=mass,
+        damping=damping,
+        stiffness=stiffness,
+        road_damping=road_damping,
+        road_stiffness=road_stiffness,
+        gravity_force=gravity_force,
+        point_rows=point_rows,
+        axle_positions=position.max(axis=-1, keepdims=True) - position,
+        axle_slots=tuple(axle_slot),
+        tyre_stiffness=per_axle("tyre_stiffness"),
+        tyre_damping=per_axle("tyre_damping"),
+    )
+
+
+def static_tyre_loads(mech):
+    """Static tyre loads from ``K q0 = Q_gravity``, N (batched like ``mech``)."""
+    deflection = np.linalg.solve(mech.stiffness, mech.gravity_force[..., None])[..., 0]
+    return -mech.tyre_stiffness * deflection[..., list(mech.axle_slots)]
+
+
 def build_vehicle(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False, name="vehicle", parameters=None):
     """Derive the equations of motion of a pitch-plane vehicle.
 
@@ -308,120 +489,19 @@ def build_vehicle(bodies, axles, hitches=(), driver_seat=None, longitudinal_coup
     axles = tuple(axles)
     hitches = tuple(hitches)
     _check_description(bodies, axles, hitches, driver_seat)
-
-    index = {body.name: i for i, body in enumerate(bodies)}
-    towing_hitch = {index[h.rear]: h for h in hitches}
-
-    # Independent coordinates: bodies in order (bounce unless pinned, then
-    # pitch), then the axles; MODEL.md's q = [z_t, th_t, th_s, z_1, z_2, z_3].
-    names = []
-    bounce_slot, pitch_slot = {}, {}
-    for i, body in enumerate(bodies):
-        pinned = i in towing_hitch and towing_hitch[i].kind == "pin"
-        if not pinned:
-            bounce_slot[i] = len(names)
-            names.append(f"{body.name}_bounce")
-        if body.pitches:
-            pitch_slot[i] = len(names)
-            names.append(f"{body.name}_pitch")
-    axle_slot = []
-    for j in range(len(axles)):
-        axle_slot.append(len(names))
-        names.append(f"axle_{j + 1}")
-    nq = len(names)
-
-    def unit(slot):
-        row = np.zeros(nq)
-        row[slot] = 1.0
-        return row
-
-    # Rows over q of each body's bounce and pitch, and of each body CG's
-    # longitudinal position relative to the leading body's (rigid rotation:
-    # a point at height h above the CG moves back by h*theta).
-    bounce = [None] * len(bodies)
-    pitch = [unit(pitch_slot[i]) if i in pitch_slot else np.zeros(nq) for i in range(len(bodies))]
-    longitudinal = [None] * len(bodies)
-    cg_position = np.zeros(len(bodies))
-    for i in range(len(bodies)):
-        if i not in towing_hitch:
-            bounce[i] = unit(bounce_slot[i])
-            longitudinal[i] = np.zeros(nq)
-            continue
-        hitch = towing_hitch[i]
-        front = index[hitch.front]
-        if hitch.kind == "pin":
-            hitch_point = bounce[front] + hitch.front_x * pitch[front]
-            bounce[i] = hitch_point - hitch.rear_x * pitch[i]
-        else:
-            bounce[i] = unit(bounce_slot[i])
-        longitudinal[i] = (
-            longitudinal[front] - hitch.front_height * pitch[front] + hitch.rear_height * pitch[i]
-        )
-        cg_position[i] = cg_position[front] + hitch.front_x - hitch.rear_x
-
-    mass = np.zeros((nq, nq))
-    stiffness = np.zeros((nq, nq))
-    damping = np.zeros((nq, nq))
-    road_stiffness = np.zeros((nq, len(axles)))
-    road_damping = np.zeros((nq, len(axles)))
-    gravity_force = np.zeros(nq)
-    point_rows = {}
-
-    for i, body in enumerate(bodies):
-        mass += body.mass * np.outer(bounce[i], bounce[i])
-        gravity_force -= GRAVITY * body.mass * bounce[i]
-        if body.pitches:
-            mass += body.pitch_inertia * np.outer(pitch[i], pitch[i])
-        point_rows[f"{body.name}_bounce"] = bounce[i]
-        if body.pitches:
-            point_rows[f"{body.name}_pitch"] = pitch[i]
-
-    axle_position_along = np.empty(len(axles))
-    for j, axle in enumerate(axles):
-        b = index[axle.body]
-        axle_row = unit(axle_slot[j])
-        deflection = bounce[b] + axle.x * pitch[b] - axle_row
-        point_rows[f"susp_defl_{j + 1}"] = deflection
-        stiffness += axle.suspension_stiffness * np.outer(deflection, deflection)
-        damping += axle.suspension_damping * np.outer(deflection, deflection)
-        stiffness += axle.tyre_stiffness * np.outer(axle_row, axle_row)
-        damping += axle.tyre_damping * np.outer(axle_row, axle_row)
-        road_stiffness[:, j] = axle.tyre_stiffness * axle_row
-        road_damping[:, j] = axle.tyre_damping * axle_row
-        mass += axle.unsprung_mass * np.outer(axle_row, axle_row)
-        gravity_force -= GRAVITY * axle.unsprung_mass * axle_row
-        axle_position_along[j] = cg_position[b] + axle.x
-
-    if longitudinal_coupling and hitches:
-        # Eliminating the free common longitudinal coordinate (zero total
-        # longitudinal momentum) leaves R^T (diag(m) - m m^T / sum(m)) R.
-        unit_mass = np.array([body.mass for body in bodies])
-        for axle in axles:
-            unit_mass[index[axle.body]] += axle.unsprung_mass
-        rows = np.array(longitudinal)
-        momentum = unit_mass @ rows
-        mass += rows.T @ (unit_mass[:, None] * rows) - np.outer(momentum, momentum) / unit_mass.sum()
-        # Longitudinal displacement of each CG in the zero-momentum frame.
-        longitudinal = list(rows - momentum / unit_mass.sum())
-    else:
-        longitudinal = [np.zeros(nq) for _ in bodies]
-
-    if driver_seat is not None:
-        b = index[driver_seat.body]
-        point_rows["driver_vertical"] = bounce[b] + driver_seat.x * pitch[b]
-        point_rows["driver_fore_aft"] = longitudinal[b] - driver_seat.height * pitch[b]
-
-    static_deflection = _static_equilibrium(stiffness, gravity_force, names)
-    static_tyre_loads = np.array(
-        [-axle.tyre_stiffness * static_deflection[axle_slot[j]] for j, axle in enumerate(axles)]
-    )
-    for j, load in enumerate(static_tyre_loads):
+    mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling)
+    _check_supported(mech.stiffness, mech.coordinate_names)
+    loads = static_tyre_loads(mech)
+    for j, load in enumerate(loads):
         if not load > 0.0:
             raise ValueError(
                 f"static tyre load of axle {j + 1} is {load:.6g} N; it must be positive "
                 "(the vehicle would not rest on that axle: check the axle positions and masses)"
             )
-
+    frozen = mech._replace(
+        point_rows=MappingProxyType({key: _frozen(row) for key, row in mech.point_rows.items()}),
+        **{field: _frozen(getattr(mech, field)) for field in ("mass", "damping", "stiffness", "road_damping", "road_stiffness", "gravity_force", "axle_positions", "tyre_stiffness", "tyre_damping")},
+    )
     return Vehicle(
         name=name,
         bodies=bodies,
@@ -429,31 +509,23 @@ def build_vehicle(bodies, axles, hitches=(), driver_seat=None, longitudinal_coup
         hitches=hitches,
         driver_seat=driver_seat,
         longitudinal_coupling=bool(longitudinal_coupling and hitches),
-        coordinate_names=tuple(names),
-        mass_matrix=_frozen(mass),
-        damping_matrix=_frozen(damping),
-        stiffness_matrix=_frozen(stiffness),
-        road_damping_matrix=_frozen(road_damping),
-        road_stiffness_matrix=_frozen(road_stiffness),
-        axle_positions=_frozen(axle_position_along.max() - axle_position_along),
-        static_tyre_loads=_frozen(static_tyre_loads),
-        point_rows=MappingProxyType({key: _frozen(row) for key, row in point_rows.items()}),
+        mechanics=frozen,
+        static_tyre_loads=_frozen(loads),
         parameters=parameters,
     )
 
 
-def _static_equilibrium(stiffness, gravity_force, names):
-    """Solve ``K q0 = Q_gravity``, refusing a vehicle that is not supported."""
+def _check_supported(stiffness, names):
+    """Refuse a vehicle whose stiffness matrix is singular (a free coordinate)."""
     try:
         np.linalg.cholesky(stiffness)
     except np.linalg.LinAlgError:
-        eigenvalues, vectors = np.linalg.eigh(stiffness)
+        _, vectors = np.linalg.eigh(stiffness)
         free = names[int(np.argmax(np.abs(vectors[:, 0])))]
         raise ValueError(
             "vehicle is not statically supported: the stiffness matrix is singular "
             f"(coordinate {free!r} can move without deflecting any spring)"
         ) from None
-    return np.linalg.solve(stiffness, gravity_force)
 
 
 def _check_description(bodies, axles, hitches, driver_seat):
@@ -505,6 +577,22 @@ def _frozen(array):
     array = np.array(array, dtype=float)
     array.setflags(write=False)
     return array
+
+
+PARTS = SimpleNamespace(Body=Body, Axle=Axle, Hitch=Hitch, DriverSeat=DriverSeat)
+"""The validated part types, for preset descriptions of one design."""
+
+RAW_PARTS = SimpleNamespace(
+    Body=namedtuple("BodyValues", "name mass pitch_inertia", defaults=(None,)),
+    Axle=namedtuple(
+        "AxleValues",
+        "body x unsprung_mass suspension_stiffness suspension_damping tyre_stiffness tyre_damping",
+        defaults=(0.0,),
+    ),
+    Hitch=namedtuple("HitchValues", "kind front rear front_x rear_x front_height rear_height", defaults=(0.0, 0.0)),
+    DriverSeat=namedtuple("DriverSeatValues", "body x height"),
+)
+"""Unchecked part types whose numbers may be arrays (one value per design)."""
 
 
 def replace_checked(instance, changes, what):

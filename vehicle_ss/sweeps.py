@@ -1,0 +1,299 @@
+"""Fast parameter sweeps: exact random response over a grid of designs.
+
+:func:`sweep` evaluates the same exact wheelbase-delay covariance as
+:func:`~vehicle_ss.random_response` for every point of a grid of parameter
+values (an outer product of the axes given), vectorised over the designs:
+the vehicle's equations of motion are assembled for all designs at once, one
+batched 12x12 eigendecomposition serves each vehicle design at every speed,
+and the road filter's is shared by all designs at a speed.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, fields
+from types import MappingProxyType, SimpleNamespace
+from typing import Mapping
+
+import numpy as np
+
+from . import _augmented
+from . import _validation as check
+from . import metrics
+from .covariance import UnstableDesignError, _causes, check_stable
+from .road import _Road
+from .statespace import state_space_arrays
+from .vehicle import RAW_PARTS, Vehicle, mechanics, static_tyre_loads
+
+__all__ = ["SweepResult", "sweep", "evaluate_designs"]
+
+# Designs per batch: large enough to amortise numpy's per-call cost, small
+# enough that the complex work arrays stay in cache (about 2 MB each).
+_CHUNK = 256
+# Threads over chunks (numpy's linear algebra runs without the GIL).
+_WORKERS = max(1, min(4, os.cpu_count() or 1))
+
+
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """Random response over a grid of designs.
+
+    Attributes
+    ----------
+    axes : Mapping[str, ndarray]
+        Grid axes in order (parameter name -> values, SI units); a swept
+        speed is the last axis, ``"speed"`` in m/s.
+    shape : tuple of int
+        Grid shape (one entry per axis).
+    rms : Mapping[str, ndarray]
+        RMS of each output, arrays of shape ``shape`` (``inf`` where the
+        variance is infinite).
+    static_tyre_loads : ndarray
+        ``shape + (n_axles,)``, N.
+    dlc, lift_off_probability, log_lift_off_probability : ndarray
+        ``shape + (n_axles,)``.
+    linear_model_valid : ndarray of bool
+        ``shape + (n_axles,)``; False where DLC > 0.3 or infinite.
+    infinite_variance : Mapping[str, str]
+        Outputs infinite in at least one design, with the cause.
+    """
+
+    axes: Mapping[str, np.ndarray]
+    shape: tuple
+    rms: Mapping[str, np.ndarray]
+    static_tyre_loads: np.ndarray
+    dlc: np.ndarray
+    lift_off_probability: np.ndarray
+    log_lift_off_probability: np.ndarray
+    linear_model_valid: np.ndarray
+    infinite_variance: Mapping[str, str]
+
+    @property
+    def size(self):
+        """Number of designs in the grid."""
+        return int(np.prod(self.shape, dtype=int))
+
+    def argmin(self, values):
+        """Grid point (axis name -> value) where ``values`` (grid-shaped) is smallest."""
+        index = np.unravel_index(np.nanargmin(values), self.shape)
+        return {name: float(axis[i]) for (name, axis), i in zip(self.axes.items(), index)}
+
+
+def _slice_mechanics(mech, part):
+    return mech._replace(
+        **{k: v[part] for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
+        point_rows={k: v[part] for k, v in mech.point_rows.items()},
+    )
+
+
+def _grid_axis(name, values):
+    array = np.atleast_1d(np.asarray(values, dtype=float))
+    if array.ndim != 1 or array.size == 0:
+        raise ValueError(f"grid {name!r} must be a non-empty 1-D sequence of values")
+    return array
+
+
+def _parameter_designs(vehicle, grids):
+    """Validate the parameter grids; return (axes, namespace of flat arrays)."""
+    if grids and vehicle.parameters is None:
+        raise TypeError(
+            f"vehicle {vehicle.name!r} was not built by a preset, so it has no named parameters to sweep; "
+            "only speed can be swept"
+        )
+    base = vehicle.parameters
+    known = {f.name for f in fields(base)} if base is not None else set()
+    axes = {}
+    for name, values in grids.items():
+        if name not in known or name == "longitudinal_coupling":
+            raise ValueError(f"unknown parameter {name!r} to sweep; known: {sorted(known - {'longitudinal_coupling'})}")
+        axes[name] = _grid_axis(name, values)
+        for value in axes[name]:
+            base.replace(**{name: float(value)})  # the preset's own rule, naming the parameter
+    shape = tuple(a.size for a in axes.values())
+    values = {f.name: getattr(base, f.name) for f in fields(base)} if base is not None else {}
+    for k, (name, axis) in enumerate(axes.items()):
+        view = [1] * len(shape)
+        view[k] = axis.size
+        values[name] = np.broadcast_to(axis.reshape(view), shape).ravel()
+    return axes, shape, SimpleNamespace(**values)
+
+
+def _road_filters(road, speeds):
+    """The road filter at each speed, stacked; and its eigendecompositions."""
+    filters = [road.filter(v) for v in speeds]
+    stacked = SimpleNamespace(
+        **{
+            name: np.stack([np.asarray(getattr(f, name), dtype=float) for f in filters])
+            for name in ("A", "b", "c_u", "d_u", "c_du", "d_du")
+        }
+    )
+    return stacked, np.linalg.eig(stacked.A)
+
+
+def evaluate_designs(vehicle, parameters, road, speeds):
+    """Exact RMS of every output for designs x speeds (the sweep's engine).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Gives the structure (a preset) and any parameters not in
+        ``parameters``.
+    parameters : SimpleNamespace
+        Every preset parameter; swept ones as 1-D arrays of one length
+        ``D`` (the designs), the rest as floats. Trusted: check first.
+    road : road model
+    speeds : ndarray, (S,)
+        m/s.
+
+    Returns
+    -------
+    dict
+        ``names``; ``variance`` ``(D, S, n_outputs)``; ``infinite`` mask of
+        the same shape; ``static_tyre_loads`` ``(D, n)``.
+    """
+    describe = type(vehicle.parameters).describe if vehicle.parameters is not None else None
+    if describe is not None:
+        parts = describe(parameters, RAW_PARTS)
+    else:
+        parts = dict(bodies=vehicle.bodies, axles=vehicle.axles, hitches=vehicle.hitches,
+                     driver_seat=vehicle.driver_seat, longitudinal_coupling=vehicle.longitudinal_coupling)
+    mech = mechanics(**parts)
+    if mech.mass.ndim == 2:
+        mech = mech._replace(**{k: v[None] for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
+                             point_rows={k: v[None] for k, v in mech.point_rows.items()})
+    n_designs = mech.mass.shape[0]
+    loads = static_tyre_loads(mech)
+    body_names = [b.name for b in parts["bodies"]]
+    road_filter, filter_eig = _road_filters(road, speeds)
+
+    names = state_space_arrays(_slice_mechanics(mech, slice(0, 1)), body_names).output_names
+    names = names + tuple(f"tyre_force_rate_{j + 1}" for j in range(loads.shape[-1]))
+    variance = np.empty((n_designs, len(speeds), len(names)))
+    infinite = np.empty(variance.shape, dtype=bool)
+    chunk = max(1, _CHUNK // len(speeds))
+
+    def solve(start):
+        part = slice(start, min(start + chunk, n_designs))
+        vm = state_space_arrays(_slice_mechanics(mech, part), body_names)
+        vm = SimpleNamespace(**{k: (v[:, None] if isinstance(v, np.ndarray) else v) for k, v in vars(vm).items()})
+        tau = mech.axle_positions[part, None, :] / speeds[None, :, None]
+        aug = _augmented.augment(vm, road_filter, tau)
+        force_rows = [vm.output_names.index(f"tyre_force_{j + 1}") for j in range(loads.shape[-1])]
+        aug = aug.stack_outputs(aug.select(force_rows).rate())
+        eig = check_stable(vm.A, "design", offset=start)
+        variance[part] = _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig, filter_eig=filter_eig)
+        infinite[part] = _augmented.infinite_rows(aug)
+        return vm
+
+    starts = range(0, n_designs, chunk)
+    if len(starts) > 1 and _WORKERS > 1:
+        # numpy releases the GIL in its linear algebra: chunks run in parallel.
+        with ThreadPoolExecutor(_WORKERS) as pool:
+            vms = list(pool.map(solve, starts))
+    else:
+        vms = [solve(start) for start in starts]
+    first = SimpleNamespace(vm=vms[0], road_filter=road_filter)
+    return {"names": names, "variance": variance, "infinite": infinite, "static_tyre_loads": loads, "first": first}
+
+
+def sweep(vehicle, road, speed, **grids):
+    """Exact random response over a grid of parameter values.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A preset vehicle (:func:`~vehicle_ss.tractor_semitrailer`, ...): its
+        parameters are the base design.
+    road : road model
+    speed : float or 1-D array_like
+        m/s; an array adds a ``"speed"`` axis (the last one).
+    **grids : 1-D array_like
+        Preset parameter name -> values (SI units), e.g. ``c2=np.linspace(10e3,
+        60e3, 26)``. Several form an outer product, axes in the order given.
+
+    Returns
+    -------
+    SweepResult
+        The same numbers as :func:`~vehicle_ss.random_response` with
+        ``method="exact"`` at each grid point.
+
+    Raises
+    ------
+    ValueError
+        For an unknown parameter, a value the preset refuses, or a design
+        with a static tyre load <= 0 (its grid values named).
+    UnstableDesignError
+        If some design has an undamped or unstable mode (its grid values named).
+
+    Examples
+    --------
+    >>> import numpy as np, vehicle_ss as vs
+    >>> s = vs.sweep(vs.tractor_semitrailer(), vs.paper_road(), 25.0, c2=[15e3, 30e3, 60e3])
+    >>> s.shape, s.rms["tyre_force_2"].round(-2)
+    ((3,), array([36200., 34900., 37400.]))
+    """
+    if not isinstance(vehicle, Vehicle):
+        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
+    if not isinstance(road, _Road):
+        raise TypeError(f"road must be a road model, got {type(road).__name__}")
+    speeds = _grid_axis("speed", speed)
+    for v in speeds:
+        check.speed(v)
+    axes, shape, parameters = _parameter_designs(vehicle, grids)
+
+    def design_values(flat_index):
+        index = np.unravel_index(flat_index, shape) if shape else ()
+        return ", ".join(f"{name}={axis[i]:g}" for (name, axis), i in zip(axes.items(), index)) or "base design"
+
+    try:
+        result = evaluate_designs(vehicle, parameters, road, speeds)
+    except UnstableDesignError as error:
+        raise UnstableDesignError(f"in the sweep: {error}") from None
+    loads = result["static_tyre_loads"]
+    bad = np.argwhere(~(loads > 0.0))
+    if bad.size:
+        design, axle = bad[0]
+        raise ValueError(
+            f"static tyre load of axle {axle + 1} is {loads[design, axle]:.6g} N at {design_values(design)}; "
+            "it must be positive"
+        )
+
+    names = result["names"]
+    variance = np.where(result["infinite"], np.inf, np.maximum(result["variance"], 0.0))
+    full_shape = shape + ((speeds.size,) if np.ndim(speed) > 0 else ())
+    if np.ndim(speed) > 0:
+        axes = {**axes, "speed": speeds}
+
+    def grid(array):
+        return array.reshape(full_shape + array.shape[2:])
+
+    rms = {name: grid(np.sqrt(variance[:, :, i])) for i, name in enumerate(names)}
+    n = loads.shape[-1]
+    force = np.stack([rms[f"tyre_force_{j + 1}"] for j in range(n)], axis=-1)
+    static = grid(np.broadcast_to(loads[:, None, :], variance.shape[:2] + (n,)))
+    dlc = metrics.dynamic_load_coefficient(force, static)
+    any_infinite = np.any(result["infinite"], axis=(0, 1))
+    first = result["first"]
+    causes = _causes(names, any_infinite, _first_design(first.vm), _first_speed(first.road_filter), len(first.vm.output_names))
+    for array in rms.values():
+        array.setflags(write=False)
+    return SweepResult(
+        axes=MappingProxyType(axes),
+        shape=full_shape,
+        rms=MappingProxyType(rms),
+        static_tyre_loads=static,
+        dlc=dlc,
+        lift_off_probability=metrics.lift_off_probability(dlc),
+        log_lift_off_probability=metrics.log_lift_off_probability(dlc),
+        linear_model_valid=np.isfinite(dlc) & (dlc <= metrics.DLC_VALIDITY_LIMIT),
+        infinite_variance=MappingProxyType(causes),
+    )
+
+
+def _first_design(vm):
+    return SimpleNamespace(D_u=vm.D_u[0, 0], D_du=vm.D_du[0, 0])
+
+
+def _first_speed(road_filter):
+    return SimpleNamespace(d_u=float(road_filter.d_u[0]), d_du=float(road_filter.d_du[0]))
