@@ -16,9 +16,8 @@ SHARED = pathlib.Path(__file__).resolve().parents[1].parent / "shared"
 
 @pytest.fixture(autouse=True)
 def _isolated_warnings_and_figures():
-    """Each test starts with default warning filters and no open figures."""
+    """Each test leaves the warning filters and the figure list as it found them."""
     with warnings.catch_warnings():
-        warnings.simplefilter("default")
         yield
     import matplotlib.pyplot as plt
 

@@ -7,6 +7,7 @@ Build a vehicle (:func:`tractor_semitrailer`, :func:`quarter_car`,
 (:func:`kmh` converts). SI units throughout.
 """
 
+from . import comfort as _comfort
 from . import covariance as _covariance
 from . import metrics as _metrics
 from . import modal as _modal
@@ -15,6 +16,7 @@ from . import road as _road
 from . import statespace as _statespace
 from . import sweeps as _sweeps
 from . import vehicle as _vehicle
+from .comfort import *  # noqa: F401,F403
 from .covariance import *  # noqa: F401,F403
 from .metrics import *  # noqa: F401,F403
 from .modal import *  # noqa: F401,F403
@@ -28,6 +30,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_covariance, _metrics, _modal, _presets, _road, _statespace, _sweeps, _vehicle)
+    for module in (_comfort, _covariance, _metrics, _modal, _presets, _road, _statespace, _sweeps, _vehicle)
     for name in module.__all__
 ]

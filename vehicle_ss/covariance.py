@@ -27,6 +27,7 @@ from . import _augmented
 from . import _validation as check
 from . import metrics
 from .road import _Road
+from .comfort import with_ride_weighting
 from .statespace import vehicle_matrices
 from .vehicle import Vehicle
 
@@ -61,15 +62,20 @@ def kmh(speed_kmh):
 
     Parameters
     ----------
-    speed_kmh : float
+    speed_kmh : float or array_like
         Speed, km/h; positive and finite.
 
     Returns
     -------
-    float
+    float or ndarray
         Speed, m/s.
     """
-    return check.positive("speed_kmh", speed_kmh, "km/h") / 3.6
+    if np.ndim(speed_kmh) == 0:
+        return check.positive("speed_kmh", speed_kmh, "km/h") / 3.6
+    values = np.asarray(speed_kmh, dtype=float)
+    for value in values.ravel():
+        check.positive("speed_kmh", value, "km/h")
+    return values / 3.6
 
 
 def pade_delay(delay, order):
@@ -158,6 +164,23 @@ class RandomResponse:
         """Variance of output ``name`` (``inf`` if infinite on this road)."""
         return self.rms[name] ** 2
 
+    @property
+    def road_damage_factor(self):
+        """Fourth-power-law damage per axle relative to the static load, ``1 + 6 DLC^2 + 3 DLC^4``."""
+        return metrics.road_damage_factor(self.dlc)
+
+    def bump_stop_probability(self, travel):
+        """Probability per axle that the suspension uses up ``travel`` (m, each way).
+
+        Parameters
+        ----------
+        travel : float or array_like
+            Travel from the static position to the bump and rebound stops, m;
+            one value for all axles or one per axle.
+        """
+        sigma = np.array([self.rms[f"susp_defl_{j + 1}"] for j in range(len(self.dlc))])
+        return metrics.travel_exceedance_probability(sigma, travel)
+
     def to_dict(self):
         """A JSON-ready summary: RMS values, per-axle measures, infinite outputs."""
         def plain(values):
@@ -236,9 +259,14 @@ def check_stable(Av, vehicle_name="design", offset=0):
     )
 
 
-def _system(vehicle, road, speed):
+@functools.lru_cache(maxsize=256)
+def _weighted_vehicle_arrays(vehicle):
+    return with_ride_weighting(_vehicle_arrays(vehicle))
+
+
+def _system(vehicle, road, speed, ride_weighting=False):
     """Augmented system with all outputs plus the tyre force rates, and names."""
-    vm = _vehicle_arrays(vehicle)
+    vm = _weighted_vehicle_arrays(vehicle) if ride_weighting else _vehicle_arrays(vehicle)
     road_filter, _ = _road_filter(road, speed)
     aug = _augmented.augment(vm, road_filter, np.asarray(vehicle.axle_positions) / speed)
     force_rows = [vm.output_names.index(f"tyre_force_{j + 1}") for j in range(vehicle.n_axles)]
@@ -276,7 +304,7 @@ def _causes(names, infinite, vm, road_filter, n_outputs):
     return causes
 
 
-def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PADE_ORDER):
+def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PADE_ORDER, ride_weighting=False):
     """Stationary random response of a vehicle on a random road.
 
     Parameters
@@ -290,6 +318,10 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     method : {"exact", "pade", "frequency"}
     pade_order : int
         States per delay for ``method="pade"``.
+    ride_weighting : bool
+        Add the ISO 2631-1 weighted driver accelerations ``driver_acc_wk``
+        (Wk) and ``driver_fore_aft_acc_wd`` (Wd) to the outputs (14 more
+        states; needs a driver seat).
 
     Returns
     -------
@@ -321,7 +353,7 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     if method == "pade":
         pade_order = _check_order(pade_order)
 
-    aug, names, vm, road_filter = _system(vehicle, road, speed)
+    aug, names, vm, road_filter = _system(vehicle, road, speed, ride_weighting=bool(ride_weighting))
     vehicle_eig = check_stable(aug.Av, vehicle.name)
     infinite = _augmented.infinite_rows(aug)
     finite_rows = np.flatnonzero(~infinite)

@@ -12,6 +12,8 @@ __all__ = [
     "log_lift_off_probability",
     "lift_off_rate",
     "mean_lift_off_duration",
+    "travel_exceedance_probability",
+    "road_damage_factor",
 ]
 
 DLC_VALIDITY_LIMIT = 0.3
@@ -105,3 +107,35 @@ def mean_lift_off_duration(probability, rate):
     with np.errstate(divide="ignore", invalid="ignore"):
         duration = probability / rate
     return np.where(rate == 0.0, 0.0, duration)
+
+
+def travel_exceedance_probability(rms_deflection, travel):
+    """Probability that a Gaussian suspension deflection uses up the travel.
+
+    ``P(|d| > travel) = 2 Phi(-travel / rms(d))``: the fraction of time
+    spent on the bump or rebound stop when both are ``travel`` from the
+    static position.
+
+    Parameters
+    ----------
+    rms_deflection : array_like
+        RMS suspension deflection, m.
+    travel : array_like
+        Available travel each way from the static position, m (positive).
+    """
+    sigma = np.asarray(rms_deflection, dtype=float)
+    travel = np.asarray(travel, dtype=float)
+    if np.any(~(travel > 0.0)):
+        raise ValueError(f"travel must be positive (in m), got {travel!r}")
+    with np.errstate(divide="ignore"):
+        return 2.0 * special.ndtr(-travel / sigma)
+
+
+def road_damage_factor(dlc):
+    """Fourth-power-law road damage of a Gaussian wheel load, relative to static.
+
+    ``E[(Ps + F)^4] / Ps^4 = 1 + 6 DLC^2 + 3 DLC^4`` for ``F ~ N(0, (DLC Ps)^2)``
+    (the dynamic load raises the damage of the static load by this factor).
+    """
+    dlc = np.asarray(dlc, dtype=float)
+    return 1.0 + 6.0 * dlc**2 + 3.0 * dlc**4

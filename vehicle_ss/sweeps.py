@@ -23,6 +23,7 @@ from . import _validation as check
 from . import metrics
 from .covariance import UnstableDesignError, _causes, check_stable
 from .road import _Road
+from .comfort import with_ride_weighting
 from .statespace import state_space_arrays
 from .vehicle import RAW_PARTS, Vehicle, mechanics, static_tyre_loads
 
@@ -131,7 +132,7 @@ def _road_filters(road, speeds):
     return stacked, np.linalg.eig(stacked.A)
 
 
-def evaluate_designs(vehicle, parameters, road, speeds):
+def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
     """Exact RMS of every output for designs x speeds (the sweep's engine).
 
     Parameters
@@ -145,6 +146,8 @@ def evaluate_designs(vehicle, parameters, road, speeds):
     road : road model
     speeds : ndarray, (S,)
         m/s.
+    ride_weighting : bool
+        Add the ISO 2631-1 weighted driver accelerations.
 
     Returns
     -------
@@ -167,7 +170,11 @@ def evaluate_designs(vehicle, parameters, road, speeds):
     body_names = [b.name for b in parts["bodies"]]
     road_filter, filter_eig = _road_filters(road, speeds)
 
-    names = state_space_arrays(_slice_mechanics(mech, slice(0, 1)), body_names).output_names
+    def vehicle_arrays(part):
+        vm = state_space_arrays(_slice_mechanics(mech, part), body_names)
+        return with_ride_weighting(vm) if ride_weighting else vm
+
+    names = vehicle_arrays(slice(0, 1)).output_names
     names = names + tuple(f"tyre_force_rate_{j + 1}" for j in range(loads.shape[-1]))
     variance = np.empty((n_designs, len(speeds), len(names)))
     infinite = np.empty(variance.shape, dtype=bool)
@@ -175,7 +182,7 @@ def evaluate_designs(vehicle, parameters, road, speeds):
 
     def solve(start):
         part = slice(start, min(start + chunk, n_designs))
-        vm = state_space_arrays(_slice_mechanics(mech, part), body_names)
+        vm = vehicle_arrays(part)
         vm = SimpleNamespace(**{k: (v[:, None] if isinstance(v, np.ndarray) else v) for k, v in vars(vm).items()})
         tau = mech.axle_positions[part, None, :] / speeds[None, :, None]
         aug = _augmented.augment(vm, road_filter, tau)
@@ -197,7 +204,7 @@ def evaluate_designs(vehicle, parameters, road, speeds):
     return {"names": names, "variance": variance, "infinite": infinite, "static_tyre_loads": loads, "first": first}
 
 
-def sweep(vehicle, road, speed, **grids):
+def sweep(vehicle, road, speed, ride_weighting=False, **grids):
     """Exact random response over a grid of parameter values.
 
     Parameters
@@ -208,6 +215,8 @@ def sweep(vehicle, road, speed, **grids):
     road : road model
     speed : float or 1-D array_like
         m/s; an array adds a ``"speed"`` axis (the last one).
+    ride_weighting : bool
+        Add ``driver_acc_wk`` and ``driver_fore_aft_acc_wd`` (ISO 2631-1).
     **grids : 1-D array_like
         Preset parameter name -> values (SI units), e.g. ``c2=np.linspace(10e3,
         60e3, 26)``. Several form an outer product, axes in the order given.
@@ -247,7 +256,7 @@ def sweep(vehicle, road, speed, **grids):
         return ", ".join(f"{name}={axis[i]:g}" for (name, axis), i in zip(axes.items(), index)) or "base design"
 
     try:
-        result = evaluate_designs(vehicle, parameters, road, speeds)
+        result = evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=ride_weighting)
     except UnstableDesignError as error:
         raise UnstableDesignError(f"in the sweep: {error}") from None
     loads = result["static_tyre_loads"]

@@ -1,0 +1,94 @@
+"""Designs per second of vs.sweep against the ways a user would loop.
+
+Three ways to get the full set of exact RMS outputs for many
+tractor-semitrailer designs, measured in one run:
+
+1. ``vs.sweep`` on a general grid (three suspension dampers, 10,000 designs,
+   every design a different vehicle), and on a grid with a speed axis;
+2. a Python loop of ``vs.random_response(method="exact")``;
+3. the python-control pipeline a user writes by hand, per design: ``ss`` of
+   the vehicle, one road filter per axle, ``interconnect``, then a Sylvester
+   ``lyap`` and an ``expm`` per axle pair.
+
+Run: python benchmarks/bench_sweep.py
+"""
+
+import _common  # noqa: F401  (pins BLAS threads)
+
+import time
+import warnings
+
+import control
+import numpy as np
+import scipy.linalg
+
+import vehicle_ss as vs
+
+warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
+
+
+def control_pipeline(vehicle, road, speed):
+    """Exact output variances the way a python-control user would write them."""
+    plant = vs.vehicle_system(vehicle)
+    name = plant.name
+    systems = [plant]
+    connections = []
+    for j in range(vehicle.n_axles):
+        f = road.shaping_filter(speed)
+        systems.append(control.ss(f.A, f.B, f.C, f.D, inputs=[f"w{j}"], outputs=[f"u{j}", f"du{j}"], name=f"road{j}"))
+        connections += [[f"{name}.u{j + 1}", f"road{j}.u{j}"], [f"{name}.du{j + 1}", f"road{j}.du{j}"]]
+    system = control.interconnect(
+        systems, connections=connections, inplist=[f"road{j}.w{j}" for j in range(vehicle.n_axles)],
+        outlist=[f"{name}.{o}" for o in plant.output_labels], check_unused=False,
+    )
+    A, B, C = system.A, system.B, system.C
+    tau = vehicle.axle_positions / speed
+    P = np.zeros_like(A)
+    for j in range(vehicle.n_axles):
+        for k in range(vehicle.n_axles):
+            X = control.lyap(A, A.T, np.outer(B[:, j], B[:, k]))
+            d = tau[j] - tau[k]
+            P += X @ scipy.linalg.expm(A.T * d) if d >= 0 else scipy.linalg.expm(-A * d) @ X
+    return np.diag(C @ P @ C.T)
+
+
+def main():
+    truck = vs.tractor_semitrailer()
+    road = vs.paper_road()
+    speed = 25.0
+    grid = dict(c1=np.linspace(5e3, 30e3, 20), c2=np.linspace(10e3, 60e3, 20), c3=np.linspace(10e3, 60e3, 25))
+    size = 20 * 20 * 25
+
+    vs.sweep(truck, road, speed, c1=[12e3, 13e3])  # warm up
+    sweep_time = _common.best_time(lambda: vs.sweep(truck, road, speed, **grid), repeat=3, number=1)
+    speed_grid = dict(c2=np.linspace(10e3, 60e3, 25), kt2=np.linspace(3e6, 9e6, 20))
+    speeds = np.linspace(10.0, 35.0, 20)
+    speed_time = _common.best_time(lambda: vs.sweep(truck, road, speeds, **speed_grid), repeat=3, number=1)
+
+    designs = [truck.with_parameters(c1=c1, c2=c2, c3=c3) for c1, c2, c3 in zip(grid["c1"], grid["c2"], grid["c3"])]
+    start = time.perf_counter()
+    for design in designs:
+        vs.random_response(design, road, speed)
+    loop_time = (time.perf_counter() - start) / len(designs)
+    start = time.perf_counter()
+    for design in designs[:8]:
+        control_pipeline(design, road, speed)
+    pipeline_time = (time.perf_counter() - start) / 8
+
+    # The same numbers: the pipeline's variances against the sweep's.
+    check = vs.sweep(truck, road, speed, c1=[grid["c1"][3]], c2=[grid["c2"][3]], c3=[grid["c3"][3]])
+    names = vs.output_names(truck)
+    reference = control_pipeline(designs[3], road, speed)
+    agreement = max(abs(check.rms[n].item() ** 2 / reference[i] - 1) for i, n in enumerate(names))
+
+    per_design = sweep_time / size
+    print(f"tractor-semitrailer, paper road; workers: {vs.sweeps._WORKERS}")
+    print(f"  sweep, general grid ({size} designs)        {size / sweep_time:10.0f} designs/s  ({per_design * 1e6:.1f} us each)")
+    print(f"  sweep with a speed axis ({25 * 20 * 20} designs)  {25 * 20 * 20 / speed_time:10.0f} designs/s")
+    print(f"  loop of random_response(exact)             {1 / loop_time:10.0f} designs/s   sweep is {loop_time / per_design:6.1f}x faster")
+    print(f"  python-control pipeline (ss+interconnect+lyap+expm) {pipeline_time * 1e3:6.2f} ms/design   sweep is {pipeline_time / per_design:6.0f}x faster")
+    print(f"  pipeline vs sweep variances: max relative difference {agreement:.1e}")
+
+
+if __name__ == "__main__":
+    main()
