@@ -9,8 +9,11 @@ Build a vehicle (:func:`tractor_semitrailer`, :func:`quarter_car`,
 
 from . import comfort as _comfort
 from . import covariance as _covariance
+from . import frequency as _frequency
 from . import metrics as _metrics
 from . import modal as _modal
+from . import optimize as _optimize
+from . import plotting as _plotting
 from . import presets as _presets
 from . import road as _road
 from . import statespace as _statespace
@@ -18,8 +21,11 @@ from . import sweeps as _sweeps
 from . import vehicle as _vehicle
 from .comfort import *  # noqa: F401,F403
 from .covariance import *  # noqa: F401,F403
+from .frequency import *  # noqa: F401,F403
 from .metrics import *  # noqa: F401,F403
 from .modal import *  # noqa: F401,F403
+from .optimize import *  # noqa: F401,F403
+from .plotting import *  # noqa: F401,F403
 from .presets import *  # noqa: F401,F403
 from .road import *  # noqa: F401,F403
 from .statespace import *  # noqa: F401,F403
@@ -30,6 +36,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_comfort, _covariance, _metrics, _modal, _presets, _road, _statespace, _sweeps, _vehicle)
+    for module in (_comfort, _covariance, _frequency, _metrics, _modal, _optimize, _plotting, _presets, _road, _statespace, _sweeps, _vehicle)
     for name in module.__all__
 ]

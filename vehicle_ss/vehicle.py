@@ -297,6 +297,7 @@ class Mechanics(NamedTuple):
     gravity_force: np.ndarray  # (..., nq) N
     point_rows: dict  # name -> (..., nq)
     axle_positions: np.ndarray  # (..., n) m behind the leading axle
+    body_positions: np.ndarray  # (..., nb) CG ahead of the leading body's CG, m
     axle_slots: tuple  # coordinate index of each axle
     tyre_stiffness: np.ndarray  # (..., n) N/m
     tyre_damping: np.ndarray  # (..., n) N s/m
@@ -441,6 +442,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         gravity_force=gravity_force,
         point_rows=point_rows,
         axle_positions=position.max(axis=-1, keepdims=True) - position,
+        body_positions=np.stack([np.broadcast_to(np.asarray(x, dtype=float), batch) for x in cg_position], axis=-1),
         axle_slots=tuple(axle_slot),
         tyre_stiffness=per_axle("tyre_stiffness"),
         tyre_damping=per_axle("tyre_damping"),
@@ -500,7 +502,7 @@ def build_vehicle(bodies, axles, hitches=(), driver_seat=None, longitudinal_coup
             )
     frozen = mech._replace(
         point_rows=MappingProxyType({key: _frozen(row) for key, row in mech.point_rows.items()}),
-        **{field: _frozen(getattr(mech, field)) for field in ("mass", "damping", "stiffness", "road_damping", "road_stiffness", "gravity_force", "axle_positions", "tyre_stiffness", "tyre_damping")},
+        **{field: _frozen(getattr(mech, field)) for field in ("mass", "damping", "stiffness", "road_damping", "road_stiffness", "gravity_force", "axle_positions", "body_positions", "tyre_stiffness", "tyre_damping")},
     )
     return Vehicle(
         name=name,

@@ -1,0 +1,304 @@
+"""Suspension optimisation and the comfort / road-holding trade-off.
+
+Both stand on :func:`~vehicle_ss.sweep`: :func:`optimize_suspension` starts
+from the best point of a vectorised grid over the bounds and refines it with
+a bounded Nelder-Mead search (robust to the kinks of a worst-axle
+objective); :func:`pareto_front` keeps the non-dominated designs of a grid.
+
+Objectives are named in the field's words: an output name (its RMS, SI
+units), ``"dlc_j"`` (the DLC of axle j), ``"max_dlc"`` (the worst axle's
+DLC), ``"lift_off_j"`` (probability) or a mapping ``{term: weight}`` for a
+weighted sum.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Mapping
+
+import numpy as np
+import scipy.optimize
+
+from .sweeps import sweep
+
+__all__ = ["objective_value", "OptimizationResult", "optimize_suspension", "ParetoFront", "pareto_front"]
+
+_WEIGHTED = ("driver_acc_wk", "driver_fore_aft_acc_wd")
+
+
+def _terms(objective):
+    if isinstance(objective, str):
+        return {objective: 1.0}
+    if isinstance(objective, Mapping) and objective:
+        return {str(k): float(v) for k, v in objective.items()}
+    raise TypeError(f"objective must be a term name or a non-empty mapping {{term: weight}}, got {objective!r}")
+
+
+def objective_value(result, objective):
+    """Evaluate an objective on a :class:`~vehicle_ss.SweepResult` (grid-shaped).
+
+    Parameters
+    ----------
+    result : SweepResult
+    objective : str or Mapping[str, float]
+        Output name, ``"dlc_j"``, ``"max_dlc"``, ``"lift_off_j"``, or a
+        weighted sum of them.
+
+    Returns
+    -------
+    ndarray
+        Shaped like the grid.
+    """
+    total = 0.0
+    n = result.dlc.shape[-1]
+    for term, weight in _terms(objective).items():
+        if term in result.rms:
+            value = result.rms[term]
+        elif term == "max_dlc":
+            value = result.dlc.max(axis=-1)
+        elif term.startswith(("dlc_", "lift_off_")) and term.rsplit("_", 1)[1].isdigit():
+            j = int(term.rsplit("_", 1)[1])
+            if not 1 <= j <= n:
+                raise ValueError(f"objective term {term!r}: axle {j} does not exist (1..{n})")
+            source = result.dlc if term.startswith("dlc_") else result.lift_off_probability
+            value = source[..., j - 1]
+        else:
+            raise ValueError(
+                f"unknown objective term {term!r}: use an output name ({', '.join(list(result.rms)[:4])}, ...), "
+                "'dlc_j', 'max_dlc' or 'lift_off_j'"
+            )
+        total = total + weight * value
+    return np.asarray(total, dtype=float)
+
+
+def _needs_weighting(*objectives):
+    return any(term in _WEIGHTED for objective in objectives if objective is not None for term in _terms(objective))
+
+
+def _check_limits(limits, names):
+    limits = dict(limits or {})
+    for name, limit in limits.items():
+        if name not in names:
+            raise ValueError(f"constraint on unknown output {name!r}")
+        if not limit > 0:
+            raise ValueError(f"constraint {name!r} must be a positive RMS limit, got {limit!r}")
+    return limits
+
+
+def _violation(result, limits):
+    """Relative excess of each RMS limit, summed (0 where feasible)."""
+    excess = 0.0
+    for name, limit in limits.items():
+        excess = excess + np.maximum(result.rms[name] / limit - 1.0, 0.0)
+    return np.asarray(excess, dtype=float)
+
+
+@dataclass(frozen=True)
+class OptimizationResult:
+    """Result of :func:`optimize_suspension`.
+
+    Attributes
+    ----------
+    parameters : Mapping[str, float]
+        Optimal values, SI units.
+    objective : float
+        Objective at the optimum.
+    initial_objective : float
+        Objective of the vehicle as given.
+    feasible : bool
+        Whether every RMS limit holds at the optimum.
+    evaluations : int
+        Designs evaluated (grid and search).
+    message : str
+    """
+
+    parameters: Mapping[str, float]
+    objective: float
+    initial_objective: float
+    feasible: bool
+    evaluations: int
+    message: str
+
+
+def optimize_suspension(
+    vehicle,
+    road,
+    speed,
+    objective="max_dlc",
+    parameters=("c1", "c2", "c3"),
+    bounds=None,
+    limits=None,
+    grid_points=7,
+):
+    """Find suspension parameters that minimise an RMS objective.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A preset vehicle; its parameters are the starting design.
+    road : road model
+    speed : float
+        m/s.
+    objective : str or Mapping[str, float]
+        See :func:`objective_value`. ``"driver_acc_wk"`` (ISO 2631-1
+        weighted driver acceleration) switches the ride weighting on.
+    parameters : sequence of str
+        Preset parameters to vary (damping ``c1..c3``, stiffness ``k1..k3``,
+        tyres ``kt1..kt3``, ...).
+    bounds : Mapping[str, (float, float)], optional
+        Bounds per parameter (SI units, positive); default a factor 4 either
+        side of the starting value.
+    limits : Mapping[str, float], optional
+        Upper limits on RMS outputs, e.g. ``{"susp_defl_2": 0.03}`` (m),
+        held by an exact penalty.
+    grid_points : int
+        Points per parameter of the starting grid (log-spaced in the bounds).
+
+    Returns
+    -------
+    OptimizationResult
+    """
+    base = vehicle.parameters
+    if base is None:
+        raise TypeError("optimize_suspension needs a preset vehicle (its parameters are what it varies)")
+    parameters = tuple(parameters)
+    if not parameters:
+        raise ValueError("parameters must name at least one preset parameter")
+    bounds = dict(bounds or {})
+    lower, upper = [], []
+    for name in parameters:
+        if name not in bounds:
+            start = getattr(base, name, None)
+            if start is None:
+                raise ValueError(f"unknown parameter {name!r}")
+            if not start > 0:
+                raise ValueError(f"parameter {name!r} starts at {start!r}; give positive bounds for it")
+            bounds[name] = (start / 4.0, start * 4.0)
+        lo, hi = (float(b) for b in bounds[name])
+        if not 0 < lo < hi < np.inf:
+            raise ValueError(f"bounds of {name!r} must satisfy 0 < lower < upper < inf, got {bounds[name]!r}")
+        lower.append(lo)
+        upper.append(hi)
+    lower, upper = np.log(lower), np.log(upper)
+    weighting = _needs_weighting(objective, limits)
+    grid_points = int(grid_points)
+    if grid_points < 2 or grid_points ** len(parameters) > 200_000:
+        raise ValueError("grid_points must be >= 2 with at most 200000 grid designs in all")
+
+    def evaluate(**grids):
+        return sweep(vehicle, road, speed, ride_weighting=weighting, **grids)
+
+    initial = evaluate()
+    checked_limits = _check_limits(limits, initial.rms)
+    initial_objective = float(objective_value(initial, objective))
+
+    def penalised(result):
+        value = objective_value(result, objective)
+        return value + 1e3 * np.abs(value) * _violation(result, checked_limits) + 1e3 * _violation(result, checked_limits)
+
+    grid = {name: np.exp(np.linspace(lo, hi, grid_points)) for name, lo, hi in zip(parameters, lower, upper)}
+    coarse = evaluate(**grid)
+    scores = penalised(coarse)
+    start_index = np.unravel_index(np.nanargmin(scores), scores.shape)
+    x0 = np.array([np.log(grid[name][i]) for name, i in zip(parameters, start_index)])
+    count = [1 + coarse.size]
+
+    def score(x):
+        count[0] += 1
+        values = {name: [float(np.exp(v))] for name, v in zip(parameters, x)}
+        return float(penalised(evaluate(**values)).ravel()[0])
+
+    search = scipy.optimize.minimize(
+        score, x0, method="Nelder-Mead", bounds=list(zip(lower, upper)),
+        options={"xatol": 1e-4, "fatol": 1e-10 * max(abs(initial_objective), 1e-30), "maxfev": 2000},
+    )
+    best = {name: float(np.exp(v)) for name, v in zip(parameters, search.x)}
+    final = evaluate(**{k: [v] for k, v in best.items()})
+    return OptimizationResult(
+        parameters=MappingProxyType(best),
+        objective=float(objective_value(final, objective).ravel()[0]),
+        initial_objective=initial_objective,
+        feasible=bool(_violation(final, checked_limits).ravel()[0] == 0.0),
+        evaluations=count[0],
+        message=str(search.message),
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class ParetoFront:
+    """Non-dominated designs of a grid for two objectives (both minimised).
+
+    Attributes
+    ----------
+    comfort_name, road_holding_name : str
+        The two objectives.
+    comfort, road_holding : ndarray
+        Their values on the front, sorted by increasing comfort objective.
+    designs : tuple of dict
+        Parameter values of each front point.
+    all_comfort, all_road_holding : ndarray
+        Values of every feasible grid design (for the cloud in a plot).
+    """
+
+    comfort_name: str
+    road_holding_name: str
+    comfort: np.ndarray
+    road_holding: np.ndarray
+    designs: tuple
+    all_comfort: np.ndarray
+    all_road_holding: np.ndarray
+
+
+def pareto_front(vehicle, road, speed, grids, comfort="driver_acc_wk", road_holding="max_dlc", limits=None):
+    """Comfort versus road-holding trade-off over a grid of designs.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A preset vehicle.
+    road : road model
+    speed : float
+        m/s.
+    grids : Mapping[str, array_like]
+        Parameter grids (outer product), as for :func:`~vehicle_ss.sweep`.
+    comfort, road_holding : str or Mapping[str, float]
+        The two objectives (see :func:`objective_value`).
+    limits : Mapping[str, float], optional
+        RMS limits a design must satisfy (a suspension-travel limit, say
+        ``{"susp_defl_2": 0.03}``).
+
+    Returns
+    -------
+    ParetoFront
+    """
+    result = sweep(vehicle, road, speed, ride_weighting=_needs_weighting(comfort, road_holding, limits), **dict(grids))
+    checked_limits = _check_limits(limits, result.rms)
+    a = objective_value(result, comfort).ravel()
+    b = objective_value(result, road_holding).ravel()
+    feasible = (_violation(result, checked_limits).ravel() == 0.0) & np.isfinite(a) & np.isfinite(b)
+    if not np.any(feasible):
+        raise ValueError("no design of the grid satisfies the limits")
+    index = np.flatnonzero(feasible)
+    order = index[np.lexsort((b[index], a[index]))]
+    front = []
+    best_b = np.inf
+    for i in order:
+        if b[i] < best_b:
+            front.append(i)
+            best_b = b[i]
+    names = list(result.axes)
+    designs = []
+    for i in front:
+        position = np.unravel_index(i, result.shape)
+        designs.append({name: float(result.axes[name][k]) for name, k in zip(names, position)})
+    label = lambda o: o if isinstance(o, str) else " + ".join(f"{w:g} {t}" for t, w in _terms(o).items())  # noqa: E731
+    return ParetoFront(
+        comfort_name=label(comfort),
+        road_holding_name=label(road_holding),
+        comfort=a[front],
+        road_holding=b[front],
+        designs=tuple(designs),
+        all_comfort=a[index],
+        all_road_holding=b[index],
+    )

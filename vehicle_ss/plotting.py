@@ -1,0 +1,226 @@
+"""Figures from results. Each function takes data (and optional axes) and
+returns the figure; nothing here computes a response, and the numerical
+modules never import matplotlib."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .modal import modes as compute_modes
+
+__all__ = ["plot_frequency_response", "plot_psd", "plot_mode_shapes", "plot_pareto", "plot_sweep"]
+
+
+def _figure(axes, rows=1, columns=1, **kwargs):
+    import matplotlib.pyplot as plt
+
+    if axes is not None:
+        axes = np.atleast_1d(axes)
+        return axes.flat[0].figure, axes
+    figure, axes = plt.subplots(rows, columns, squeeze=False, **kwargs)
+    return figure, axes
+
+
+def plot_frequency_response(responses, outputs, phase=True, mark_modes=True, axes=None):
+    """Bode-style plot of road-to-output responses, designs overlaid.
+
+    Parameters
+    ----------
+    responses : FrequencyResponse or sequence of them
+        One per design (e.g. loaded and unloaded, or a stiffness sweep).
+    outputs : str or sequence of str
+        One column per output.
+    phase : bool
+        Add a phase row under the magnitudes.
+    mark_modes : bool
+        Dotted vertical lines at each design's natural frequencies.
+    axes : array of matplotlib Axes, optional
+        ``(2 if phase else 1) x len(outputs)``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if not isinstance(responses, (list, tuple)):
+        responses = [responses]
+    outputs = [outputs] if isinstance(outputs, str) else list(outputs)
+    rows = 2 if phase else 1
+    figure, axes = _figure(axes, rows, len(outputs), sharex=True, figsize=(4.5 * len(outputs), 3.2 * rows))
+    axes = np.asarray(axes).reshape(rows, len(outputs))
+    for column, name in enumerate(outputs):
+        for k, response in enumerate(responses):
+            color = f"C{k}"
+            axes[0, column].loglog(response.frequency, response.magnitude(name), color=color, label=response.label)
+            if phase:
+                axes[1, column].semilogx(response.frequency, response.phase(name), color=color)
+            if mark_modes:
+                for fn in response.natural_frequencies:
+                    for row in range(rows):
+                        axes[row, column].axvline(fn, color=color, linestyle=":", linewidth=0.8)
+        axes[0, column].set_title(name)
+        axes[0, column].set_ylabel("|H| per m of road")
+        if phase:
+            axes[1, column].set_ylabel("phase [deg]")
+        axes[-1, column].set_xlabel("frequency [Hz]")
+        axes[0, column].grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend()
+    figure.tight_layout()
+    return figure
+
+
+def plot_psd(frequency, spectra, ax=None, labels=None):
+    """Log-log plot of one-sided PSDs.
+
+    Parameters
+    ----------
+    frequency : array_like
+        Hz.
+    spectra : Mapping[str, ndarray]
+        Name -> PSD (unit^2/Hz), e.g. from :func:`~vehicle_ss.psd`.
+    ax : matplotlib Axes, optional
+    labels : Mapping[str, str], optional
+        Legend text per name.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    for name, values in spectra.items():
+        ax.loglog(frequency, values, label=(labels or {}).get(name, name))
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("one-sided PSD [unit$^2$/Hz]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    return figure
+
+
+def _side_view(vehicle):
+    """Beam end points of each body and axle positions, m from the leading CG."""
+    mech = vehicle.mechanics
+    index = {body.name: i for i, body in enumerate(vehicle.bodies)}
+    points = {body.name: [0.0] for body in vehicle.bodies}
+    for axle in vehicle.axles:
+        points[axle.body].append(axle.x)
+    for hitch in vehicle.hitches:
+        points[hitch.front].append(hitch.front_x)
+        points[hitch.rear].append(hitch.rear_x)
+    if vehicle.driver_seat is not None:
+        points[vehicle.driver_seat.body].append(vehicle.driver_seat.x)
+    beams = {name: (min(xs), max(xs)) for name, xs in points.items()}
+    return mech, index, beams
+
+
+def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
+    """The vehicle's side view deformed in each mode, one panel per mode.
+
+    Bodies are drawn as beams from their foremost to their rearmost point
+    (axles, hitch, seat), axles as points below them; the static shape is
+    grey. Each shape is the real part of the state-matrix eigenvector, scaled
+    so that its largest displacement is ``scale`` metres on the drawing.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    mode_set : Modes, optional
+        From :func:`~vehicle_ss.modes` (computed if omitted).
+    scale : float
+        Drawing amplitude, m.
+    axes : array of matplotlib Axes, optional
+        One per mode.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    mode_set = compute_modes(vehicle) if mode_set is None else mode_set
+    count = len(mode_set)
+    columns = min(3, count)
+    rows = int(np.ceil(count / columns))
+    figure, axes = _figure(axes, rows, columns, figsize=(5 * columns, 2.6 * rows))
+    axes = np.asarray(axes).ravel()
+    mech, index, beams = _side_view(vehicle)
+    body_height, axle_height = 1.0, 0.0
+    for k in range(count):
+        ax = axes[k]
+        shape = mode_set.shapes[k].real
+        largest = np.max(np.abs(shape[: len(shape)]))
+        q = scale * shape / (largest if largest > 0 else 1.0)
+        for body in vehicle.bodies:
+            i = index[body.name]
+            x0 = mech.body_positions[i]
+            front, rear = beams[body.name]
+            xs = np.array([rear, front])
+            rise = mech.point_rows[f"{body.name}_bounce"] @ q
+            if f"{body.name}_pitch" in mech.point_rows:
+                rise = rise + xs * (mech.point_rows[f"{body.name}_pitch"] @ q)
+            ax.plot(x0 + xs, [body_height, body_height], color="0.8", linewidth=3)
+            ax.plot(x0 + xs, body_height + rise * np.ones(2), color="C0", linewidth=3)
+        for j, axle in enumerate(vehicle.axles):
+            x = mech.body_positions[index[axle.body]] + axle.x
+            z = q[mech.axle_slots[j]]
+            ax.plot([x], [axle_height], "o", color="0.8")
+            ax.plot([x], [axle_height + z], "o", color="C3")
+        ax.set_title(f"{mode_set.names[k]}: {mode_set.natural_frequency[k]:.2f} Hz, zeta {mode_set.damping_ratio[k]:.2f}", fontsize=9)
+        ax.set_yticks([])
+        ax.set_xlabel("position ahead of the leading CG [m]")
+        ax.set_ylim(axle_height - 1.5 * scale, body_height + 1.5 * scale)
+    for ax in axes[count:]:
+        ax.set_visible(False)
+    figure.tight_layout()
+    return figure
+
+
+def plot_pareto(front, ax=None):
+    """Comfort against road holding: every feasible design and the Pareto front.
+
+    Parameters
+    ----------
+    front : ParetoFront
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    ax.plot(front.all_comfort, front.all_road_holding, ".", color="0.75", markersize=3, label="designs")
+    ax.plot(front.comfort, front.road_holding, "o-", color="C3", markersize=4, label="Pareto front")
+    ax.set_xlabel(front.comfort_name)
+    ax.set_ylabel(front.road_holding_name)
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return figure
+
+
+def plot_sweep(result, values, axis=None, ax=None, label=None):
+    """Line plot of grid values along one axis of a sweep (others at index 0).
+
+    Parameters
+    ----------
+    result : SweepResult
+    values : ndarray
+        Grid-shaped values (``result.rms[name]``, ``result.dlc[..., j]``).
+    axis : str, optional
+        Axis to plot along (default the first).
+    ax : matplotlib Axes, optional
+    label : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    names = list(result.axes)
+    axis = names[0] if axis is None else axis
+    k = names.index(axis)
+    index = tuple(slice(None) if i == k else 0 for i in range(len(names)))
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    ax.plot(result.axes[axis], np.asarray(values)[index], label=label)
+    ax.set_xlabel(axis)
+    ax.grid(True, alpha=0.3)
+    if label:
+        ax.legend()
+    return figure
