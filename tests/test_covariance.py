@@ -210,6 +210,15 @@ def test_modal_and_direct_solvers_agree(loaded):
     assert relative_covariance_error(fast, direct) < 1e-10
 
 
+def test_overdamped_vehicle_with_only_real_modes():
+    """All eigenvalues real: numpy's eig then returns real arrays (found by hypothesis)."""
+    car = vs.quarter_car(200.0, 20.0, 1e4, 2664.0, 1e5)
+    assert np.all(np.linalg.eigvals(vs.vehicle_matrices(car).A).imag == 0)
+    exact = vs.random_response(car, vs.paper_road(), 3.0)
+    freq = vs.random_response(car, vs.paper_road(), 3.0, method="frequency")
+    assert relative_covariance_error(exact.covariance, freq.covariance) < 1e-6
+
+
 def test_defective_road_filter_uses_the_fallback(loaded):
     """nc == nh makes the filter's double pole defective: the modal basis fails."""
     road = vs.BandLimitedRoad(vs.iso8608("C"), nc=0.5, nh=0.5)

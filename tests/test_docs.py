@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["vehicle_ss.presets", "vehicle_ss.covariance", "vehicle_ss.modal"]
+MODULES = ["vehicle_ss.presets", "vehicle_ss.covariance", "vehicle_ss.modal", "vehicle_ss.sweeps"]
 
 
 @pytest.mark.parametrize("name", MODULES)

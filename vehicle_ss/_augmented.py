@@ -247,7 +247,8 @@ def _real_times_complex(real, complex_):
     """``real @ complex_`` with real BLAS: the complex matrix's columns as
     interleaved real and imaginary parts (about 10x faster than numpy's
     mixed-type product for these small matrices)."""
-    complex_ = np.ascontiguousarray(complex_)
+    # eig returns real arrays when every eigenvalue is real: make it complex.
+    complex_ = np.ascontiguousarray(complex_, dtype=np.complex128)
     return (real @ complex_.view(np.float64)).view(np.complex128)
 
 

@@ -275,18 +275,19 @@ def _system(vehicle, road, speed, ride_weighting=False):
     return aug.stack_outputs(rates), names, vm, road_filter
 
 
-def _causes(names, infinite, vm, road_filter, n_outputs):
-    """Explain each infinite-variance output."""
+def _causes(names, infinite, D_u, D_du, d_u, d_du):
+    """Explain each infinite-variance output.
+
+    ``D_u``, ``D_du`` are the vehicle's feedthroughs (outputs x axles; for a
+    batch, any nonzero entry counts) and ``d_u``, ``d_du`` the road filter's
+    white-noise feedthroughs; rows past ``D_u`` are tyre force rates.
+    """
     causes = {}
     for i in np.flatnonzero(infinite):
         name = names[i]
-        if i < n_outputs:
-            inputs = []
-            for j in range(vm.D_u.shape[1]):
-                if vm.D_du[i, j] != 0.0 and road_filter.d_du != 0.0:
-                    inputs.append(f"du{j + 1}")
-                if vm.D_u[i, j] != 0.0 and road_filter.d_u != 0.0:
-                    inputs.append(f"u{j + 1}")
+        if i < D_u.shape[0]:
+            inputs = [f"du{j + 1}" for j in range(D_u.shape[1]) if D_du[i, j] != 0.0 and d_du != 0.0]
+            inputs += [f"u{j + 1}" for j in range(D_u.shape[1]) if D_u[i, j] != 0.0 and d_u != 0.0]
             causes[name] = (
                 f"{name} has infinite variance: it depends directly on the road input "
                 f"{', '.join(inputs)}, which contains white noise on this road (the road filter's "
@@ -369,7 +370,7 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     variances[finite_rows] = np.maximum(np.diag(cov), 0.0)
     rms_values = np.sqrt(variances)
     rms = dict(zip(names, rms_values.tolist()))
-    causes = _causes(names, infinite, vm, road_filter, len(vm.output_names))
+    causes = _causes(names, infinite, vm.D_u, vm.D_du, road_filter.d_u, road_filter.d_du)
     # The tyre force rates only feed the lift-off rate, which says "inf"
     # itself; a warning is kept for the outputs a user asks for by name.
     primary = [name for name in causes if not name.startswith("tyre_force_rate_")]

@@ -72,6 +72,12 @@ def objective_value(result, objective):
     return np.asarray(total, dtype=float)
 
 
+def _label(objective):
+    if isinstance(objective, str):
+        return objective
+    return " + ".join(f"{weight:g} {term}" for term, weight in _terms(objective).items())
+
+
 def _needs_weighting(*objectives):
     return any(term in _WEIGHTED for objective in objectives if objective is not None for term in _terms(objective))
 
@@ -292,10 +298,9 @@ def pareto_front(vehicle, road, speed, grids, comfort="driver_acc_wk", road_hold
     for i in front:
         position = np.unravel_index(i, result.shape)
         designs.append({name: float(result.axes[name][k]) for name, k in zip(names, position)})
-    label = lambda o: o if isinstance(o, str) else " + ".join(f"{w:g} {t}" for t, w in _terms(o).items())  # noqa: E731
     return ParetoFront(
-        comfort_name=label(comfort),
-        road_holding_name=label(road_holding),
+        comfort_name=_label(comfort),
+        road_holding_name=_label(road_holding),
         comfort=a[front],
         road_holding=b[front],
         designs=tuple(designs),

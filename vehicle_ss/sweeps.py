@@ -153,7 +153,8 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
     -------
     dict
         ``names``; ``variance`` ``(D, S, n_outputs)``; ``infinite`` mask of
-        the same shape; ``static_tyre_loads`` ``(D, n)``.
+        the same shape; ``static_tyre_loads`` ``(D, n)``; ``feedthrough``,
+        the vehicle's and road's largest white-noise feedthroughs.
     """
     describe = type(vehicle.parameters).describe if vehicle.parameters is not None else None
     if describe is not None:
@@ -200,8 +201,14 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
             vms = list(pool.map(solve, starts))
     else:
         vms = [solve(start) for start in starts]
-    first = SimpleNamespace(vm=vms[0], road_filter=road_filter)
-    return {"names": names, "variance": variance, "infinite": infinite, "static_tyre_loads": loads, "first": first}
+    # Feedthroughs that any design has, to explain infinite variances.
+    feedthrough = (
+        np.max([np.abs(vm.D_u).max(axis=(0, 1)) for vm in vms], axis=0),
+        np.max([np.abs(vm.D_du).max(axis=(0, 1)) for vm in vms], axis=0),
+        float(np.abs(road_filter.d_u).max()),
+        float(np.abs(road_filter.d_du).max()),
+    )
+    return {"names": names, "variance": variance, "infinite": infinite, "static_tyre_loads": loads, "feedthrough": feedthrough}
 
 
 def sweep(vehicle, road, speed, ride_weighting=False, **grids):
@@ -240,7 +247,7 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
     >>> import numpy as np, vehicle_ss as vs
     >>> s = vs.sweep(vs.tractor_semitrailer(), vs.paper_road(), 25.0, c2=[15e3, 30e3, 60e3])
     >>> s.shape, s.rms["tyre_force_2"].round(-2)
-    ((3,), array([36200., 34900., 37400.]))
+    ((3,), array([42000., 34900., 34800.]))
     """
     if not isinstance(vehicle, Vehicle):
         raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
@@ -283,8 +290,7 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
     static = grid(np.broadcast_to(loads[:, None, :], variance.shape[:2] + (n,)))
     dlc = metrics.dynamic_load_coefficient(force, static)
     any_infinite = np.any(result["infinite"], axis=(0, 1))
-    first = result["first"]
-    causes = _causes(names, any_infinite, _first_design(first.vm), _first_speed(first.road_filter), len(first.vm.output_names))
+    causes = _causes(names, any_infinite, *result["feedthrough"])
     for array in rms.values():
         array.setflags(write=False)
     return SweepResult(
@@ -298,11 +304,3 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
         linear_model_valid=np.isfinite(dlc) & (dlc <= metrics.DLC_VALIDITY_LIMIT),
         infinite_variance=MappingProxyType(causes),
     )
-
-
-def _first_design(vm):
-    return SimpleNamespace(D_u=vm.D_u[0, 0], D_du=vm.D_du[0, 0])
-
-
-def _first_speed(road_filter):
-    return SimpleNamespace(d_u=float(road_filter.d_u[0]), d_du=float(road_filter.d_du[0]))

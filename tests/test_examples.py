@@ -1,0 +1,19 @@
+"""The example scripts run and print what they promise."""
+
+import pathlib
+import subprocess
+import sys
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples"
+
+
+def test_damping_design_study_runs(tmp_path):
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "damping_design_study.py"), "--plots", str(tmp_path)],
+        capture_output=True, text=True, check=True, timeout=300,
+    ).stdout
+    for text in ("all suspension damping scaled", "damping minimising the worst DLC", "Pareto front"):
+        assert text in out
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "frequency_response.png", "mode_shapes.png", "pareto_loaded.png", "pareto_unloaded.png",
+    ]
