@@ -11,7 +11,7 @@ from vehicle_ss.cli import main
 def test_default_run_prints_both_load_cases(capsys):
     assert main([]) == 0
     out = capsys.readouterr().out
-    for text in ("Tractor-semitrailer, loaded", "Tractor-semitrailer, unloaded", "dynamic load coefficient", "lift-off probability", "RMS driver vertical acceleration", "Natural frequencies", "class C"):
+    for text in ("Tractor-semitrailer, loaded", "Tractor-semitrailer, unloaded", "dynamic load coefficient", "lift-off probability", "RMS driver vertical acceleration", "Natural frequencies", "class C", "ISO 2631-1 weighted"):
         assert text in out
 
 

@@ -27,7 +27,7 @@ def _parser():
         description="Random-road response of the paper's tractor-semitrailer (Table 1): "
         "RMS dynamic tyre loads, dynamic load coefficients, wheel lift-off probability, driver acceleration.",
     )
-    parser.add_argument("--load", choices=LOAD_CASES + ("both",), default="both", help="Table 1 load case (default both)")
+    parser.add_argument("--load", type=str.lower, choices=LOAD_CASES + ("both",), default="both", help="Table 1 load case (default both)")
     parser.add_argument("--speed", type=float, default=90.0, metavar="KMH", help="speed in km/h (default 90)")
     rough = parser.add_mutually_exclusive_group()
     rough.add_argument("--road-class", choices=list(ISO8608_CLASSES), help="ISO 8608 class (geometric-mean roughness)")
@@ -67,7 +67,9 @@ def main(argv=None):
             with warnings.catch_warnings():
                 # The report states each infinite variance and its cause.
                 warnings.simplefilter("ignore", InfiniteVarianceWarning)
-                response = random_response(vehicle, road, speed, method=args.method, pade_order=args.pade_order)
+                response = random_response(
+                    vehicle, road, speed, method=args.method, pade_order=args.pade_order, ride_weighting=True
+                )
             results.append((load, vehicle, response))
     except (ValueError, TypeError) as error:
         print(f"vehicle-ss: error: {error}", file=sys.stderr)

@@ -297,10 +297,10 @@ def _causes(names, infinite, D_u, D_du, d_u, d_du):
         else:
             base = name.replace("_rate_", "_")
             causes[name] = (
-                f"{name} (d/dt of {base}) has infinite variance: it contains the road acceleration "
-                "through the tyre damping (or the road rate without it), which has a white-noise term "
-                "unless the road filter's relative degree is at least 3; the lift-off rate and duration "
-                "are therefore not finite for this road"
+                f"{name} (d/dt of {base}) has infinite variance: the road acceleration enters dF/dt "
+                "through the tyre damping (the road rate does, without tyre damping) and has a white-noise "
+                "term unless the road filter's relative degree is at least 3; the lift-off rate and "
+                "duration are therefore not finite for this road"
             )
     return causes
 

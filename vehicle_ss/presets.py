@@ -97,7 +97,8 @@ class TractorSemitrailerParameters:
 
     @classmethod
     def load_case(cls, load="loaded"):
-        """Table 1 parameters for ``load`` in ``LOAD_CASES``."""
+        """Table 1 parameters for ``load`` in ``LOAD_CASES`` (case-insensitive)."""
+        load = load.strip().lower() if isinstance(load, str) else load
         if load == "loaded":
             return cls()
         if load == "unloaded":

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from .comfort import vibration_total_value
 from .metrics import DLC_VALIDITY_LIMIT
 from .road import iso8608_class
 
@@ -81,6 +82,12 @@ def format_response(response, title, modes=None):
     if "driver_acc" in rms:
         out.append(f"  RMS driver vertical acceleration   {fmt(rms['driver_acc'], 1, '.3f')} m/s^2")
         out.append(f"  RMS driver fore-aft acceleration   {fmt(rms['driver_fore_aft_acc'], 1, '.3f')} m/s^2")
+    if "driver_acc_wk" in rms:
+        awz, awx = rms["driver_acc_wk"], rms["driver_fore_aft_acc_wd"]
+        out.append(
+            f"  ISO 2631-1 weighted: a_wz (Wk) {awz:.3f}, a_wx (Wd) {awx:.3f}, "
+            f"vibration total value {float(vibration_total_value(awz, awx)):.3f} m/s^2"
+        )
     if not np.all(r.linear_model_valid):
         bad = [str(j + 1) for j in range(n) if not r.linear_model_valid[j]]
         out.append(
@@ -93,5 +100,5 @@ def format_response(response, title, modes=None):
             out.append(f"  note: {cause}")
     if rates:
         reason = r.infinite_variance[rates[0]].split("infinite variance: ", 1)[1]
-        out.append(f"  note: the tyre force rates ({', '.join(rates)}) have infinite variance: {reason}")
+        out.append(f"  note: {', '.join(rates)} have infinite variance: {reason}")
     return "\n".join(out)
