@@ -219,6 +219,30 @@ def test_overdamped_vehicle_with_only_real_modes():
     assert relative_covariance_error(exact.covariance, freq.covariance) < 1e-6
 
 
+def test_vehicle_pole_on_the_road_filter_pole():
+    """A real vehicle pole equal to the first-order filter's: Zhat = G / 0.
+
+    The modal basis breaks down exactly; the fallback must give the right
+    numbers without a warning (pytest turns RuntimeWarnings into errors).
+    """
+    car = vs.quarter_car(200.0, 20.0, 1e4, 2664.0, 1e5)
+    pole = np.max(np.linalg.eigvals(vs.vehicle_matrices(car).A).real)  # slowest real pole
+    v = 10.0
+    road = vs.FirstOrderRoad(vs.iso8608("C"), nc=-pole / (2 * np.pi * v))
+    np.testing.assert_allclose(road.filter(v).A[0, 0], pole, rtol=1e-14)
+    exact = vs.random_response(car, road, v)
+    freq = vs.random_response(car, road, v, method="frequency")
+    assert np.all(np.isfinite(exact.covariance))
+    assert relative_covariance_error(exact.covariance, freq.covariance) < 1e-6
+
+
+def test_singular_eigenvector_matrix_is_detected():
+    V = np.stack([np.eye(2), np.array([[1.0, 1.0], [0.0, 0.0]])])
+    inverse, singular = _augmented._inverse(V)
+    assert list(singular) == [False, True]
+    np.testing.assert_allclose(inverse[0], np.eye(2))
+
+
 def test_defective_road_filter_uses_the_fallback(loaded):
     """nc == nh makes the filter's double pole defective: the modal basis fails."""
     road = vs.BandLimitedRoad(vs.iso8608("C"), nc=0.5, nh=0.5)

@@ -166,8 +166,39 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None, filter_eig=None
     """
     lam, Vv = np.linalg.eig(aug.Av) if vehicle_eig is None else vehicle_eig
     mu, Vf = np.linalg.eig(aug.Af) if filter_eig is None else filter_eig
-    Vv_inv = np.linalg.inv(Vv)
-    Vf_inv = np.linalg.inv(Vf)
+    Vv_inv, singular_v = _inverse(Vv)
+    Vf_inv, singular_f = _inverse(Vf)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # A defective or near-defective basis shows up as non-finite or
+        # ill-conditioned numbers below; those designs take the fallback.
+        result, condition = _modal_covariance(aug, diagonal_only, lam, Vv, Vv_inv, mu, Vf, Vf_inv)
+    batch = result.shape[: result.ndim - (1 if diagonal_only else 2)]
+    core_axes = tuple(range(len(batch), result.ndim))
+    bad = (
+        np.broadcast_to(~(condition < _CONDITION_LIMIT) | singular_v | singular_f, batch)
+        | ~np.all(np.isfinite(result), axis=core_axes)
+    )
+    if np.any(bad):
+        result = np.array(result)
+        for index in (zip(*np.nonzero(bad)) if batch else [()]):
+            full = direct_covariance(_take(aug, index))
+            result[index] = np.diag(full) if diagonal_only else full
+    return result
+
+
+def _inverse(V):
+    """Batched inverse, and which matrices were singular (replaced by I)."""
+    try:
+        return np.linalg.inv(V), np.zeros(V.shape[:-2], dtype=bool)
+    except np.linalg.LinAlgError:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            singular = ~(np.linalg.cond(V) < 1.0 / np.finfo(float).eps)
+        safe = np.where(singular[..., None, None], np.eye(V.shape[-1]), V)
+        return np.linalg.inv(safe), singular
+
+
+def _modal_covariance(aug, diagonal_only, lam, Vv, Vv_inv, mu, Vf, Vf_inv):
+    """The modal formula of :func:`exact_covariance`; also a condition estimate."""
     n = aug.F.shape[-3]
     m = aug.Af.shape[-1]
     nx = lam.shape[-1]
@@ -234,13 +265,7 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None, filter_eig=None
         * np.sqrt(m * np.sum(np.abs(Vf_inv) ** 2, axis=(-2, -1)))
         * (1.0 + size) ** 2
     )
-    core_axes = tuple(range(len(batch), result.ndim))
-    bad = np.broadcast_to(~(condition < _CONDITION_LIMIT), batch) | ~np.all(np.isfinite(result), axis=core_axes)
-    if np.any(bad):
-        for index in (zip(*np.nonzero(bad)) if batch else [()]):
-            full = direct_covariance(_take(aug, index))
-            result[index] = np.diag(full) if diagonal_only else full
-    return result
+    return result, condition
 
 
 def _real_times_complex(real, complex_):
@@ -317,17 +342,32 @@ def pade_cascade(delay, order):
     one first-order (1,1) section, each covering a share of the delay
     proportional to its order.
     """
-    sections = [2] * (order // 2) + [1] * (order % 2)
+    orders = [2] * (order // 2) + [1] * (order % 2)
+    return cascade([pade_section(delay * k / order, k) for k in orders])
+
+
+def cascade(sections):
+    """Series connection of single-input, single-output sections.
+
+    Parameters
+    ----------
+    sections : sequence of (A, b, c, d)
+        Each section's arrays, input first.
+
+    Returns
+    -------
+    (A, b, c, d)
+        The cascade, block lower-triangular ``A``.
+    """
+    order = sum(section[0].shape[0] for section in sections)
     A = np.zeros((order, order))
     b = np.zeros(order)
-    c = np.zeros(order)
     # Running output of the cascade so far, as (c, d) over the states filled.
     out_c = np.zeros(order)
     out_d = 1.0
     start = 0
-    for k in sections:
-        As, bs, cs, ds = pade_section(delay * k / order, k)
-        block = slice(start, start + k)
+    for As, bs, cs, ds in sections:
+        block = slice(start, start + As.shape[0])
         A[block, block] = As
         # Section input is the cascade output so far: out_c x + out_d w.
         A[block, :] += np.outer(bs, out_c)
@@ -335,9 +375,8 @@ def pade_cascade(delay, order):
         out_c = ds * out_c
         out_c[block] += cs
         out_d = ds * out_d
-        start += k
-    c[:] = out_c
-    return A, b, c, out_d
+        start = block.stop
+    return A, b, out_c, out_d
 
 
 def pade_arrays(aug, order):

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._augmented import cascade
 from .statespace import VehicleMatrices
 
 __all__ = [
@@ -77,23 +78,7 @@ def _section_arrays(numerator, denominator):
 
 def weighting_arrays(parameters):
     """State-space arrays ``(A, B, C, D)`` of a weighting (cascade of sections)."""
-    sections = [_section_arrays(n, d) for n, d in _sections(**parameters)]
-    order = 2 * len(sections)
-    A = np.zeros((order, order))
-    B = np.zeros(order)
-    C = np.zeros(order)
-    out_c = np.zeros(order)
-    out_d = 1.0
-    for k, (As, Bs, Cs, Ds) in enumerate(sections):
-        block = slice(2 * k, 2 * k + 2)
-        A[block, block] = As
-        A[block, :] += np.outer(Bs, out_c)
-        B[block] = Bs * out_d
-        out_c = Ds * out_c
-        out_c[block] += Cs
-        out_d = Ds * out_d
-    C[:] = out_c
-    return A, B, C, out_d
+    return cascade([_section_arrays(n, d) for n, d in _sections(**parameters)])
 
 
 def _weighting_system(parameters, name):
