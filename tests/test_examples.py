@@ -17,3 +17,12 @@ def test_damping_design_study_runs(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "frequency_response.png", "mode_shapes.png", "pareto_loaded.png", "pareto_unloaded.png",
     ]
+
+
+def test_road_models_and_methods_runs():
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "road_models_and_methods.py")], capture_output=True, text=True, check=True, timeout=300,
+    ).stdout
+    assert "exact vs frequency integration" in out and "Pade cascade" in out
+    # The first-order road's tyre forces are reported infinite, not as numbers.
+    assert "first order, nc=0.01        inf" in out
