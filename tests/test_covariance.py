@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 import vehicle_ss as vs
 from vehicle_ss import _augmented
-from conftest import quiet_response
+from conftest import quiet_response, tridem_semitrailer, truck_and_drawbar_trailer
 
 ROADS = {
     "paper": vs.paper_road(),
@@ -365,33 +365,11 @@ def test_relative_outputs_scale_with_root_speed_on_white_velocity(ms, ks, cs, v,
         assert b.rms[name] == pytest.approx(np.sqrt(ratio) * a.rms[name], rel=1e-6), name
 
 
-def _tridem_with_coupling():
-    bodies = (vs.Body("tractor", 7550.0, 4480.0), vs.Body("trailer", 16190.0, 162000.0))
-    axles = [
-        vs.Axle("tractor", 1.37, 370.0, 385e3, 12.4e3, 1660e3, 800.0),
-        vs.Axle("tractor", -3.01, 1560.0, 640e3, 30e3, 6260e3, 1300.0),
-    ] + [vs.Axle("trailer", x, 900.0, 300e3, 15e3, 3500e3, 700.0) for x in (-4.3, -5.6, -6.9)]
-    hitch = vs.Hitch("pin", "tractor", "trailer", -1.5, 4.6, 0.4, -1.0)
-    return vs.build_vehicle(bodies, axles, [hitch], vs.DriverSeat("tractor", 0.63, 0.99), longitudinal_coupling=True)
-
-
-def _truck_and_drawbar_trailer():
-    bodies = (vs.Body("truck", 8000.0, 20000.0), vs.Body("trailer", 6000.0, 15000.0))
-    axles = (
-        vs.Axle("truck", 2.0, 500.0, 400e3, 15e3, 1.8e6, 500.0),
-        vs.Axle("truck", -2.5, 900.0, 700e3, 25e3, 3.5e6, 900.0),
-        vs.Axle("trailer", 2.0, 600.0, 500e3, 20e3, 3.5e6, 700.0),
-        vs.Axle("trailer", -2.0, 600.0, 500e3, 20e3, 3.5e6, 700.0),
-    )
-    drawbar = vs.Hitch("drawbar", "truck", "trailer", -4.0, 4.5, -0.5, -0.2)
-    return vs.build_vehicle(bodies, axles, [drawbar], vs.DriverSeat("truck", 1.5, 1.0), longitudinal_coupling=True)
-
-
-@pytest.mark.parametrize("build", [_tridem_with_coupling, _truck_and_drawbar_trailer])
+@pytest.mark.parametrize("build", [tridem_semitrailer, truck_and_drawbar_trailer])
 @pytest.mark.parametrize("speed", [8.0, 30.0])
 def test_exact_agrees_with_frequency_on_other_vehicles(build, speed):
     """Five and four axles, statically indeterminate, a drawbar, the coupling on."""
-    vehicle = build()
+    vehicle = build(longitudinal_coupling=True)
     road = vs.BandLimitedRoad(vs.iso8608("D"), nc=0.05, nh=2.0)
     exact = vs.random_response(vehicle, road, speed)
     freq = vs.random_response(vehicle, road, speed, method="frequency")

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import vehicle_ss as vs
+from conftest import tridem_semitrailer, truck_and_drawbar_trailer
 from vehicle_ss.vehicle import GRAVITY
 
 
@@ -92,13 +93,7 @@ def test_presets_give_symmetric_positive_definite_matrices(loaded, unloaded):
 
 def test_tridem_semitrailer_is_statically_indeterminate_but_solved():
     """Three trailer axles: loads from K q0 = Q, which a closed form cannot give."""
-    bodies = (vs.Body("tractor", 7550.0, 4480.0), vs.Body("trailer", 16190.0, 162000.0))
-    axles = [
-        vs.Axle("tractor", 1.37, 370.0, 385e3, 12.4e3, 1660e3, 800.0),
-        vs.Axle("tractor", -3.01, 1560.0, 640e3, 30e3, 6260e3, 1300.0),
-    ] + [vs.Axle("trailer", x, 900.0, 300e3, 15e3, 3500e3, 700.0) for x in (-4.3, -5.6, -6.9)]
-    hitch = vs.Hitch("pin", "tractor", "trailer", -1.5, 4.6)
-    truck = vs.build_vehicle(bodies, axles, [hitch], name="tridem")
+    truck = tridem_semitrailer()
     loads = truck.static_tyre_loads
     total_mass = 7550 + 16190 + 370 + 1560 + 3 * 900
     # Force balance holds whatever the distribution.
@@ -114,15 +109,7 @@ def test_tridem_semitrailer_is_statically_indeterminate_but_solved():
 
 
 def test_drawbar_trailer_keeps_its_bounce_and_is_vertically_independent():
-    bodies = (vs.Body("truck", 8000.0, 20000.0), vs.Body("trailer", 6000.0, 15000.0))
-    axles = (
-        vs.Axle("truck", 2.0, 500.0, 400e3, 15e3, 1.8e6, 500.0),
-        vs.Axle("truck", -2.5, 900.0, 700e3, 25e3, 3.5e6, 900.0),
-        vs.Axle("trailer", 2.0, 600.0, 500e3, 20e3, 3.5e6, 700.0),
-        vs.Axle("trailer", -2.0, 600.0, 500e3, 20e3, 3.5e6, 700.0),
-    )
-    drawbar = vs.Hitch("drawbar", "truck", "trailer", front_x=-4.0, rear_x=4.5, front_height=-0.5, rear_height=-0.2)
-    plain = vs.build_vehicle(bodies, axles, [drawbar])
+    plain = truck_and_drawbar_trailer()
     assert "trailer_bounce" in plain.coordinate_names
     truck_part = [0, 1, 4, 5]
     trailer_part = [2, 3, 6, 7]
@@ -130,7 +117,7 @@ def test_drawbar_trailer_keeps_its_bounce_and_is_vertically_independent():
     for matrix in (plain.mass_matrix, plain.stiffness_matrix, plain.damping_matrix):
         assert np.all(matrix[np.ix_(truck_part, trailer_part)] == 0.0)
     np.testing.assert_allclose(plain.axle_positions, [0.0, 4.5, 2.0 + 4.0 + 4.5 - 2.0, 2.0 + 4.0 + 4.5 + 2.0])
-    coupled = vs.build_vehicle(bodies, axles, [drawbar], longitudinal_coupling=True)
+    coupled = truck_and_drawbar_trailer(longitudinal_coupling=True)
     # The longitudinal coupling links the two pitches only.
     difference = coupled.mass_matrix - plain.mass_matrix
     assert difference[1, 3] != 0.0
