@@ -20,8 +20,8 @@ DLC_VALIDITY_LIMIT = 0.3
 """DLC above which the linear, always-in-contact model is stretched.
 
 At DLC 0.3 a wheel is off the road 0.04 % of the time (``Phi(-1/0.3)``);
-beyond it lift-off is frequent enough that the nonlinear simulation (wheel
-lift-off) should be consulted.
+beyond it lift-off is frequent enough that the Gaussian, always-in-contact
+answer is only indicative (MODEL.md section 4).
 """
 
 

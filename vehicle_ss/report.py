@@ -15,11 +15,11 @@ __all__ = ["format_modes", "format_response", "describe_road"]
 
 def describe_road(road):
     """One line naming a road model, its roughness and ISO 8608 class."""
-    kind = type(road).__name__
-    extras = ", ".join(
-        f"{name}={getattr(road, name):g} cycles/m" for name in ("nc", "nh") if hasattr(road, name)
-    )
-    return f"{kind}(Gd(n0)={road.gd0:.3g} m^3, ISO 8608 class {iso8608_class(road.gd0)}, {extras})"
+    parts = [f"Gd(n0)={road.gd0:.3g} m^3", f"ISO 8608 class {iso8608_class(road.gd0)}"]
+    parts += [f"{name}={getattr(road, name):g} cycles/m" for name in ("nc", "nh") if hasattr(road, name)]
+    if hasattr(road, "relative_degree"):
+        parts.append(f"{len(road.poles)} poles, relative degree {road.relative_degree}")
+    return f"{type(road).__name__}({', '.join(parts)})"
 
 
 def format_modes(modes):
@@ -92,7 +92,7 @@ def format_response(response, title, modes=None):
         bad = [str(j + 1) for j in range(n) if not r.linear_model_valid[j]]
         out.append(
             f"  note: DLC above {DLC_VALIDITY_LIMIT} on axle(s) {', '.join(bad)}: the linear always-in-contact "
-            "model is stretched there; wheel lift-off needs the nonlinear time-domain simulation"
+            "model is stretched there: wheel lift-off makes the tyre force non-Gaussian, so treat these numbers as indicative (a nonlinear time-domain model is needed; vehicle_ss has none yet)"
         )
     rates = [name for name in r.infinite_variance if name.startswith("tyre_force_rate_")]
     for name, cause in r.infinite_variance.items():

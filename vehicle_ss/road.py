@@ -29,6 +29,9 @@ __all__ = [
     "BandLimitedRoad",
     "paper_road",
     "white_noise_intensity",
+    "RationalRoad",
+    "fit_road",
+    "power_law_psd",
 ]
 
 N0 = 0.1
@@ -179,10 +182,6 @@ class _Road:
         v = check.speed(speed)
         return self._spatial_psd(check.frequencies("f", f) / v) / v
 
-    def noise_intensity(self, speed):
-        """White-noise intensity ``q`` of the road velocity at ``speed`` (m/s), m^2/s."""
-        return white_noise_intensity(self.gd0, check.speed(speed))
-
     def shaping_filter(self, speed):
         """The shaping filter at ``speed`` (m/s) as a named ``control.StateSpace``.
 
@@ -208,8 +207,16 @@ class _Road:
         return self._filter(check.speed(speed))
 
 
+class _WhiteVelocityRoad(_Road):
+    """A ``w = 2`` road: white road velocity above its low cut."""
+
+    def noise_intensity(self, speed):
+        """White-noise intensity ``q`` of the road velocity at ``speed`` (m/s), m^2/s."""
+        return white_noise_intensity(self.gd0, check.speed(speed))
+
+
 @dataclass(frozen=True)
-class FirstOrderRoad(_Road):
+class FirstOrderRoad(_WhiteVelocityRoad):
     """A ``w = 2`` road with a low cut: ``Gd(n) = Gd(n0) n0^2 / (n^2 + nc^2)``.
 
     Shaping filter ``u' = -2 pi nc v u + w``. The road velocity contains the
@@ -244,7 +251,7 @@ class FirstOrderRoad(_Road):
 
 
 @dataclass(frozen=True)
-class BandLimitedRoad(_Road):
+class BandLimitedRoad(_WhiteVelocityRoad):
     """A ``w = 2`` road with a low cut and a high roll-off.
 
     ``Gd(n) = Gd(n0) n0^2 / ((n^2 + nc^2) (1 + n^2/nh^2))``: the high cut
@@ -297,3 +304,189 @@ def paper_road():
     BandLimitedRoad
     """
     return BandLimitedRoad(gd0=PAPER_S0 / (2.0 * math.pi * N0**2))
+
+
+def power_law_psd(gd0, w=2.0):
+    """ISO 8608 target ``Gd(n) = Gd(n0) (n / n0)^-w`` as a function of ``n`` (cycles/m).
+
+    Parameters
+    ----------
+    gd0 : float
+        Roughness ``Gd(n0)``, m^3.
+    w : float
+        Waviness (2 in ISO 8608's classes; measured roads 1.5 to 3.5).
+
+    Returns
+    -------
+    callable
+        ``n -> Gd(n)`` in m^3; a target for :func:`fit_road`.
+    """
+    gd0 = check.positive("gd0", gd0, "m^3")
+    w = check.positive("w", w)
+    return lambda n: gd0 * (np.asarray(n, dtype=float) / N0) ** -w
+
+
+@dataclass(frozen=True)
+class RationalRoad(_Road):
+    """A road whose profile is a rational spatial filter of white noise.
+
+    ``u(x) = H(d/dx) xi(x)`` with ``xi`` a unit-intensity spatial white noise
+    and ``H(sigma) = gain prod(sigma + 2 pi z_i) / prod(sigma + 2 pi p_i)``
+    (``sigma`` in rad/m), so ``Gd(n) = 2 |H(i 2 pi n)|^2``. At speed ``v`` the
+    temporal filter is ``H(s / v) / sqrt(v)``, realised as a cascade of scaled
+    first-order sections (well conditioned over decades of corners).
+
+    With ``r = len(poles) - len(zeros)`` the relative degree: ``r >= 1`` is
+    required (finite displacement variance); ``r >= 2`` gives a finite road
+    rate; ``r >= 3`` a finite rate of a damped tyre force (the Rice lift-off
+    rate).
+
+    Parameters
+    ----------
+    gain : float
+        Positive, in m^(1/2) rad^r / m^r (whatever makes ``Gd`` come out in m^3).
+    poles, zeros : sequence of float
+        Corner frequencies, cycles/m, positive (real, stable, minimum phase).
+    """
+
+    gain: float
+    poles: tuple
+    zeros: tuple = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "gain", check.positive("gain", self.gain))
+        for name in ("poles", "zeros"):
+            values = np.atleast_1d(np.asarray(getattr(self, name), dtype=float)) if len(getattr(self, name)) else np.array([])
+            if values.ndim != 1 or np.iscomplexobj(values):
+                raise ValueError(f"{name} must be a sequence of real corner frequencies in cycles/m")
+            for k, value in enumerate(values):
+                check.positive(f"{name}[{k}]", value, "cycles/m")
+            object.__setattr__(self, name, tuple(float(v) for v in values))
+        if len(self.poles) <= len(self.zeros):
+            raise ValueError(
+                f"RationalRoad needs more poles than zeros (relative degree >= 1 for a finite displacement "
+                f"variance), got {len(self.poles)} poles and {len(self.zeros)} zeros"
+            )
+
+    @property
+    def relative_degree(self):
+        """Poles minus zeros."""
+        return len(self.poles) - len(self.zeros)
+
+    @property
+    def gd0(self):
+        """The roughness at ``n0``, ``Gd(n0)`` in m^3 (for comparison with ISO 8608)."""
+        return float(self._spatial_psd(np.array([N0]))[0])
+
+    def _spatial_psd(self, n):
+        sigma2 = (2.0 * np.pi * n) ** 2
+        value = 2.0 * self.gain**2 * np.ones_like(sigma2)
+        for z in self.zeros:
+            value = value * (sigma2 + (2.0 * np.pi * z) ** 2)
+        for p in self.poles:
+            value = value / (sigma2 + (2.0 * np.pi * p) ** 2)
+        return value
+
+    def _filter(self, v):
+        from ._augmented import cascade
+
+        sections = []
+        zeros = list(self.zeros)
+        for p in self.poles:
+            a = 2.0 * math.pi * p * v
+            if zeros:
+                b = 2.0 * math.pi * zeros.pop(0) * v
+                # (s + b)/(s + a) = 1 + (b - a)/(s + a), split evenly between b and c.
+                root = math.sqrt(abs(b - a))
+                sections.append((np.array([[-a]]), np.array([root]), np.array([math.copysign(root, b - a)]), 1.0))
+            else:
+                root = math.sqrt(a)
+                sections.append((np.array([[-a]]), np.array([root]), np.array([1.0 / root]), 0.0))
+        A, b, c, d = cascade(sections)
+        # H(s/v)/sqrt(v): each pole or zero factor of sigma carries 1/v.
+        scale = self.gain * v ** (self.relative_degree - 0.5)
+        c, d = c * scale, d * scale
+        # d = 0 for relative degree >= 1; the rate's white-noise term c b is
+        # structurally zero from relative degree 2 on.
+        d_du = float(c @ b) if self.relative_degree == 1 else 0.0
+        return RoadFilter(
+            A=A, b=b, c_u=c, d_u=0.0, c_du=c @ A, d_du=d_du,
+            state_names=tuple(f"road_{k + 1}" for k in range(A.shape[0])),
+        )
+
+
+def fit_road(target, n_range=(0.01, 10.0), poles=4, relative_degree=1, points=200):
+    """Fit a :class:`RationalRoad` to a target spatial PSD.
+
+    Least squares on ``log Gd`` at log-spaced spatial frequencies, over the
+    corner frequencies (log-parametrised, kept within a decade of the band)
+    and the gain.
+
+    Parameters
+    ----------
+    target : callable or road model or (ndarray, ndarray)
+        ``n -> Gd(n)`` (m^3, e.g. :func:`power_law_psd`), a road model (its
+        ``spatial_psd``), or measured ``(n, Gd)`` arrays.
+    n_range : (float, float)
+        Band of the fit, cycles/m (ignored for measured arrays).
+    poles : int
+        Number of poles (the filter's order).
+    relative_degree : int
+        Poles minus zeros, >= 1: the roll-off beyond the band is
+        ``n^(-2 relative_degree)``; 3 makes a damped tyre force's rate finite.
+    points : int
+        Fit points in the band.
+
+    Returns
+    -------
+    RationalRoad
+    """
+    poles = int(poles)
+    relative_degree = int(relative_degree)
+    if not 1 <= relative_degree <= poles:
+        raise ValueError(f"relative_degree must be between 1 and poles={poles}, got {relative_degree}")
+    if isinstance(target, tuple) and len(target) == 2:
+        n = check.frequencies("target n", target[0])
+        values = np.asarray(target[1], dtype=float)
+        if values.shape != n.shape or np.any(~(values > 0)) or np.any(n <= 0):
+            raise ValueError("measured target: n and Gd must be arrays of one shape, positive")
+    else:
+        lo, hi = (check.positive("n_range", x, "cycles/m") for x in n_range)
+        if not lo < hi:
+            raise ValueError(f"n_range must be increasing, got {n_range!r}")
+        n = np.geomspace(lo, hi, int(points))
+        function = target.spatial_psd if isinstance(target, _Road) else target
+        values = np.asarray(function(n), dtype=float)
+        if values.shape != n.shape or np.any(~(values > 0)) or not np.all(np.isfinite(values)):
+            raise ValueError("target must give a positive, finite Gd(n) (m^3) on n_range")
+    n_zeros = poles - relative_degree
+    log_target = np.log(values)
+    log_n = np.log(n)
+
+    def unpack(theta):
+        return theta[0], np.exp(theta[1 : 1 + poles]), np.exp(theta[1 + poles :])
+
+    def residual(theta):
+        log_gain, p, z = unpack(theta)
+        sigma2 = (2 * np.pi * n) ** 2
+        model = np.log(2.0) + 2 * log_gain
+        model = model + np.sum(np.log(sigma2[:, None] + (2 * np.pi * z[None, :]) ** 2), axis=1)
+        model = model - np.sum(np.log(sigma2[:, None] + (2 * np.pi * p[None, :]) ** 2), axis=1)
+        return model - log_target
+
+    # Start: poles spread over the band, each zero between two poles.
+    start_p = np.exp(np.linspace(log_n[0], log_n[-1], poles))
+    start_z = np.sqrt(start_p[:-1] * start_p[1:])[:n_zeros]
+    theta0 = np.concatenate([[0.0], np.log(start_p), np.log(start_z)])
+    theta0[0] = -np.mean(residual(theta0)) / 2.0
+    import scipy.optimize
+
+    # Corners stay within a decade of the band: outside it the target says
+    # nothing, and far-off corners would only be near-integrators or
+    # needlessly fast poles.
+    lower = np.concatenate([[-np.inf], np.full(poles + n_zeros, log_n[0] - np.log(10.0))])
+    upper = np.concatenate([[np.inf], np.full(poles + n_zeros, log_n[-1] + np.log(10.0))])
+    theta0 = np.clip(theta0, lower + 1e-9, upper - 1e-9)
+    fit = scipy.optimize.least_squares(residual, theta0, bounds=(lower, upper), method="trf")
+    log_gain, p, z = unpack(fit.x)
+    return RationalRoad(gain=float(np.exp(log_gain)), poles=tuple(np.sort(p)), zeros=tuple(np.sort(z)))
