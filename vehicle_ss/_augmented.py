@@ -475,13 +475,15 @@ _TAIL_NODES, _TAIL_WEIGHTS = np.polynomial.legendre.leggauss(48)
 _LAGUERRE_NODES, _LAGUERRE_WEIGHTS = np.polynomial.laguerre.laggauss(40)
 
 
-def _panel_edges(poles, upper, half_period):
+def _panel_edges(poles, upper, oscillation_width):
     """Panel edges on ``[0, upper]`` for 16-point Gauss-Legendre panels.
 
     A panel is no wider than half its distance to the nearest pole of the
     integrand (so each panel's Bernstein ellipse is large and the rule
-    converges to near machine precision) and no wider than half a period of
-    the fastest delay oscillation.
+    converges to near machine precision) and no wider than
+    ``oscillation_width``: two periods of the fastest delay oscillation,
+    which 16 nodes still integrate to rounding (measured: four periods cost
+    two digits).
     """
     pole_re = np.abs(poles.real)
     pole_im = np.abs(poles.imag)
@@ -489,7 +491,7 @@ def _panel_edges(poles, upper, half_period):
     omega = 0.0
     while omega < upper:
         distance = np.min(np.hypot(omega - pole_im, pole_re))
-        width = min(0.5 * distance, half_period)
+        width = min(0.5 * distance, oscillation_width)
         omega = min(omega + width, upper)
         edges.append(omega)
     return np.array(edges)
@@ -523,9 +525,10 @@ def frequency_covariance(aug, chunk=4096):
     upper = 2.0 * np.max(np.abs(poles))
     if nonzero.size:
         upper = max(upper, 20.0 / nonzero.min())
-    half_period = np.pi / np.max(np.abs(tau)) if np.max(np.abs(tau)) > 0 else np.inf
+    longest = np.max(np.abs(d))
+    oscillation_width = 4.0 * np.pi / longest if longest > 0 else np.inf
 
-    edges = _panel_edges(poles, upper, half_period)
+    edges = _panel_edges(poles, upper, oscillation_width)
     mid = 0.5 * (edges[1:] + edges[:-1])
     half = 0.5 * (edges[1:] - edges[:-1])
     omega = (mid[:, None] + half[:, None] * _GAUSS_NODES[None, :]).ravel()
