@@ -27,6 +27,7 @@ def test_readme_code_blocks_run():
 
     readme = pathlib.Path(__file__).resolve().parents[1] / "README.md"
     blocks = re.findall(r"```python\n(.*?)```", readme.read_text(), re.S)
-    assert len(blocks) >= 2
+    assert len(blocks) >= 3
+    session = {}  # the README reads as one session: later blocks use earlier names
     for k, block in enumerate(blocks):
-        exec(compile(block, f"README block {k}", "exec"), {})
+        exec(compile(block, f"README block {k}", "exec"), session)

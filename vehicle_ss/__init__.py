@@ -18,6 +18,7 @@ from . import presets as _presets
 from . import road as _road
 from . import statespace as _statespace
 from . import sweeps as _sweeps
+from . import timedomain as _timedomain
 from . import vehicle as _vehicle
 from .comfort import *  # noqa: F401,F403
 from .covariance import *  # noqa: F401,F403
@@ -30,12 +31,13 @@ from .presets import *  # noqa: F401,F403
 from .road import *  # noqa: F401,F403
 from .statespace import *  # noqa: F401,F403
 from .sweeps import *  # noqa: F401,F403
+from .timedomain import *  # noqa: F401,F403
 from .vehicle import *  # noqa: F401,F403
 
 __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_comfort, _covariance, _frequency, _metrics, _modal, _optimize, _plotting, _presets, _road, _statespace, _sweeps, _vehicle)
+    for module in (_comfort, _covariance, _frequency, _metrics, _modal, _optimize, _plotting, _presets, _road, _statespace, _sweeps, _timedomain, _vehicle)
     for name in module.__all__
 ]
