@@ -105,7 +105,7 @@ def test_bad_speed_and_unstable_design_in_a_sweep():
     with pytest.raises(ValueError, match="speed must be positive"):
         vs.sweep(vs.tractor_semitrailer(), vs.paper_road(), [10.0, 0.0])
     undamped = vs.tractor_semitrailer(c1=0.0, c3=0.0, ct1=0.0, ct2=0.0, ct3=0.0)
-    with pytest.raises(vs.UnstableDesignError, match="in the sweep.*not asymptotically stable"):
+    with pytest.raises(vs.UnstableDesignError, match="in the sweep: c2=0 is not asymptotically stable"):
         vs.sweep(undamped, vs.paper_road(), 25.0, c2=[10e3, 0.0])
 
 

@@ -232,7 +232,7 @@ def _check_order(order):
     return int(order)
 
 
-def check_stable(Av, vehicle_name="design", offset=0):
+def check_stable(Av, vehicle_name="design", design_name=None):
     """Raise :class:`UnstableDesignError` unless every vehicle mode is damped.
 
     Parameters
@@ -241,8 +241,9 @@ def check_stable(Av, vehicle_name="design", offset=0):
         Vehicle state matrices.
     vehicle_name : str
         Used in the message.
-    offset : int
-        Added to the first batch index in the message (chunked batches).
+    design_name : callable, optional
+        ``batch index tuple -> str`` naming the design of a batch in the
+        message (default: the index).
     """
     eigenvalues, vectors = np.linalg.eig(Av)
     size = np.max(np.abs(eigenvalues), axis=-1, keepdims=True)
@@ -252,9 +253,12 @@ def check_stable(Av, vehicle_name="design", offset=0):
     index = np.unravel_index(np.argmax(margin), margin.shape)
     lam = eigenvalues[index]
     zeta = -lam.real / abs(lam) if abs(lam) > 0 else 0.0
-    where = "" if margin.ndim == 1 else f" (design {(index[0] + offset,) + tuple(index[1:-1])})"
+    if margin.ndim == 1:
+        what = vehicle_name
+    else:
+        what = design_name(index[:-1]) if design_name is not None else f"{vehicle_name} {index[:-1]}"
     raise UnstableDesignError(
-        f"{vehicle_name}{where} is not asymptotically stable: the mode at {abs(lam) / (2 * np.pi):.4g} Hz "
+        f"{what} is not asymptotically stable: the mode at {abs(lam) / (2 * np.pi):.4g} Hz "
         f"has real part {lam.real:.3g} 1/s (damping ratio {zeta:.3g}); an undamped or unstable design has "
         "no stationary random response (its variance would be infinite): add suspension or tyre damping"
     )

@@ -81,10 +81,11 @@ class SweepResult:
         return {name: float(axis[i]) for (name, axis), i in zip(self.axes.items(), index)}
 
 
-def _slice_mechanics(mech, part):
+def _map_mechanics(mech, function):
+    """Apply ``function`` to every array of ``mech`` (slicing, adding a batch axis)."""
     return mech._replace(
-        **{k: v[part] for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
-        point_rows={k: v[part] for k, v in mech.point_rows.items()},
+        **{k: function(v) for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
+        point_rows={k: function(v) for k, v in mech.point_rows.items()},
     )
 
 
@@ -132,7 +133,7 @@ def _road_filters(road, speeds):
     return stacked, np.linalg.eig(stacked.A)
 
 
-def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
+def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, design_name=None):
     """Exact RMS of every output for designs x speeds (the sweep's engine).
 
     Parameters
@@ -148,6 +149,8 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
         m/s.
     ride_weighting : bool
         Add the ISO 2631-1 weighted driver accelerations.
+    design_name : callable, optional
+        ``index -> str`` naming a design in error messages.
 
     Returns
     -------
@@ -155,7 +158,15 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
         ``names``; ``variance`` ``(D, S, n_outputs)``; ``infinite`` mask of
         the same shape; ``static_tyre_loads`` ``(D, n)``; ``feedthrough``,
         the vehicle's and road's largest white-noise feedthroughs.
+
+    Raises
+    ------
+    ValueError
+        If a design has a static tyre load <= 0 (before any solve).
+    UnstableDesignError
+        If a design has an undamped or unstable mode (before its solve).
     """
+    design_name = design_name or (lambda index: f"design {index}")
     describe = type(vehicle.parameters).describe if vehicle.parameters is not None else None
     if describe is not None:
         parts = describe(parameters, RAW_PARTS)
@@ -164,15 +175,21 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
                      driver_seat=vehicle.driver_seat, longitudinal_coupling=vehicle.longitudinal_coupling)
     mech = mechanics(**parts)
     if mech.mass.ndim == 2:
-        mech = mech._replace(**{k: v[None] for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
-                             point_rows={k: v[None] for k, v in mech.point_rows.items()})
+        mech = _map_mechanics(mech, lambda v: v[None])
     n_designs = mech.mass.shape[0]
     loads = static_tyre_loads(mech)
+    bad = np.argwhere(~(loads > 0.0))
+    if bad.size:
+        design, axle = bad[0]
+        raise ValueError(
+            f"static tyre load of axle {axle + 1} is {loads[design, axle]:.6g} N at {design_name(design)}; "
+            "it must be positive"
+        )
     body_names = [b.name for b in parts["bodies"]]
     road_filter, filter_eig = _road_filters(road, speeds)
 
     def vehicle_arrays(part):
-        vm = state_space_arrays(_slice_mechanics(mech, part), body_names)
+        vm = state_space_arrays(_map_mechanics(mech, lambda v: v[part]), body_names)
         return with_ride_weighting(vm) if ride_weighting else vm
 
     names = vehicle_arrays(slice(0, 1)).output_names
@@ -189,22 +206,22 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False):
         aug = _augmented.augment(vm, road_filter, tau)
         force_rows = [vm.output_names.index(f"tyre_force_{j + 1}") for j in range(loads.shape[-1])]
         aug = aug.stack_outputs(aug.select(force_rows).rate())
-        eig = check_stable(vm.A, "design", offset=start)
+        eig = check_stable(vm.A, design_name=lambda index: design_name(start + index[0]))
         variance[part] = _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig, filter_eig=filter_eig)
         infinite[part] = _augmented.infinite_rows(aug)
-        return vm
+        return np.abs(vm.D_u).max(axis=(0, 1)), np.abs(vm.D_du).max(axis=(0, 1))
 
     starts = range(0, n_designs, chunk)
     if len(starts) > 1 and _WORKERS > 1:
         # numpy releases the GIL in its linear algebra: chunks run in parallel.
         with ThreadPoolExecutor(_WORKERS) as pool:
-            vms = list(pool.map(solve, starts))
+            feedthroughs = list(pool.map(solve, starts))
     else:
-        vms = [solve(start) for start in starts]
+        feedthroughs = [solve(start) for start in starts]
     # Feedthroughs that any design has, to explain infinite variances.
     feedthrough = (
-        np.max([np.abs(vm.D_u).max(axis=(0, 1)) for vm in vms], axis=0),
-        np.max([np.abs(vm.D_du).max(axis=(0, 1)) for vm in vms], axis=0),
+        np.max([f[0] for f in feedthroughs], axis=0),
+        np.max([f[1] for f in feedthroughs], axis=0),
         float(np.abs(road_filter.d_u).max()),
         float(np.abs(road_filter.d_du).max()),
     )
@@ -263,17 +280,10 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
         return ", ".join(f"{name}={axis[i]:g}" for (name, axis), i in zip(axes.items(), index)) or "base design"
 
     try:
-        result = evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=ride_weighting)
+        result = evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=ride_weighting, design_name=design_values)
     except UnstableDesignError as error:
         raise UnstableDesignError(f"in the sweep: {error}") from None
     loads = result["static_tyre_loads"]
-    bad = np.argwhere(~(loads > 0.0))
-    if bad.size:
-        design, axle = bad[0]
-        raise ValueError(
-            f"static tyre load of axle {axle + 1} is {loads[design, axle]:.6g} N at {design_values(design)}; "
-            "it must be positive"
-        )
 
     names = result["names"]
     variance = np.where(result["infinite"], np.inf, np.maximum(result["variance"], 0.0))
