@@ -94,6 +94,19 @@ def augment(vm, road_filter, tau):
     return Augmented(Av=vm.A, F=F, bv=bv, Af=f.A, bf=f.b, tau=np.asarray(tau, dtype=float), Cv=vm.C, Cf=Cf, Dw=Dw)
 
 
+def with_tyre_force_rates(aug, output_names, n_axles):
+    """Append ``tyre_force_rate_j`` (d/dt of ``tyre_force_j``) to the outputs.
+
+    Returns
+    -------
+    (Augmented, tuple of str)
+        The system and all its output names.
+    """
+    rows = [output_names.index(f"tyre_force_{j + 1}") for j in range(n_axles)]
+    names = tuple(output_names) + tuple(f"tyre_force_rate_{j + 1}" for j in range(n_axles))
+    return aug.stack_outputs(aug.select(rows).rate()), names
+
+
 def infinite_rows(aug):
     """Boolean mask of outputs with a white-noise feedthrough (infinite variance).
 

@@ -274,10 +274,8 @@ def _system(vehicle, road, speed, ride_weighting=False):
     vm = _weighted_vehicle_arrays(vehicle) if ride_weighting else _vehicle_arrays(vehicle)
     road_filter, _ = _road_filter(road, speed)
     aug = _augmented.augment(vm, road_filter, np.asarray(vehicle.axle_positions) / speed)
-    force_rows = [vm.output_names.index(f"tyre_force_{j + 1}") for j in range(vehicle.n_axles)]
-    rates = aug.select(force_rows).rate()
-    names = vm.output_names + tuple(f"tyre_force_rate_{j + 1}" for j in range(vehicle.n_axles))
-    return aug.stack_outputs(rates), names, vm, road_filter
+    aug, names = _augmented.with_tyre_force_rates(aug, vm.output_names, vehicle.n_axles)
+    return aug, names, vm, road_filter
 
 
 def _causes(names, infinite, D_u, D_du, d_u, d_du):
@@ -316,7 +314,7 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     Parameters
     ----------
     vehicle : Vehicle
-    road : FirstOrderRoad or BandLimitedRoad
+    road : FirstOrderRoad, BandLimitedRoad or RationalRoad
         One track: every axle runs in the same wheel path, axle ``j`` delayed
         by ``L_j / speed``.
     speed : float

@@ -130,17 +130,11 @@ def state_space_arrays(mech, body_names):
         )
         add(f"tyre_defl_{j + 1}", position, -unit_u)
         add(f"susp_defl_{j + 1}", np.concatenate([rows[f"susp_defl_{j + 1}"], np.zeros(batch + (nq,))], axis=-1))
-    for body in body_names:
-        add_kinematic(f"{body}_bounce", rows[f"{body}_bounce"], f"{body}_bounce_rate", f"{body}_acc")
-        if f"{body}_pitch" in rows:
-            add_kinematic(f"{body}_pitch", rows[f"{body}_pitch"], f"{body}_pitch_rate", f"{body}_pitch_acc")
-    for j, slot in enumerate(mech.axle_slots):
-        row = np.zeros(batch + (nq,))
-        row[..., slot] = 1.0
-        add_kinematic(f"axle_{j + 1}", row, f"axle_{j + 1}_rate", f"axle_{j + 1}_acc")
-    if "driver_vertical" in rows:
-        add("driver_acc", *through_acceleration(rows["driver_vertical"]))
-        add("driver_fore_aft_acc", *through_acceleration(rows["driver_fore_aft"]))
+    for name, rate_name, acc_name, row in kinematic_rows(mech, body_names):
+        if name is None:
+            add(acc_name, *through_acceleration(row))
+        else:
+            add_kinematic(name, row, rate_name, acc_name)
 
     states = tuple(mech.coordinate_names) + tuple(f"{c}_rate" for c in mech.coordinate_names)
     return VehicleMatrices(
@@ -153,6 +147,34 @@ def state_space_arrays(mech, body_names):
         state_names=states,
         output_names=tuple(names),
     )
+
+
+def kinematic_rows(mech, body_names):
+    """Named kinematic quantities as rows over ``q``, in output order.
+
+    Returns
+    -------
+    list of (name, rate_name, acc_name, row)
+        Body bounce and pitch, axle motion (all three outputs), then the
+        driver's accelerations (``name`` and ``rate_name`` None: only the
+        acceleration is an output).
+    """
+    rows = mech.point_rows
+    batch = mech.mass.shape[:-2]
+    nq = len(mech.coordinate_names)
+    result = []
+    for body in body_names:
+        result.append((f"{body}_bounce", f"{body}_bounce_rate", f"{body}_acc", rows[f"{body}_bounce"]))
+        if f"{body}_pitch" in rows:
+            result.append((f"{body}_pitch", f"{body}_pitch_rate", f"{body}_pitch_acc", rows[f"{body}_pitch"]))
+    for j, slot in enumerate(mech.axle_slots):
+        row = np.zeros(batch + (nq,))
+        row[..., slot] = 1.0
+        result.append((f"axle_{j + 1}", f"axle_{j + 1}_rate", f"axle_{j + 1}_acc", row))
+    if "driver_vertical" in rows:
+        result.append((None, None, "driver_acc", rows["driver_vertical"]))
+        result.append((None, None, "driver_fore_aft_acc", rows["driver_fore_aft"]))
+    return result
 
 
 def output_names(vehicle):

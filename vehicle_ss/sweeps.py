@@ -192,8 +192,8 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         vm = state_space_arrays(_map_mechanics(mech, lambda v: v[part]), body_names)
         return with_ride_weighting(vm) if ride_weighting else vm
 
-    names = vehicle_arrays(slice(0, 1)).output_names
-    names = names + tuple(f"tyre_force_rate_{j + 1}" for j in range(loads.shape[-1]))
+    n_axles = loads.shape[-1]
+    names = vehicle_arrays(slice(0, 1)).output_names + tuple(f"tyre_force_rate_{j + 1}" for j in range(n_axles))
     variance = np.empty((n_designs, len(speeds), len(names)))
     infinite = np.empty(variance.shape, dtype=bool)
     chunk = max(1, _CHUNK // len(speeds))
@@ -204,8 +204,7 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         vm = SimpleNamespace(**{k: (v[:, None] if isinstance(v, np.ndarray) else v) for k, v in vars(vm).items()})
         tau = mech.axle_positions[part, None, :] / speeds[None, :, None]
         aug = _augmented.augment(vm, road_filter, tau)
-        force_rows = [vm.output_names.index(f"tyre_force_{j + 1}") for j in range(loads.shape[-1])]
-        aug = aug.stack_outputs(aug.select(force_rows).rate())
+        aug, _ = _augmented.with_tyre_force_rates(aug, vm.output_names, n_axles)
         eig = check_stable(vm.A, design_name=lambda index: design_name(start + index[0]))
         variance[part] = _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig, filter_eig=filter_eig)
         infinite[part] = _augmented.infinite_rows(aug)

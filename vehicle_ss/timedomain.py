@@ -23,7 +23,7 @@ import scipy.signal
 
 from . import _validation as check
 from .road import _Road
-from .statespace import vehicle_matrices
+from .statespace import kinematic_rows, vehicle_matrices
 from .vehicle import Vehicle
 
 __all__ = ["RoadProfile", "road_profile", "SimulationResult", "simulate"]
@@ -278,25 +278,7 @@ def _simulate_nonlinear(vehicle, vm, time, u, du, x0, lift_off, friction, fricti
     qdd = accelerations(q, qd, u, du)
     for j in range(n):
         outputs[f"tyre_force_{j + 1}"] = forces[j]
-    for name, row in _acceleration_rows(vehicle).items():
-        outputs[name] = row @ qdd
+    for _, _, acc_name, row in kinematic_rows(mech, [body.name for body in vehicle.bodies]):
+        outputs[acc_name] = row @ qdd
     in_contact = forces > -loads[:, None] if lift_off else np.ones((n, count), dtype=bool)
     return SimulationResult(time, MappingProxyType(outputs), u, in_contact)
-
-
-def _acceleration_rows(vehicle):
-    """Rows over q'' of every acceleration output."""
-    mech = vehicle.mechanics
-    rows = {}
-    for body in vehicle.bodies:
-        rows[f"{body.name}_acc"] = mech.point_rows[f"{body.name}_bounce"]
-        if f"{body.name}_pitch" in mech.point_rows:
-            rows[f"{body.name}_pitch_acc"] = mech.point_rows[f"{body.name}_pitch"]
-    for j, slot in enumerate(mech.axle_slots):
-        row = np.zeros(vehicle.n_coordinates)
-        row[slot] = 1.0
-        rows[f"axle_{j + 1}_acc"] = row
-    if "driver_vertical" in mech.point_rows:
-        rows["driver_acc"] = mech.point_rows["driver_vertical"]
-        rows["driver_fore_aft_acc"] = mech.point_rows["driver_fore_aft"]
-    return rows
