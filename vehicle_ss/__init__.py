@@ -17,6 +17,7 @@ from . import plotting as _plotting
 from . import presets as _presets
 from . import road as _road
 from . import statespace as _statespace
+from . import stability as _stability
 from . import sweeps as _sweeps
 from . import timedomain as _timedomain
 from . import vehicle as _vehicle
@@ -30,6 +31,7 @@ from .plotting import *  # noqa: F401,F403
 from .presets import *  # noqa: F401,F403
 from .road import *  # noqa: F401,F403
 from .statespace import *  # noqa: F401,F403
+from .stability import *  # noqa: F401,F403
 from .sweeps import *  # noqa: F401,F403
 from .timedomain import *  # noqa: F401,F403
 from .vehicle import *  # noqa: F401,F403
@@ -38,6 +40,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_comfort, _covariance, _frequency, _metrics, _modal, _optimize, _plotting, _presets, _road, _statespace, _sweeps, _timedomain, _vehicle)
+    for module in (_comfort, _covariance, _frequency, _metrics, _modal, _optimize, _plotting, _presets, _road, _statespace, _stability, _sweeps, _timedomain, _vehicle)
     for name in module.__all__
 ]

@@ -22,6 +22,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.linalg
 
+from ._lti import pade_cascade
+
 __all__ = []  # private
 
 # Relative size of a white-noise feedthrough below which it is taken as zero.
@@ -329,67 +331,6 @@ def direct_covariance(aug):
 
 
 # ----------------------------------------------------------------------- Pade
-
-
-def pade_section(delay, order):
-    """State-space arrays ``(A, b, c, d)`` of a (1,1) or (2,2) Pade delay.
-
-    Realised in a scaled form whose entries are all of size ``1/delay``, so
-    that long cascades of short sections stay well conditioned.
-    """
-    if order == 1:
-        # (1 - sT/2) / (1 + sT/2) = -1 + (4/T) / (s + 2/T)
-        gain = np.sqrt(4.0 / delay)
-        return np.array([[-2.0 / delay]]), np.array([gain]), np.array([gain]), -1.0
-    # (1 - sT/2 + (sT)^2/12) / (1 + sT/2 + (sT)^2/12) = 1 - (12/T) s / (s^2 + 6 s/T + 12/T^2)
-    omega = np.sqrt(12.0) / delay
-    gain = np.sqrt(12.0 / delay)
-    A = np.array([[0.0, omega], [-omega, -6.0 / delay]])
-    return A, np.array([0.0, gain]), np.array([0.0, -gain]), 1.0
-
-
-def pade_cascade(delay, order):
-    """Arrays ``(A, b, c, d)`` approximating ``exp(-s delay)`` with ``order`` states.
-
-    ``order // 2`` second-order (2,2) Pade sections and, for an odd order,
-    one first-order (1,1) section, each covering a share of the delay
-    proportional to its order.
-    """
-    orders = [2] * (order // 2) + [1] * (order % 2)
-    return cascade([pade_section(delay * k / order, k) for k in orders])
-
-
-def cascade(sections):
-    """Series connection of single-input, single-output sections.
-
-    Parameters
-    ----------
-    sections : sequence of (A, b, c, d)
-        Each section's arrays, input first.
-
-    Returns
-    -------
-    (A, b, c, d)
-        The cascade, block lower-triangular ``A``.
-    """
-    order = sum(section[0].shape[0] for section in sections)
-    A = np.zeros((order, order))
-    b = np.zeros(order)
-    # Running output of the cascade so far, as (c, d) over the states filled.
-    out_c = np.zeros(order)
-    out_d = 1.0
-    start = 0
-    for As, bs, cs, ds in sections:
-        block = slice(start, start + As.shape[0])
-        A[block, block] = As
-        # Section input is the cascade output so far: out_c x + out_d w.
-        A[block, :] += np.outer(bs, out_c)
-        b[block] = bs * out_d
-        out_c = ds * out_c
-        out_c[block] += cs
-        out_d = ds * out_d
-        start = block.stop
-    return A, b, out_c, out_d
 
 
 def pade_arrays(aug, order):

@@ -12,7 +12,8 @@ import json
 import sys
 import warnings
 
-from .covariance import METHODS, InfiniteVarianceWarning, kmh, random_response, DEFAULT_PADE_ORDER
+from .covariance import DEFAULT_PADE_ORDER, METHODS, kmh, random_response
+from .stability import InfiniteVarianceWarning
 from .modal import modes
 from .presets import LOAD_CASES, tractor_semitrailer
 from .report import format_response

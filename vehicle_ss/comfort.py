@@ -15,13 +15,13 @@ Lyapunov result like any other output (:func:`ride_comfort`,
 
 from __future__ import annotations
 
-import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._augmented import cascade
-from .statespace import VehicleMatrices
+from ._lti import WD_PARAMETERS, WK_PARAMETERS, weighting_sections, weighting_arrays
+from .covariance import InfiniteVarianceWarning, random_response
 
 __all__ = [
     "WK_PARAMETERS",
@@ -29,56 +29,10 @@ __all__ = [
     "iso2631_wk",
     "iso2631_wd",
     "weighting_magnitude",
-    "append_weighting",
     "RideComfort",
     "ride_comfort",
     "vibration_total_value",
 ]
-
-WK_PARAMETERS = dict(f1=0.4, f2=100.0, f3=12.5, f4=12.5, Q4=0.63, f5=2.37, Q5=0.91, f6=3.35, Q6=0.91)
-"""ISO 2631-1 Wk (vertical, seated): frequencies in Hz."""
-
-WD_PARAMETERS = dict(f1=0.4, f2=100.0, f3=2.0, f4=2.0, Q4=0.63)
-"""ISO 2631-1 Wd (horizontal, seated): frequencies in Hz."""
-
-
-def _sections(f1, f2, f3, f4, Q4, f5=None, Q5=None, f6=None, Q6=None):
-    """(numerator, denominator) polynomials in s, highest power first, per section."""
-    w1, w2, w3, w4 = (2 * math.pi * f for f in (f1, f2, f3, f4))
-    sections = [
-        ([1.0, 0.0, 0.0], [1.0, math.sqrt(2) * w1, w1**2]),  # high pass
-        ([w2**2], [1.0, math.sqrt(2) * w2, w2**2]),  # low pass
-        ([w4**2 / w3, w4**2], [1.0, w4 / Q4, w4**2]),  # a-v transition
-    ]
-    if f5 is not None:
-        w5, w6 = 2 * math.pi * f5, 2 * math.pi * f6
-        # (s^2 + w5 s/Q5 + w5^2) / (s^2 + w6 s/Q6 + w6^2) times (w6/w5)^2 (w5/w6)^2 = 1
-        sections.append(([1.0, w5 / Q5, w5**2], [1.0, w6 / Q6, w6**2]))
-    return sections
-
-
-def _section_arrays(numerator, denominator):
-    """Observable-canonical arrays of a proper second-order section, scaled.
-
-    The states are scaled by the section's natural frequency so that every
-    entry of ``A`` is of that size (the cascade spans 0.4 Hz to 100 Hz).
-    """
-    a1, a0 = denominator[1], denominator[2]
-    num = np.zeros(3)
-    num[3 - len(numerator):] = numerator
-    d = num[0]
-    b1, b0 = num[1] - d * a1, num[2] - d * a0  # strictly proper remainder
-    w = math.sqrt(a0)
-    A = np.array([[0.0, w], [-a0 / w, -a1]])
-    # Realise (b1 s + b0)/(s^2 + a1 s + a0) with x1' = w x2, x2' = -(a0/w) x1 - a1 x2 + u.
-    B = np.array([0.0, 1.0])
-    C = np.array([b0 / w, b1])
-    return A, B, C, d
-
-
-def weighting_arrays(parameters):
-    """State-space arrays ``(A, B, C, D)`` of a weighting (cascade of sections)."""
-    return cascade([_section_arrays(n, d) for n, d in _sections(**parameters)])
 
 
 def _weighting_system(parameters, name):
@@ -115,60 +69,9 @@ def weighting_magnitude(f, kind="Wk"):
     parameters = {"Wk": WK_PARAMETERS, "Wd": WD_PARAMETERS}[kind]
     s = 2j * np.pi * np.asarray(f, dtype=float)
     total = np.ones_like(s)
-    for numerator, denominator in _sections(**parameters):
+    for numerator, denominator in weighting_sections(**parameters):
         total = total * np.polyval(numerator, s) / np.polyval(denominator, s)
     return np.abs(total)
-
-
-def append_weighting(vm, output, weighting, name):
-    """Add the output ``name``: output ``output`` passed through ``weighting``.
-
-    Parameters
-    ----------
-    vm : VehicleMatrices
-        Batched or not.
-    output : str
-        Existing output to weight.
-    weighting : (A, B, C, D)
-        Arrays from :func:`weighting_arrays` (single-input, single-output).
-    name : str
-
-    Returns
-    -------
-    VehicleMatrices
-        With the weighting's states appended to the vehicle's.
-    """
-    Aw, Bw, Cw, Dw = weighting
-    i = vm.output_names.index(output)
-    batch = vm.A.shape[:-2]
-    nx, nw = vm.A.shape[-1], Aw.shape[0]
-    c, du, ddu = vm.C[..., i, :], vm.D_u[..., i, :], vm.D_du[..., i, :]
-    A = np.zeros(batch + (nx + nw, nx + nw))
-    A[..., :nx, :nx] = vm.A
-    A[..., nx:, :nx] = Bw[:, None] * c[..., None, :]
-    A[..., nx:, nx:] = Aw
-    B_u = np.concatenate([vm.B_u, Bw[:, None] * du[..., None, :]], axis=-2)
-    B_du = np.concatenate([vm.B_du, Bw[:, None] * ddu[..., None, :]], axis=-2)
-    C = np.concatenate([vm.C, np.zeros(batch + (vm.C.shape[-2], nw))], axis=-1)
-    new_row = np.concatenate([Dw * c, np.broadcast_to(Cw, batch + (nw,))], axis=-1)
-    return VehicleMatrices(
-        A=A,
-        B_u=B_u,
-        B_du=B_du,
-        C=np.concatenate([C, new_row[..., None, :]], axis=-2),
-        D_u=np.concatenate([vm.D_u, (Dw * du)[..., None, :]], axis=-2),
-        D_du=np.concatenate([vm.D_du, (Dw * ddu)[..., None, :]], axis=-2),
-        state_names=vm.state_names + tuple(f"{name}_filter_{k + 1}" for k in range(nw)),
-        output_names=vm.output_names + (name,),
-    )
-
-
-def with_ride_weighting(vm):
-    """``vm`` with ``driver_acc_wk`` (Wk on ``driver_acc``) and ``driver_fore_aft_acc_wd`` (Wd)."""
-    if "driver_acc" not in vm.output_names:
-        raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
-    vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
-    return append_weighting(vm, "driver_fore_aft_acc", weighting_arrays(WD_PARAMETERS), "driver_fore_aft_acc_wd")
 
 
 def vibration_total_value(weighted_vertical, weighted_fore_aft, k_vertical=1.0, k_fore_aft=1.0):
@@ -219,10 +122,6 @@ def ride_comfort(vehicle, road, speed):
     -------
     RideComfort
     """
-    import warnings
-
-    from .covariance import InfiniteVarianceWarning, random_response
-
     with warnings.catch_warnings():
         # An infinite unweighted acceleration (first-order road) is reported
         # in the result; the weighted ones are always finite.

@@ -26,15 +26,14 @@ import numpy as np
 from . import _augmented
 from . import _validation as check
 from . import metrics
-from .road import _Road
-from .comfort import with_ride_weighting
+from ._arguments import check_vehicle_and_road
+from ._lti import pade_cascade, with_ride_weighting
+from .stability import InfiniteVarianceWarning, check_stable, infinite_variance_causes
 from .statespace import vehicle_matrices
 from .vehicle import Vehicle
 
 __all__ = [
     "METHODS",
-    "UnstableDesignError",
-    "InfiniteVarianceWarning",
     "RandomResponse",
     "random_response",
     "psd",
@@ -47,14 +46,6 @@ METHODS = ("exact", "pade", "frequency")
 
 DEFAULT_PADE_ORDER = 64
 """Default states per delay for ``method="pade"``."""
-
-
-class UnstableDesignError(ValueError):
-    """A design with an unstable or undamped mode: no stationary response exists."""
-
-
-class InfiniteVarianceWarning(UserWarning):
-    """Some outputs have infinite variance on this road (named in the message)."""
 
 
 def kmh(speed_kmh):
@@ -102,7 +93,7 @@ def pade_delay(delay, order):
 
     delay = check.positive("delay", delay, "s")
     order = _check_order(order)
-    A, b, c, d = _augmented.pade_cascade(delay, order)
+    A, b, c, d = pade_cascade(delay, order)
     return control.ss(A, b[:, None], c[None, :], [[d]], inputs=["w"], outputs=["w_delayed"], name="pade_delay")
 
 
@@ -217,51 +208,10 @@ def _road_filter(road, speed):
     return road_filter, np.linalg.eig(road_filter.A)
 
 
-def _check_vehicle_road(vehicle, road):
-    if not isinstance(vehicle, Vehicle):
-        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle (from a preset or build_vehicle), got {type(vehicle).__name__}")
-    if not isinstance(road, _Road):
-        raise TypeError(
-            f"road must be a road model (FirstOrderRoad, BandLimitedRoad, paper_road()), got {type(road).__name__}"
-        )
-
-
 def _check_order(order):
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
         raise ValueError(f"pade_order must be a whole number >= 1 (states per delay), got {order!r}")
     return int(order)
-
-
-def check_stable(Av, vehicle_name="design", design_name=None):
-    """Raise :class:`UnstableDesignError` unless every vehicle mode is damped.
-
-    Parameters
-    ----------
-    Av : ndarray, (..., nx, nx)
-        Vehicle state matrices.
-    vehicle_name : str
-        Used in the message.
-    design_name : callable, optional
-        ``batch index tuple -> str`` naming the design of a batch in the
-        message (default: the index).
-    """
-    eigenvalues, vectors = np.linalg.eig(Av)
-    size = np.max(np.abs(eigenvalues), axis=-1, keepdims=True)
-    margin = eigenvalues.real + 1e-9 * size
-    if np.all(margin < 0.0):
-        return eigenvalues, vectors
-    index = np.unravel_index(np.argmax(margin), margin.shape)
-    lam = eigenvalues[index]
-    zeta = -lam.real / abs(lam) if abs(lam) > 0 else 0.0
-    if margin.ndim == 1:
-        what = vehicle_name
-    else:
-        what = design_name(index[:-1]) if design_name is not None else f"{vehicle_name} {index[:-1]}"
-    raise UnstableDesignError(
-        f"{what} is not asymptotically stable: the mode at {abs(lam) / (2 * np.pi):.4g} Hz "
-        f"has real part {lam.real:.3g} 1/s (damping ratio {zeta:.3g}); an undamped or unstable design has "
-        "no stationary random response (its variance would be infinite): add suspension or tyre damping"
-    )
 
 
 @functools.lru_cache(maxsize=256)
@@ -276,36 +226,6 @@ def _system(vehicle, road, speed, ride_weighting=False):
     aug = _augmented.augment(vm, road_filter, np.asarray(vehicle.axle_positions) / speed)
     aug, names = _augmented.with_tyre_force_rates(aug, vm.output_names, vehicle.n_axles)
     return aug, names, vm, road_filter
-
-
-def _causes(names, infinite, D_u, D_du, d_u, d_du):
-    """Explain each infinite-variance output.
-
-    ``D_u``, ``D_du`` are the vehicle's feedthroughs (outputs x axles; for a
-    batch, any nonzero entry counts) and ``d_u``, ``d_du`` the road filter's
-    white-noise feedthroughs; rows past ``D_u`` are tyre force rates.
-    """
-    causes = {}
-    for i in np.flatnonzero(infinite):
-        name = names[i]
-        if i < D_u.shape[0]:
-            inputs = [f"du{j + 1}" for j in range(D_u.shape[1]) if D_du[i, j] != 0.0 and d_du != 0.0]
-            inputs += [f"u{j + 1}" for j in range(D_u.shape[1]) if D_u[i, j] != 0.0 and d_u != 0.0]
-            causes[name] = (
-                f"{name} has infinite variance: it depends directly on the road input "
-                f"{', '.join(inputs)}, which contains white noise on this road (the road filter's "
-                "rate has a direct white-noise term, as for FirstOrderRoad); use a road that rolls off "
-                "(BandLimitedRoad) or an output without tyre damping"
-            )
-        else:
-            base = name.replace("_rate_", "_")
-            causes[name] = (
-                f"{name} (d/dt of {base}) has infinite variance: the road acceleration enters dF/dt "
-                "through the tyre damping (the road rate does, without tyre damping) and has a white-noise "
-                "term unless the road filter's relative degree is at least 3; the lift-off rate and "
-                "duration are therefore not finite for this road"
-            )
-    return causes
 
 
 def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PADE_ORDER, ride_weighting=False):
@@ -350,7 +270,7 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     >>> r.dlc.round(3)
     array([0.098, 0.365, 0.381])
     """
-    _check_vehicle_road(vehicle, road)
+    check_vehicle_and_road(vehicle, road)
     speed = check.speed(speed)
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -373,7 +293,7 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
     variances[finite_rows] = np.maximum(np.diag(cov), 0.0)
     rms_values = np.sqrt(variances)
     rms = dict(zip(names, rms_values.tolist()))
-    causes = _causes(names, infinite, vm.D_u, vm.D_du, road_filter.d_u, road_filter.d_du)
+    causes = infinite_variance_causes(names, infinite, vm.D_u, vm.D_du, road_filter.d_u, road_filter.d_du)
     # The tyre force rates only feed the lift-off rate, which says "inf"
     # itself; a warning is kept for the outputs a user asks for by name.
     primary = [name for name in causes if not name.startswith("tyre_force_rate_")]
@@ -434,7 +354,7 @@ def psd(vehicle, road, speed, outputs=None, f=None):
         (e.g. N^2/Hz for ``tyre_force_j``), so that its integral over
         ``f >= 0`` is the variance.
     """
-    _check_vehicle_road(vehicle, road)
+    check_vehicle_and_road(vehicle, road)
     speed = check.speed(speed)
     if f is None:
         raise ValueError("f (frequencies in Hz) is required")

@@ -16,7 +16,7 @@ import numpy as np
 from . import _validation as check
 from .modal import modes
 from .statespace import vehicle_matrices
-from .vehicle import Vehicle
+from ._arguments import check_vehicle_and_road
 
 __all__ = ["FrequencyResponse", "frequency_response"]
 
@@ -79,8 +79,7 @@ def frequency_response(vehicle, f, speed, outputs=None, label=None):
     -------
     FrequencyResponse
     """
-    if not isinstance(vehicle, Vehicle):
-        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
+    check_vehicle_and_road(vehicle)
     f = check.frequencies("f", f)
     speed = check.speed(speed)
     vm = vehicle_matrices(vehicle)

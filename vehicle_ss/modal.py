@@ -8,7 +8,7 @@ import numpy as np
 import scipy.linalg
 
 from .statespace import vehicle_matrices
-from .vehicle import Vehicle
+from ._arguments import check_vehicle_and_road
 
 __all__ = ["Modes", "modes", "coordinate_label"]
 
@@ -88,8 +88,7 @@ def modes(vehicle):
     >>> m.names[0], round(float(m.natural_frequency[0]), 2)
     ('tractor bounce', 1.15)
     """
-    if not isinstance(vehicle, Vehicle):
-        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
+    check_vehicle_and_road(vehicle)
     nq = vehicle.n_coordinates
     A = vehicle_matrices(vehicle).A
     eigenvalues, vectors = np.linalg.eig(A)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validation as check
+from ._lti import cascade
 
 __all__ = [
     "N0",
@@ -388,8 +389,6 @@ class RationalRoad(_Road):
         return value
 
     def _filter(self, v):
-        from ._augmented import cascade
-
         sections = []
         zeros = list(self.zeros)
         for p in self.poles:

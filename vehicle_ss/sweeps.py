@@ -21,11 +21,11 @@ import numpy as np
 from . import _augmented
 from . import _validation as check
 from . import metrics
-from .covariance import UnstableDesignError, _causes, check_stable
-from .road import _Road
-from .comfort import with_ride_weighting
+from .stability import UnstableDesignError, check_stable, infinite_variance_causes
+from ._arguments import check_vehicle_and_road
+from ._lti import with_ride_weighting
 from .statespace import state_space_arrays
-from .vehicle import RAW_PARTS, Vehicle, mechanics, static_tyre_loads
+from .vehicle import RAW_PARTS, mechanics, static_tyre_loads
 
 __all__ = ["SweepResult", "sweep", "evaluate_designs"]
 
@@ -265,10 +265,7 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
     >>> s.shape, s.rms["tyre_force_2"].round(-2)
     ((3,), array([42000., 34900., 34800.]))
     """
-    if not isinstance(vehicle, Vehicle):
-        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
-    if not isinstance(road, _Road):
-        raise TypeError(f"road must be a road model, got {type(road).__name__}")
+    check_vehicle_and_road(vehicle, road)
     speeds = _grid_axis("speed", speed)
     for v in speeds:
         check.speed(v)
@@ -299,7 +296,7 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
     static = grid(np.broadcast_to(loads[:, None, :], variance.shape[:2] + (n,)))
     dlc = metrics.dynamic_load_coefficient(force, static)
     any_infinite = np.any(result["infinite"], axis=(0, 1))
-    causes = _causes(names, any_infinite, *result["feedthrough"])
+    causes = infinite_variance_causes(names, any_infinite, *result["feedthrough"])
     for array in rms.values():
         array.setflags(write=False)
     return SweepResult(

@@ -22,9 +22,8 @@ import scipy.linalg
 import scipy.signal
 
 from . import _validation as check
-from .road import _Road
+from ._arguments import check_vehicle_and_road
 from .statespace import kinematic_rows, vehicle_matrices
-from .vehicle import Vehicle
 
 __all__ = ["RoadProfile", "road_profile", "SimulationResult", "simulate"]
 
@@ -78,8 +77,7 @@ def road_profile(road, length, spacing=0.01, seed=None):
     -------
     RoadProfile
     """
-    if not isinstance(road, _Road):
-        raise TypeError(f"road must be a road model, got {type(road).__name__}")
+    check_vehicle_and_road(road=road)
     length = check.positive("length", length, "m")
     spacing = check.positive("spacing", spacing, "m")
     count = int(np.floor(length / spacing)) + 1
@@ -187,8 +185,7 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
     -------
     SimulationResult
     """
-    if not isinstance(vehicle, Vehicle):
-        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
+    check_vehicle_and_road(vehicle)
     if not isinstance(profile, RoadProfile):
         raise TypeError(f"profile must be a RoadProfile (see road_profile), got {type(profile).__name__}")
     speed = check.speed(speed)

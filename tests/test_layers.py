@@ -1,0 +1,82 @@
+"""The package's modules import one way: no cycle, counting imports inside functions."""
+
+import ast
+import pathlib
+
+import vehicle_ss as vs
+
+PACKAGE = pathlib.Path(vs.__file__).resolve().parent
+
+
+def _imports(path):
+    """Package modules that ``path`` imports anywhere in its body."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            if node.module:
+                found.add(node.module.split(".")[0])
+            else:
+                found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.Import):
+            found.update(a.name.split(".")[1] for a in node.names if a.name.startswith("vehicle_ss."))
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and (node.module or "").startswith("vehicle_ss."):
+            found.add(node.module.split(".")[1])
+    return found
+
+
+def _graph():
+    modules = {p.stem: p for p in PACKAGE.glob("*.py") if p.stem not in ("__init__", "__main__")}
+    return {name: _imports(path) & set(modules) - {name} for name, path in modules.items()}
+
+
+def _find_cycle(graph):
+    """One import cycle of ``graph`` (module -> imported modules) as a list, or None."""
+    state = {}
+
+    def visit(name, path):
+        state[name] = "open"
+        for target in sorted(graph[name]):
+            if state.get(target) == "open":
+                return path + [name, target]
+            if target not in state:
+                cycle = visit(target, path + [name])
+                if cycle:
+                    return cycle
+        state[name] = "done"
+        return None
+
+    for name in sorted(graph):
+        if name not in state:
+            cycle = visit(name, [])
+            if cycle:
+                return cycle
+    return None
+
+
+def test_there_is_no_import_cycle():
+    cycle = _find_cycle(_graph())
+    assert cycle is None, "import cycle: " + " -> ".join(cycle)
+
+
+def test_the_cycle_finder_sees_imports_inside_functions(tmp_path):
+    (tmp_path / "a.py").write_text("from . import c\n\ndef f():\n    from .b import g\n")
+    (tmp_path / "b.py").write_text("import vehicle_ss.a\n")
+    graph = {"a": _imports(tmp_path / "a.py"), "b": _imports(tmp_path / "b.py"), "c": set()}
+    assert graph["a"] == {"b", "c"}
+    assert _find_cycle(graph) == ["a", "b", "a"]
+    assert _find_cycle({"a": {"b"}, "b": set()}) is None
+
+
+def test_low_level_modules_import_nothing_above_them():
+    graph = _graph()
+    assert graph["_lti"] == set()
+    assert graph["_validation"] == set()
+    assert graph["vehicle"] <= {"_validation"}
+    assert graph["road"] <= {"_validation", "_lti"}
+
+
+def test_numerical_modules_never_import_matplotlib():
+    for path in PACKAGE.glob("*.py"):
+        if path.stem == "plotting":
+            continue
+        assert "matplotlib" not in path.read_text(), path.name

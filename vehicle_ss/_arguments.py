@@ -1,0 +1,32 @@
+"""The one check of the vehicle and road arguments of every public analysis."""
+
+from __future__ import annotations
+
+from .road import _Road
+from .vehicle import Vehicle
+
+__all__ = []  # private
+
+_NOT_GIVEN = object()
+
+
+def check_vehicle_and_road(vehicle=_NOT_GIVEN, road=_NOT_GIVEN):
+    """Raise ``TypeError`` naming the argument unless it is a vehicle or a road model.
+
+    Parameters
+    ----------
+    vehicle : object, optional
+        When given, must be a :class:`~vehicle_ss.Vehicle`.
+    road : object, optional
+        When given, must be a road model.
+    """
+    if vehicle is not _NOT_GIVEN and not isinstance(vehicle, Vehicle):
+        raise TypeError(
+            "vehicle must be a vehicle_ss.Vehicle (from a preset or build_vehicle), "
+            f"got {type(vehicle).__name__}"
+        )
+    if road is not _NOT_GIVEN and not isinstance(road, _Road):
+        raise TypeError(
+            "road must be a road model (BandLimitedRoad, FirstOrderRoad, RationalRoad, paper_road()), "
+            f"got {type(road).__name__}"
+        )

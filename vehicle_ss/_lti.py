@@ -1,0 +1,176 @@
+"""Low-level linear-system building blocks: cascades, Pade delays, ISO 2631 weightings.
+
+Plain numpy arrays in, plain arrays out; every other module that needs a
+series connection of sections, a delay approximation or a whole-body
+vibration weighting takes it from here, so the layers above import one way.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+__all__ = []  # private building blocks, used by road, comfort, covariance
+
+
+def cascade(sections):
+    """Series connection of single-input, single-output sections.
+
+    Parameters
+    ----------
+    sections : sequence of (A, b, c, d)
+        Each section's arrays, input first.
+
+    Returns
+    -------
+    (A, b, c, d)
+        The cascade, block lower-triangular ``A``.
+    """
+    order = sum(section[0].shape[0] for section in sections)
+    A = np.zeros((order, order))
+    b = np.zeros(order)
+    # Running output of the cascade so far, as (c, d) over the states filled.
+    out_c = np.zeros(order)
+    out_d = 1.0
+    start = 0
+    for As, bs, cs, ds in sections:
+        block = slice(start, start + As.shape[0])
+        A[block, block] = As
+        # Section input is the cascade output so far: out_c x + out_d w.
+        A[block, :] += np.outer(bs, out_c)
+        b[block] = bs * out_d
+        out_c = ds * out_c
+        out_c[block] += cs
+        out_d = ds * out_d
+        start = block.stop
+    return A, b, out_c, out_d
+
+
+def pade_section(delay, order):
+    """State-space arrays ``(A, b, c, d)`` of a (1,1) or (2,2) Pade delay.
+
+    Realised in a scaled form whose entries are all of size ``1/delay``, so
+    that long cascades of short sections stay well conditioned.
+    """
+    if order == 1:
+        # (1 - sT/2) / (1 + sT/2) = -1 + (4/T) / (s + 2/T)
+        gain = np.sqrt(4.0 / delay)
+        return np.array([[-2.0 / delay]]), np.array([gain]), np.array([gain]), -1.0
+    # (1 - sT/2 + (sT)^2/12) / (1 + sT/2 + (sT)^2/12) = 1 - (12/T) s / (s^2 + 6 s/T + 12/T^2)
+    omega = np.sqrt(12.0) / delay
+    gain = np.sqrt(12.0 / delay)
+    A = np.array([[0.0, omega], [-omega, -6.0 / delay]])
+    return A, np.array([0.0, gain]), np.array([0.0, -gain]), 1.0
+
+
+def pade_cascade(delay, order):
+    """Arrays ``(A, b, c, d)`` approximating ``exp(-s delay)`` with ``order`` states.
+
+    ``order // 2`` second-order (2,2) Pade sections and, for an odd order,
+    one first-order (1,1) section, each covering a share of the delay
+    proportional to its order.
+    """
+    orders = [2] * (order // 2) + [1] * (order % 2)
+    return cascade([pade_section(delay * k / order, k) for k in orders])
+
+
+# ------------------------------------------------------ ISO 2631-1 weightings
+
+WK_PARAMETERS = dict(f1=0.4, f2=100.0, f3=12.5, f4=12.5, Q4=0.63, f5=2.37, Q5=0.91, f6=3.35, Q6=0.91)
+"""ISO 2631-1 Wk (vertical, seated): frequencies in Hz."""
+
+WD_PARAMETERS = dict(f1=0.4, f2=100.0, f3=2.0, f4=2.0, Q4=0.63)
+"""ISO 2631-1 Wd (horizontal, seated): frequencies in Hz."""
+
+
+def weighting_sections(f1, f2, f3, f4, Q4, f5=None, Q5=None, f6=None, Q6=None):
+    """(numerator, denominator) polynomials in s, highest power first, per section."""
+    w1, w2, w3, w4 = (2 * math.pi * f for f in (f1, f2, f3, f4))
+    sections = [
+        ([1.0, 0.0, 0.0], [1.0, math.sqrt(2) * w1, w1**2]),  # high pass
+        ([w2**2], [1.0, math.sqrt(2) * w2, w2**2]),  # low pass
+        ([w4**2 / w3, w4**2], [1.0, w4 / Q4, w4**2]),  # a-v transition
+    ]
+    if f5 is not None:
+        w5, w6 = 2 * math.pi * f5, 2 * math.pi * f6
+        # (s^2 + w5 s/Q5 + w5^2) / (s^2 + w6 s/Q6 + w6^2) times (w6/w5)^2 (w5/w6)^2 = 1
+        sections.append(([1.0, w5 / Q5, w5**2], [1.0, w6 / Q6, w6**2]))
+    return sections
+
+
+def _section_arrays(numerator, denominator):
+    """Observable-canonical arrays of a proper second-order section, scaled.
+
+    The states are scaled by the section's natural frequency so that every
+    entry of ``A`` is of that size (the cascade spans 0.4 Hz to 100 Hz).
+    """
+    a1, a0 = denominator[1], denominator[2]
+    num = np.zeros(3)
+    num[3 - len(numerator):] = numerator
+    d = num[0]
+    b1, b0 = num[1] - d * a1, num[2] - d * a0  # strictly proper remainder
+    w = math.sqrt(a0)
+    A = np.array([[0.0, w], [-a0 / w, -a1]])
+    # Realise (b1 s + b0)/(s^2 + a1 s + a0) with x1' = w x2, x2' = -(a0/w) x1 - a1 x2 + u.
+    B = np.array([0.0, 1.0])
+    C = np.array([b0 / w, b1])
+    return A, B, C, d
+
+
+def weighting_arrays(parameters):
+    """State-space arrays ``(A, B, C, D)`` of a weighting (cascade of sections)."""
+    return cascade([_section_arrays(n, d) for n, d in weighting_sections(**parameters)])
+
+
+def append_weighting(vm, output, weighting, name):
+    """Add the output ``name``: output ``output`` passed through ``weighting``.
+
+    Parameters
+    ----------
+    vm : VehicleMatrices
+        Batched or not (any frozen dataclass with its fields).
+    output : str
+        Existing output to weight.
+    weighting : (A, B, C, D)
+        Arrays from :func:`weighting_arrays` (single-input, single-output).
+    name : str
+
+    Returns
+    -------
+    VehicleMatrices
+        With the weighting's states appended to the vehicle's.
+    """
+    Aw, Bw, Cw, Dw = weighting
+    i = vm.output_names.index(output)
+    batch = vm.A.shape[:-2]
+    nx, nw = vm.A.shape[-1], Aw.shape[0]
+    c, du, ddu = vm.C[..., i, :], vm.D_u[..., i, :], vm.D_du[..., i, :]
+    A = np.zeros(batch + (nx + nw, nx + nw))
+    A[..., :nx, :nx] = vm.A
+    A[..., nx:, :nx] = Bw[:, None] * c[..., None, :]
+    A[..., nx:, nx:] = Aw
+    B_u = np.concatenate([vm.B_u, Bw[:, None] * du[..., None, :]], axis=-2)
+    B_du = np.concatenate([vm.B_du, Bw[:, None] * ddu[..., None, :]], axis=-2)
+    C = np.concatenate([vm.C, np.zeros(batch + (vm.C.shape[-2], nw))], axis=-1)
+    new_row = np.concatenate([Dw * c, np.broadcast_to(Cw, batch + (nw,))], axis=-1)
+    return dataclasses.replace(
+        vm,
+        A=A,
+        B_u=B_u,
+        B_du=B_du,
+        C=np.concatenate([C, new_row[..., None, :]], axis=-2),
+        D_u=np.concatenate([vm.D_u, (Dw * du)[..., None, :]], axis=-2),
+        D_du=np.concatenate([vm.D_du, (Dw * ddu)[..., None, :]], axis=-2),
+        state_names=vm.state_names + tuple(f"{name}_filter_{k + 1}" for k in range(nw)),
+        output_names=vm.output_names + (name,),
+    )
+
+
+def with_ride_weighting(vm):
+    """``vm`` with ``driver_acc_wk`` (Wk on ``driver_acc``) and ``driver_fore_aft_acc_wd`` (Wd)."""
+    if "driver_acc" not in vm.output_names:
+        raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
+    vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
+    return append_weighting(vm, "driver_fore_aft_acc", weighting_arrays(WD_PARAMETERS), "driver_fore_aft_acc_wd")
