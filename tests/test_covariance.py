@@ -203,7 +203,7 @@ def test_kmh():
 
 def test_modal_and_direct_solvers_agree(loaded):
     """The shared-eigenbasis solver against the formula as written."""
-    aug, names, _, _ = vs.covariance._system(loaded, vs.paper_road(), 25.0)
+    aug, names, _ = vs.covariance._system(vs.vehicle_matrices(loaded), loaded, vs.paper_road(), 25.0)
     finite = aug.select(np.flatnonzero(~_augmented.infinite_rows(aug)))
     fast = _augmented.exact_covariance(finite)
     direct = _augmented.direct_covariance(finite)

@@ -29,6 +29,7 @@ from . import metrics
 from ._arguments import check_vehicle_and_road
 from ._lti import pade_cascade, with_ride_weighting
 from .stability import InfiniteVarianceWarning, check_stable, infinite_variance_causes
+from .friction import damped_arrays, linearise
 from .statespace import vehicle_matrices
 from .vehicle import Vehicle
 
@@ -117,6 +118,21 @@ class RandomResponse:
         including ``tyre_force_rate_j`` (N/s), the rate of the tyre force.
     infinite_variance : Mapping[str, str]
         Outputs whose variance is infinite on this road, with the cause.
+    suspension_friction : ndarray
+        Coulomb friction force of each suspension, N (0: none).
+    friction_velocity : float or None
+        ``eps`` of the smoothed friction law, m/s; None for ideal Coulomb.
+    equivalent_damping : ndarray
+        Total viscous damping of each suspension in the analysed linear
+        model, N s/m: the damper plus the friction's equivalent damping
+        (``inf`` where ``locked``).
+    friction_iterations : int
+        Covariance solves of the friction fixed point (0 without friction).
+    locked : ndarray of bool
+        Suspensions held rigid by their friction (no fixed point with motion:
+        ``sqrt(2/pi) F`` covers the RMS force the rigid suspension carries);
+        the response is the rigid limit, with ``lock_force_j`` (N) the force
+        the locked suspension carries.
     static_tyre_loads : ndarray
         N, index 0 is axle 1.
     dlc : ndarray
@@ -144,6 +160,11 @@ class RandomResponse:
     covariance: np.ndarray = field(repr=False)
     rms: Mapping[str, float] = field(repr=False)
     infinite_variance: Mapping[str, str]
+    suspension_friction: np.ndarray
+    friction_velocity: float | None
+    equivalent_damping: np.ndarray
+    friction_iterations: int
+    locked: np.ndarray
     static_tyre_loads: np.ndarray
     dlc: np.ndarray
     lift_off_probability: np.ndarray
@@ -219,16 +240,51 @@ def _weighted_vehicle_arrays(vehicle):
     return with_ride_weighting(_vehicle_arrays(vehicle))
 
 
-def _system(vehicle, road, speed, ride_weighting=False):
-    """Augmented system with all outputs plus the tyre force rates, and names."""
-    vm = _weighted_vehicle_arrays(vehicle) if ride_weighting else _vehicle_arrays(vehicle)
+def _system(vm, vehicle, road, speed):
+    """Augmented system of vehicle arrays ``vm`` with the tyre force rates, its names and the road filter."""
     road_filter, _ = _road_filter(road, speed)
     aug = _augmented.augment(vm, road_filter, np.asarray(vehicle.axle_positions) / speed)
     aug, names = _augmented.with_tyre_force_rates(aug, vm.output_names, vehicle.n_axles)
-    return aug, names, vm, road_filter
+    return aug, names, road_filter
 
 
-def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PADE_ORDER, ride_weighting=False):
+def _covariance(aug, method, pade_order, vehicle_eig, filter_eig, diagonal_only=False):
+    """Output covariance (or variances) of a finite-variance augmented system."""
+    if method == "exact":
+        return _augmented.exact_covariance(aug, diagonal_only=diagonal_only, vehicle_eig=vehicle_eig, filter_eig=filter_eig)
+    cov = _augmented.pade_covariance(aug, pade_order) if method == "pade" else _augmented.frequency_covariance(aug)
+    return np.diag(cov).copy() if diagonal_only else cov
+
+
+def _friction_argument(vehicle, suspension_friction, friction_velocity):
+    """Friction per axle (N) and the law's velocity (m/s or None), checked."""
+    n = vehicle.n_axles
+    if suspension_friction is None:
+        friction = np.array(vehicle.mechanics.suspension_friction, dtype=float)
+    else:
+        values = np.atleast_1d(np.asarray(suspension_friction, dtype=object))
+        if values.ndim != 1 or values.size not in (1, n):
+            raise ValueError(
+                f"suspension_friction must be one value or one per axle ({n}), got {suspension_friction!r}"
+            )
+        friction = np.array(
+            [check.non_negative(f"suspension_friction[{j}]", v, "N") for j, v in enumerate(np.broadcast_to(values, (n,)))]
+        )
+    if friction_velocity is not None:
+        friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
+    return friction, friction_velocity
+
+
+def random_response(
+    vehicle,
+    road,
+    speed,
+    method="exact",
+    pade_order=DEFAULT_PADE_ORDER,
+    ride_weighting=False,
+    suspension_friction=None,
+    friction_velocity=None,
+):
     """Stationary random response of a vehicle on a random road.
 
     Parameters
@@ -246,6 +302,15 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
         Add the ISO 2631-1 weighted driver accelerations ``driver_acc_wk``
         (Wk) and ``driver_fore_aft_acc_wd`` (Wd) to the outputs (14 more
         states; needs a driver seat).
+    suspension_friction : float or sequence of float, optional
+        Coulomb friction force of each suspension, N (one value for all, or
+        one per axle); default: the axles' ``suspension_friction``. Where any
+        is nonzero the friction is replaced by its Gaussian equivalent
+        viscous damping (see :mod:`vehicle_ss.friction`), iterated to the
+        fixed point with the covariance solve of ``method``.
+    friction_velocity : float, optional
+        ``eps`` of the smoothed law ``F tanh(v / eps)`` (m/s), the law
+        :func:`simulate` integrates; default ideal Coulomb ``F sign(v)``.
 
     Returns
     -------
@@ -276,23 +341,38 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if method == "pade":
         pade_order = _check_order(pade_order)
+    friction, friction_velocity = _friction_argument(vehicle, suspension_friction, friction_velocity)
+    ride_weighting = bool(ride_weighting)
 
-    aug, names, vm, road_filter = _system(vehicle, road, speed, ride_weighting=bool(ride_weighting))
+    n = vehicle.n_axles
+    body_names = [body.name for body in vehicle.bodies]
+    locked = np.zeros(n, dtype=bool)
+    extra, iterations = np.zeros(n), 0
+    if np.any(friction > 0.0):
+        check_stable(_vehicle_arrays(vehicle).A, vehicle.name)  # the friction-free start
+        road_filter, filter_eig = _road_filter(road, speed)
+
+        def variances(aug, vehicle_eig):
+            return _covariance(aug, method, pade_order, vehicle_eig, filter_eig, diagonal_only=True)
+
+        extra, iterations, locked = linearise(
+            vehicle.mechanics, body_names, road_filter, np.asarray(vehicle.axle_positions) / speed,
+            friction, friction_velocity, variances, vehicle.name,
+        )
+        vm = damped_arrays(vehicle.mechanics, body_names, np.where(locked, 0.0, extra), np.flatnonzero(locked))
+        vm = with_ride_weighting(vm) if ride_weighting else vm
+    else:
+        vm = _weighted_vehicle_arrays(vehicle) if ride_weighting else _vehicle_arrays(vehicle)
+    equivalent_damping = np.where(locked, np.inf, np.asarray(vehicle.mechanics.suspension_damping) + extra)
+    aug, names, road_filter = _system(vm, vehicle, road, speed)
     vehicle_eig = check_stable(aug.Av, vehicle.name)
     infinite = _augmented.infinite_rows(aug)
     finite_rows = np.flatnonzero(~infinite)
-    finite = aug.select(finite_rows)
-    if method == "exact":
-        cov = _augmented.exact_covariance(finite, vehicle_eig=vehicle_eig, filter_eig=_road_filter(road, speed)[1])
-    elif method == "pade":
-        cov = _augmented.pade_covariance(finite, pade_order)
-    else:
-        cov = _augmented.frequency_covariance(finite)
+    cov = _covariance(aug.select(finite_rows), method, pade_order, vehicle_eig, _road_filter(road, speed)[1])
 
     variances = np.full(len(names), np.inf)
     variances[finite_rows] = np.maximum(np.diag(cov), 0.0)
-    rms_values = np.sqrt(variances)
-    rms = dict(zip(names, rms_values.tolist()))
+    rms = dict(zip(names, np.sqrt(variances).tolist()))
     causes = infinite_variance_causes(names, infinite, vm.D_u, vm.D_du, road_filter.d_u, road_filter.d_du)
     # The tyre force rates only feed the lift-off rate, which says "inf"
     # itself; a warning is kept for the outputs a user asks for by name.
@@ -304,32 +384,30 @@ def random_response(vehicle, road, speed, method="exact", pade_order=DEFAULT_PAD
             stacklevel=2,
         )
 
-    n = vehicle.n_axles
-    force = np.array([rms[f"tyre_force_{j + 1}"] for j in range(n)])
-    force_rate = np.array([rms[f"tyre_force_rate_{j + 1}"] for j in range(n)])
-    loads = np.asarray(vehicle.static_tyre_loads)
-    dlc = metrics.dynamic_load_coefficient(force, loads)
-    probability = metrics.lift_off_probability(dlc)
-    rate = metrics.lift_off_rate(force, force_rate, loads)
-
-    covariance = cov
-    covariance.setflags(write=False)
+    holding = metrics.road_holding(
+        np.array([rms[f"tyre_force_{j + 1}"] for j in range(n)]),
+        np.array([rms[f"tyre_force_rate_{j + 1}"] for j in range(n)]),
+        np.asarray(vehicle.static_tyre_loads),
+        speed,
+    )
+    cov.setflags(write=False)
+    for array in (friction, equivalent_damping, locked):
+        array.setflags(write=False)
     return RandomResponse(
         vehicle=vehicle,
         road=road,
         speed=speed,
         method=method,
         names=tuple(names[i] for i in finite_rows),
-        covariance=covariance,
+        covariance=cov,
         rms=MappingProxyType(rms),
         infinite_variance=MappingProxyType(causes),
-        static_tyre_loads=loads,
-        dlc=dlc,
-        lift_off_probability=probability,
-        log_lift_off_probability=metrics.log_lift_off_probability(dlc),
-        linear_model_valid=np.isfinite(dlc) & (dlc <= metrics.DLC_VALIDITY_LIMIT),
-        lift_off_rate_per_km=rate * 1000.0 / speed,
-        mean_lift_off_duration=metrics.mean_lift_off_duration(probability, rate),
+        suspension_friction=friction,
+        friction_velocity=friction_velocity,
+        equivalent_damping=equivalent_damping,
+        friction_iterations=int(iterations),
+        locked=locked,
+        **holding._asdict(),
     )
 
 
@@ -359,7 +437,7 @@ def psd(vehicle, road, speed, outputs=None, f=None):
     if f is None:
         raise ValueError("f (frequencies in Hz) is required")
     f = check.frequencies("f", f)
-    aug, names, _, _ = _system(vehicle, road, speed)
+    aug, names, _ = _system(_vehicle_arrays(vehicle), vehicle, road, speed)
     check_stable(aug.Av, vehicle.name)
     if outputs is None:
         outputs = names[: len(names) - vehicle.n_axles]

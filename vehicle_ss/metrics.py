@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from scipy import special
 
@@ -14,6 +16,8 @@ __all__ = [
     "mean_lift_off_duration",
     "travel_exceedance_probability",
     "road_damage_factor",
+    "RoadHolding",
+    "road_holding",
 ]
 
 DLC_VALIDITY_LIMIT = 0.3
@@ -140,3 +144,56 @@ def road_damage_factor(dlc):
     """
     dlc = np.asarray(dlc, dtype=float)
     return 1.0 + 6.0 * dlc**2 + 3.0 * dlc**4
+
+
+class RoadHolding(NamedTuple):
+    """Per-axle road-holding measures from Gaussian tyre-force statistics.
+
+    Arrays of shape ``(..., n_axles)``: ``static_tyre_loads`` (N), ``dlc``,
+    ``lift_off_probability``, ``log_lift_off_probability``,
+    ``linear_model_valid`` (DLC finite and at most
+    :data:`DLC_VALIDITY_LIMIT`), ``lift_off_rate_per_km`` (1/km) and
+    ``mean_lift_off_duration`` (s).
+    """
+
+    static_tyre_loads: np.ndarray
+    dlc: np.ndarray
+    lift_off_probability: np.ndarray
+    log_lift_off_probability: np.ndarray
+    linear_model_valid: np.ndarray
+    lift_off_rate_per_km: np.ndarray
+    mean_lift_off_duration: np.ndarray
+
+
+def road_holding(rms_tyre_force, rms_tyre_force_rate, static_tyre_load, speed):
+    """All per-axle road-holding measures at once.
+
+    Parameters
+    ----------
+    rms_tyre_force : array_like
+        RMS dynamic tyre force per axle, N.
+    rms_tyre_force_rate : array_like
+        RMS of its rate, N/s (``inf`` where not finite on the road).
+    static_tyre_load : array_like
+        N, broadcasting against the forces.
+    speed : float or array_like
+        m/s, broadcasting against the forces without their axle axis.
+
+    Returns
+    -------
+    RoadHolding
+    """
+    force = np.asarray(rms_tyre_force, dtype=float)
+    loads = np.broadcast_to(np.asarray(static_tyre_load, dtype=float), force.shape)
+    dlc = dynamic_load_coefficient(force, loads)
+    probability = lift_off_probability(dlc)
+    rate = lift_off_rate(force, rms_tyre_force_rate, loads)
+    return RoadHolding(
+        static_tyre_loads=loads,
+        dlc=dlc,
+        lift_off_probability=probability,
+        log_lift_off_probability=log_lift_off_probability(dlc),
+        linear_model_valid=np.isfinite(dlc) & (dlc <= DLC_VALIDITY_LIMIT),
+        lift_off_rate_per_km=rate * 1000.0 / np.asarray(speed, dtype=float)[..., None],
+        mean_lift_off_duration=mean_lift_off_duration(probability, rate),
+    )

@@ -28,11 +28,13 @@ LOAD_CASES = ("loaded", "unloaded")
 # negative in Table 1), the rest must be positive, damping may be zero.
 _LENGTHS = ("b1", "b2", "b3", "b4", "b5", "a1", "a2", "bd", "ad")
 _DAMPINGS = ("c1", "c2", "c3", "ct1", "ct2", "ct3")
+_FRICTIONS = ("fs1", "fs2", "fs3")
 _UNITS = {
     "Mt": "kg", "Ms": "kg", "M1": "kg", "M2": "kg", "M3": "kg",
     "It": "kg m^2", "Is": "kg m^2",
     "k1": "N/m", "k2": "N/m", "k3": "N/m", "kt1": "N/m", "kt2": "N/m", "kt3": "N/m",
     "c1": "N s/m", "c2": "N s/m", "c3": "N s/m", "ct1": "N s/m", "ct2": "N s/m", "ct3": "N s/m",
+    "fs1": "N", "fs2": "N", "fs3": "N",
 }
 
 
@@ -41,11 +43,13 @@ class TractorSemitrailerParameters:
     """The paper's tractor-semitrailer (Table 1, MODEL.md section 2), SI units.
 
     Lengths in m, masses in kg, inertias in kg m^2, stiffnesses in N/m,
-    damping in N s/m. ``b1``: tractor CG to front axle (ahead); ``b2``: to
+    damping in N s/m, friction in N. ``b1``: tractor CG to front axle (ahead); ``b2``: to
     rear axle (behind); ``b5``: to fifth wheel (behind); ``b3``: trailer CG to
     kingpin (ahead); ``b4``: to trailer axle (behind); ``a1``: height of the
     tractor CG above the fifth wheel; ``a2``: height of the trailer CG above
-    the kingpin; ``bd``, ``ad``: driver seat ahead of / above the tractor CG.
+    the kingpin; ``bd``, ``ad``: driver seat ahead of / above the tractor CG;
+    ``fs1``, ``fs2``, ``fs3``: Coulomb friction force of suspensions 1-3
+    (not in Table 1; 0 by default).
     ``longitudinal_coupling`` adds the hitch longitudinal coupling of MODEL.md
     section 3 (off in the paper's model).
     """
@@ -78,6 +82,9 @@ class TractorSemitrailerParameters:
     ct1: float = 0.8e3
     ct2: float = 1.3e3
     ct3: float = 1.3e3
+    fs1: float = 0.0
+    fs2: float = 0.0
+    fs3: float = 0.0
     longitudinal_coupling: bool = False
 
     def __post_init__(self):
@@ -89,7 +96,7 @@ class TractorSemitrailerParameters:
             value = getattr(self, f.name)
             if f.name in _LENGTHS:
                 value = check.finite(f.name, value)
-            elif f.name in _DAMPINGS:
+            elif f.name in _DAMPINGS or f.name in _FRICTIONS:
                 value = check.non_negative(f.name, value, _UNITS[f.name])
             else:
                 value = check.positive(f.name, value, _UNITS[f.name])
@@ -121,9 +128,9 @@ class TractorSemitrailerParameters:
         return dict(
             bodies=(parts.Body("tractor", p.Mt, p.It), parts.Body("trailer", p.Ms, p.Is)),
             axles=(
-                parts.Axle("tractor", p.b1, p.M1, p.k1, p.c1, p.kt1, p.ct1),
-                parts.Axle("tractor", -p.b2, p.M2, p.k2, p.c2, p.kt2, p.ct2),
-                parts.Axle("trailer", -p.b4, p.M3, p.k3, p.c3, p.kt3, p.ct3),
+                parts.Axle("tractor", p.b1, p.M1, p.k1, p.c1, p.kt1, p.ct1, p.fs1),
+                parts.Axle("tractor", -p.b2, p.M2, p.k2, p.c2, p.kt2, p.ct2, p.fs2),
+                parts.Axle("trailer", -p.b4, p.M3, p.k3, p.c3, p.kt3, p.ct3, p.fs3),
             ),
             hitches=(parts.Hitch("pin", "tractor", "trailer", -p.b5, p.b3, -p.a1, -p.a2),),
             driver_seat=parts.DriverSeat("tractor", p.bd, p.ad),
@@ -135,7 +142,8 @@ class TractorSemitrailerParameters:
 class QuarterCarParameters:
     """A quarter car: sprung mass on a suspension on an unsprung mass on a tyre.
 
-    ``ms``, ``mu`` in kg; ``ks``, ``kt`` in N/m; ``cs``, ``ct`` in N s/m.
+    ``ms``, ``mu`` in kg; ``ks``, ``kt`` in N/m; ``cs``, ``ct`` in N s/m;
+    ``fs`` the suspension's Coulomb friction force, N.
     """
 
     ms: float
@@ -144,12 +152,14 @@ class QuarterCarParameters:
     cs: float
     kt: float
     ct: float = 0.0
+    fs: float = 0.0
 
     def __post_init__(self):
         for name, unit, rule in (
             ("ms", "kg", check.positive), ("mu", "kg", check.positive),
             ("ks", "N/m", check.positive), ("cs", "N s/m", check.non_negative),
             ("kt", "N/m", check.positive), ("ct", "N s/m", check.non_negative),
+            ("fs", "N", check.non_negative),
         ):
             object.__setattr__(self, name, rule(name, getattr(self, name), unit))
 
@@ -166,7 +176,7 @@ class QuarterCarParameters:
         """Body and axle of parameters ``p`` made with ``parts``."""
         return dict(
             bodies=(parts.Body("body", p.ms),),
-            axles=(parts.Axle("body", 0.0, p.mu, p.ks, p.cs, p.kt, p.ct),),
+            axles=(parts.Axle("body", 0.0, p.mu, p.ks, p.cs, p.kt, p.ct, p.fs),),
         )
 
 
@@ -178,7 +188,7 @@ class HalfCarParameters:
     ``a`` and ``b`` (m) the distances from the CG ahead to the front axle and
     behind to the rear axle. Per axle (``_f`` front, ``_r`` rear): unsprung
     mass ``mu`` (kg), suspension ``ks`` (N/m) and ``cs`` (N s/m), tyre ``kt``
-    (N/m) and ``ct`` (N s/m). ``seat_x``/``seat_height`` (m), if given, place
+    (N/m) and ``ct`` (N s/m), suspension friction ``fs`` (N). ``seat_x``/``seat_height`` (m), if given, place
     a driver seat and add the ``driver_acc`` output.
     """
 
@@ -198,6 +208,8 @@ class HalfCarParameters:
     ct_r: float = 0.0
     seat_x: float | None = None
     seat_height: float = 0.0
+    fs_f: float = 0.0
+    fs_r: float = 0.0
 
     def __post_init__(self):
         for name in ("ms", "iy", "a", "b", "mu_f", "mu_r", "ks_f", "ks_r", "kt_f", "kt_r"):
@@ -205,6 +217,8 @@ class HalfCarParameters:
             object.__setattr__(self, name, check.positive(name, getattr(self, name), unit))
         for name in ("cs_f", "cs_r", "ct_f", "ct_r"):
             object.__setattr__(self, name, check.non_negative(name, getattr(self, name), "N s/m"))
+        for name in ("fs_f", "fs_r"):
+            object.__setattr__(self, name, check.non_negative(name, getattr(self, name), "N"))
         if self.seat_x is not None:
             object.__setattr__(self, "seat_x", check.finite("seat_x", self.seat_x))
         object.__setattr__(self, "seat_height", check.finite("seat_height", self.seat_height))
@@ -223,8 +237,8 @@ class HalfCarParameters:
         return dict(
             bodies=(parts.Body("body", p.ms, p.iy),),
             axles=(
-                parts.Axle("body", p.a, p.mu_f, p.ks_f, p.cs_f, p.kt_f, p.ct_f),
-                parts.Axle("body", -p.b, p.mu_r, p.ks_r, p.cs_r, p.kt_r, p.ct_r),
+                parts.Axle("body", p.a, p.mu_f, p.ks_f, p.cs_f, p.kt_f, p.ct_f, p.fs_f),
+                parts.Axle("body", -p.b, p.mu_r, p.ks_r, p.cs_r, p.kt_r, p.ct_r, p.fs_r),
             ),
             driver_seat=None if p.seat_x is None else parts.DriverSeat("body", p.seat_x, p.seat_height),
         )
@@ -257,7 +271,7 @@ def tractor_semitrailer(load="loaded", **overrides):
     return TractorSemitrailerParameters.load_case(load).replace(**overrides).build()
 
 
-def quarter_car(ms, mu, ks, cs, kt, ct=0.0):
+def quarter_car(ms, mu, ks, cs, kt, ct=0.0, fs=0.0):
     """A quarter-car vehicle (body bounce and axle hop).
 
     Parameters
@@ -268,6 +282,8 @@ def quarter_car(ms, mu, ks, cs, kt, ct=0.0):
         Suspension and tyre stiffness, N/m.
     cs, ct : float
         Suspension and tyre damping, N s/m.
+    fs : float
+        Suspension Coulomb friction force, N.
 
     Returns
     -------
@@ -275,10 +291,10 @@ def quarter_car(ms, mu, ks, cs, kt, ct=0.0):
         Outputs include ``body_acc``, ``susp_defl_1``, ``tyre_defl_1`` and
         ``tyre_force_1``.
     """
-    return QuarterCarParameters(ms, mu, ks, cs, kt, ct).build()
+    return QuarterCarParameters(ms, mu, ks, cs, kt, ct, fs).build()
 
 
-def half_car(ms, iy, a, b, mu_f, mu_r, ks_f, ks_r, cs_f, cs_r, kt_f, kt_r, ct_f=0.0, ct_r=0.0, seat_x=None, seat_height=0.0):
+def half_car(ms, iy, a, b, mu_f, mu_r, ks_f, ks_r, cs_f, cs_r, kt_f, kt_r, ct_f=0.0, ct_r=0.0, seat_x=None, seat_height=0.0, fs_f=0.0, fs_r=0.0):
     """A half-car vehicle (body bounce and pitch on two axles).
 
     See :class:`HalfCarParameters` for the parameters and their units.
@@ -288,5 +304,5 @@ def half_car(ms, iy, a, b, mu_f, mu_r, ks_f, ks_r, cs_f, cs_r, kt_f, kt_r, ct_f=
     Vehicle
     """
     return HalfCarParameters(
-        ms, iy, a, b, mu_f, mu_r, ks_f, ks_r, cs_f, cs_r, kt_f, kt_r, ct_f, ct_r, seat_x, seat_height
+        ms, iy, a, b, mu_f, mu_r, ks_f, ks_r, cs_f, cs_r, kt_f, kt_r, ct_f, ct_r, seat_x, seat_height, fs_f, fs_r
     ).build()

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 __all__ = ["VehicleMatrices", "vehicle_matrices", "state_space_arrays", "vehicle_system", "output_names"]
 
@@ -63,13 +64,22 @@ def vehicle_matrices(vehicle):
     return state_space_arrays(vehicle.mechanics, [body.name for body in vehicle.bodies])
 
 
-def state_space_arrays(mech, body_names):
+def state_space_arrays(mech, body_names, locked=()):
     """State-space arrays from :class:`~vehicle_ss.vehicle.Mechanics`, batched like it.
 
     Parameters
     ----------
     mech : Mechanics
     body_names : sequence of str
+    locked : sequence of int, optional
+        Axle indices (0-based) whose suspensions are locked rigid (the limit
+        of an infinite damping, as dry friction that never slips). Their
+        deflection constraints ``d_j q = 0`` are eliminated: the state is
+        ``[p, p']`` with ``q = T p``, ``T`` an orthonormal basis of the
+        motions that keep every locked suspension rigid, and the outputs
+        ``lock_force_j`` (N) give the force each locked suspension carries
+        beyond its static load (the constraint force, extension positive).
+        One design only (no batch) when any is locked.
 
     Returns
     -------
@@ -80,23 +90,42 @@ def state_space_arrays(mech, body_names):
     n = mech.road_stiffness.shape[-1]
     M = mech.mass
     batch = M.shape[:-2]
-    # q'' = Minv (-K q - C q' + Kf u + Cf du), one factorisation for all.
-    acc = np.linalg.solve(M, np.concatenate([-mech.stiffness, -mech.damping, mech.road_stiffness, mech.road_damping], axis=-1))
-    acc_x, acc_u, acc_du = acc[..., : 2 * nq], acc[..., 2 * nq : 2 * nq + n], acc[..., 2 * nq + n :]
+    rows = mech.point_rows
+    locked = tuple(locked)
+    if locked:
+        constraints = np.stack([rows[f"susp_defl_{j + 1}"] for j in locked], axis=-1)  # (nq, L)
+        basis = scipy.linalg.null_space(constraints.T)  # (nq, nr)
+    else:
+        basis = None
+    nr = nq if basis is None else basis.shape[-1]
 
-    A = np.zeros(batch + (2 * nq, 2 * nq))
-    A[..., :nq, nq:] = np.eye(nq)
-    A[..., nq:, :] = acc_x
-    B_u = np.concatenate([np.zeros(batch + (nq, n)), acc_u], axis=-2)
-    B_du = np.concatenate([np.zeros(batch + (nq, n)), acc_du], axis=-2)
+    def reduce(row):
+        """A row over q as a row over the state's coordinates (batched)."""
+        return np.broadcast_to(row if basis is None else row @ basis, batch + (nr,))
+
+    if basis is None:
+        # q'' = Minv (-K q - C q' + Kf u + Cf du), one factorisation for all.
+        acc = np.linalg.solve(M, np.concatenate([-mech.stiffness, -mech.damping, mech.road_stiffness, mech.road_damping], axis=-1))
+    else:
+        # M T p'' + C T p' + K T p = Kf u + Cf du + D lambda, projected on T.
+        rhs = basis.T @ np.concatenate([-mech.stiffness @ basis, -mech.damping @ basis, mech.road_stiffness, mech.road_damping], axis=-1)
+        acc = basis @ np.linalg.solve(basis.T @ M @ basis, rhs)
+    # acc rows over q; columns over [state coordinates, their rates, u, du].
+    acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n :]
+
+    A = np.zeros(batch + (2 * nr, 2 * nr))
+    A[..., :nr, nr:] = np.eye(nr)
+    # p'' = T^T q'' (T orthonormal).
+    A[..., nr:, :] = acc_x if basis is None else basis.T @ acc_x
+    B_u = np.concatenate([np.zeros(batch + (nr, n)), acc_u if basis is None else basis.T @ acc_u], axis=-2)
+    B_du = np.concatenate([np.zeros(batch + (nr, n)), acc_du if basis is None else basis.T @ acc_du], axis=-2)
 
     names, C_rows, Du_rows, Ddu_rows = [], [], [], []
-    zero_x = np.zeros(batch + (2 * nq,))
     zero_n = np.zeros(batch + (n,))
 
     def add(name, c, du=zero_n, ddu=zero_n):
         names.append(name)
-        C_rows.append(np.broadcast_to(c, batch + (2 * nq,)))
+        C_rows.append(np.broadcast_to(c, batch + (2 * nr,)))
         Du_rows.append(np.broadcast_to(du, batch + (n,)))
         Ddu_rows.append(np.broadcast_to(ddu, batch + (n,)))
 
@@ -107,36 +136,50 @@ def state_space_arrays(mech, body_names):
             np.einsum("...q,...qj->...j", row, acc_du),
         )
 
+    def position(row):
+        return np.concatenate([reduce(row), np.zeros(batch + (nr,))], axis=-1)
+
+    def rate(row):
+        return np.concatenate([np.zeros(batch + (nr,)), reduce(row)], axis=-1)
+
     def add_kinematic(name, row, rate_name, acc_name):
-        zeros = np.zeros(batch + (nq,))
-        add(name, np.concatenate([row, zeros], axis=-1))
-        add(rate_name, np.concatenate([zeros, row], axis=-1))
+        add(name, position(row))
+        add(rate_name, rate(row))
         add(acc_name, *through_acceleration(row))
 
-    rows = mech.point_rows
     kt, ct = mech.tyre_stiffness, mech.tyre_damping
     for j, slot in enumerate(mech.axle_slots):
-        position = np.zeros(2 * nq)
-        position[slot] = 1.0
-        rate = np.zeros(2 * nq)
-        rate[nq + slot] = 1.0
+        axle = np.zeros(nq)
+        axle[slot] = 1.0
         unit_u = np.zeros(n)
         unit_u[j] = 1.0
         add(
             f"tyre_force_{j + 1}",
-            -kt[..., j, None] * position - ct[..., j, None] * rate,
+            -kt[..., j, None] * position(axle) - ct[..., j, None] * rate(axle),
             kt[..., j, None] * unit_u,
             ct[..., j, None] * unit_u,
         )
-        add(f"tyre_defl_{j + 1}", position, -unit_u)
-        add(f"susp_defl_{j + 1}", np.concatenate([rows[f"susp_defl_{j + 1}"], np.zeros(batch + (nq,))], axis=-1))
+        add(f"tyre_defl_{j + 1}", position(axle), -unit_u)
+        add(f"susp_defl_{j + 1}", position(rows[f"susp_defl_{j + 1}"]))
+        add(f"susp_defl_rate_{j + 1}", rate(rows[f"susp_defl_{j + 1}"]))
     for name, rate_name, acc_name, row in kinematic_rows(mech, body_names):
         if name is None:
             add(acc_name, *through_acceleration(row))
         else:
             add_kinematic(name, row, rate_name, acc_name)
+    if locked:
+        # The suspension forces f (extension positive) enter as -D f; what
+        # the locked links carry is what the free equations leave over:
+        # -D f = M q'' + C q' + K q - Kf u - Cf du.
+        residual_x = M @ acc_x + np.concatenate([mech.stiffness @ basis, mech.damping @ basis], axis=-1)
+        residual_u = M @ acc_u - mech.road_stiffness
+        residual_du = M @ acc_du - mech.road_damping
+        solve = -np.linalg.pinv(constraints)  # (L, nq)
+        for k, j in enumerate(locked):
+            add(f"lock_force_{j + 1}", solve[k] @ residual_x, solve[k] @ residual_u, solve[k] @ residual_du)
 
-    states = tuple(mech.coordinate_names) + tuple(f"{c}_rate" for c in mech.coordinate_names)
+    coordinates = tuple(mech.coordinate_names) if basis is None else tuple(f"rigid_coordinate_{k + 1}" for k in range(nr))
+    states = coordinates + tuple(f"{c}_rate" for c in coordinates)
     return VehicleMatrices(
         A=A,
         B_u=B_u,

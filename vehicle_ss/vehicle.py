@@ -98,6 +98,11 @@ class Axle:
     tyre_stiffness, tyre_damping : float
         Linear spring, N/m, and damper, N s/m, between the axle and the road
         (point contact).
+    suspension_friction : float
+        Coulomb (dry) friction force of the suspension, N (0: none). The
+        linear model has none; :func:`~vehicle_ss.random_response` replaces
+        it by an equivalent viscous damping, :func:`~vehicle_ss.simulate`
+        integrates it.
     """
 
     body: str
@@ -107,6 +112,7 @@ class Axle:
     suspension_damping: float
     tyre_stiffness: float
     tyre_damping: float = 0.0
+    suspension_friction: float = 0.0
 
     def __post_init__(self):
         what = f"axle on {self.body!r} at x={self.x!r}"
@@ -117,6 +123,7 @@ class Axle:
             ("suspension_damping", "N s/m", check.non_negative),
             ("tyre_stiffness", "N/m", check.positive),
             ("tyre_damping", "N s/m", check.non_negative),
+            ("suspension_friction", "N", check.non_negative),
         ):
             value = rule(f"{attribute} of {what}", getattr(self, attribute), unit)
             object.__setattr__(self, attribute, value)
@@ -301,6 +308,8 @@ class Mechanics(NamedTuple):
     axle_slots: tuple  # coordinate index of each axle
     tyre_stiffness: np.ndarray  # (..., n) N/m
     tyre_damping: np.ndarray  # (..., n) N s/m
+    suspension_damping: np.ndarray  # (..., n) N s/m
+    suspension_friction: np.ndarray  # (..., n) N
 
 
 def _fields(part):
@@ -446,6 +455,8 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         axle_slots=tuple(axle_slot),
         tyre_stiffness=per_axle("tyre_stiffness"),
         tyre_damping=per_axle("tyre_damping"),
+        suspension_damping=per_axle("suspension_damping"),
+        suspension_friction=per_axle("suspension_friction"),
     )
 
 
@@ -502,7 +513,7 @@ def build_vehicle(bodies, axles, hitches=(), driver_seat=None, longitudinal_coup
             )
     frozen = mech._replace(
         point_rows=MappingProxyType({key: _frozen(row) for key, row in mech.point_rows.items()}),
-        **{field: _frozen(getattr(mech, field)) for field in ("mass", "damping", "stiffness", "road_damping", "road_stiffness", "gravity_force", "axle_positions", "body_positions", "tyre_stiffness", "tyre_damping")},
+        **{field: _frozen(getattr(mech, field)) for field in ("mass", "damping", "stiffness", "road_damping", "road_stiffness", "gravity_force", "axle_positions", "body_positions", "tyre_stiffness", "tyre_damping", "suspension_damping", "suspension_friction")},
     )
     return Vehicle(
         name=name,
@@ -588,8 +599,8 @@ RAW_PARTS = SimpleNamespace(
     Body=namedtuple("BodyValues", "name mass pitch_inertia", defaults=(None,)),
     Axle=namedtuple(
         "AxleValues",
-        "body x unsprung_mass suspension_stiffness suspension_damping tyre_stiffness tyre_damping",
-        defaults=(0.0,),
+        "body x unsprung_mass suspension_stiffness suspension_damping tyre_stiffness tyre_damping suspension_friction",
+        defaults=(0.0, 0.0),
     ),
     Hitch=namedtuple("HitchValues", "kind front rear front_x rear_x front_height rear_height", defaults=(0.0, 0.0)),
     DriverSeat=namedtuple("DriverSeatValues", "body x height"),

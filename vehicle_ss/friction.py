@@ -1,0 +1,343 @@
+"""Dry friction in the spectral method: Gaussian equivalent linearisation.
+
+A suspension with a Coulomb friction force ``F`` carries, beside its spring
+and damper, the force ``F sign(v)`` (or the smoothed ``F tanh(v / eps)`` that
+:func:`~vehicle_ss.simulate` integrates), ``v`` its deflection rate. For a
+Gaussian ``v`` of RMS ``sigma`` the best viscous stand-in (least mean square
+error, the expected slope of the law) is the damping
+
+* ideal Coulomb: ``k = sqrt(2/pi) F / sigma``;
+* smoothed: ``k = (F / eps) E[sech^2(v / eps)]``, by quadrature.
+
+``sigma`` depends on the damping, so the equivalent damping is a fixed point
+``c_eq = c + k(sigma(c_eq))``. This module solves it for many designs at
+once; :func:`~vehicle_ss.random_response` and :func:`~vehicle_ss.sweep`
+supply ``sigma`` from their covariance solves.
+
+The iteration starts from the friction-free damping, below the fixed point.
+For one suspension, more damping lowers ``sigma`` and so raises ``k``: the
+map is increasing and its plain iterates rise monotonically to the fixed
+point (with several, the coupling between suspensions can push one of them
+past its fixed point, from where the plain iterates fall back to it). The
+plain iterates converge linearly, slowly near locking, so each step tries the
+secant root of ``G(c) - c`` per suspension (exact where
+``sigma = A / (c + b)``, as for large damping) and keeps it only where it
+lowers the largest relative residual; otherwise it takes the plain step, and
+tries shorter secant steps from then on. For ideal Coulomb friction the
+fixed point may not exist: when ``sqrt(2/pi) F`` exceeds the RMS force the
+suspension would carry if it were rigid, the friction holds it locked and
+the equivalent damping grows without bound. Such suspensions are
+reported as ``diverging`` for the caller to check against the rigid model.
+"""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+
+from . import _augmented
+from .stability import check_stable
+from .statespace import state_space_arrays
+
+__all__ = ["equivalent_friction_damping"]
+
+COULOMB_GAIN = math.sqrt(2.0 / math.pi)
+"""``E[|v|] / sigma^2 * sigma`` for a Gaussian ``v``: the Coulomb equivalent damping is ``COULOMB_GAIN F / sigma``."""
+
+# Composite Gauss-Legendre rule for E[sech^2]: 16 panels of 16 nodes on
+# [0, t_max]. Panels are at most 1.25 wide against sech^2's poles 1.57
+# from the real axis, so the rule converges to rounding (about 1e-15).
+_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(16)
+_PANELS = 16
+
+
+def _expected_sech_squared(ratio):
+    """``E[sech^2(z / ratio)]`` for a standard normal ``z``; ``ratio = sigma / eps``.
+
+    Written as ``2 r int_0^inf sech^2(t) phi(r t) dt`` with ``r = 1 / ratio``:
+    ``sech^2`` is negligible past ``t = 20`` (4e-18) and ``phi(r t)`` past
+    ``r t = 9`` (1e-18), so the integral stops at the nearer of the two.
+    """
+    r = 1.0 / np.asarray(ratio, dtype=float)
+    t_max = np.minimum(20.0, 9.0 / r)
+    edges = np.linspace(0.0, 1.0, _PANELS + 1)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    half = 0.5 * (edges[1:] - edges[:-1])
+    unit_nodes = (mid[:, None] + half[:, None] * _NODES[None, :]).ravel()
+    unit_weights = (half[:, None] * _WEIGHTS[None, :]).ravel()
+    t = t_max[..., None] * unit_nodes
+    phi = np.exp(-0.5 * (r[..., None] * t) ** 2) / math.sqrt(2.0 * math.pi)
+    sech2 = 1.0 / np.cosh(t) ** 2
+    return 2.0 * r * t_max * np.sum(unit_weights * sech2 * phi, axis=-1)
+
+
+def equivalent_friction_damping(friction, sigma, friction_velocity=None):
+    """Viscous damping equivalent to dry friction for a Gaussian velocity.
+
+    Parameters
+    ----------
+    friction : array_like
+        Friction force ``F``, N (>= 0).
+    sigma : array_like
+        RMS of the suspension deflection rate, m/s (> 0).
+    friction_velocity : float, optional
+        ``eps`` of the smoothed law ``F tanh(v / eps)``, m/s; ``None`` for
+        ideal Coulomb friction ``F sign(v)``.
+
+    Returns
+    -------
+    ndarray
+        Equivalent damping, N s/m (0 where ``F`` is 0).
+    """
+    friction = np.asarray(friction, dtype=float)
+    sigma = np.asarray(sigma, dtype=float)
+    with np.errstate(divide="ignore"):
+        if friction_velocity is None:
+            gain = COULOMB_GAIN * friction / sigma
+        else:
+            gain = friction / friction_velocity * _expected_sech_squared(sigma / friction_velocity)
+    return np.where(friction > 0.0, gain, 0.0)
+
+
+def _residual(mapped, point, has_friction):
+    """Largest relative residual ``|G(c) - c| / G(c)`` per design."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        relative = np.abs(mapped - point) / np.abs(mapped)
+    return np.max(np.where(has_friction, relative, 0.0), axis=-1)
+
+
+def solve_fixed_point(rate_rms, damping, friction, friction_velocity=None, may_lock=True, tolerance=1e-10, max_iterations=500):
+    """Equivalent friction damping of many designs: ``k = k_F(sigma(c + k))``.
+
+    Parameters
+    ----------
+    rate_rms : callable
+        ``k (..., n) -> sigma (..., n)``: RMS suspension deflection rates,
+        m/s, of the designs with damping ``c + k`` (batched like ``k``).
+    damping : ndarray, (..., n)
+        Viscous suspension damping ``c``, N s/m.
+    friction : ndarray, (..., n)
+        Friction force per suspension, N.
+    friction_velocity : float, optional
+        As in :func:`equivalent_friction_damping`.
+    may_lock : bool or ndarray of bool, (..., n)
+        Suspensions that may be reported as ``diverging`` (those already
+        checked against the rigid limit and found free are not).
+    tolerance : float
+        Relative change of the total damping at which to stop.
+    max_iterations : int
+
+    Returns
+    -------
+    extra : ndarray, (..., n)
+        Equivalent friction damping ``k``, N s/m.
+    iterations : ndarray of int, (...)
+        Covariance solves per design.
+    diverging : ndarray of bool, (..., n)
+        Suspensions whose equivalent damping grows without a root in sight
+        (Coulomb friction only): their iteration stopped; check them against
+        the rigid limit.
+
+    Raises
+    ------
+    RuntimeError
+        If some design has not converged after ``max_iterations`` solves.
+    """
+    damping = np.asarray(damping, dtype=float)
+    friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
+    batch = damping.shape[:-1]
+    has_friction = friction > 0.0
+    may_lock = np.broadcast_to(may_lock, damping.shape)
+
+    def total_map(extra):
+        sigma = rate_rms(extra)
+        return damping + equivalent_friction_damping(friction, sigma, friction_velocity)
+
+    # The first point: the friction-free damping (k = 0).
+    accepted = damping.copy()
+    mapped = total_map(np.zeros_like(damping))
+    first = mapped.copy()
+    previous = None  # (c, h) of the point kept before, for the secant
+    iterations = np.ones(batch, dtype=int)
+    active = np.ones(batch, dtype=bool)
+    diverging = np.zeros(damping.shape, dtype=bool)
+    picard_only = np.zeros(batch, dtype=bool)
+    reach = np.ones(batch)  # share of the secant step taken, per design
+    while True:
+        change = np.abs(mapped - accepted) <= tolerance * np.abs(mapped)
+        done = np.all(change | ~has_friction, axis=-1)
+        active &= ~done
+        if not np.any(active):
+            break
+        if np.any(iterations[active] >= max_iterations):
+            raise RuntimeError(
+                f"the friction linearisation did not converge in {max_iterations} covariance solves "
+                "(relative change of the equivalent damping still above "
+                f"{tolerance:g}); this should not happen: please report the design"
+            )
+        # Candidate: the plain step, or the secant root of h(c) = G(c) - c
+        # where that lies beyond it (a share ``reach`` of the way, which
+        # halves after each secant step that failed and grows back after
+        # each that worked).
+        candidate = mapped.copy()
+        h = mapped - accepted
+        if previous is not None:
+            c_prev, h_prev = previous
+            with np.errstate(divide="ignore", invalid="ignore"):
+                slope = (h - h_prev) / (accepted - c_prev)
+                root = accepted - h / slope
+            # h rising or flat: no root ahead, the damping heads for infinity.
+            heading_off = (slope >= 0.0) & has_friction & may_lock & (accepted > 100.0 * first)
+            if friction_velocity is None:
+                diverging |= heading_off & active[..., None]
+            rising = h > 0.0
+            step = np.where(slope < 0.0, mapped + reach[..., None] * (root - mapped), np.where(rising, 4.0 * mapped, mapped))
+            step = np.clip(step, 0.01 * mapped, 100.0 * mapped)
+            # Only a step beyond the plain one, in the direction it moves.
+            use = has_friction & np.isfinite(step) & ((step - mapped) * h > 0.0) & ~picard_only[..., None]
+            candidate = np.where(use, step, candidate)
+        stop = np.any(diverging, axis=-1)
+        active &= ~stop
+        if not np.any(active):
+            break
+        trial = np.where(active[..., None], candidate, accepted)
+        trial_mapped = total_map(trial - damping)
+        iterations += active
+        # A secant step is kept where it lowers the largest relative
+        # residual |G(c) - c| / G(c); a plain step is always kept.
+        plain = np.all(candidate == mapped, axis=-1)
+        kept = ((_residual(trial_mapped, trial, has_friction) < _residual(mapped, accepted, has_friction)) | plain) & active
+        rejected = active & ~kept
+        previous = (
+            np.where(kept[..., None], accepted, previous[0] if previous is not None else accepted),
+            np.where(kept[..., None], h, previous[1] if previous is not None else h),
+        )
+        accepted = np.where(kept[..., None], trial, accepted)
+        mapped = np.where(kept[..., None], trial_mapped, mapped)
+        # After a rejected secant step, one plain step, and shorter secant
+        # steps from then on.
+        picard_only = rejected
+        reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
+    return mapped - damping, iterations, diverging
+
+
+def damped_arrays(mech, body_names, extra, locked=()):
+    """State-space arrays with ``extra`` viscous damping (N s/m) in each suspension.
+
+    Parameters
+    ----------
+    mech : Mechanics
+        Batched like ``extra`` without its last axis, or one design.
+    body_names : sequence of str
+    extra : ndarray, (..., n)
+    locked : sequence of int
+        Suspensions held rigid (one design only).
+    """
+    n = extra.shape[-1]
+    rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)], axis=-2)  # (..., n, nq)
+    damping = mech.damping + np.einsum("...j,...jq,...jp->...qp", extra, rows, rows)
+    return state_space_arrays(mech._replace(damping=damping), body_names, tuple(sorted(locked)))
+
+
+def _rms(vm, names, road_filter, tau, variances, vehicle_name):
+    """RMS of the named outputs (``inf`` where a white-noise term makes it infinite)."""
+    rows = [vm.output_names.index(name) for name in names]
+    aug = _augmented.augment(vm, road_filter, tau).select(rows)
+    infinite = _augmented.infinite_rows(aug)
+    eig = check_stable(vm.A, vehicle_name)
+    return np.where(infinite, np.inf, np.sqrt(np.maximum(variances(aug, eig), 0.0)))
+
+
+def linearise(mech, body_names, road_filter, tau, friction, friction_velocity, variances, vehicle_name="vehicle"):
+    """Equivalent friction damping, solve count and locked suspensions of one or many designs.
+
+    Parameters
+    ----------
+    mech : Mechanics
+        One design, or designs along one leading batch axis.
+    body_names : sequence of str
+    road_filter : RoadFilter-like
+        One design's filter, or for many designs a namespace whose every
+        array leads with the design axis.
+    tau : ndarray, (..., n)
+        Axle delays, s (leading with the designs when batched).
+    friction : ndarray, (..., n)
+        Friction force per suspension, N.
+    friction_velocity : float or None
+        ``eps`` of the smoothed law, m/s; None for ideal Coulomb.
+    variances : callable
+        ``(augmented system, vehicle eigendecomposition) -> variances`` of
+        the chosen covariance method, batched.
+    vehicle_name : str
+        For error messages.
+
+    Returns
+    -------
+    extra : ndarray, (..., n)
+        The friction's equivalent damping, N s/m (that of the last solve
+        where ``locked``; it does not act there).
+    iterations : ndarray of int, (...)
+    locked : ndarray of bool, (..., n)
+    """
+    damping = np.asarray(mech.suspension_damping, dtype=float)
+    friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
+    n = damping.shape[-1]
+    rate_names = [f"susp_defl_rate_{j + 1}" for j in range(n)]
+
+    def rate_rms(extra):
+        vm = damped_arrays(mech, body_names, extra)
+        return _rms(vm, rate_names, road_filter, tau, variances, vehicle_name)
+
+    extra, iterations, diverging = solve_fixed_point(rate_rms, damping, friction, friction_velocity)
+    locked = np.zeros(damping.shape, dtype=bool)
+    if damping.ndim == 1:
+        if np.any(diverging):
+            extra, more, locked = _lock(mech, body_names, road_filter, tau, friction, variances, vehicle_name, extra, diverging)
+            iterations = iterations + more
+        return extra, iterations, locked
+    # Designs heading for a lock go one by one through the rigid check;
+    # batched, every array (the road filter's too) leads with the designs.
+    for d in np.flatnonzero(np.any(diverging, axis=-1)):
+        single = mech._replace(
+            **{k: v[d] for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
+            point_rows={k: v[d] for k, v in mech.point_rows.items()},
+        )
+        filter_d = SimpleNamespace(**{k: np.asarray(v)[d] for k, v in vars(road_filter).items()})
+        extra[d], more, locked[d] = _lock(
+            single, body_names, filter_d, tau[d], friction[d], variances, vehicle_name, extra[d], diverging[d]
+        )
+        iterations[d] += more
+    return extra, iterations, locked
+
+
+def _lock(mech, body_names, road_filter, tau, friction, variances, vehicle_name, extra, diverging):
+    """The rigid check and the fixed point of the rest, for one design.
+
+    A Coulomb friction holds a suspension locked when its equivalent force
+    ``sqrt(2/pi) F`` covers the RMS force the rigid suspension would carry
+    (``lock_force_j``): then no fixed point with motion exists.
+    """
+    n = friction.shape[-1]
+    damping = np.asarray(mech.suspension_damping, dtype=float)
+    locked, may_lock = set(), np.ones(n, dtype=bool)
+    iterations = 0
+    rate_names = [f"susp_defl_rate_{j + 1}" for j in range(n)]
+    while np.any(diverging):
+        for j in np.flatnonzero(diverging):
+            trial = locked | {int(j)}
+            vm = damped_arrays(mech, body_names, extra, trial)
+            force_rms = _rms(vm, [f"lock_force_{j + 1}"], road_filter, tau, variances, vehicle_name)[0]
+            if COULOMB_GAIN * friction[j] >= force_rms:
+                locked = trial
+            may_lock[j] = False
+        active = np.where(np.isin(np.arange(n), sorted(locked)), 0.0, friction)
+
+        def rate_rms(extra_):
+            vm_ = damped_arrays(mech, body_names, extra_, locked)
+            return _rms(vm_, rate_names, road_filter, tau, variances, vehicle_name)
+
+        extra, count, diverging = solve_fixed_point(rate_rms, damping, active, None, may_lock=may_lock)
+        iterations += int(count)
+    return extra, iterations, np.isin(np.arange(n), sorted(locked))
