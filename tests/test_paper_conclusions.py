@@ -62,3 +62,40 @@ def test_d_lift_off_probability_grows_with_speed(load):
     trailer = result.lift_off_probability[:, 2]
     assert np.all(np.diff(trailer) > 0), trailer
     assert np.all(np.diff(result.log_lift_off_probability[:, 0]) > 0)
+
+
+def friction_study(load, friction=np.arange(0.0, 8001.0, 500.0)):
+    """RMS tyre forces of axles 1, 2 (N) and Wk-weighted driver acceleration
+    (m/s^2) with ideal Coulomb friction F on both tractor suspensions."""
+    truck = vs.tractor_semitrailer(load)
+    rows = []
+    for F in friction:
+        r = vs.random_response(truck, ROAD, SPEED, suspension_friction=[F, F, 0.0], ride_weighting=True)
+        rows.append((r.rms["tyre_force_1"], r.rms["tyre_force_2"], r.rms["driver_acc_wk"]))
+    return friction, np.array(rows)
+
+
+@pytest.mark.parametrize("load", ["loaded", "unloaded"])
+def test_some_dry_friction_on_the_tractor_lowers_the_front_tyre_force(load):
+    """The paper: some friction in the tractor suspensions reduces the wheel
+    loads, and the optimum depends on the load. Measured (Coulomb, 0-8 kN in
+    steps of 0.5 kN): axle 1's RMS tyre force has an interior minimum at
+    2.5 kN in both load cases, 5 % (loaded) and 6 % (unloaded) below no
+    friction; axle 2's minimum is at 5.5 kN loaded (3.5 % below) but at zero
+    friction unloaded; the weighted driver acceleration rises with friction
+    (2.42 -> 3.45 m/s^2 loaded, 2.76 -> 3.96 unloaded)."""
+    friction, rms = friction_study(load)
+    axle_1, axle_2, ride = rms.T
+    best_1 = friction[np.argmin(axle_1)]
+    assert 1500.0 <= best_1 <= 3500.0
+    assert axle_1.min() < 0.97 * axle_1[0] and axle_1[-1] > axle_1[0]
+    if load == "loaded":
+        assert 4000.0 <= friction[np.argmin(axle_2)] <= 7000.0
+        assert axle_2.min() < 0.98 * axle_2[0]
+    else:
+        # Part of the claim that does not hold here (docs/model.md says so):
+        # unloaded, friction on the tractor's rear suspension only raises
+        # its tyre force.
+        assert np.argmin(axle_2) == 0 and np.all(np.diff(axle_2) > 0)
+    assert np.all(np.diff(ride) > 0)
+    assert ride[-1] > 1.3 * ride[0]

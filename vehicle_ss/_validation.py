@@ -39,6 +39,18 @@ def speed(value):
     return positive("speed", value, "m/s")
 
 
+def per_axle(name, values, n_axles, unit=""):
+    """One non-negative value for all axles or one per axle, as an array (n_axles,).
+
+    Raises naming ``name`` (and the index) for a wrong length, a negative,
+    NaN or infinite value, or something that is not a number.
+    """
+    array = np.atleast_1d(np.asarray(values, dtype=object))
+    if array.ndim != 1 or array.size not in (1, n_axles):
+        raise ValueError(f"{name} must be one value or one per axle ({n_axles}), got {values!r}")
+    return np.array([non_negative(f"{name}[{j}]", v, unit) for j, v in enumerate(np.broadcast_to(array, (n_axles,)))])
+
+
 def frequencies(name, values):
     """Return a 1-D float array of non-negative finite frequencies, or raise naming ``name``."""
     array = np.atleast_1d(np.asarray(values, dtype=float))

@@ -258,18 +258,10 @@ def _covariance(aug, method, pade_order, vehicle_eig, filter_eig, diagonal_only=
 
 def _friction_argument(vehicle, suspension_friction, friction_velocity):
     """Friction per axle (N) and the law's velocity (m/s or None), checked."""
-    n = vehicle.n_axles
     if suspension_friction is None:
         friction = np.array(vehicle.mechanics.suspension_friction, dtype=float)
     else:
-        values = np.atleast_1d(np.asarray(suspension_friction, dtype=object))
-        if values.ndim != 1 or values.size not in (1, n):
-            raise ValueError(
-                f"suspension_friction must be one value or one per axle ({n}), got {suspension_friction!r}"
-            )
-        friction = np.array(
-            [check.non_negative(f"suspension_friction[{j}]", v, "N") for j, v in enumerate(np.broadcast_to(values, (n,)))]
-        )
+        friction = check.per_axle("suspension_friction", suspension_friction, vehicle.n_axles, "N")
     if friction_velocity is not None:
         friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     return friction, friction_velocity

@@ -220,6 +220,7 @@ def solve_fixed_point(rate_rms, damping, friction, friction_velocity=None, may_l
         # steps from then on.
         picard_only = rejected
         reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
+    iterations = np.where(np.any(has_friction, axis=-1), iterations, 0)
     return mapped - damping, iterations, diverging
 
 

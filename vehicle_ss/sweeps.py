@@ -24,6 +24,7 @@ from . import metrics
 from .stability import UnstableDesignError, check_stable, infinite_variance_causes
 from ._arguments import check_vehicle_and_road
 from ._lti import with_ride_weighting
+from .friction import damped_arrays, linearise
 from .statespace import state_space_arrays
 from .vehicle import RAW_PARTS, mechanics, static_tyre_loads
 
@@ -56,6 +57,16 @@ class SweepResult:
         ``shape + (n_axles,)``.
     linear_model_valid : ndarray of bool
         ``shape + (n_axles,)``; False where DLC > 0.3 or infinite.
+    lift_off_rate_per_km, mean_lift_off_duration : ndarray
+        ``shape + (n_axles,)``: Rice lift-offs per km and their mean
+        duration, s (``inf`` where the tyre force rate is not finite).
+    equivalent_damping : ndarray
+        ``shape + (n_axles,)``, N s/m: each suspension's damper plus its
+        friction's equivalent damping (``inf`` where locked).
+    locked : ndarray of bool
+        ``shape + (n_axles,)``: suspensions held rigid by their friction.
+    friction_iterations : ndarray of int
+        ``shape``: covariance solves of each design's friction fixed point.
     infinite_variance : Mapping[str, str]
         Outputs infinite in at least one design, with the cause.
     """
@@ -68,6 +79,11 @@ class SweepResult:
     lift_off_probability: np.ndarray
     log_lift_off_probability: np.ndarray
     linear_model_valid: np.ndarray
+    lift_off_rate_per_km: np.ndarray
+    mean_lift_off_duration: np.ndarray
+    equivalent_damping: np.ndarray
+    locked: np.ndarray
+    friction_iterations: np.ndarray
     infinite_variance: Mapping[str, str]
 
     @property
@@ -210,7 +226,53 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         infinite[part] = _augmented.infinite_rows(aug)
         return np.abs(vm.D_u).max(axis=(0, 1)), np.abs(vm.D_du).max(axis=(0, 1))
 
+    friction = np.asarray(mech.suspension_friction)
+    with_friction = bool(np.any(friction > 0.0))
+    equivalent_damping = np.broadcast_to(np.asarray(mech.suspension_damping)[:, None, :], (n_designs, len(speeds), n_axles)).copy()
+    locked = np.zeros(equivalent_damping.shape, dtype=bool)
+    iterations = np.zeros((n_designs, len(speeds)), dtype=int)
+
+    def solve_with_friction(start):
+        """Designs x speeds as one batch, each with its own fixed point."""
+        part = np.arange(start, min(start + chunk, n_designs))
+        design = np.repeat(part, len(speeds))
+        speed_index = np.tile(np.arange(len(speeds)), part.size)
+        batch = _map_mechanics(mech, lambda v: v[design])
+        filters = SimpleNamespace(**{k: np.asarray(v)[speed_index] for k, v in vars(road_filter).items()})
+        tau = mech.axle_positions[design] / speeds[speed_index, None]
+        check_stable(state_space_arrays(batch, body_names).A, design_name=lambda index: design_name(design[index[0]]))
+
+        def variances(aug, eig):
+            return _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig)
+
+        extra, count, stuck = linearise(batch, body_names, filters, tau, batch.suspension_friction, None, variances)
+        free = ~np.any(stuck, axis=-1)
+        vm = damped_arrays(batch, body_names, np.where(stuck, 0.0, extra))
+        vm = with_ride_weighting(vm) if ride_weighting else vm
+        aug, _ = _augmented.with_tyre_force_rates(_augmented.augment(vm, filters, tau), vm.output_names, n_axles)
+        result = _augmented.exact_covariance(aug, diagonal_only=True)
+        rows_infinite = _augmented.infinite_rows(aug)
+        for k in np.flatnonzero(~free):
+            # A locked suspension changes the state: that design alone.
+            single = _map_mechanics(batch, lambda v: v[k])
+            vm_k = damped_arrays(single, body_names, extra[k], np.flatnonzero(stuck[k]))
+            vm_k = with_ride_weighting(vm_k) if ride_weighting else vm_k
+            filter_k = SimpleNamespace(**{key: np.asarray(v)[k] for key, v in vars(filters).items()})
+            aug_k, names_k = _augmented.with_tyre_force_rates(_augmented.augment(vm_k, filter_k, tau[k]), vm_k.output_names, n_axles)
+            rows = [names_k.index(name) for name in names]
+            aug_k = aug_k.select(rows)
+            result[k] = _augmented.exact_covariance(aug_k, diagonal_only=True)
+            rows_infinite[k] = _augmented.infinite_rows(aug_k)
+        shape = (part.size, len(speeds))
+        variance[part] = result.reshape(shape + result.shape[-1:])
+        infinite[part] = rows_infinite.reshape(shape + rows_infinite.shape[-1:])
+        equivalent_damping[part] = np.where(stuck, np.inf, batch.suspension_damping + extra).reshape(shape + (n_axles,))
+        locked[part] = stuck.reshape(shape + (n_axles,))
+        iterations[part] = count.reshape(shape)
+        return np.abs(vm.D_u).max(axis=0), np.abs(vm.D_du).max(axis=0)
+
     starts = range(0, n_designs, chunk)
+    solve = solve_with_friction if with_friction else solve
     if len(starts) > 1 and _WORKERS > 1:
         # numpy releases the GIL in its linear algebra: chunks run in parallel.
         with ThreadPoolExecutor(_WORKERS) as pool:
@@ -224,7 +286,10 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         float(np.abs(road_filter.d_u).max()),
         float(np.abs(road_filter.d_du).max()),
     )
-    return {"names": names, "variance": variance, "infinite": infinite, "static_tyre_loads": loads, "feedthrough": feedthrough}
+    return {
+        "names": names, "variance": variance, "infinite": infinite, "static_tyre_loads": loads, "feedthrough": feedthrough,
+        "equivalent_damping": equivalent_damping, "locked": locked, "friction_iterations": iterations,
+    }
 
 
 def sweep(vehicle, road, speed, ride_weighting=False, **grids):
@@ -242,7 +307,10 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
         Add ``driver_acc_wk`` and ``driver_fore_aft_acc_wd`` (ISO 2631-1).
     **grids : 1-D array_like
         Preset parameter name -> values (SI units), e.g. ``c2=np.linspace(10e3,
-        60e3, 26)``. Several form an outer product, axes in the order given.
+        60e3, 26)`` or suspension friction ``fs1=[0, 2e3, 4e3]`` (N). Several
+        form an outer product, axes in the order given. Where any design has
+        suspension friction, every design's ideal-Coulomb equivalent
+        linearisation is iterated together (a batched fixed point).
 
     Returns
     -------
@@ -292,9 +360,13 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
 
     rms = {name: grid(np.sqrt(variance[:, :, i])) for i, name in enumerate(names)}
     n = loads.shape[-1]
-    force = np.stack([rms[f"tyre_force_{j + 1}"] for j in range(n)], axis=-1)
-    static = grid(np.broadcast_to(loads[:, None, :], variance.shape[:2] + (n,)))
-    dlc = metrics.dynamic_load_coefficient(force, static)
+    speed_grid = grid(np.broadcast_to(speeds[None, :], variance.shape[:2]))
+    holding = metrics.road_holding(
+        np.stack([rms[f"tyre_force_{j + 1}"] for j in range(n)], axis=-1),
+        np.stack([rms[f"tyre_force_rate_{j + 1}"] for j in range(n)], axis=-1),
+        grid(np.broadcast_to(loads[:, None, :], variance.shape[:2] + (n,))),
+        speed_grid,
+    )
     any_infinite = np.any(result["infinite"], axis=(0, 1))
     causes = infinite_variance_causes(names, any_infinite, *result["feedthrough"])
     for array in rms.values():
@@ -303,10 +375,9 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
         axes=MappingProxyType(axes),
         shape=full_shape,
         rms=MappingProxyType(rms),
-        static_tyre_loads=static,
-        dlc=dlc,
-        lift_off_probability=metrics.lift_off_probability(dlc),
-        log_lift_off_probability=metrics.log_lift_off_probability(dlc),
-        linear_model_valid=np.isfinite(dlc) & (dlc <= metrics.DLC_VALIDITY_LIMIT),
+        equivalent_damping=grid(result["equivalent_damping"]),
+        locked=grid(result["locked"]),
+        friction_iterations=grid(result["friction_iterations"]),
+        **holding._asdict(),
         infinite_variance=MappingProxyType(causes),
     )

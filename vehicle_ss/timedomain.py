@@ -173,7 +173,8 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
     lift_off : bool
         Let wheels leave the road (tyres carry no tension).
     suspension_friction : float or sequence of float, optional
-        Coulomb friction force of each suspension, N (one value for all).
+        Coulomb friction force of each suspension, N (one value for all, or
+        one per axle); default: the axles' ``suspension_friction``.
     friction_velocity : float
         Suspension velocity (m/s) over which the friction force builds up
         (``tanh`` smoothing); smaller is closer to ideal dry friction and
@@ -190,9 +191,7 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
         raise TypeError(f"profile must be a RoadProfile (see road_profile), got {type(profile).__name__}")
     speed = check.speed(speed)
     n = vehicle.n_axles
-    friction = np.zeros(n) if suspension_friction is None else np.broadcast_to(np.asarray(suspension_friction, dtype=float), (n,))
-    for j, value in enumerate(friction):
-        check.non_negative(f"suspension_friction[{j}]", value, "N")
+    friction = np.array(vehicle.mechanics.suspension_friction) if suspension_friction is None else check.per_axle("suspension_friction", suspension_friction, n, "N")
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ValueError(f"substeps must be a whole number >= 1, got {substeps!r}")
