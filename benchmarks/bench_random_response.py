@@ -24,7 +24,7 @@ def main():
     truck = vs.tractor_semitrailer()
     road = vs.paper_road()
     speed = vs.kmh(90)
-    aug, _, _, _ = _system(truck, road, speed)
+    aug, _, _ = _system(vs.vehicle_matrices(truck), truck, road, speed)
     finite = aug.select(np.flatnonzero(~_augmented.infinite_rows(aug)))
 
     exact = _common.best_time(lambda: vs.random_response(truck, road, speed))

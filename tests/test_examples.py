@@ -26,3 +26,16 @@ def test_road_models_and_methods_runs():
     assert "exact vs frequency integration" in out and "Pade cascade" in out
     # The first-order road's tyre forces are reported infinite, not as numbers.
     assert "first order, nc=0.01        inf" in out
+
+
+def test_friction_study_runs(tmp_path):
+    import re
+
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "friction_study.py"), "--plots", str(tmp_path)],
+        capture_output=True, text=True, check=True, timeout=300,
+    ).stdout
+    # The front tyre force has its minimum at some friction between 1 and 4 kN in both load cases.
+    minima = [float(f) for f in re.findall(r"minimum of axle 1 tyre force: F = ([0-9.]+) kN", out)]
+    assert len(minima) == 2 and all(1.0 <= f <= 4.0 for f in minima), minima
+    assert (tmp_path / "friction_study.png").stat().st_size > 10_000

@@ -1,0 +1,49 @@
+"""Time the dry-friction equivalent linearisation on the tractor-semitrailer.
+
+Prints the time of one linearised ``random_response`` (ideal Coulomb
+friction on the tractor suspensions, 0.5 to 8 kN, and the smoothed law), its
+covariance solves, and the ratio to one friction-free call timed in the same
+run; then a friction sweep against a loop of ``random_response`` over the
+same designs.
+
+Run: python benchmarks/bench_friction.py
+"""
+
+import _common  # noqa: F401  (pins BLAS threads)
+
+import numpy as np
+
+import vehicle_ss as vs
+
+
+def main():
+    road, speed = vs.paper_road(), vs.kmh(90)
+    print("tractor-semitrailer, paper road, 90 km/h; friction F on suspensions 1 and 2")
+    for load in ("loaded", "unloaded"):
+        truck = vs.tractor_semitrailer(load)
+        linear = _common.best_time(lambda: vs.random_response(truck, road, speed))
+        print(f"{load}: friction-free random_response {linear * 1e3:.2f} ms")
+        for friction, eps in ((500.0, None), (2000.0, None), (8000.0, None), (2000.0, 0.01)):
+            def call():
+                return vs.random_response(truck, road, speed, suspension_friction=[friction, friction, 0.0], friction_velocity=eps)
+
+            seconds = _common.best_time(call, repeat=5)
+            law = "Coulomb" if eps is None else f"tanh eps={eps} m/s"
+            print(
+                f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:7.2f} ms  "
+                f"{call().friction_iterations:3d} solves  ratio to friction-free {seconds / linear:5.1f}x"
+            )
+
+    truck = vs.tractor_semitrailer()
+    grid = np.linspace(0.0, 8000.0, 9)
+    swept = _common.best_time(lambda: vs.sweep(truck, road, speed, fs1=grid, fs2=grid), repeat=3)
+    designs = [(a, b) for a in grid for b in grid]
+    looped = _common.best_time(
+        lambda: [vs.random_response(truck, road, speed, suspension_friction=[a, b, 0.0]) for a, b in designs], repeat=1, number=1
+    )
+    print(f"sweep over fs1 x fs2 (9 x 9 designs): {swept * 1e3:.0f} ms, {len(designs) / swept:.0f} designs/s; "
+          f"loop of random_response {looped * 1e3:.0f} ms; ratio {looped / swept:.1f}x")
+
+
+if __name__ == "__main__":
+    main()
