@@ -148,6 +148,10 @@ def test_sweep_over_friction_equals_a_loop(loaded):
                     assert s.rms[name][i, k, m] == pytest.approx(r.rms[name], rel=1e-9, abs=1e-15), name
     assert s.locked[3, :, :, 0].all() and not s.locked[:3].any()
     assert np.all(s.friction_iterations[0, 0] == 0) and np.all(s.friction_iterations[1:] > 0)
+    smooth = vs.sweep(loaded, ROAD, 25.0, friction_velocity=0.02, fs2=[1e3, 4e3])
+    for k, f2 in enumerate([1e3, 4e3]):
+        r = vs.random_response(loaded, ROAD, 25.0, suspension_friction=[0.0, f2, 0.0], friction_velocity=0.02)
+        assert smooth.rms["tyre_force_2"][k] == pytest.approx(r.rms["tyre_force_2"], rel=1e-9)
 
 
 def test_suspension_deflection_rates_are_outputs_everywhere(loaded):

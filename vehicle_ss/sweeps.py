@@ -149,7 +149,7 @@ def _road_filters(road, speeds):
     return stacked, np.linalg.eig(stacked.A)
 
 
-def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, design_name=None):
+def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, design_name=None, friction_velocity=None):
     """Exact RMS of every output for designs x speeds (the sweep's engine).
 
     Parameters
@@ -167,6 +167,8 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         Add the ISO 2631-1 weighted driver accelerations.
     design_name : callable, optional
         ``index -> str`` naming a design in error messages.
+    friction_velocity : float, optional
+        ``eps`` of the smoothed friction law (m/s); None for ideal Coulomb.
 
     Returns
     -------
@@ -245,7 +247,7 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         def variances(aug, eig):
             return _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig)
 
-        extra, count, stuck = linearise(batch, body_names, filters, tau, batch.suspension_friction, None, variances)
+        extra, count, stuck = linearise(batch, body_names, filters, tau, batch.suspension_friction, friction_velocity, variances)
         free = ~np.any(stuck, axis=-1)
         vm = damped_arrays(batch, body_names, np.where(stuck, 0.0, extra))
         vm = with_ride_weighting(vm) if ride_weighting else vm
@@ -292,7 +294,7 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
     }
 
 
-def sweep(vehicle, road, speed, ride_weighting=False, **grids):
+def sweep(vehicle, road, speed, ride_weighting=False, friction_velocity=None, **grids):
     """Exact random response over a grid of parameter values.
 
     Parameters
@@ -305,12 +307,15 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
         m/s; an array adds a ``"speed"`` axis (the last one).
     ride_weighting : bool
         Add ``driver_acc_wk`` and ``driver_fore_aft_acc_wd`` (ISO 2631-1).
+    friction_velocity : float, optional
+        ``eps`` of the smoothed friction law ``F tanh(v / eps)``, m/s; by
+        default ideal Coulomb friction (as :func:`random_response`).
     **grids : 1-D array_like
         Preset parameter name -> values (SI units), e.g. ``c2=np.linspace(10e3,
         60e3, 26)`` or suspension friction ``fs1=[0, 2e3, 4e3]`` (N). Several
         form an outer product, axes in the order given. Where any design has
-        suspension friction, every design's ideal-Coulomb equivalent
-        linearisation is iterated together (a batched fixed point).
+        suspension friction, every design's equivalent linearisation is
+        iterated together (a batched fixed point).
 
     Returns
     -------
@@ -338,13 +343,18 @@ def sweep(vehicle, road, speed, ride_weighting=False, **grids):
     for v in speeds:
         check.speed(v)
     axes, shape, parameters = _parameter_designs(vehicle, grids)
+    if friction_velocity is not None:
+        friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
 
     def design_values(flat_index):
         index = np.unravel_index(flat_index, shape) if shape else ()
         return ", ".join(f"{name}={axis[i]:g}" for (name, axis), i in zip(axes.items(), index)) or "base design"
 
     try:
-        result = evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=ride_weighting, design_name=design_values)
+        result = evaluate_designs(
+            vehicle, parameters, road, speeds, ride_weighting=ride_weighting, design_name=design_values,
+            friction_velocity=friction_velocity,
+        )
     except UnstableDesignError as error:
         raise UnstableDesignError(f"in the sweep: {error}") from None
     loads = result["static_tyre_loads"]
