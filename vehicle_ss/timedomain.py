@@ -1,31 +1,69 @@
-"""Time-domain runs: sample road profiles, linear and nonlinear simulation.
+"""Time-domain runs: road profiles, linear and nonlinear simulation, ensembles.
 
 :func:`road_profile` draws a stationary Gaussian profile with a road model's
 spatial PSD exactly at the sample points (the shaping filter discretised in
-space). :func:`simulate` drives a vehicle over it at a constant speed, every
-axle on the same wheel path with its exact wheelbase offset. The linear run
-is the state-space model with piecewise-linear road input
-(``scipy.signal.lsim``). The nonlinear run adds what the linear model
-cannot: wheel lift-off (a tyre only pushes: the contact force is
-``max(0, Ps + F)``) and dry (Coulomb) friction in the suspensions, smoothed
-as ``f tanh(d'/v_eps)``, integrated with fixed-step Runge-Kutta.
+space); :class:`RoadProfileStream` draws the same samples chunk by chunk, so
+long profiles need no memory that grows with length. :func:`simulate` drives
+a vehicle over a profile at a constant speed, every axle on the same wheel
+path with its exact wheelbase offset. The linear run is the exact
+first-order-hold discretisation of the state space (the discretisation
+``scipy.signal.lsim`` uses, for piecewise-linear road input). The nonlinear
+run adds what the linear model cannot: wheel lift-off (a tyre only pushes:
+the contact force is ``max(0, Ps + F)``), dry (Coulomb) friction in the
+suspensions, smoothed as ``f tanh(d'/v_eps)``, and bump stops, integrated
+with fixed-step Runge-Kutta. :func:`simulate_ensemble` runs independent
+realisations and returns statistics with their standard errors.
+
+The loops are compiled (numba, cached on disk): the first call on a machine
+compiles them (a few seconds), later calls and later sessions do not.
 """
 
 from __future__ import annotations
 
+import math
+import os
+import warnings
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Mapping
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
+from scipy import special
 
+from . import _kernels
 from . import _validation as check
 from ._arguments import check_vehicle_and_road
+from .covariance import random_response
+from .stability import InfiniteVarianceWarning
 from .statespace import kinematic_rows, vehicle_matrices
 
-__all__ = ["RoadProfile", "road_profile", "SimulationResult", "simulate"]
+__all__ = [
+    "RoadProfile",
+    "RoadProfileStream",
+    "road_profile",
+    "SimulationResult",
+    "simulate",
+    "EnsembleResult",
+    "simulate_ensemble",
+    "BUMP_STOP_STIFFNESS_RATIO",
+]
+
+BUMP_STOP_STIFFNESS_RATIO = 10.0
+"""Bump-stop stiffness as a multiple of the suspension's spring stiffness.
+
+A rubber stop is about an order of magnitude stiffer than the spring it
+backs up; ten times keeps the stiffest mode on the stop (a tractor front axle
+on its stop: about 20 Hz) well inside what the default 0.4 ms step resolves.
+"""
+
+# Samples per compiled chunk: large enough that the Python overhead per
+# chunk is negligible, small enough that a chunk's outputs (about 40 x 65536
+# doubles, 21 MB) stay small.
+_CHUNK = 65536
+# Realisations run in threads (the kernels release the GIL).
+_WORKERS = max(1, min(2, os.cpu_count() or 1))
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,7 +78,7 @@ class RoadProfile:
         Road height, m.
     slope : ndarray
         ``du/dx`` (dimensionless), exact at the samples where the road's slope
-        has finite variance, else the profile's finite-difference slope.
+        has finite variance, else the profile's central-difference slope.
     """
 
     position: np.ndarray
@@ -53,14 +91,84 @@ class RoadProfile:
         return float(self.position[1] - self.position[0])
 
 
-def road_profile(road, length, spacing=0.01, seed=None):
-    """Draw a road profile with the road model's spatial PSD.
+def _matrix_root(S):
+    values, vectors = np.linalg.eigh(0.5 * (S + S.T))
+    return vectors * np.sqrt(np.clip(values, 0.0, None))
+
+
+class RoadProfileStream:
+    """Samples of a road model's profile, drawn chunk by chunk.
 
     The road's shaping filter at 1 m/s is a filter in distance; its exact
     discretisation over ``spacing`` (``x_{k+1} = expm(A h) x_k + e_k`` with
     ``cov(e) = P - Phi P Phi^T``, ``P`` the stationary covariance) gives
     samples with exactly the right joint statistics, starting in the
-    stationary state.
+    stationary state. The stream carries the filter state from one chunk to
+    the next: consecutive :meth:`take` calls give the same samples as one
+    call for them all.
+
+    Parameters
+    ----------
+    road : road model
+    spacing : float
+        Sample spacing, m.
+    seed : int or numpy.random.Generator, optional
+        For reproducible samples.
+    """
+
+    def __init__(self, road, spacing=0.01, seed=None):
+        check_vehicle_and_road(road=road)
+        self.spacing = check.positive("spacing", spacing, "m")
+        self._rng = np.random.default_rng(seed)
+        f = road.filter(1.0)  # time at 1 m/s is distance
+        P = scipy.linalg.solve_continuous_lyapunov(f.A, -np.outer(f.b, f.b))
+        P = 0.5 * (P + P.T)
+        self._transition = np.ascontiguousarray(scipy.linalg.expm(f.A * self.spacing))
+        self._noise_root = _matrix_root(P - self._transition @ P @ self._transition.T)
+        self._c_u = np.ascontiguousarray(f.c_u, dtype=float)
+        # The slope is exact where it has finite variance (no white term).
+        self._exact_slope = f.d_du == 0.0
+        self._c_du = np.ascontiguousarray(f.c_du if self._exact_slope else np.zeros(f.order), dtype=float)
+        # The state of the next sample, drawn from the stationary law.
+        self._state = _matrix_root(P) @ self._rng.standard_normal(f.order)
+        self._next_elevation = float(self._c_u @ self._state)
+        self._previous_elevation = None
+        self._count = 0
+
+    @property
+    def position(self):
+        """Position of the next sample, m."""
+        return self._count * self.spacing
+
+    def take(self, count):
+        """The next ``count`` samples as a :class:`RoadProfile`."""
+        if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+            raise ValueError(f"count must be a whole number >= 1 of samples, got {count!r}")
+        count = int(count)
+        noise = np.ascontiguousarray(self._rng.standard_normal((count, self._state.size)) @ self._noise_root.T)
+        elevation = np.empty(count + 1)
+        slope = np.empty(count + 1)
+        elevation[0] = self._next_elevation
+        slope[0] = float(self._c_du @ self._state)
+        # Samples 1..count: count more states; the last one is kept for the
+        # next call (and the central difference).
+        self._state = _kernels.profile_steps(self._state, self._transition, noise, self._c_u, self._c_du, elevation[1:], slope[1:])
+        if not self._exact_slope:
+            before = np.concatenate([[self._previous_elevation if self._previous_elevation is not None else elevation[0]], elevation[:-1]])
+            width = np.full(count, 2.0 * self.spacing)
+            if self._previous_elevation is None:
+                width[0] = self.spacing  # a forward difference at the very start
+            slope = (elevation[1:] - before) / np.concatenate([width, [1.0]])[:count]
+            slope = np.concatenate([slope, [0.0]])
+        self._previous_elevation = float(elevation[count - 1])
+        self._next_elevation = float(elevation[count])
+        position = self.spacing * (self._count + np.arange(count))
+        self._count += count
+        return RoadProfile(position=position, elevation=elevation[:count], slope=slope[:count])
+
+
+def road_profile(road, length, spacing=0.01, seed=None):
+    """Draw a road profile with the road model's spatial PSD.
 
     Parameters
     ----------
@@ -71,11 +179,13 @@ def road_profile(road, length, spacing=0.01, seed=None):
         Sample spacing, m (resolve the shortest wavelength that matters: the
         paper's road reaches ``nh = 10`` cycles/m, so 0.01 m by default).
     seed : int or numpy.random.Generator, optional
-        For a reproducible profile.
+        For a reproducible profile; a longer profile from the same seed
+        starts with the shorter one.
 
     Returns
     -------
     RoadProfile
+        Exact samples (see :class:`RoadProfileStream`).
     """
     check_vehicle_and_road(road=road)
     length = check.positive("length", length, "m")
@@ -83,32 +193,7 @@ def road_profile(road, length, spacing=0.01, seed=None):
     count = int(np.floor(length / spacing)) + 1
     if count < 2:
         raise ValueError(f"length ({length} m) must hold at least two samples of spacing {spacing} m")
-    rng = np.random.default_rng(seed)
-    f = road.filter(1.0)  # time at 1 m/s is distance
-    P = scipy.linalg.solve_continuous_lyapunov(f.A, -np.outer(f.b, f.b))
-    P = 0.5 * (P + P.T)
-    Phi = scipy.linalg.expm(f.A * spacing)
-    Q = P - Phi @ P @ Phi.T
-    Q = 0.5 * (Q + Q.T)
-
-    def root(S):
-        values, vectors = np.linalg.eigh(S)
-        return vectors * np.sqrt(np.clip(values, 0.0, None))
-
-    # Initial state first, then the noise row by row: a longer profile from
-    # the same seed starts with the shorter one.
-    states = np.empty((count, f.order))
-    states[0] = root(P) @ rng.standard_normal(f.order)
-    noise = rng.standard_normal((count, f.order)) @ root(Q).T
-    for k in range(1, count):
-        states[k] = Phi @ states[k - 1] + noise[k]
-    elevation = states @ f.c_u
-    position = spacing * np.arange(count)
-    if f.d_du == 0.0:
-        slope = states @ f.c_du
-    else:
-        slope = np.gradient(elevation, spacing)
-    return RoadProfile(position=position, elevation=elevation, slope=slope)
+    return RoadProfileStream(road, spacing, seed).take(count)
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,6 +221,8 @@ class SimulationResult:
 
     def rms(self, name, skip=0.0):
         """RMS of output ``name`` after discarding the first ``skip`` seconds."""
+        if name not in self.outputs:
+            raise KeyError(f"unknown output {name!r}; known outputs: {list(self.outputs)}")
         keep = self.time >= self.time[0] + skip
         return float(np.sqrt(np.mean(self.outputs[name][keep] ** 2)))
 
@@ -145,18 +232,124 @@ class SimulationResult:
         return 1.0 - self.in_contact[:, keep].mean(axis=1)
 
 
-def _axle_inputs(vehicle, profile, speed, count):
-    """Road height and rate under each axle at each time step."""
-    dt = profile.spacing / speed
-    time = dt * np.arange(count)
-    lead = profile.position[0] + np.max(vehicle.axle_positions)
-    positions = lead - np.asarray(vehicle.axle_positions)[:, None] + speed * time[None, :]
-    u = np.interp(positions, profile.position, profile.elevation)
-    du = speed * np.interp(positions, profile.position, profile.slope)
-    return time, u, du
+@dataclass(frozen=True, eq=False)
+class _Dynamics:
+    """One vehicle's arrays for the compiled loops, and the choice of loop."""
+
+    names: tuple
+    nonlinear: bool
+    lift_off: bool
+    substeps: int
+    linear: tuple  # (Ad, B0, B1, C, D) of the exact discretisation, or None
+    nonlinear_arrays: tuple  # kernel arrays after the step and substeps
+    step: float
+    static_shape: np.ndarray  # (nq, n): q0 = static_shape @ u(0)
+    nq: int
+    loads: np.ndarray
+    tyre_rows: tuple
+
+    def run(self, state, u, du, outputs):
+        """Advance ``state`` over the samples of ``u``, ``du``; write ``outputs``."""
+        if self.nonlinear:
+            return _kernels.nonlinear_steps(state, u, du, self.step, self.substeps, *self.nonlinear_arrays, outputs)
+        inputs = np.ascontiguousarray(np.vstack([u, du]))
+        return _kernels.linear_steps(state, inputs, *self.linear, outputs)
+
+    def start(self, u0):
+        """At rest in the static shape on the road heights ``u0``: ``K q0 = Kf u0``."""
+        return np.concatenate([self.static_shape @ u0, np.zeros(self.nq)])
 
 
-def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, friction_velocity=0.01, substeps=2):
+def _friction_values(vehicle, suspension_friction):
+    if suspension_friction is None:
+        return np.array(vehicle.mechanics.suspension_friction, dtype=float)
+    return check.per_axle("suspension_friction", suspension_friction, vehicle.n_axles, "N")
+
+
+def _bump_travel(vehicle, bump_stop):
+    if bump_stop is None:
+        return np.full(vehicle.n_axles, np.inf)
+    travel = check.per_axle("bump_stop", bump_stop, vehicle.n_axles, "m")
+    for j, value in enumerate(travel):
+        if not value > 0.0:
+            raise ValueError(f"bump_stop[{j}] must be positive (travel each way, m), got {value!r}")
+    return travel
+
+
+def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
+    vm = vehicle_matrices(vehicle)
+    mech = vehicle.mechanics
+    nq, n = vehicle.n_coordinates, vehicle.n_axles
+    slots = np.array(mech.axle_slots, dtype=np.int64)
+    kt, ct = np.array(mech.tyre_stiffness), np.array(mech.tyre_damping)
+    loads = np.array(vehicle.static_tyre_loads)
+    static_shape = np.linalg.solve(mech.stiffness, mech.road_stiffness)
+    names = vm.output_names
+    tyre_rows = tuple(names.index(f"tyre_force_{j + 1}") for j in range(n))
+    nonlinear = bool(lift_off or np.any(friction > 0.0) or np.any(np.isfinite(travel)))
+    linear = None
+    nonlinear_arrays = ()
+    if nonlinear:
+        # Suspension-only K and C: the tyre forces are applied separately.
+        K, C = np.array(mech.stiffness), np.array(mech.damping)
+        K[slots, slots] -= kt
+        C[slots, slots] -= ct
+        M_inv = np.linalg.inv(mech.mass)
+        deflection = np.array([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)])
+        # Outputs y = Cx x + Cacc q'' + Cf F + Du u + Ddu du: positions and
+        # rates from the state, accelerations from q'', tyre forces as they are.
+        Cx, Du, Ddu = np.array(vm.C), np.array(vm.D_u), np.array(vm.D_du)
+        Cacc = np.zeros((len(names), nq))
+        Cf = np.zeros((len(names), n))
+        for _, _, acc_name, row in kinematic_rows(mech, [body.name for body in vehicle.bodies]):
+            i = names.index(acc_name)
+            Cx[i], Du[i], Ddu[i], Cacc[i] = 0.0, 0.0, 0.0, row
+        for j, i in enumerate(tyre_rows):
+            Cx[i], Du[i], Ddu[i], Cf[i, j] = 0.0, 0.0, 0.0, 1.0
+        suspension_stiffness = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+        bump_stiffness = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * suspension_stiffness, 0.0)
+        arrays = (
+            M_inv @ K, M_inv @ C, M_inv[:, slots], M_inv @ deflection.T, slots, kt, ct, loads, bool(lift_off),
+            deflection, np.asarray(friction, dtype=float), float(friction_velocity), np.where(np.isfinite(travel), travel, np.inf),
+            bump_stiffness, Cx, Cacc, Cf, Du, Ddu,
+        )
+        nonlinear_arrays = tuple(np.ascontiguousarray(a) if isinstance(a, np.ndarray) else a for a in arrays)
+    else:
+        linear = _first_order_hold(vm, step)
+    return _Dynamics(
+        names=names, nonlinear=nonlinear, lift_off=bool(lift_off), substeps=int(substeps), linear=linear,
+        nonlinear_arrays=nonlinear_arrays, step=step, static_shape=static_shape, nq=nq, loads=loads, tyre_rows=tyre_rows,
+    )
+
+
+def _first_order_hold(vm, step):
+    """Exact discretisation for input linear between samples (as ``scipy.signal.lsim``)."""
+    B = np.hstack([vm.B_u, vm.B_du])
+    nx, ni = B.shape
+    block = np.zeros((nx + 2 * ni, nx + 2 * ni))
+    block[:nx, :nx] = vm.A * step
+    block[:nx, nx : nx + ni] = B * step
+    block[nx : nx + ni, nx + ni :] = np.eye(ni)
+    E = scipy.linalg.expm(block)
+    Ad = E[:nx, :nx]
+    B1 = E[:nx, nx + ni :]
+    B0 = E[:nx, nx : nx + ni] - B1
+    D = np.hstack([vm.D_u, vm.D_du])
+    return tuple(np.ascontiguousarray(a) for a in (Ad, B0, B1, vm.C, D))
+
+
+def _check_substeps(substeps):
+    if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
+        raise ValueError(f"substeps must be a whole number >= 1, got {substeps!r}")
+    return int(substeps)
+
+
+def _axle_offsets(vehicle, spacing):
+    """Each axle's position behind the leading one, in samples."""
+    return np.asarray(vehicle.axle_positions) / spacing
+
+
+def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, friction_velocity=0.01, substeps=2, bump_stop=None):
     """Drive a vehicle over a road profile at constant speed.
 
     The last axle starts at the profile's start; the run ends when the
@@ -181,6 +374,9 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
         needs more ``substeps``.
     substeps : int
         Runge-Kutta steps per time step in a nonlinear run.
+    bump_stop : float or sequence of float, optional
+        Suspension travel each way, m, beyond which a stop of
+        :data:`BUMP_STOP_STIFFNESS_RATIO` times the spring stiffness engages.
 
     Returns
     -------
@@ -190,91 +386,308 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
     if not isinstance(profile, RoadProfile):
         raise TypeError(f"profile must be a RoadProfile (see road_profile), got {type(profile).__name__}")
     speed = check.speed(speed)
-    n = vehicle.n_axles
-    friction = np.array(vehicle.mechanics.suspension_friction) if suspension_friction is None else check.per_axle("suspension_friction", suspension_friction, n, "N")
+    friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
-    if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
-        raise ValueError(f"substeps must be a whole number >= 1, got {substeps!r}")
-    travel = profile.position[-1] - profile.position[0] - np.max(vehicle.axle_positions)
-    count = int(np.floor(travel / profile.spacing + 1e-9)) + 1
+    substeps = _check_substeps(substeps)
+    travel = _bump_travel(vehicle, bump_stop)
+    spacing = profile.spacing
+    offsets = _axle_offsets(vehicle, spacing)
+    length = profile.position[-1] - profile.position[0]
+    count = int(np.floor((length - np.max(vehicle.axle_positions)) / spacing + 1e-9)) + 1
     if count < 2:
         raise ValueError(
-            f"the profile ({profile.position[-1] - profile.position[0]:.3g} m) is shorter than the vehicle's "
+            f"the profile ({length:.3g} m) is shorter than the vehicle's "
             f"wheelbase ({np.max(vehicle.axle_positions):.3g} m) plus one step"
         )
-    time, u, du = _axle_inputs(vehicle, profile, speed, count)
-    vm = vehicle_matrices(vehicle)
-    mech = vehicle.mechanics
-    nq = vehicle.n_coordinates
-    # Start at rest in the static shape on the initial road: K q0 = Kf u(0).
-    x0 = np.concatenate([np.linalg.solve(mech.stiffness, mech.road_stiffness @ u[:, 0]), np.zeros(nq)])
-    inputs = np.vstack([u, du])
-    nonlinear = lift_off or np.any(friction > 0.0)
-    if not nonlinear:
-        _, y, _ = scipy.signal.lsim((vm.A, np.hstack([vm.B_u, vm.B_du]), vm.C, np.hstack([vm.D_u, vm.D_du])), inputs.T, time, X0=x0)
-        y = np.atleast_2d(y.T) if y.ndim > 1 else y[None, :]
-        outputs = dict(zip(vm.output_names, y))
-        return SimulationResult(time, MappingProxyType(outputs), u, np.ones((n, count), dtype=bool))
-    return _simulate_nonlinear(vehicle, vm, time, u, du, x0, lift_off, friction, friction_velocity, int(substeps))
+    dt = spacing / speed
+    time = dt * np.arange(count)
+    # Axle j is offsets_j samples behind the leading axle, which starts
+    # max(offsets) samples into the profile.
+    index = np.arange(count)[None, :] + (np.max(offsets) - offsets)[:, None]
+    u = np.interp(index, np.arange(profile.elevation.size), profile.elevation)
+    du = speed * np.interp(index, np.arange(profile.slope.size), profile.slope)
+    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps)
+    outputs = np.empty((len(dynamics.names), count))
+    dynamics.run(dynamics.start(u[:, 0]), np.ascontiguousarray(u), np.ascontiguousarray(du), outputs)
+    forces = outputs[list(dynamics.tyre_rows)]
+    in_contact = forces > -dynamics.loads[:, None] if lift_off else np.ones((vehicle.n_axles, count), dtype=bool)
+    return SimulationResult(time, MappingProxyType(dict(zip(dynamics.names, outputs))), u, in_contact)
 
 
-def _simulate_nonlinear(vehicle, vm, time, u, du, x0, lift_off, friction, friction_velocity, substeps):
-    mech = vehicle.mechanics
-    nq = vehicle.n_coordinates
-    n = vehicle.n_axles
-    slots = list(mech.axle_slots)
-    kt, ct = np.asarray(mech.tyre_stiffness), np.asarray(mech.tyre_damping)
-    loads = np.asarray(vehicle.static_tyre_loads)
-    # Suspension-only K and C: the tyre forces are applied separately.
-    K = np.array(mech.stiffness)
-    C = np.array(mech.damping)
-    K[slots, slots] -= kt
-    C[slots, slots] -= ct
-    M_inv = np.linalg.inv(mech.mass)
-    deflection = np.array([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)])  # (n, nq)
-    # q'' = -MK q - MC q' + MT F_tyre - MD (f tanh(d'/v_eps)), all arrays over
-    # time as well (columns), so the post-processing below is vectorised too.
-    MK, MC = M_inv @ K, M_inv @ C
-    MT, MD = M_inv[:, slots], M_inv @ deflection.T
-    has_friction = bool(np.any(friction > 0.0))
+# ------------------------------------------------------------------ ensembles
 
-    def tyre_forces(q, qd, uj, duj):
-        force = -(kt[:, None] * (q[slots] - uj) + ct[:, None] * (qd[slots] - duj))
-        return np.maximum(force, -loads[:, None]) if lift_off else force
+HISTOGRAM_EDGES = np.round(np.arange(-1.55, 3.0501, 0.1), 10)
+"""Fixed bins of the tyre-force histograms, in units of the static load:
+width 0.1 centred on -1.5, -1.4, ..., 3.0 (a wheel off the road, ``F = -Ps``,
+falls in the bin centred on -1)."""
 
-    def accelerations(q, qd, uj, duj):
-        qdd = -MK @ q - MC @ qd + MT @ tyre_forces(q, qd, uj, duj)
-        if has_friction:
-            qdd -= MD @ (friction[:, None] * np.tanh((deflection @ qd) / friction_velocity))
-        return qdd
 
-    def derivative(state, uj, duj):
-        return np.concatenate([state[nq:], accelerations(state[:nq], state[nq:], uj, duj)])
+@dataclass(frozen=True, eq=False)
+class EnsembleResult:
+    """Statistics of independent realisations of a stationary run.
 
-    count = time.size
-    states = np.empty((count, 2 * nq))
-    states[0] = x0
-    state = x0[:, None].copy()
-    h = (time[1] - time[0]) / substeps
-    for k in range(count - 1):
-        for s in range(substeps):
-            # Road input linear in time within the step, as in the linear run.
-            u0, u1, u2 = (u[:, k, None] + a * (u[:, k + 1, None] - u[:, k, None]) for a in ((s / substeps), (s + 0.5) / substeps, (s + 1) / substeps))
-            d0, d1, d2 = (du[:, k, None] + a * (du[:, k + 1, None] - du[:, k, None]) for a in ((s / substeps), (s + 0.5) / substeps, (s + 1) / substeps))
-            k1 = derivative(state, u0, d0)
-            k2 = derivative(state + 0.5 * h * k1, u1, d1)
-            k3 = derivative(state + 0.5 * h * k2, u1, d1)
-            k4 = derivative(state + h * k3, u2, d2)
-            state = state + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        states[k + 1] = state[:, 0]
+    Attributes
+    ----------
+    names : tuple of str
+        Outputs (those of :func:`~vehicle_ss.vehicle_matrices`).
+    rms, rms_standard_error : Mapping[str, float]
+        RMS over the ensemble (the square root of the pooled mean square) and
+        its standard error by the delta method,
+        ``se(mean square) / (2 rms)``, SI units.
+    lift_off_fraction, lift_off_fraction_standard_error : ndarray
+        Fraction of the time each wheel is off the road, and its standard
+        error (realisation to realisation).
+    lift_off_rate_per_km, lift_off_rate_standard_error : ndarray
+        Lift-off events (contact lost) per km, and standard error.
+    histogram_edges : ndarray
+        Bin edges of the tyre-force histograms, units of the static load.
+    tyre_force_density : ndarray, (n_axles, n_bins)
+        Histogram of ``F_j / Ps_j`` as a probability density.
+    gaussian_density : ndarray, (n_axles, n_bins)
+        The same bins under linear theory: ``F_j / Ps_j`` normal with
+        standard deviation the linear DLC (friction linearised with the same
+        law), averaged over each bin.
+    linear : RandomResponse
+        The linear-theory response those densities come from.
+    time : ndarray
+        s, for ``records``, from the end of the transient.
+    records : Mapping[str, ndarray]
+        ``(realisations, n_times)`` time histories of the outputs named in
+        ``record``.
+    realisations : int
+    duration, transient : float
+        s of statistics per realisation, and s discarded before them.
+    spacing, speed : float
+        m and m/s.
+    """
 
-    q, qd = states[:, :nq].T, states[:, nq:].T
-    outputs = dict(zip(vm.output_names, vm.C @ states.T + vm.D_u @ u + vm.D_du @ du))
-    forces = tyre_forces(q, qd, u, du)
-    qdd = accelerations(q, qd, u, du)
-    for j in range(n):
-        outputs[f"tyre_force_{j + 1}"] = forces[j]
-    for _, _, acc_name, row in kinematic_rows(mech, [body.name for body in vehicle.bodies]):
-        outputs[acc_name] = row @ qdd
-    in_contact = forces > -loads[:, None] if lift_off else np.ones((n, count), dtype=bool)
-    return SimulationResult(time, MappingProxyType(outputs), u, in_contact)
+    names: tuple
+    rms: Mapping[str, float]
+    rms_standard_error: Mapping[str, float]
+    lift_off_fraction: np.ndarray
+    lift_off_fraction_standard_error: np.ndarray
+    lift_off_rate_per_km: np.ndarray
+    lift_off_rate_standard_error: np.ndarray
+    histogram_edges: np.ndarray
+    tyre_force_density: np.ndarray
+    gaussian_density: np.ndarray
+    linear: object
+    time: np.ndarray
+    records: Mapping[str, np.ndarray]
+    realisations: int
+    duration: float
+    transient: float
+    spacing: float
+    speed: float
+
+
+def _transient(vehicle):
+    """Start-up time to discard, s: 7 time constants of the slowest mode.
+
+    The start from rest differs from the stationary state by a free motion
+    that decays at least as ``exp(-sigma t)``, ``sigma`` the smallest decay
+    rate of the vehicle's modes; after 7 time constants its amplitude is
+    below 1e-3 of where it began, and its share of a mean square below 1e-6.
+    """
+    rates = -np.linalg.eigvals(vehicle_matrices(vehicle).A).real
+    return 7.0 / float(np.min(rates))
+
+
+def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed, record_rows, edges):
+    """Statistics of one realisation: samples 0..skip are the transient,
+    skip+1..skip+steps the statistics, run in chunks of :data:`_CHUNK`."""
+    stream = RoadProfileStream(road, spacing, seed)
+    lag = np.max(offsets) - offsets  # samples each axle runs ahead of the last one
+    n, ny = offsets.size, len(dynamics.names)
+    tyre_rows, record_rows = list(dynamics.tyre_rows), list(record_rows)
+    elevation, slope, base = np.empty(0), np.empty(0), 0  # profile samples base, base+1, ...
+    mean_square = np.zeros(ny)
+    off_steps, events = np.zeros(n), np.zeros(n)
+    counts = np.zeros((n, edges.size - 1))
+    records = np.empty((len(record_rows), steps))
+    state, was_off = None, None
+    total = skip + steps
+    start = 0
+    while True:
+        stop = min(start + _CHUNK, total)
+        needed = int(math.ceil(stop + lag.max())) + 2 - base
+        if needed > elevation.size:
+            piece = stream.take(needed - elevation.size)
+            elevation, slope = np.concatenate([elevation, piece.elevation]), np.concatenate([slope, piece.slope])
+        index = np.arange(start, stop + 1)[None, :] + lag[:, None] - base
+        grid = np.arange(elevation.size)
+        u = np.ascontiguousarray(np.interp(index, grid, elevation))
+        du = np.ascontiguousarray(speed * np.interp(index, grid, slope))
+        if state is None:
+            state = dynamics.start(u[:, 0])
+        outputs = np.empty((ny, u.shape[1]))
+        state = dynamics.run(state, u, du, outputs)
+        # Column c is sample start + c; column 0 repeats the previous
+        # chunk's last sample (or is the start).
+        first = max(skip + 1 - start, 1)
+        if first < outputs.shape[1]:
+            kept = outputs[:, first:]
+            mean_square += np.sum(kept**2, axis=1)
+            relative = kept[tyre_rows] / dynamics.loads[:, None]
+            off = relative <= -1.0 if dynamics.lift_off else np.zeros(relative.shape, dtype=bool)
+            off_steps += off.sum(axis=1)
+            before = off[:, :1] if was_off is None else was_off
+            events += np.sum(off & ~np.concatenate([before, off[:, :-1]], axis=1), axis=1)
+            was_off = off[:, -1:]
+            for j in range(n):
+                counts[j] += np.histogram(relative[j], bins=edges)[0]
+            at = start + first - (skip + 1)
+            records[:, at : at + kept.shape[1]] = kept[record_rows]
+        if stop == total:
+            return mean_square / steps, off_steps / steps, events, counts, records
+        # The next chunk starts at sample `stop`: no axle needs earlier samples.
+        elevation, slope, base = elevation[stop - base :], slope[stop - base :], stop
+        start = stop
+
+
+def simulate_ensemble(
+    vehicle,
+    road,
+    speed,
+    duration,
+    realisations,
+    seed=None,
+    spacing=0.01,
+    lift_off=False,
+    suspension_friction=None,
+    friction_velocity=0.01,
+    bump_stop=None,
+    record=(),
+    substeps=2,
+):
+    """Statistics of independent time-domain realisations on a random road.
+
+    Each realisation draws its own road (a :class:`RoadProfileStream`, so the
+    road is never held whole), starts at rest in the static shape and
+    discards a start-up transient of 7 time constants of the vehicle's
+    slowest mode (the start's share of a mean square then falls below 1e-6;
+    an exactly stationary start is not available once the vehicle is
+    nonlinear), then accumulates ``duration`` seconds of statistics as the
+    run goes. Realisations run in compiled loops, two at a time in threads.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    road : road model
+    speed : float
+        m/s; the time step is ``spacing / speed``.
+    duration : float
+        Seconds of statistics per realisation (after the transient).
+    realisations : int
+        Number of independent runs (>= 2, for standard errors).
+    seed : int or numpy.random.SeedSequence, optional
+        Makes the run reproducible (each realisation draws from its own
+        spawned stream, whatever the threads do).
+    spacing : float
+        Road sample spacing, m.
+    lift_off : bool
+        Let wheels leave the road.
+    suspension_friction : float or sequence of float, optional
+        Coulomb friction force per suspension, N (default: the axles').
+    friction_velocity : float
+        ``eps`` of the friction law ``F tanh(v / eps)``, m/s.
+    bump_stop : float or sequence of float, optional
+        Travel each way, m, beyond which a stop engages (stiffness
+        :data:`BUMP_STOP_STIFFNESS_RATIO` times the spring's).
+    record : sequence of str
+        Outputs whose time histories to keep (memory: 8 bytes x
+        realisations x samples each).
+    substeps : int
+        Runge-Kutta steps per sample in a nonlinear run.
+
+    Returns
+    -------
+    EnsembleResult
+    """
+    check_vehicle_and_road(vehicle, road)
+    speed = check.speed(speed)
+    duration = check.positive("duration", duration, "s")
+    if isinstance(realisations, bool) or not isinstance(realisations, (int, np.integer)) or realisations < 2:
+        raise ValueError(f"realisations must be a whole number >= 2 (standard errors need two), got {realisations!r}")
+    realisations = int(realisations)
+    spacing = check.positive("spacing", spacing, "m")
+    friction = _friction_values(vehicle, suspension_friction)
+    friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
+    travel = _bump_travel(vehicle, bump_stop)
+    substeps = _check_substeps(substeps)
+    if isinstance(record, str):
+        record = (record,)
+    step = spacing / speed
+    dynamics = _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
+    unknown = [name for name in record if name not in dynamics.names]
+    if unknown:
+        raise ValueError(f"record names unknown output(s) {unknown}; known outputs: {list(dynamics.names)}")
+    if seed is not None and not isinstance(seed, (int, np.integer, np.random.SeedSequence)) or isinstance(seed, bool):
+        raise TypeError(f"seed must be an int, a numpy.random.SeedSequence or None, got {seed!r}")
+    seeds = (seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)).spawn(realisations)
+    transient = _transient(vehicle)
+    skip = int(math.ceil(transient / step))
+    steps = int(round(duration / step))
+    if steps < 2:
+        raise ValueError(f"duration ({duration} s) must hold at least two steps of {step:.3g} s")
+    record_rows = tuple(dynamics.names.index(name) for name in record)
+    offsets = _axle_offsets(vehicle, spacing)
+
+    def run(k):
+        return _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seeds[k], record_rows, HISTOGRAM_EDGES)
+
+    with ThreadPoolExecutor(_WORKERS) as pool:
+        results = list(pool.map(run, range(realisations)))
+    mean_square = np.array([r[0] for r in results])  # (R, ny)
+    off = np.array([r[1] for r in results])  # (R, n)
+    km = speed * duration / 1000.0
+    rates = np.array([r[2] for r in results]) / km
+    counts = np.sum([r[3] for r in results], axis=0)
+    root = math.sqrt(realisations)
+    pooled = mean_square.mean(axis=0)
+    rms = np.sqrt(pooled)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rms_error = np.where(rms > 0.0, mean_square.std(axis=0, ddof=1) / root / (2.0 * rms), 0.0)
+    widths = np.diff(HISTOGRAM_EDGES)
+    # A density over all samples: it integrates to the share inside the bins.
+    density = counts / (realisations * steps * widths)
+    linear = _linear_reference(vehicle, road, speed, friction, friction_velocity)
+    records = {name: np.array([r[4][i] for r in results]) for i, name in enumerate(record)}
+    return EnsembleResult(
+        names=dynamics.names,
+        rms=MappingProxyType(dict(zip(dynamics.names, rms.tolist()))),
+        rms_standard_error=MappingProxyType(dict(zip(dynamics.names, rms_error.tolist()))),
+        lift_off_fraction=off.mean(axis=0),
+        lift_off_fraction_standard_error=off.std(axis=0, ddof=1) / root,
+        lift_off_rate_per_km=rates.mean(axis=0),
+        lift_off_rate_standard_error=rates.std(axis=0, ddof=1) / root,
+        histogram_edges=HISTOGRAM_EDGES.copy(),
+        tyre_force_density=density,
+        gaussian_density=_gaussian_bins(linear.dlc, HISTOGRAM_EDGES),
+        linear=linear,
+        time=step * np.arange(1, steps + 1),
+        records=MappingProxyType(records),
+        realisations=realisations,
+        duration=steps * step,
+        transient=(skip + 1) * step,
+        spacing=spacing,
+        speed=speed,
+    )
+
+
+def _linear_reference(vehicle, road, speed, friction, friction_velocity):
+    """The linear-theory response with the friction linearised by the same law."""
+    with warnings.catch_warnings():
+        # Infinite variances are stated in the result (its infinite_variance).
+        warnings.simplefilter("ignore", InfiniteVarianceWarning)
+        if np.any(friction > 0.0):
+            return random_response(vehicle, road, speed, suspension_friction=friction, friction_velocity=friction_velocity)
+        return random_response(vehicle, road, speed, suspension_friction=0.0)
+
+
+def _gaussian_bins(dlc, edges):
+    """Bin averages of the normal density of ``F / Ps`` with standard deviation ``dlc``."""
+    dlc = np.asarray(dlc, dtype=float)[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cdf = special.ndtr(edges[None, :] / dlc)
+    return np.diff(cdf, axis=1) / np.diff(edges)[None, :]
