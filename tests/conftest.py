@@ -2,6 +2,7 @@
 
 import os
 import pathlib
+import sys
 import warnings
 
 import matplotlib
@@ -12,6 +13,8 @@ matplotlib.use("Agg")  # no screen on CI; plotting tests draw off-screen
 import vehicle_ss as vs  # noqa: E402
 
 SHARED = pathlib.Path(__file__).resolve().parents[1].parent / "shared"
+# Test helpers (the reference loops) import as plain modules.
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 
 @pytest.fixture(autouse=True)

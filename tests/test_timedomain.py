@@ -105,3 +105,148 @@ def test_bad_simulation_input(call, error, message):
     profile = vs.road_profile(vs.paper_road(), 30.0, 0.05, seed=0)
     with pytest.raises(error, match=message):
         call(profile)
+
+
+# ------------------------------------------------- compiled loops, ensembles
+
+
+def _axle_rates(vehicle, profile, speed, count):
+    lead = np.max(vehicle.axle_positions)
+    index = np.arange(count)[None, :] + ((lead - np.asarray(vehicle.axle_positions)) / profile.spacing)[:, None]
+    return speed * np.interp(index, np.arange(profile.slope.size), profile.slope)
+
+
+def test_compiled_nonlinear_run_equals_the_numpy_reference_loop():
+    from reference_rk4 import reference_nonlinear_run
+
+    truck = vs.tractor_semitrailer("unloaded")
+    profile = vs.road_profile(vs.paper_road(), 40.0, 0.01, seed=8)
+    friction = np.array([2000.0, 1000.0, 3000.0])
+    compiled = vs.simulate(truck, profile, 25.0, lift_off=True, suspension_friction=friction, friction_velocity=0.02)
+    u = compiled.road
+    du = _axle_rates(truck, profile, 25.0, u.shape[1])
+    x0 = np.concatenate([np.linalg.solve(truck.stiffness_matrix, truck.road_stiffness_matrix @ u[:, 0]), np.zeros(6)])
+    outputs, contact = reference_nonlinear_run(truck, compiled.time, u, du, x0, True, friction, 0.02, 2)
+    assert not contact.all()  # the wheels did leave the road
+    np.testing.assert_array_equal(compiled.in_contact, contact)
+    for name, values in outputs.items():
+        # Same arithmetic up to the order of additions (reassociation):
+        # rounding only, measured below 1e-13 of each output's peak.
+        scale = np.max(np.abs(values))
+        assert np.max(np.abs(compiled.outputs[name] - values)) <= 1e-10 * scale, name
+
+
+def test_linear_run_equals_lsim():
+    import scipy.signal
+
+    truck = vs.tractor_semitrailer()
+    profile = vs.road_profile(vs.paper_road(), 40.0, 0.01, seed=9)
+    sim = vs.simulate(truck, profile, 20.0)
+    vm = vs.vehicle_matrices(truck)
+    inputs = np.vstack([sim.road, _axle_rates(truck, profile, 20.0, sim.time.size)])
+    x0 = np.concatenate([np.linalg.solve(truck.stiffness_matrix, truck.road_stiffness_matrix @ sim.road[:, 0]), np.zeros(6)])
+    _, y, _ = scipy.signal.lsim((vm.A, np.hstack([vm.B_u, vm.B_du]), vm.C, np.hstack([vm.D_u, vm.D_du])), inputs.T, sim.time, X0=x0)
+    for i, name in enumerate(vm.output_names):
+        # The same first-order-hold discretisation: rounding only (measured 3e-14).
+        assert np.max(np.abs(sim.outputs[name] - y[:, i])) <= 1e-11 * np.max(np.abs(y[:, i])) + 1e-300, name
+
+
+def test_profile_stream_chunks_equal_one_profile():
+    for road in (vs.paper_road(), vs.FirstOrderRoad(vs.iso8608("B"))):
+        whole = vs.road_profile(road, 30.0, 0.02, seed=4)
+        stream = vs.RoadProfileStream(road, 0.02, seed=4)
+        pieces = [stream.take(k) for k in (1, 700, 1, 799)]
+        np.testing.assert_array_equal(np.concatenate([p.elevation for p in pieces]), whole.elevation)
+        np.testing.assert_array_equal(np.concatenate([p.position for p in pieces]), whole.position)
+        # The slope is exact (band-limited) or a central difference (first
+        # order, white slope): the same either way but at the last sample.
+        np.testing.assert_allclose(np.concatenate([p.slope for p in pieces])[:-1], whole.slope[:-1], rtol=1e-12, atol=1e-15)
+        assert stream.position == pytest.approx(1501 * 0.02)
+
+
+@pytest.fixture(scope="module")
+def linear_ensemble():
+    return vs.simulate_ensemble(vs.tractor_semitrailer(), vs.paper_road(), 25.0, duration=20.0, realisations=16, seed=21, record=("tyre_force_2",))
+
+
+def test_linear_ensemble_agrees_with_lyapunov(linear_ensemble):
+    e = linear_ensemble
+    exact = vs.random_response(vs.tractor_semitrailer(), vs.paper_road(), 25.0)
+    for name in ("tyre_force_1", "tyre_force_2", "tyre_force_3", "driver_acc", "susp_defl_2", "susp_defl_rate_1"):
+        # 16 realisations: the studentised error is t with 15 degrees of
+        # freedom, beyond 4.07 with probability 1e-3; the road's linear
+        # interpolation biases the RMS by under 0.5 %, far below the
+        # standard errors of 1-3 % (a fixed seed: the test is deterministic).
+        z = (e.rms[name] - exact.rms[name]) / e.rms_standard_error[name]
+        assert abs(z) < 4.07, (name, z)
+        assert 0.002 < e.rms_standard_error[name] / e.rms[name] < 0.05, name
+    assert np.all(e.lift_off_fraction == 0.0)
+    assert e.records["tyre_force_2"].shape == (16, e.time.size)
+    assert e.time.size == round(20.0 * 25.0 / 0.01)
+    # Reproducible: the same seed gives the same numbers.
+    again = vs.simulate_ensemble(vs.tractor_semitrailer(), vs.paper_road(), 25.0, duration=20.0, realisations=16, seed=21)
+    assert dict(again.rms) == dict(e.rms)
+    # The histograms are densities over all samples: they integrate to the
+    # share inside the bins, as the Gaussian does (the linear trailer tyre
+    # passes below -1.55 Ps, 4 standard deviations, 3e-5 of the time).
+    widths = np.diff(e.histogram_edges)
+    inside, gaussian_inside = e.tyre_force_density @ widths, e.gaussian_density @ widths
+    assert np.all(inside <= 1.0 + 1e-12) and np.all(gaussian_inside <= 1.0 + 1e-12)
+    np.testing.assert_allclose(inside, gaussian_inside, atol=1e-4)
+    assert gaussian_inside[0] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_lift_off_goes_beyond_the_gaussian_for_the_unloaded_trailer_axle():
+    e = vs.simulate_ensemble(vs.tractor_semitrailer("unloaded"), vs.paper_road(), 25.0, duration=10.0, realisations=6, seed=3, lift_off=True)
+    gaussian = e.linear.lift_off_probability
+    # Measured (8 x 60 s): 0.217 +- 0.003 off the road against Phi(-1/DLC) = 0.169.
+    assert e.lift_off_fraction[2] > gaussian[2] + 5 * e.lift_off_fraction_standard_error[2]
+    assert e.lift_off_fraction[0] == 0.0 and e.lift_off_rate_per_km[2] > 100.0
+    # Off the road the dynamic force is exactly -Ps: the bin centred on -1
+    # holds the lift-off fraction (plus the contact samples near -1).
+    centre = np.argmin(np.abs(0.5 * (e.histogram_edges[1:] + e.histogram_edges[:-1]) + 1.0))
+    assert e.tyre_force_density[2, centre] * 0.1 >= e.lift_off_fraction[2]
+    assert np.all(e.tyre_force_density[:, :centre] == 0.0)
+
+
+def test_bump_stops_limit_the_travel():
+    truck = vs.tractor_semitrailer()
+    profile = vs.road_profile(vs.paper_road(), 80.0, 0.01, seed=6)
+    free = vs.simulate(truck, profile, 25.0)
+    travel = 0.5 * free.rms("susp_defl_2", skip=2.0)
+    stopped = vs.simulate(truck, profile, 25.0, bump_stop=travel)
+    assert stopped.rms("susp_defl_2", skip=2.0) < 0.9 * free.rms("susp_defl_2", skip=2.0)
+    # Stops far out of reach: the linear motion to the integrator's accuracy.
+    far = vs.simulate(truck, profile, 25.0, bump_stop=1.0)
+    for name in ("tyre_force_2", "driver_acc", "susp_defl_1"):
+        assert np.max(np.abs(far.outputs[name] - free.outputs[name])) < 1e-6 * np.max(np.abs(free.outputs[name])), name
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, message",
+    [
+        (dict(duration=0.0), ValueError, "duration must be positive"),
+        (dict(realisations=1), ValueError, "realisations must be a whole number >= 2"),
+        (dict(realisations=2.5), ValueError, "realisations must be a whole number >= 2"),
+        (dict(realisations=True), ValueError, "realisations must be a whole number >= 2"),
+        (dict(seed="one"), TypeError, "seed must be an int"),
+        (dict(spacing=-0.01), ValueError, "spacing must be positive"),
+        (dict(bump_stop=[0.05, 0.0, 0.05]), ValueError, r"bump_stop\[1\] must be positive"),
+        (dict(bump_stop=[0.05, 0.05]), ValueError, "bump_stop must be one value or one per axle"),
+        (dict(record=("body_acc",)), ValueError, "record names unknown output"),
+        (dict(suspension_friction=-1.0), ValueError, r"suspension_friction\[0\] must be non-negative"),
+        (dict(friction_velocity=0.0), ValueError, "friction_velocity must be positive"),
+        (dict(duration=1e-5), ValueError, "duration .* must hold at least two steps"),
+    ],
+)
+def test_bad_ensemble_input(kwargs, error, message):
+    arguments = dict(duration=1.0, realisations=2)
+    arguments.update(kwargs)
+    with pytest.raises(error, match=message):
+        vs.simulate_ensemble(vs.tractor_semitrailer(), vs.paper_road(), 25.0, **arguments)
+
+
+def test_unknown_output_in_a_simulation_result_is_named():
+    sim = vs.simulate(vs.tractor_semitrailer(), vs.road_profile(vs.paper_road(), 30.0, 0.02, seed=1), 20.0)
+    with pytest.raises(KeyError, match="unknown output 'body_acc'; known outputs"):
+        sim.rms("body_acc")

@@ -154,12 +154,14 @@ class RoadProfileStream:
         # next call (and the central difference).
         self._state = _kernels.profile_steps(self._state, self._transition, noise, self._c_u, self._c_du, elevation[1:], slope[1:])
         if not self._exact_slope:
-            before = np.concatenate([[self._previous_elevation if self._previous_elevation is not None else elevation[0]], elevation[:-1]])
+            # Central differences (e_{i+1} - e_{i-1}) / 2h; a forward one at
+            # the very first sample.
+            start = elevation[0] if self._previous_elevation is None else self._previous_elevation
+            before = np.concatenate([[start], elevation[: count - 1]])
             width = np.full(count, 2.0 * self.spacing)
             if self._previous_elevation is None:
-                width[0] = self.spacing  # a forward difference at the very start
-            slope = (elevation[1:] - before) / np.concatenate([width, [1.0]])[:count]
-            slope = np.concatenate([slope, [0.0]])
+                width[0] = self.spacing
+            slope = np.concatenate([(elevation[1:] - before) / width, [0.0]])
         self._previous_elevation = float(elevation[count - 1])
         self._next_elevation = float(elevation[count])
         position = self.spacing * (self._count + np.arange(count))
