@@ -39,3 +39,16 @@ def test_friction_study_runs(tmp_path):
     minima = [float(f) for f in re.findall(r"minimum of axle 1 tyre force: F = ([0-9.]+) kN", out)]
     assert len(minima) == 2 and all(1.0 <= f <= 4.0 for f in minima), minima
     assert (tmp_path / "friction_study.png").stat().st_size > 10_000
+
+
+def test_lift_off_and_friction_runs(tmp_path):
+    import re
+
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "lift_off_and_friction.py"), "--plots", str(tmp_path)],
+        capture_output=True, text=True, check=True, timeout=300,
+    ).stdout
+    # The unloaded trailer axle: simulated time off the road above the Gaussian.
+    gaussian, simulated = map(float, re.search(r"axle 3: DLC [0-9.]+, Gaussian time off the road ([0-9.]+), simulated ([0-9.]+)", out).groups())
+    assert simulated > gaussian > 0.1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["friction_linearisation.png", "trailer_tyre_force_histogram.png"]

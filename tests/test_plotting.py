@@ -4,6 +4,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import vehicle_ss as vs
 
@@ -42,3 +43,15 @@ def test_pareto_psd_and_sweep_plots(loaded):
     result = vs.sweep(loaded, vs.paper_road(), 25.0, c2=[15e3, 30e3, 60e3])
     figure = vs.plot_sweep(result, result.rms["tyre_force_2"], label="axle 2")
     np.testing.assert_allclose(figure.axes[0].get_lines()[0].get_ydata(), result.rms["tyre_force_2"])
+
+
+def test_tyre_force_histogram_draws_simulation_and_gaussian():
+    e = vs.simulate_ensemble(vs.tractor_semitrailer("unloaded"), vs.paper_road(), 25.0, duration=2.0, realisations=2, seed=1, lift_off=True)
+    figure = vs.plot_tyre_force_histogram(e, 3)
+    ax = figure.axes[0]
+    heights = [patch.get_height() for patch in ax.patches]
+    np.testing.assert_allclose(heights, e.tyre_force_density[2])
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), e.gaussian_density[2])
+    assert "axle 3" in ax.get_xlabel()
+    with pytest.raises(ValueError, match="axle must be an axle number from 1 to 3"):
+        vs.plot_tyre_force_histogram(e, 0)

@@ -143,8 +143,8 @@ class RandomResponse:
     linear_model_valid : ndarray of bool
         False where ``DLC_j`` exceeds :data:`~vehicle_ss.metrics.DLC_VALIDITY_LIMIT`
         (the always-in-contact model is stretched: lift-off makes the real
-        tyre force non-Gaussian; ``simulate(..., lift_off=True)`` on a
-        ``road_profile`` gives the nonlinear answer) or is infinite.
+        tyre force non-Gaussian; :func:`simulate_ensemble` with
+        ``lift_off=True`` gives the nonlinear answer) or is infinite.
     lift_off_rate_per_km : ndarray
         Expected lift-off events per km (Rice); ``inf`` where ``dF_j/dt`` has
         infinite variance.

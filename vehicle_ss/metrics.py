@@ -25,8 +25,8 @@ DLC_VALIDITY_LIMIT = 0.3
 
 At DLC 0.3 a wheel is off the road 0.04 % of the time (``Phi(-1/0.3)``);
 beyond it lift-off is frequent enough that the Gaussian, always-in-contact
-answer is only indicative (MODEL.md section 4); :func:`~vehicle_ss.simulate`
-with ``lift_off=True`` gives the nonlinear answer.
+answer is only indicative (MODEL.md section 4); :func:`~vehicle_ss.simulate_ensemble`
+with ``lift_off=True`` gives the nonlinear answer with standard errors.
 """
 
 

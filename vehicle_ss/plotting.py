@@ -8,7 +8,7 @@ import numpy as np
 
 from .modal import modes as compute_modes
 
-__all__ = ["plot_frequency_response", "plot_psd", "plot_mode_shapes", "plot_pareto", "plot_sweep"]
+__all__ = ["plot_frequency_response", "plot_psd", "plot_mode_shapes", "plot_pareto", "plot_sweep", "plot_tyre_force_histogram"]
 
 
 def _figure(axes, rows=1, columns=1, **kwargs):
@@ -223,4 +223,42 @@ def plot_sweep(result, values, axis=None, ax=None, label=None):
     ax.grid(True, alpha=0.3)
     if label:
         ax.legend()
+    return figure
+
+
+def plot_tyre_force_histogram(ensemble, axle, ax=None, label=None):
+    """Histogram of one axle's tyre force from an ensemble, against linear theory.
+
+    Parameters
+    ----------
+    ensemble : EnsembleResult
+        From :func:`~vehicle_ss.simulate_ensemble`.
+    axle : int
+        Axle number, 1-based.
+    ax : matplotlib Axes, optional
+    label : str, optional
+        Legend text of the simulated histogram.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Densities of ``F / Ps`` (dynamic tyre force over the static load):
+        bars from the simulation, the Gaussian of linear theory as a line,
+        the lift-off level ``F = -Ps`` dashed.
+    """
+    n = ensemble.tyre_force_density.shape[0]
+    if isinstance(axle, bool) or not isinstance(axle, (int, np.integer)) or not 1 <= axle <= n:
+        raise ValueError(f"axle must be an axle number from 1 to {n}, got {axle!r}")
+    edges = ensemble.histogram_edges
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    ax.bar(centres, ensemble.tyre_force_density[axle - 1], width=np.diff(edges), color="C0", alpha=0.6,
+           label=label or f"simulated ({ensemble.realisations} x {ensemble.duration:g} s)")
+    ax.plot(centres, ensemble.gaussian_density[axle - 1], "C3-", label=f"Gaussian, DLC {ensemble.linear.dlc[axle - 1]:.2f}")
+    ax.axvline(-1.0, color="0.3", linestyle="--", linewidth=1.0, label="lift-off, F = -Ps")
+    ax.set_xlabel(f"dynamic tyre force / static load, axle {axle} [-]")
+    ax.set_ylabel("probability density [-]")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
     return figure

@@ -92,7 +92,8 @@ def format_response(response, title, modes=None):
         bad = [str(j + 1) for j in range(n) if not r.linear_model_valid[j]]
         out.append(
             f"  note: DLC above {DLC_VALIDITY_LIMIT} on axle(s) {', '.join(bad)}: the linear always-in-contact "
-            "model is stretched there: wheel lift-off makes the tyre force non-Gaussian, so treat these numbers as indicative; vs.simulate(vehicle, vs.road_profile(road, length), speed, lift_off=True) gives the nonlinear answer"
+            "model is stretched there: wheel lift-off makes the tyre force non-Gaussian, so treat these numbers as indicative; "
+            "vs.simulate_ensemble(vehicle, road, speed, duration, realisations, lift_off=True) gives the nonlinear answer with standard errors"
         )
     rates = [name for name in r.infinite_variance if name.startswith("tyre_force_rate_")]
     for name, cause in r.infinite_variance.items():
