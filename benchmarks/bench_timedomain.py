@@ -63,7 +63,7 @@ def main():
     compiled = _common.best_time(lambda: vs.simulate(truck, profile, speed, lift_off=True, suspension_friction=2000.0), repeat=5) / steps
     sim = vs.simulate(truck, profile, speed)
     short = 2000  # the numpy loop is slow: time it on the first 2000 steps
-    time_short, u, du = sim.time[:short], sim.road[:, :short], None
+    time_short, u = sim.time[:short], sim.road[:, :short]
     x0 = np.concatenate([np.linalg.solve(truck.stiffness_matrix, truck.road_stiffness_matrix @ u[:, 0]), np.zeros(truck.n_coordinates)])
     rates = np.vstack([speed * np.interp(np.arange(short) + (truck.axle_positions.max() - p) / 0.01, np.arange(profile.slope.size), profile.slope) for p in truck.axle_positions])
     loop = _common.best_time(lambda: reference_nonlinear_run(truck, time_short, u, rates, x0, True, np.full(3, 2000.0), 0.01, 2), repeat=3, number=1) / short

@@ -20,8 +20,6 @@ import argparse
 import pathlib
 import time
 
-import numpy as np
-
 import vehicle_ss as vs
 
 ROAD = vs.paper_road()

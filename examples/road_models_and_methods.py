@@ -13,7 +13,6 @@ Run: python examples/road_models_and_methods.py
 import time
 import warnings
 
-import numpy as np
 
 import vehicle_ss as vs
 

@@ -1,6 +1,8 @@
 """The vehicle-ss command."""
 
 import json
+import subprocess
+import sys
 
 import numpy as np
 
@@ -43,3 +45,15 @@ def test_methods_agree_through_the_cli(capsys):
     main(["--load", "loaded", "--json"])
     exact = json.loads(capsys.readouterr().out)[0]
     np.testing.assert_allclose(freq["dlc"], exact["dlc"], rtol=1e-8)
+
+
+def test_version_is_written_once_and_shown():
+    import importlib.metadata
+    import pathlib
+
+    out = subprocess.run([sys.executable, "-m", "vehicle_ss", "--version"], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == f"vehicle-ss {vs.__version__}"
+    assert importlib.metadata.version("vehicle-ss") == vs.__version__
+    root = pathlib.Path(__file__).resolve().parents[1]
+    assert "MIT License" in (root / "LICENSE").read_text()
+    assert 'version = "' not in (root / "pyproject.toml").read_text()

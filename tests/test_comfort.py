@@ -46,7 +46,9 @@ def test_ride_comfort_summary(unloaded):
     comfort = vs.ride_comfort(unloaded, vs.paper_road(), 25.0)
     assert 0 < comfort.weighted_vertical < comfort.unweighted_vertical
     assert comfort.vibration_total_value == pytest.approx(np.hypot(comfort.weighted_vertical, comfort.weighted_fore_aft))
-    assert vs.vibration_total_value(1.0, 1.0, k_fore_aft=1.4) == pytest.approx(np.hypot(1.4, 1.0))
+    # Unequal inputs and factors: a swap of the axes or their factors changes the answer.
+    assert vs.vibration_total_value(2.0, 1.0, k_fore_aft=1.4) == pytest.approx(np.hypot(2.0, 1.4))
+    assert vs.vibration_total_value(weighted_vertical=3.0, weighted_fore_aft=1.0, k_vertical=0.5) == pytest.approx(np.hypot(1.5, 1.0))
     # Weighted accelerations stay finite where the unweighted ones are not.
     comfort = vs.ride_comfort(unloaded, vs.FirstOrderRoad(vs.iso8608("C")), 25.0)
     assert np.isfinite(comfort.weighted_vertical)

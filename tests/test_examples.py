@@ -1,6 +1,7 @@
 """The example scripts run and print what they promise."""
 
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -25,12 +26,10 @@ def test_road_models_and_methods_runs():
     ).stdout
     assert "exact vs frequency integration" in out and "Pade cascade" in out
     # The first-order road's tyre forces are reported infinite, not as numbers.
-    assert "first order, nc=0.01        inf" in out
+    assert re.search(r"first order, nc=0\.01\s+inf", out)
 
 
 def test_friction_study_runs(tmp_path):
-    import re
-
     out = subprocess.run(
         [sys.executable, str(EXAMPLES / "friction_study.py"), "--plots", str(tmp_path)],
         capture_output=True, text=True, check=True, timeout=300,
@@ -42,8 +41,6 @@ def test_friction_study_runs(tmp_path):
 
 
 def test_lift_off_and_friction_runs(tmp_path):
-    import re
-
     out = subprocess.run(
         [sys.executable, str(EXAMPLES / "lift_off_and_friction.py"), "--plots", str(tmp_path)],
         capture_output=True, text=True, check=True, timeout=300,

@@ -39,7 +39,14 @@ def test_pareto_psd_and_sweep_plots(loaded):
     _, ax = plt.subplots()
     assert vs.plot_pareto(front, ax=ax) is ax.figure
     f = np.geomspace(0.5, 20, 50)
-    vs.plot_psd(f, vs.psd(loaded, vs.paper_road(), 25.0, ["driver_acc"], f))
+    spectrum = vs.psd(loaded, vs.paper_road(), 25.0, ["driver_acc", "tractor_acc"], f)
+    figure = vs.plot_psd(spectrum, labels={"driver_acc": "driver"})
+    ax = figure.axes[0]
+    assert [line.get_label() for line in ax.get_lines()] == ["driver", "tractor_acc"]
+    for line, name in zip(ax.get_lines(), spectrum.names):
+        np.testing.assert_array_equal(line.get_xdata(), f)
+        np.testing.assert_array_equal(line.get_ydata(), spectrum[name])
+    assert ax.get_xlabel() == "frequency [Hz]" and "m/s^2^2/Hz" not in ax.get_ylabel() and "(m/s^2)^2/Hz" in ax.get_ylabel()
     result = vs.sweep(loaded, vs.paper_road(), 25.0, c2=[15e3, 30e3, 60e3])
     figure = vs.plot_sweep(result, result.rms["tyre_force_2"], label="axle 2")
     np.testing.assert_allclose(figure.axes[0].get_lines()[0].get_ydata(), result.rms["tyre_force_2"])

@@ -111,5 +111,10 @@ def test_bad_speed_and_unstable_design_in_a_sweep():
 
 def test_argmin_reports_the_grid_point():
     result = vs.sweep(vs.tractor_semitrailer(), vs.paper_road(), 25.0, c2=np.linspace(10e3, 80e3, 8))
-    best = result.argmin(result.rms["tyre_force_2"])
-    assert set(best) == {"c2"} and 10e3 <= best["c2"] <= 80e3
+    values = result.rms["tyre_force_2"]
+    best = result.argmin(values)
+    assert best == {"c2": float(result.axes["c2"][np.argmin(values)])}
+    grid = vs.sweep(vs.tractor_semitrailer(), vs.paper_road(), 25.0, c2=[15e3, 30e3, 60e3], kt2=[4e6, 6e6])
+    i, k = np.unravel_index(np.argmin(grid.rms["tyre_force_2"]), grid.shape)
+    assert grid.argmin(grid.rms["tyre_force_2"]) == {"c2": grid.axes["c2"][i], "kt2": grid.axes["kt2"][k]}
+    assert (i, k) != (0, 0)  # not the first point by accident

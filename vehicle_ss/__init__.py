@@ -10,6 +10,7 @@ Build a vehicle (:func:`tractor_semitrailer`, :func:`quarter_car`,
 from . import comfort as _comfort
 from . import covariance as _covariance
 from . import frequency as _frequency
+from . import friction as _friction
 from . import metrics as _metrics
 from . import modal as _modal
 from . import optimize as _optimize
@@ -17,6 +18,7 @@ from . import plotting as _plotting
 from . import presets as _presets
 from . import road as _road
 from . import statespace as _statespace
+from . import spectrum as _spectrum
 from . import stability as _stability
 from . import sweeps as _sweeps
 from . import timedomain as _timedomain
@@ -24,6 +26,7 @@ from . import vehicle as _vehicle
 from .comfort import *  # noqa: F401,F403
 from .covariance import *  # noqa: F401,F403
 from .frequency import *  # noqa: F401,F403
+from .friction import *  # noqa: F401,F403
 from .metrics import *  # noqa: F401,F403
 from .modal import *  # noqa: F401,F403
 from .optimize import *  # noqa: F401,F403
@@ -31,6 +34,7 @@ from .plotting import *  # noqa: F401,F403
 from .presets import *  # noqa: F401,F403
 from .road import *  # noqa: F401,F403
 from .statespace import *  # noqa: F401,F403
+from .spectrum import *  # noqa: F401,F403
 from .stability import *  # noqa: F401,F403
 from .sweeps import *  # noqa: F401,F403
 from .timedomain import *  # noqa: F401,F403
@@ -40,6 +44,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_comfort, _covariance, _frequency, _metrics, _modal, _optimize, _plotting, _presets, _road, _statespace, _stability, _sweeps, _timedomain, _vehicle)
+    for module in (_comfort, _covariance, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _timedomain, _vehicle)
     for name in module.__all__
 ]

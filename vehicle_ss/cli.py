@@ -12,6 +12,7 @@ import json
 import sys
 import warnings
 
+from . import __version__
 from .covariance import DEFAULT_PADE_ORDER, METHODS, kmh, random_response
 from .stability import InfiniteVarianceWarning
 from .modal import modes
@@ -43,12 +44,12 @@ def _parser():
     parser.add_argument("--pade-order", type=int, default=DEFAULT_PADE_ORDER, help="states per delay for --method pade")
     parser.add_argument("--coupling", action="store_true", help="include the longitudinal hitch coupling")
     parser.add_argument("--json", action="store_true", help="print machine-readable JSON")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     return parser
 
 
 def _road(args):
-    if args.road_class is None and args.roughness is None and args.road_model == "band-limited" and args.nc == 0.01 and args.nh == 10.0:
-        return paper_road()
+    # With no road options this is paper_road() itself (roads compare by value).
     gd0 = iso8608(args.road_class) if args.road_class else (args.roughness if args.roughness is not None else paper_road().gd0)
     if args.road_model == "first-order":
         return FirstOrderRoad(gd0, nc=args.nc)

@@ -30,7 +30,8 @@ from ._arguments import check_vehicle_and_road
 from ._lti import pade_cascade, with_ride_weighting
 from .stability import InfiniteVarianceWarning, check_stable, infinite_variance_causes
 from .friction import damped_arrays, linearise
-from .statespace import vehicle_matrices
+from .spectrum import Spectrum, psd_unit
+from .statespace import output_unit, vehicle_matrices
 from .vehicle import Vehicle
 
 __all__ = [
@@ -419,10 +420,10 @@ def psd(vehicle, road, speed, outputs=None, f=None):
 
     Returns
     -------
-    dict[str, ndarray]
-        One-sided PSD of each output on ``f``, in its SI unit squared per Hz
-        (e.g. N^2/Hz for ``tyre_force_j``), so that its integral over
-        ``f >= 0`` is the variance.
+    Spectrum
+        One-sided PSD of each output on ``f`` (Hz), in its SI unit squared
+        per Hz (e.g. N^2/Hz for ``tyre_force_j``), so that its integral over
+        ``f >= 0`` is the variance; ``spectrum[name]`` is the array.
     """
     check_vehicle_and_road(vehicle, road)
     speed = check.speed(speed)
@@ -444,4 +445,8 @@ def psd(vehicle, road, speed, outputs=None, f=None):
     # Unit-intensity noise: two-sided PSD 1/(2 pi) per rad/s, so the
     # one-sided PSD per Hz is 2 |H|^2.
     spectra = 2.0 * np.abs(H) ** 2
-    return {name: spectra[:, i] for i, name in enumerate(outputs)}
+    return Spectrum(
+        frequency=f,
+        psd={name: spectra[:, i] for i, name in enumerate(outputs)},
+        units={name: psd_unit(output_unit(name)) for name in outputs},
+    )

@@ -16,9 +16,7 @@ __all__ = [
     "mean_lift_off_duration",
     "travel_exceedance_probability",
     "road_damage_factor",
-    "RoadHolding",
-    "road_holding",
-]
+]  # RoadHolding and road_holding: what random_response and sweep share
 
 DLC_VALIDITY_LIMIT = 0.3
 """DLC above which the linear, always-in-contact model is stretched.

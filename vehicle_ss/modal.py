@@ -10,7 +10,7 @@ import scipy.linalg
 from .statespace import vehicle_matrices
 from ._arguments import check_vehicle_and_road
 
-__all__ = ["Modes", "modes", "coordinate_label"]
+__all__ = ["Modes", "modes"]
 
 
 @dataclass(frozen=True, eq=False)

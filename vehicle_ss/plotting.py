@@ -68,29 +68,33 @@ def plot_frequency_response(responses, outputs, phase=True, mark_modes=True, axe
     return figure
 
 
-def plot_psd(frequency, spectra, ax=None, labels=None):
+def plot_psd(spectrum, ax=None, labels=None, names=None):
     """Log-log plot of one-sided PSDs.
 
     Parameters
     ----------
-    frequency : array_like
-        Hz.
-    spectra : Mapping[str, ndarray]
-        Name -> PSD (unit^2/Hz), e.g. from :func:`~vehicle_ss.psd`.
+    spectrum : Spectrum
+        From :func:`~vehicle_ss.psd` (its frequency axis and units label the
+        axes).
     ax : matplotlib Axes, optional
     labels : Mapping[str, str], optional
         Legend text per name.
+    names : sequence of str, optional
+        The signals to draw (default all). Signals of different units go on
+        one axis only if the caller asks: the y label names every unit.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    names = list(spectrum.names if names is None else names)
     figure, axes = _figure(ax)
     ax = axes.flat[0]
-    for name, values in spectra.items():
-        ax.loglog(frequency, values, label=(labels or {}).get(name, name))
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("one-sided PSD [unit$^2$/Hz]")
+    for name in names:
+        ax.loglog(spectrum.frequency, spectrum[name], label=(labels or {}).get(name, name))
+    ax.set_xlabel(f"frequency [{spectrum.frequency_unit}]")
+    units = sorted({spectrum.units[name] for name in names})
+    ax.set_ylabel(f"one-sided PSD [{', '.join(units)}]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     return figure
@@ -145,7 +149,7 @@ def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
     for k in range(count):
         ax = axes[k]
         shape = mode_set.shapes[k].real
-        largest = np.max(np.abs(shape[: len(shape)]))
+        largest = np.max(np.abs(shape))
         q = scale * shape / (largest if largest > 0 else 1.0)
         for body in vehicle.bodies:
             i = index[body.name]

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-__all__ = ["VehicleMatrices", "vehicle_matrices", "state_space_arrays", "vehicle_system", "output_names"]
+__all__ = ["VehicleMatrices", "vehicle_matrices", "vehicle_system", "output_names", "output_unit"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -263,3 +263,36 @@ def vehicle_system(vehicle):
         states=list(m.state_names),
         name=vehicle.name.replace(" ", "_").replace("-", "_"),
     )
+
+
+# Name endings, most specific first, and the SI unit they carry.
+_UNITS = (
+    ("tyre_force_rate_", "N/s"), ("tyre_force_", "N"), ("lock_force_", "N"),
+    ("susp_defl_rate_", "m/s"), ("susp_defl_", "m"), ("tyre_defl_", "m"),
+    ("_pitch_acc", "rad/s^2"), ("_pitch_rate", "rad/s"), ("_pitch", "rad"),
+    ("_acc_wk", "m/s^2"), ("_acc_wd", "m/s^2"), ("_acc", "m/s^2"),
+    ("_bounce_rate", "m/s"), ("_bounce", "m"), ("_rate", "m/s"),
+)
+
+
+def output_unit(name):
+    """SI unit of a named output (``"N"`` for ``tyre_force_2``, ``"rad/s"`` for ``tractor_pitch_rate``).
+
+    Parameters
+    ----------
+    name : str
+        An output name of :func:`output_names` (or ``tyre_force_rate_j``,
+        ``lock_force_j``, the ISO 2631 weighted ``driver_acc_wk``,
+        ``driver_fore_aft_acc_wd``).
+
+    Returns
+    -------
+    str
+    """
+    for pattern, unit in _UNITS:
+        numbered = not pattern.startswith("_") and name.startswith(pattern) and name[len(pattern):].isdigit()
+        if numbered or (pattern.startswith("_") and name.endswith(pattern)):
+            return unit
+    if name.startswith("axle_") and name[5:].isdigit():
+        return "m"
+    raise ValueError(f"no unit known for output {name!r}")

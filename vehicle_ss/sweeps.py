@@ -28,7 +28,7 @@ from .friction import damped_arrays, linearise
 from .statespace import state_space_arrays
 from .vehicle import RAW_PARTS, mechanics, static_tyre_loads
 
-__all__ = ["SweepResult", "sweep", "evaluate_designs"]
+__all__ = ["SweepResult", "sweep"]
 
 # Designs per batch: large enough to amortise numpy's per-call cost, small
 # enough that the complex work arrays stay in cache (about 2 MB each).

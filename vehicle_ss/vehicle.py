@@ -34,11 +34,8 @@ __all__ = [
     "Hitch",
     "DriverSeat",
     "Vehicle",
-    "Mechanics",
     "build_vehicle",
-    "mechanics",
-    "static_tyre_loads",
-]
+]  # Mechanics, mechanics and static_tyre_loads are the builder's internals
 
 GRAVITY = 9.81
 """Acceleration due to gravity, m/s^2 (MODEL.md section 2)."""
