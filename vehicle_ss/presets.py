@@ -24,18 +24,42 @@ __all__ = [
 LOAD_CASES = ("loaded", "unloaded")
 """Load cases of the paper's Table 1."""
 
-# Rules per parameter kind: lengths may be any finite number (a1 and a2 are
-# negative in Table 1), the rest must be positive, damping may be zero.
-_LENGTHS = ("b1", "b2", "b3", "b4", "b5", "a1", "a2", "bd", "ad")
-_DAMPINGS = ("c1", "c2", "c3", "ct1", "ct2", "ct3")
-_FRICTIONS = ("fs1", "fs2", "fs3")
-_UNITS = {
-    "Mt": "kg", "Ms": "kg", "M1": "kg", "M2": "kg", "M3": "kg",
-    "It": "kg m^2", "Is": "kg m^2",
-    "k1": "N/m", "k2": "N/m", "k3": "N/m", "kt1": "N/m", "kt2": "N/m", "kt3": "N/m",
-    "c1": "N s/m", "c2": "N s/m", "c3": "N s/m", "ct1": "N s/m", "ct2": "N s/m", "ct3": "N s/m",
-    "fs1": "N", "fs2": "N", "fs3": "N",
+# The rule and unit of each parameter, by kind. Lengths may be any finite
+# number (a1 and a2 are negative in Table 1); damping and friction may be
+# zero; the rest must be positive.
+_KINDS = {
+    "length": (check.finite, "m"),
+    "mass": (check.positive, "kg"),
+    "inertia": (check.positive, "kg m^2"),
+    "stiffness": (check.positive, "N/m"),
+    "damping": (check.non_negative, "N s/m"),
+    "friction": (check.non_negative, "N"),
+    "distance": (check.positive, "m"),
 }
+
+
+def _validate(parameters, kinds):
+    """Check every numeric field of a preset by its kind; store it as a float.
+
+    ``kinds`` maps field names to a key of ``_KINDS``; a field whose value
+    may be None (``seat_x``) is skipped when None. ``longitudinal_coupling``
+    must be a bool.
+    """
+    for f in fields(parameters):
+        value = getattr(parameters, f.name)
+        if f.name == "longitudinal_coupling":
+            if not isinstance(value, bool):
+                raise TypeError(f"longitudinal_coupling must be True or False, got {value!r}")
+            continue
+        if value is None and f.default is None:
+            continue
+        rule, unit = _KINDS[kinds[f.name]]
+        object.__setattr__(parameters, f.name, rule(f.name, value) if rule is check.finite else rule(f.name, value, unit))
+
+
+def _kinds(**groups):
+    """``kind -> names`` as ``name -> kind``."""
+    return {name: kind for kind, names in groups.items() for name in names.split()}
 
 
 @dataclass(frozen=True)
@@ -87,20 +111,13 @@ class TractorSemitrailerParameters:
     fs3: float = 0.0
     longitudinal_coupling: bool = False
 
+    _KINDS = _kinds(
+        length="b1 b2 b3 b4 b5 a1 a2 bd ad", mass="Mt Ms M1 M2 M3", inertia="It Is",
+        stiffness="k1 k2 k3 kt1 kt2 kt3", damping="c1 c2 c3 ct1 ct2 ct3", friction="fs1 fs2 fs3",
+    )
+
     def __post_init__(self):
-        for f in fields(self):
-            if f.name == "longitudinal_coupling":
-                if not isinstance(self.longitudinal_coupling, bool):
-                    raise TypeError(f"longitudinal_coupling must be True or False, got {self.longitudinal_coupling!r}")
-                continue
-            value = getattr(self, f.name)
-            if f.name in _LENGTHS:
-                value = check.finite(f.name, value)
-            elif f.name in _DAMPINGS or f.name in _FRICTIONS:
-                value = check.non_negative(f.name, value, _UNITS[f.name])
-            else:
-                value = check.positive(f.name, value, _UNITS[f.name])
-            object.__setattr__(self, f.name, value)
+        _validate(self, self._KINDS)
 
     @classmethod
     def load_case(cls, load="loaded"):
@@ -154,14 +171,10 @@ class QuarterCarParameters:
     ct: float = 0.0
     fs: float = 0.0
 
+    _KINDS = _kinds(mass="ms mu", stiffness="ks kt", damping="cs ct", friction="fs")
+
     def __post_init__(self):
-        for name, unit, rule in (
-            ("ms", "kg", check.positive), ("mu", "kg", check.positive),
-            ("ks", "N/m", check.positive), ("cs", "N s/m", check.non_negative),
-            ("kt", "N/m", check.positive), ("ct", "N s/m", check.non_negative),
-            ("fs", "N", check.non_negative),
-        ):
-            object.__setattr__(self, name, rule(name, getattr(self, name), unit))
+        _validate(self, self._KINDS)
 
     def replace(self, **changes):
         """Return a copy with some parameters changed (validated)."""
@@ -211,17 +224,13 @@ class HalfCarParameters:
     fs_f: float = 0.0
     fs_r: float = 0.0
 
+    _KINDS = _kinds(
+        mass="ms mu_f mu_r", inertia="iy", distance="a b", length="seat_x seat_height", stiffness="ks_f ks_r kt_f kt_r",
+        damping="cs_f cs_r ct_f ct_r", friction="fs_f fs_r",
+    )
+
     def __post_init__(self):
-        for name in ("ms", "iy", "a", "b", "mu_f", "mu_r", "ks_f", "ks_r", "kt_f", "kt_r"):
-            unit = {"m": "kg", "i": "kg m^2", "a": "m", "b": "m", "k": "N/m"}[name[0]]
-            object.__setattr__(self, name, check.positive(name, getattr(self, name), unit))
-        for name in ("cs_f", "cs_r", "ct_f", "ct_r"):
-            object.__setattr__(self, name, check.non_negative(name, getattr(self, name), "N s/m"))
-        for name in ("fs_f", "fs_r"):
-            object.__setattr__(self, name, check.non_negative(name, getattr(self, name), "N"))
-        if self.seat_x is not None:
-            object.__setattr__(self, "seat_x", check.finite("seat_x", self.seat_x))
-        object.__setattr__(self, "seat_height", check.finite("seat_height", self.seat_height))
+        _validate(self, self._KINDS)
 
     def replace(self, **changes):
         """Return a copy with some parameters changed (validated)."""
