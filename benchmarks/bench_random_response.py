@@ -2,7 +2,7 @@
 
 Prints the time per call and the ratio of a direct implementation of the
 exact formula (one Sylvester solve and one matrix exponential per axle pair,
-MODEL.md section 6) to the package's exact method.
+docs/model.md section 7) to the package's exact method.
 
 Run: python benchmarks/bench_random_response.py
 """

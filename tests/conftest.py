@@ -1,6 +1,5 @@
 """Shared fixtures; each test builds what it needs, so tests stay independent."""
 
-import os
 import pathlib
 import sys
 import warnings
@@ -12,7 +11,6 @@ matplotlib.use("Agg")  # no screen on CI; plotting tests draw off-screen
 
 import vehicle_ss as vs  # noqa: E402
 
-SHARED = pathlib.Path(__file__).resolve().parents[1].parent / "shared"
 # Test helpers (the reference loops) import as plain modules.
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
@@ -35,14 +33,6 @@ def loaded():
 @pytest.fixture
 def unloaded():
     return vs.tractor_semitrailer("unloaded")
-
-
-@pytest.fixture
-def shared_dir():
-    """The project's shared/ folder when present (users do not have it)."""
-    if not SHARED.is_dir() or os.environ.get("VEHICLE_SS_NO_SHARED"):
-        pytest.skip("../shared is not available")
-    return SHARED
 
 
 def quiet_response(*args, **kwargs):

@@ -36,7 +36,7 @@ def test_exact_agrees_with_frequency_integration(load, speed_kmh, road_name):
     # On the first-order road the accelerations and tyre forces (tyre
     # damping) are infinite; 26 outputs stay finite.
     assert exact.names == freq.names and len(exact.names) >= 26
-    # Both are exact up to rounding and quadrature error; the issue asks 1e-6.
+    # Both are exact up to rounding and quadrature error; a cross-check must agree to 1e-6 at least.
     error = relative_covariance_error(freq.covariance, exact.covariance)
     assert error < 1e-6, error
     assert set(exact.infinite_variance) == set(freq.infinite_variance)
@@ -373,5 +373,5 @@ def test_exact_agrees_with_frequency_on_other_vehicles(build, speed):
     road = vs.BandLimitedRoad(vs.iso8608("D"), nc=0.05, nh=2.0)
     exact = vs.random_response(vehicle, road, speed)
     freq = vs.random_response(vehicle, road, speed, method="frequency")
-    # Measured 1e-14 to 4e-12; the issue asks 1e-6.
+    # Measured 1e-14 to 4e-12; a cross-check must agree to 1e-6 at least.
     assert relative_covariance_error(freq.covariance, exact.covariance) < 1e-6

@@ -15,10 +15,34 @@ def test_docstring_examples(name):
     assert result.failed == 0
 
 
-def test_model_spec_is_readable_when_shared_is_present(shared_dir):
-    text = (shared_dir / "MODEL.md").read_text()
-    # The numbers this package pins in its tests come from this file.
-    assert "84.6, 95.6, 86.9" in text and "62.9, 54.4, 33.4" in text
+def test_the_model_document_states_what_the_tests_pin():
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    text = (root / "docs" / "model.md").read_text()
+    # The static loads of section 4, the class C reading of S0 (section 6),
+    # and every section that code and tests cite by number.
+    assert "[84.6, 95.6, 86.9] kN loaded and [62.9, 54.4, 33.4] kN unloaded" in text
+    assert "2.39e-4 m^3" in text
+    for number in range(1, 11):
+        assert f"\n## {number}. " in text, number
+
+
+def test_no_file_refers_to_a_document_the_repository_does_not_have():
+    import pathlib
+    import re
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    sections = set(re.findall(r"^## (\d+)\. ", (root / "docs" / "model.md").read_text(), re.M))
+    for path in [*root.glob("vehicle_ss/*.py"), *root.glob("tests/*.py"), *root.glob("benchmarks/*.py"),
+                 *root.glob("examples/*.py"), *root.glob("docs/*.md"), root / "README.md"]:
+        text = path.read_text()
+        assert "MODEL" + ".md" not in text and "../" + "shared" not in text, path.name
+        for cited in re.findall(r"docs/model\.md\s+section\s+(\d+)", text):
+            assert cited in sections, (path.name, cited)
+        for link in re.findall(r"\]\(([^)#]+)", text) if path.suffix == ".md" else []:
+            if not link.startswith("http"):
+                assert (path.parent / link).exists(), (path.name, link)
 
 
 def test_readme_code_blocks_run():

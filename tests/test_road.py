@@ -1,4 +1,4 @@
-"""Road models: ISO 8608, PSDs, shaping filters (MODEL.md section 5)."""
+"""Road models: ISO 8608, PSDs, shaping filters (docs/model.md section 6)."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""State-space model: named signals, output definitions (MODEL.md section 4)."""
+"""State-space model: named signals, output definitions (docs/model.md section 5)."""
 
 import control
 import numpy as np
@@ -21,7 +21,7 @@ def test_named_inputs_and_contract_outputs(loaded):
 
 
 def test_outputs_follow_their_definitions(loaded):
-    """Evaluate each output at a random state and input against MODEL.md."""
+    """Evaluate each output at a random state and input against the definitions of docs/model.md section 5."""
     rng = np.random.default_rng(1)
     m = vs.vehicle_matrices(loaded)
     p = loaded.parameters

@@ -26,7 +26,7 @@ def assert_matches_loop(vehicle, road, result, speed_axis=False, speed=None, rel
             else:
                 worst = max(worst, abs(got / rms - 1))
         np.testing.assert_allclose(result.dlc[index], reference.dlc, rtol=rel)
-    # Same algorithm on the same matrices: rounding only. The issue asks 1e-9.
+    # Same algorithm on the same matrices: rounding only. A sweep must equal the loop to 1e-9 at least.
     assert worst < rel, worst
     return worst
 

@@ -9,7 +9,7 @@ from vehicle_ss.vehicle import GRAVITY
 
 
 def model_static_loads(p):
-    """MODEL.md section 4: static tyre loads of the tractor-semitrailer, N."""
+    """docs/model.md section 4: static tyre loads of the tractor-semitrailer, N."""
     g = GRAVITY
     F5 = p.Ms * g * p.b4 / (p.b3 + p.b4)
     F3 = p.Ms * g * p.b3 / (p.b3 + p.b4)
@@ -27,7 +27,7 @@ def test_static_tyre_loads_match_model(load, expected_kN):
     # The builder solves K q0 = Q_gravity; the closed form is statics of a
     # determinate structure. Both are exact, so only rounding separates them.
     np.testing.assert_allclose(truck.static_tyre_loads, model_static_loads(p), rtol=1e-12)
-    # MODEL.md quotes them to 0.1 kN.
+    # docs/model.md section 4 quotes them to 0.1 kN.
     np.testing.assert_allclose(truck.static_tyre_loads / 1e3, expected_kN, atol=0.05)
 
 
@@ -37,7 +37,7 @@ def test_static_loads_follow_overrides():
 
 
 def test_matrices_match_energy_expressions(loaded):
-    """M, K, C, Kf, Cf against MODEL.md section 3 written out by hand."""
+    """M, K, C, Kf, Cf against docs/model.md section 3 written out by hand."""
     p = loaded.parameters
     M = np.zeros((6, 6))
     # z_s = z_t - b5 th_t - b3 th_s

@@ -1,6 +1,6 @@
 """The vehicle driven by one road filter per axle, and its covariance solvers.
 
-The augmented system (MODEL.md section 6) keeps its block structure: the
+The augmented system (docs/model.md section 7) keeps its block structure: the
 vehicle block, and ``n`` identical filter blocks each driven by a delayed copy
 ``w(t - tau_j)`` of one unit-intensity white noise::
 

@@ -1,7 +1,7 @@
 """Random response of a vehicle on a random road: covariances, RMS, PSDs.
 
 :func:`random_response` gives the steady-state covariance of every output by
-one of three methods (MODEL.md section 6):
+one of three methods (docs/model.md section 7):
 
 ``"exact"``
     the wheelbase delays handled exactly (Lyapunov/Sylvester solves sharing

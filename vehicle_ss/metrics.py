@@ -1,4 +1,4 @@
-"""Road-holding measures from Gaussian tyre-force statistics (MODEL.md section 4)."""
+"""Road-holding measures from Gaussian tyre-force statistics (docs/model.md section 5)."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ DLC_VALIDITY_LIMIT = 0.3
 
 At DLC 0.3 a wheel is off the road 0.04 % of the time (``Phi(-1/0.3)``);
 beyond it lift-off is frequent enough that the Gaussian, always-in-contact
-answer is only indicative (MODEL.md section 4); :func:`~vehicle_ss.simulate_ensemble`
+answer is only indicative (docs/model.md section 5); :func:`~vehicle_ss.simulate_ensemble`
 with ``lift_off=True`` gives the nonlinear answer with standard errors.
 """
 
@@ -45,7 +45,7 @@ def lift_off_probability(dlc):
     """Probability that a wheel leaves the road, ``Phi(-1/DLC)``.
 
     Equal to ``0.5 erfc(Ps / (sqrt(2) rms(F)))`` for a Gaussian tyre force
-    (MODEL.md section 4). A DLC of 0 gives 0; an infinite DLC gives NaN,
+    (docs/model.md section 5). A DLC of 0 gives 0; an infinite DLC gives NaN,
     since the Gaussian model then says nothing.
     """
     dlc = np.asarray(dlc, dtype=float)

@@ -64,7 +64,7 @@ def _kinds(**groups):
 
 @dataclass(frozen=True)
 class TractorSemitrailerParameters:
-    """The paper's tractor-semitrailer (Table 1, MODEL.md section 2), SI units.
+    """The paper's tractor-semitrailer (Table 1, docs/model.md section 2), SI units.
 
     Lengths in m, masses in kg, inertias in kg m^2, stiffnesses in N/m,
     damping in N s/m, friction in N. ``b1``: tractor CG to front axle (ahead); ``b2``: to
@@ -74,8 +74,8 @@ class TractorSemitrailerParameters:
     the kingpin; ``bd``, ``ad``: driver seat ahead of / above the tractor CG;
     ``fs1``, ``fs2``, ``fs3``: Coulomb friction force of suspensions 1-3
     (not in Table 1; 0 by default).
-    ``longitudinal_coupling`` adds the hitch longitudinal coupling of MODEL.md
-    section 3 (off in the paper's model).
+    ``longitudinal_coupling`` adds the hitch longitudinal coupling of
+    docs/model.md section 3 (off in the paper's model).
     """
 
     b1: float = 1.37
@@ -261,7 +261,7 @@ def tractor_semitrailer(load="loaded", **overrides):
     load : {"loaded", "unloaded"}
         Table 1 load case.
     **overrides
-        MODEL.md symbols in SI units (``c2=45e3``, ``kt3=5e6``,
+        Table 1 symbols (docs/model.md section 2) in SI units (``c2=45e3``, ``kt3=5e6``,
         ``Ms=12000.0``, ...) and ``longitudinal_coupling=True``.
 
     Returns

@@ -1,6 +1,6 @@
 """Road roughness: spatial PSDs, ISO 8608 classes and shaping filters.
 
-Conventions (MODEL.md section 5): one-sided displacement PSD ``Gd(n)`` over
+Conventions (docs/model.md section 6): one-sided displacement PSD ``Gd(n)`` over
 spatial frequency ``n`` in cycles/m, reference ``n0 = 0.1`` cycles/m,
 waviness ``w = 2``. At speed ``v`` (m/s) the one-sided temporal PSD is
 ``Gu(f) = Gd(f / v) / v`` (m^2/Hz). Every road's shaping filter is driven by
@@ -297,7 +297,7 @@ def paper_road():
     """The paper's road: a :class:`BandLimitedRoad` of roughness ``S0 = 15e-6``.
 
     The paper's ``S0`` is ``Gd(Omega0)`` at ``Omega0 = 1`` rad/m, which is
-    ``Gd(n0) = S0 / (2 pi n0^2) = 2.39e-4`` m^3 (MODEL.md section 5): an ISO
+    ``Gd(n0) = S0 / (2 pi n0^2) = 2.39e-4`` m^3 (docs/model.md section 6): an ISO
     8608 class C road. Default cut-offs ``nc = 0.01``, ``nh = 10`` cycles/m.
 
     Returns

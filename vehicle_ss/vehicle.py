@@ -2,13 +2,13 @@
 
 A vehicle is a set of rigid bodies (bounce and pitch, or bounce only), axles
 hung from the bodies, and hitches between the bodies. :func:`build_vehicle`
-turns such a description into the linear equations of motion (MODEL.md
+turns such a description into the linear equations of motion (docs/model.md
 section 3)::
 
     M q'' + C q' + K q = Cf u' + Kf u
 
 with ``u`` the road displacement under each axle, and into the static tyre
-loads from static equilibrium ``K q0 = Q_gravity`` (MODEL.md section 4).
+loads from static equilibrium ``K q0 = Q_gravity`` (docs/model.md section 4).
 
 Conventions: displacements positive up from static equilibrium, pitch
 positive nose-up, longitudinal positions ``x`` positive ahead of a body's
@@ -38,7 +38,7 @@ __all__ = [
 ]  # Mechanics, mechanics and static_tyre_loads are the builder's internals
 
 GRAVITY = 9.81
-"""Acceleration due to gravity, m/s^2 (MODEL.md section 2)."""
+"""Acceleration due to gravity, m/s^2 (docs/model.md section 2)."""
 
 
 @dataclass(frozen=True)
@@ -145,7 +145,7 @@ class Hitch:
         trailer CG is positive). For a drawbar, its two ends.
     front_height, rear_height : float
         Height of the coupling point above each body's CG, m. Used only by the
-        longitudinal hitch coupling (MODEL.md section 3).
+        longitudinal hitch coupling (docs/model.md section 3).
     """
 
     kind: str
@@ -335,7 +335,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
     )
 
     # Independent coordinates: bodies in order (bounce unless pinned, then
-    # pitch), then the axles; MODEL.md's q = [z_t, th_t, th_s, z_1, z_2, z_3].
+    # pitch), then the axles; the tractor-semitrailer's q = [z_t, th_t, th_s, z_1, z_2, z_3].
     names = []
     bounce_slot, pitch_slot = {}, {}
     for i, body in enumerate(bodies):
@@ -478,7 +478,7 @@ def build_vehicle(bodies, axles, hitches=(), driver_seat=None, longitudinal_coup
         Adds the ``driver_acc`` and ``driver_fore_aft_acc`` outputs.
     longitudinal_coupling : bool
         Add the kinetic energy of the units' common longitudinal motion,
-        driven through the hitches by pitch (MODEL.md section 3).
+        driven through the hitches by pitch (docs/model.md section 3).
     name : str
     parameters : object, optional
         A preset parameter set to keep with the vehicle (see
