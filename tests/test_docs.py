@@ -55,3 +55,16 @@ def test_readme_code_blocks_run():
     session = {}  # the README reads as one session: later blocks use earlier names
     for k, block in enumerate(blocks):
         exec(compile(block, f"README block {k}", "exec"), session)
+
+
+def test_readme_layout_table_names_every_module():
+    import pathlib
+    import re
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text()
+    layout = readme[readme.index("## Layout"):]
+    layout = layout[: layout.index("\n\n", layout.index("| module |"))]
+    named = set(re.findall(r"`(?:vehicle_ss/)?([A-Za-z_]+)\.py`", layout))
+    modules = {p.stem for p in (root / "vehicle_ss").glob("*.py")} - {"__init__", "__main__"}
+    assert named == modules, (sorted(modules - named), sorted(named - modules))
