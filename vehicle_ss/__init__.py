@@ -21,6 +21,7 @@ from . import statespace as _statespace
 from . import spectrum as _spectrum
 from . import stability as _stability
 from . import sweeps as _sweeps
+from . import systems as _systems
 from . import timedomain as _timedomain
 from . import vehicle as _vehicle
 from .comfort import *  # noqa: F401,F403
@@ -37,6 +38,7 @@ from .statespace import *  # noqa: F401,F403
 from .spectrum import *  # noqa: F401,F403
 from .stability import *  # noqa: F401,F403
 from .sweeps import *  # noqa: F401,F403
+from .systems import *  # noqa: F401,F403
 from .timedomain import *  # noqa: F401,F403
 from .vehicle import *  # noqa: F401,F403
 
@@ -44,6 +46,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_comfort, _covariance, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _timedomain, _vehicle)
+    for module in (_comfort, _covariance, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
     for name in module.__all__
 ]

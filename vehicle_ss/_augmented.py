@@ -97,15 +97,16 @@ def augment(vm, road_filter, tau):
 
 
 def with_tyre_force_rates(aug, output_names, n_axles):
-    """Append ``tyre_force_rate_j`` (d/dt of ``tyre_force_j``) to the outputs.
+    """Append ``tyre_force_rate_j`` (d/dt of ``tyre_force_j``) to the outputs (where present).
 
     Returns
     -------
     (Augmented, tuple of str)
         The system and all its output names.
     """
-    rows = [output_names.index(f"tyre_force_{j + 1}") for j in range(n_axles)]
-    names = tuple(output_names) + tuple(f"tyre_force_rate_{j + 1}" for j in range(n_axles))
+    present = [j for j in range(n_axles) if f"tyre_force_{j + 1}" in output_names]
+    rows = [output_names.index(f"tyre_force_{j + 1}") for j in present]
+    names = tuple(output_names) + tuple(f"tyre_force_rate_{j + 1}" for j in present)
     return aug.stack_outputs(aug.select(rows).rate()), names
 
 

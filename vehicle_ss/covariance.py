@@ -31,7 +31,8 @@ from ._lti import pade_cascade, with_ride_weighting
 from .stability import InfiniteVarianceWarning, check_stable, infinite_variance_causes
 from .friction import damped_arrays, linearise
 from .spectrum import Spectrum, psd_unit
-from .statespace import output_unit, vehicle_matrices
+from .statespace import output_unit
+from .systems import linear_model
 from .vehicle import Vehicle
 
 __all__ = [
@@ -71,7 +72,7 @@ def kmh(speed_kmh):
     return values / 3.6
 
 
-def pade_delay(delay, order):
+def pade_delay(delay, order, input="w", output="w_delayed", name="pade_delay"):
     """A Pade cascade approximating a pure delay, as a ``control.StateSpace``.
 
     ``order // 2`` second-order (2,2) sections and, for odd ``order``, one
@@ -85,18 +86,22 @@ def pade_delay(delay, order):
         Delay, s (positive).
     order : int
         Number of states (>= 1).
+    input, output, name : str
+        Signal and system names, for ``control.interconnect``.
 
     Returns
     -------
     control.StateSpace
-        Input ``w``, output ``w_delayed``.
     """
     import control
 
     delay = check.positive("delay", delay, "s")
     order = _check_order(order)
     A, b, c, d = pade_cascade(delay, order)
-    return control.ss(A, b[:, None], c[None, :], [[d]], inputs=["w"], outputs=["w_delayed"], name="pade_delay")
+    return control.ss(
+        A, b[:, None], c[None, :], [[d]], inputs=[str(input)], outputs=[str(output)],
+        states=[f"{name}_{k + 1}" for k in range(order)], name=str(name),
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,6 +156,9 @@ class RandomResponse:
         infinite variance.
     mean_lift_off_duration : ndarray
         Mean duration of a lift-off, s.
+    road_holding_note : str or None
+        For a system without static tyre loads or ``tyre_force_j`` outputs:
+        why the per-axle measures above are None.
     """
 
     vehicle: Vehicle = field(repr=False)
@@ -173,6 +181,7 @@ class RandomResponse:
     linear_model_valid: np.ndarray
     lift_off_rate_per_km: np.ndarray
     mean_lift_off_duration: np.ndarray
+    road_holding_note: str | None = None
 
     def variance(self, name):
         """Variance of output ``name`` (``inf`` if infinite on this road)."""
@@ -181,6 +190,8 @@ class RandomResponse:
     @property
     def road_damage_factor(self):
         """Fourth-power-law damage per axle relative to the static load, ``1 + 6 DLC^2 + 3 DLC^4``."""
+        if self.dlc is None:
+            raise ValueError(self.road_holding_note)
         return metrics.road_damage_factor(self.dlc)
 
     def bump_stop_probability(self, travel):
@@ -192,7 +203,8 @@ class RandomResponse:
             Travel from the static position to the bump and rebound stops, m;
             one value for all axles or one per axle.
         """
-        sigma = np.array([self.rms[f"susp_defl_{j + 1}"] for j in range(len(self.dlc))])
+        count = sum(1 for name in self.rms if name.startswith("susp_defl_") and name[10:].isdigit())
+        sigma = np.array([self.rms[f"susp_defl_{j + 1}"] for j in range(count)])
         return metrics.travel_exceedance_probability(sigma, travel)
 
     def to_dict(self):
@@ -216,12 +228,6 @@ class RandomResponse:
         }
 
 
-@functools.lru_cache(maxsize=256)
-def _vehicle_arrays(vehicle):
-    # Vehicles are immutable and hash by identity, so their arrays can be kept.
-    return vehicle_matrices(vehicle)
-
-
 @functools.lru_cache(maxsize=1024)
 def _road_filter(road, speed):
     # Roads are frozen and compare by value: the filter and its modal
@@ -237,15 +243,16 @@ def _check_order(order):
 
 
 @functools.lru_cache(maxsize=256)
-def _weighted_vehicle_arrays(vehicle):
-    return with_ride_weighting(_vehicle_arrays(vehicle))
+def _weighted_arrays(model):
+    # A vehicle's model is cached (same object each call), so this is too.
+    return with_ride_weighting(model.arrays)
 
 
-def _system(vm, vehicle, road, speed):
-    """Augmented system of vehicle arrays ``vm`` with the tyre force rates, its names and the road filter."""
+def _system(vm, model, road, speed):
+    """Augmented system of arrays ``vm`` with the tyre force rates, its names and the road filter."""
     road_filter, _ = _road_filter(road, speed)
-    aug = _augmented.augment(vm, road_filter, np.asarray(vehicle.axle_positions) / speed)
-    aug, names = _augmented.with_tyre_force_rates(aug, vm.output_names, vehicle.n_axles)
+    aug = _augmented.augment(vm, road_filter, model.axle_positions / speed)
+    aug, names = _augmented.with_tyre_force_rates(aug, vm.output_names, model.n_axles)
     return aug, names, road_filter
 
 
@@ -257,12 +264,19 @@ def _covariance(aug, method, pade_order, vehicle_eig, filter_eig, diagonal_only=
     return np.diag(cov).copy() if diagonal_only else cov
 
 
-def _friction_argument(vehicle, suspension_friction, friction_velocity):
+def _friction_argument(model, suspension_friction, friction_velocity):
     """Friction per axle (N) and the law's velocity (m/s or None), checked."""
-    if suspension_friction is None:
-        friction = np.array(vehicle.mechanics.suspension_friction, dtype=float)
+    if model.vehicle is None:
+        if suspension_friction is not None and np.any(np.asarray(suspension_friction, dtype=float) != 0.0):
+            raise TypeError(
+                "suspension_friction needs a Vehicle (its suspensions' geometry); a control.StateSpace "
+                "is analysed as the linear system it is"
+            )
+        friction = np.zeros(model.n_axles)
+    elif suspension_friction is None:
+        friction = np.array(model.vehicle.mechanics.suspension_friction, dtype=float)
     else:
-        friction = check.per_axle("suspension_friction", suspension_friction, vehicle.n_axles, "N")
+        friction = check.per_axle("suspension_friction", suspension_friction, model.n_axles, "N")
     if friction_velocity is not None:
         friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     return friction, friction_velocity
@@ -277,12 +291,19 @@ def random_response(
     ride_weighting=False,
     suspension_friction=None,
     friction_velocity=None,
+    *,
+    axle_positions=None,
+    static_tyre_loads=None,
+    road_inputs=None,
 ):
     """Stationary random response of a vehicle on a random road.
 
     Parameters
     ----------
-    vehicle : Vehicle
+    vehicle : Vehicle or control.StateSpace
+        A vehicle, or any linear system whose inputs are the road inputs
+        ``u1..un``, ``du1..dun`` (a closed loop from ``control.interconnect``,
+        say; see :func:`~vehicle_ss.linear_model`).
     road : FirstOrderRoad, BandLimitedRoad or RationalRoad
         One track: every axle runs in the same wheel path, axle ``j`` delayed
         by ``L_j / speed``.
@@ -304,6 +325,11 @@ def random_response(
     friction_velocity : float, optional
         ``eps`` of the smoothed law ``F tanh(v / eps)`` (m/s), the law
         :func:`simulate` integrates; default ideal Coulomb ``F sign(v)``.
+    axle_positions, static_tyre_loads, road_inputs
+        For a system only (see :func:`~vehicle_ss.linear_model`): axle
+        positions behind the leading axle (m, required), static tyre loads
+        (N, for DLC and lift-off), and the road inputs' order when the
+        system's input names were lost.
 
     Returns
     -------
@@ -328,21 +354,22 @@ def random_response(
     >>> r.dlc.round(3)
     array([0.098, 0.365, 0.381])
     """
-    check_vehicle_and_road(vehicle, road)
+    check_vehicle_and_road(road=road)
+    model = linear_model(vehicle, axle_positions, static_tyre_loads, road_inputs)
     speed = check.speed(speed)
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if method == "pade":
         pade_order = _check_order(pade_order)
-    friction, friction_velocity = _friction_argument(vehicle, suspension_friction, friction_velocity)
+    friction, friction_velocity = _friction_argument(model, suspension_friction, friction_velocity)
     ride_weighting = bool(ride_weighting)
 
-    n = vehicle.n_axles
-    body_names = [body.name for body in vehicle.bodies]
+    n = model.n_axles
     locked = np.zeros(n, dtype=bool)
     extra, iterations = np.zeros(n), 0
     if np.any(friction > 0.0):
-        check_stable(_vehicle_arrays(vehicle).A, vehicle.name)  # the friction-free start
+        body_names = [body.name for body in vehicle.bodies]
+        check_stable(model.arrays.A, model.name)  # the friction-free start
         road_filter, filter_eig = _road_filter(road, speed)
 
         def variances(aug, vehicle_eig):
@@ -355,10 +382,11 @@ def random_response(
         vm = damped_arrays(vehicle.mechanics, body_names, np.where(locked, 0.0, extra), np.flatnonzero(locked))
         vm = with_ride_weighting(vm) if ride_weighting else vm
     else:
-        vm = _weighted_vehicle_arrays(vehicle) if ride_weighting else _vehicle_arrays(vehicle)
-    equivalent_damping = np.where(locked, np.inf, np.asarray(vehicle.mechanics.suspension_damping) + extra)
-    aug, names, road_filter = _system(vm, vehicle, road, speed)
-    vehicle_eig = check_stable(aug.Av, vehicle.name)
+        vm = _weighted_arrays(model) if ride_weighting else model.arrays
+    damping = vehicle.mechanics.suspension_damping if model.vehicle is not None else np.full(n, np.nan)
+    equivalent_damping = np.where(locked, np.inf, np.asarray(damping) + extra)
+    aug, names, road_filter = _system(vm, model, road, speed)
+    vehicle_eig = check_stable(aug.Av, model.name)
     infinite = _augmented.infinite_rows(aug)
     finite_rows = np.flatnonzero(~infinite)
     cov = _covariance(aug.select(finite_rows), method, pade_order, vehicle_eig, _road_filter(road, speed)[1])
@@ -377,12 +405,7 @@ def random_response(
             stacklevel=2,
         )
 
-    holding = metrics.road_holding(
-        np.array([rms[f"tyre_force_{j + 1}"] for j in range(n)]),
-        np.array([rms[f"tyre_force_rate_{j + 1}"] for j in range(n)]),
-        np.asarray(vehicle.static_tyre_loads),
-        speed,
-    )
+    holding, note = _road_holding(model, rms, speed)
     cov.setflags(write=False)
     for array in (friction, equivalent_damping, locked):
         array.setflags(write=False)
@@ -400,16 +423,38 @@ def random_response(
         equivalent_damping=equivalent_damping,
         friction_iterations=int(iterations),
         locked=locked,
-        **holding._asdict(),
+        road_holding_note=note,
+        **holding,
     )
 
 
-def psd(vehicle, road, speed, outputs=None, f=None):
+def _road_holding(model, rms, speed):
+    """The per-axle measures (or None each) and why they are absent, if they are."""
+    n = model.n_axles
+    missing = [f"tyre_force_{j + 1}" for j in range(n) if f"tyre_force_{j + 1}" not in rms]
+    if model.static_tyre_loads is None or missing:
+        why = (
+            f"the system has no output {', '.join(missing)}" if missing
+            else "no static_tyre_loads were given with the system"
+        )
+        note = f"DLC, lift-off and road damage are absent: {why}"
+        return {field: None for field in metrics.RoadHolding._fields}, note
+    holding = metrics.road_holding(
+        np.array([rms[f"tyre_force_{j + 1}"] for j in range(n)]),
+        np.array([rms.get(f"tyre_force_rate_{j + 1}", np.inf) for j in range(n)]),
+        model.static_tyre_loads,
+        speed,
+    )
+    return holding._asdict(), None
+
+
+def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road_inputs=None):
     """One-sided output PSDs with the exact wheelbase delays.
 
     Parameters
     ----------
-    vehicle : Vehicle
+    vehicle : Vehicle or control.StateSpace
+        As for :func:`random_response`.
     road : road model
     speed : float
         m/s.
@@ -417,6 +462,8 @@ def psd(vehicle, road, speed, outputs=None, f=None):
         Output names (default: all of the vehicle's outputs).
     f : array_like
         Frequencies, Hz (non-negative).
+    axle_positions, road_inputs
+        For a system (see :func:`~vehicle_ss.linear_model`).
 
     Returns
     -------
@@ -425,15 +472,16 @@ def psd(vehicle, road, speed, outputs=None, f=None):
         per Hz (e.g. N^2/Hz for ``tyre_force_j``), so that its integral over
         ``f >= 0`` is the variance; ``spectrum[name]`` is the array.
     """
-    check_vehicle_and_road(vehicle, road)
+    check_vehicle_and_road(road=road)
+    model = linear_model(vehicle, axle_positions, None, road_inputs)
     speed = check.speed(speed)
     if f is None:
         raise ValueError("f (frequencies in Hz) is required")
     f = check.frequencies("f", f)
-    aug, names, _ = _system(_vehicle_arrays(vehicle), vehicle, road, speed)
-    check_stable(aug.Av, vehicle.name)
+    aug, names, _ = _system(model.arrays, model, road, speed)
+    check_stable(aug.Av, model.name)
     if outputs is None:
-        outputs = names[: len(names) - vehicle.n_axles]
+        outputs = model.arrays.output_names
     elif isinstance(outputs, str):
         outputs = [outputs]
     rows = []

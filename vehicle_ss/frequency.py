@@ -15,8 +15,7 @@ import numpy as np
 
 from . import _validation as check
 from .modal import modes
-from .statespace import vehicle_matrices
-from ._arguments import check_vehicle_and_road
+from .systems import linear_model
 
 __all__ = ["FrequencyResponse", "frequency_response"]
 
@@ -60,12 +59,14 @@ class FrequencyResponse:
         return np.degrees(np.unwrap(np.angle(self[name])))
 
 
-def frequency_response(vehicle, f, speed, outputs=None, label=None):
+def frequency_response(vehicle, f, speed, outputs=None, label=None, *, axle_positions=None, road_inputs=None):
     """Frequency responses per unit road displacement, wheelbase filter included.
 
     Parameters
     ----------
-    vehicle : Vehicle
+    vehicle : Vehicle or control.StateSpace
+        A vehicle or a linear system with road inputs (see
+        :func:`~vehicle_ss.linear_model`).
     f : array_like
         Frequencies, Hz (non-negative).
     speed : float
@@ -74,22 +75,24 @@ def frequency_response(vehicle, f, speed, outputs=None, label=None):
         Output names (default all).
     label : str, optional
         Name of the design in plots (default the vehicle's name).
+    axle_positions, road_inputs
+        For a system (see :func:`~vehicle_ss.linear_model`).
 
     Returns
     -------
     FrequencyResponse
     """
-    check_vehicle_and_road(vehicle)
+    model = linear_model(vehicle, axle_positions, None, road_inputs)
     f = check.frequencies("f", f)
     speed = check.speed(speed)
-    vm = vehicle_matrices(vehicle)
+    vm = model.arrays
     names = vm.output_names if outputs is None else tuple([outputs] if isinstance(outputs, str) else outputs)
     for name in names:
         if name not in vm.output_names:
             raise ValueError(f"unknown output {name!r}; known outputs: {list(vm.output_names)}")
     rows = [vm.output_names.index(name) for name in names]
     s = 2j * np.pi * f
-    delay = np.exp(-s[:, None] * (np.asarray(vehicle.axle_positions) / speed)[None, :])  # (K, n)
+    delay = np.exp(-s[:, None] * (model.axle_positions / speed)[None, :])  # (K, n)
     # Road displacement u_j and its rate s u_j at every axle, per unit u_1.
     drive = np.einsum("xj,kj->kx", vm.B_u, delay) + s[:, None] * np.einsum("xj,kj->kx", vm.B_du, delay)
     nx = vm.A.shape[0]
@@ -102,5 +105,5 @@ def frequency_response(vehicle, f, speed, outputs=None, label=None):
         response=response,
         natural_frequencies=modes(vehicle).natural_frequency,
         speed=speed,
-        label=vehicle.name if label is None else str(label),
+        label=model.name if label is None else str(label),
     )

@@ -7,8 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from .statespace import vehicle_matrices
-from ._arguments import check_vehicle_and_road
+from .systems import state_matrix
 
 __all__ = ["Modes", "modes"]
 
@@ -29,18 +28,23 @@ class Modes:
         ``Im(lambda) / (2 pi)``, Hz (0 for an overdamped mode).
     damping_ratio : ndarray
         ``-Re(lambda) / |lambda|``.
-    shapes : ndarray of complex, (n_modes, n_coordinates)
+    shapes : ndarray of complex, (n_modes, n_coordinates), or None
         Coordinate part of each eigenvector, scaled so that its dominant
         coordinate is 1 (m or rad per unit of the dominant coordinate).
     names : tuple of str
         Each mode named from its dominant coordinate, weighted by mass
         ("tractor pitch", "axle 2 hop"); "(overdamped)" marks real modes.
-    undamped_frequency : ndarray
+        For a system: "mode 1", "mode 2", ...
+    undamped_frequency : ndarray or None
         Natural frequencies of ``K phi = w^2 M phi``, Hz, ascending.
-    undamped_shapes : ndarray, (n_coordinates, n_coordinates)
+    undamped_shapes : ndarray, (n_coordinates, n_coordinates), or None
         Their mode shapes as rows, mass-normalised (``phi^T M phi = 1``).
     undamped_names : tuple of str
     coordinate_names : tuple of str
+
+    Shapes, names by coordinate and the undamped problem need a vehicle: for
+    a ``control.StateSpace`` they are None (and empty), the frequencies and
+    damping ratios come from its state matrix.
     """
 
     eigenvalues: np.ndarray
@@ -71,11 +75,11 @@ def _dominant(shape, mass_diagonal):
 
 
 def modes(vehicle):
-    """Modal analysis of a vehicle.
+    """Modal analysis of a vehicle (or of a linear system's state matrix).
 
     Parameters
     ----------
-    vehicle : Vehicle
+    vehicle : Vehicle or control.StateSpace
 
     Returns
     -------
@@ -88,9 +92,7 @@ def modes(vehicle):
     >>> m.names[0], round(float(m.natural_frequency[0]), 2)
     ('tractor bounce', 1.15)
     """
-    check_vehicle_and_road(vehicle)
-    nq = vehicle.n_coordinates
-    A = vehicle_matrices(vehicle).A
+    A, built_from = state_matrix(vehicle)
     eigenvalues, vectors = np.linalg.eig(A)
     scale = np.max(np.abs(eigenvalues))
     keep = eigenvalues.imag >= -1e-12 * scale
@@ -99,7 +101,17 @@ def modes(vehicle):
     eigenvalues = np.where(real, eigenvalues.real, eigenvalues)
     order = np.argsort(np.abs(eigenvalues), kind="stable")
     eigenvalues, vectors, real = eigenvalues[order], vectors[:, order], real[order]
-
+    magnitude = np.abs(eigenvalues)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        zeta = np.where(magnitude > 0, -eigenvalues.real / magnitude, 0.0)
+    if built_from is None:
+        return Modes(
+            eigenvalues=eigenvalues, natural_frequency=magnitude / (2 * np.pi),
+            damped_frequency=np.abs(eigenvalues.imag) / (2 * np.pi), damping_ratio=zeta, shapes=None,
+            names=tuple(f"mode {k + 1}" + (" (overdamped)" if real[k] else "") for k in range(eigenvalues.size)),
+            undamped_frequency=None, undamped_shapes=None, undamped_names=(), coordinate_names=(),
+        )
+    nq = vehicle.n_coordinates
     mass_diagonal = np.diag(vehicle.mass_matrix)
     shapes = []
     names = []
@@ -109,9 +121,6 @@ def modes(vehicle):
         shapes.append(shape / shape[dominant])
         label = coordinate_label(vehicle.coordinate_names[dominant])
         names.append(label + (" (overdamped)" if real[k] else ""))
-    magnitude = np.abs(eigenvalues)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        zeta = np.where(magnitude > 0, -eigenvalues.real / magnitude, 0.0)
 
     omega2, undamped = scipy.linalg.eigh(vehicle.stiffness_matrix, vehicle.mass_matrix)
     undamped_names = tuple(

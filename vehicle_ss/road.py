@@ -183,24 +183,43 @@ class _Road:
         v = check.speed(speed)
         return self._spatial_psd(check.frequencies("f", f) / v) / v
 
-    def shaping_filter(self, speed):
+    def shaping_filter(self, speed, axle=None):
         """The shaping filter at ``speed`` (m/s) as a named ``control.StateSpace``.
 
-        Input ``w`` (unit-intensity white noise); outputs ``u`` (road
-        displacement, m) and ``du`` (its rate, m/s).
+        Parameters
+        ----------
+        speed : float
+            m/s.
+        axle : int, optional
+            Name the signals for axle ``j``: input ``w<j>``, outputs ``u<j>``
+            and ``du<j>``, which ``control.interconnect`` connects to a
+            :func:`~vehicle_ss.vehicle_system` by name.
+
+        Returns
+        -------
+        control.StateSpace
+            Input ``w`` (unit-intensity white noise); outputs ``u`` (road
+            displacement, m) and ``du`` (its rate, m/s); suffixed with the
+            axle number when ``axle`` is given.
         """
         import control
 
+        if axle is None:
+            suffix = ""
+        elif isinstance(axle, bool) or not isinstance(axle, (int, np.integer)) or axle < 1:
+            raise ValueError(f"axle must be an axle number >= 1, got {axle!r}")
+        else:
+            suffix = str(int(axle))
         f = self.filter(speed)
         return control.ss(
             f.A,
             f.b[:, None],
             np.vstack([f.c_u, f.c_du]),
             np.array([[f.d_u], [f.d_du]]),
-            inputs=["w"],
-            outputs=["u", "du"],
-            states=list(f.state_names),
-            name="road",
+            inputs=[f"w{suffix}"],
+            outputs=[f"u{suffix}", f"du{suffix}"],
+            states=[f"{state}{suffix}" for state in f.state_names],
+            name=f"road{suffix}",
         )
 
     def filter(self, speed):

@@ -234,35 +234,63 @@ def output_names(vehicle):
     return vehicle_matrices(vehicle).output_names
 
 
-def vehicle_system(vehicle):
+def vehicle_system(vehicle, actuators=False):
     """The vehicle as a ``control.StateSpace`` with named signals.
 
     Parameters
     ----------
     vehicle : Vehicle
+    actuators : bool
+        Add inputs ``actuator_1..actuator_n``: a force (N) between the body
+        and axle j, positive pushing them apart (the sign of a suspension
+        extension). The accelerations get the matching feedthrough. An
+        active suspension is then one ``control.interconnect`` away.
 
     Returns
     -------
     control.StateSpace
         Inputs ``u1..un`` (road displacement under axle j, m) and
-        ``du1..dun`` (its rate, m/s); states ``<coordinate>`` and
-        ``<coordinate>_rate``; outputs as in :func:`vehicle_matrices`.
+        ``du1..dun`` (its rate, m/s), then ``actuator_j``; states
+        ``<coordinate>`` and ``<coordinate>_rate``; outputs as in
+        :func:`vehicle_matrices`.
     """
     import control
 
     m = vehicle_matrices(vehicle)
     n = vehicle.n_axles
     inputs = [f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)]
+    B = np.hstack([m.B_u, m.B_du])
+    D = np.hstack([m.D_u, m.D_du])
+    if actuators:
+        B_act, D_act = _actuator_arrays(vehicle, m)
+        B, D = np.hstack([B, B_act]), np.hstack([D, D_act])
+        inputs += [f"actuator_{j + 1}" for j in range(n)]
     return control.ss(
-        m.A,
-        np.hstack([m.B_u, m.B_du]),
-        m.C,
-        np.hstack([m.D_u, m.D_du]),
+        m.A, B, m.C, D,
         inputs=inputs,
         outputs=list(m.output_names),
         states=list(m.state_names),
         name=vehicle.name.replace(" ", "_").replace("-", "_"),
     )
+
+
+def _actuator_arrays(vehicle, m):
+    """Input and feedthrough columns of suspension forces (extension positive).
+
+    A force ``f_j`` pushing body and axle j apart does the work ``f_j d_j``
+    on a suspension extension ``d_j = r_j q``: its generalised force is
+    ``r_j^T f_j``, so ``q'' += M^-1 R^T f`` and every acceleration output
+    (a row over ``q''``) gets ``row M^-1 R^T``.
+    """
+    mech = vehicle.mechanics
+    n, nq = vehicle.n_axles, vehicle.n_coordinates
+    R = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)])
+    push = np.linalg.solve(mech.mass, R.T)  # (nq, n)
+    B_act = np.vstack([np.zeros((nq, n)), push])
+    D_act = np.zeros((len(m.output_names), n))
+    for _, _, acc_name, row in kinematic_rows(mech, [body.name for body in vehicle.bodies]):
+        D_act[m.output_names.index(acc_name)] = row @ push
+    return B_act, D_act
 
 
 # Name endings, most specific first, and the SI unit they carry.

@@ -1,0 +1,218 @@
+"""python-control systems in: any linear system with road inputs, analysed like a vehicle.
+
+:func:`linear_model` turns either a :class:`~vehicle_ss.Vehicle` or a linear
+``control.StateSpace`` (a closed loop from ``control.interconnect``, say)
+into the arrays the analyses use. A system's road inputs are found by name
+(``u1..un`` and ``du1..dun``, as :func:`~vehicle_ss.vehicle_system` names
+them and ``control.interconnect`` keeps them) or given in order with
+``road_inputs=``; the axles' positions, which a system does not carry, are
+required, and static tyre loads are optional.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validation as check
+from .statespace import VehicleMatrices, vehicle_matrices
+from .vehicle import Vehicle
+
+__all__ = ["LinearModel", "linear_model"]
+
+
+@dataclass(frozen=True, eq=False)
+class LinearModel:
+    """A linear model with road inputs, from a vehicle or a python-control system.
+
+    Attributes
+    ----------
+    arrays : VehicleMatrices
+        ``x' = A x + B_u u + B_du du``, ``y = C x + D_u u + D_du du``.
+    axle_positions : ndarray
+        m behind the leading axle.
+    static_tyre_loads : ndarray or None
+        N; None where a system was given without them.
+    name : str
+    vehicle : Vehicle or None
+        The vehicle, when built from one.
+    source : Vehicle or control.StateSpace
+        What was given.
+    """
+
+    arrays: VehicleMatrices
+    axle_positions: np.ndarray
+    static_tyre_loads: np.ndarray | None
+    name: str
+    vehicle: Vehicle | None
+    source: object
+
+    @property
+    def n_axles(self):
+        """Number of axles (road inputs)."""
+        return self.axle_positions.size
+
+
+@functools.lru_cache(maxsize=256)
+def _vehicle_model(vehicle):
+    # Vehicles are immutable and hash by identity, so their arrays can be kept.
+    return LinearModel(
+        arrays=vehicle_matrices(vehicle),
+        axle_positions=np.asarray(vehicle.axle_positions),
+        static_tyre_loads=np.asarray(vehicle.static_tyre_loads),
+        name=vehicle.name,
+        vehicle=vehicle,
+        source=vehicle,
+    )
+
+
+def linear_model(source, axle_positions=None, static_tyre_loads=None, road_inputs=None):
+    """The linear model of a vehicle or of a python-control system.
+
+    Parameters
+    ----------
+    source : Vehicle or control.StateSpace
+        A system must be linear, continuous-time, with every input a road
+        input (``u1..un``, ``du1..dun``): close any other loop first.
+    axle_positions : array_like, optional
+        Required for a system: each axle's distance behind the leading one,
+        m (>= 0), one per road input ``u_j``.
+    static_tyre_loads : array_like, optional
+        For a system: static tyre load per axle, N (> 0), for the per-axle
+        road-holding measures of its outputs ``tyre_force_j``.
+    road_inputs : sequence of str or int, optional
+        For a system whose input names were lost (``control.feedback`` and
+        ``control.series`` lose them): its inputs in the order
+        ``u1..un`` then (optionally) ``du1..dun``, by label or index.
+
+    Returns
+    -------
+    LinearModel
+
+    Raises
+    ------
+    TypeError
+        For something that is not a vehicle or a linear continuous-time
+        state-space system, or system arguments given with a vehicle.
+    ValueError
+        For missing or bad axle positions, loads or road inputs, or an
+        input that is not a road input (named).
+    """
+    if isinstance(source, Vehicle):
+        given = [name for name, value in (("axle_positions", axle_positions), ("static_tyre_loads", static_tyre_loads), ("road_inputs", road_inputs)) if value is not None]
+        if given:
+            raise TypeError(f"{', '.join(given)} are for a control.StateSpace; a Vehicle carries its own")
+        return _vehicle_model(source)
+    _check_system(source)
+    if axle_positions is None:
+        raise ValueError(
+            f"axle_positions is required for a control.StateSpace (system {source.name!r}): each axle's distance "
+            "behind the leading axle, m (vehicle.axle_positions for a vehicle_system)"
+        )
+    positions = np.atleast_1d(np.asarray(axle_positions, dtype=float))
+    if positions.ndim != 1 or positions.size == 0:
+        raise ValueError(f"axle_positions must be a 1-D sequence of distances, m, got {axle_positions!r}")
+    for j, value in enumerate(positions):
+        check.non_negative(f"axle_positions[{j}]", value, "m")
+    n = positions.size
+    u_columns, du_columns = _road_columns(source, n, road_inputs)
+    loads = None
+    if static_tyre_loads is not None:
+        loads = np.atleast_1d(np.asarray(static_tyre_loads, dtype=float))
+        if loads.shape != (n,):
+            raise ValueError(f"static_tyre_loads must give one load per axle ({n}), got {static_tyre_loads!r}")
+        for j, value in enumerate(loads):
+            check.positive(f"static_tyre_loads[{j}]", value, "N")
+    A, B, C, D = (np.asarray(getattr(source, name), dtype=float) for name in "ABCD")
+
+    def columns(matrix, index):
+        out = np.zeros((matrix.shape[0], n))
+        for j, k in enumerate(index):
+            if k is not None:
+                out[:, j] = matrix[:, k]
+        return out
+
+    arrays = VehicleMatrices(
+        A=A,
+        B_u=columns(B, u_columns),
+        B_du=columns(B, du_columns),
+        C=C,
+        D_u=columns(D, u_columns),
+        D_du=columns(D, du_columns),
+        state_names=tuple(source.state_labels),
+        output_names=tuple(source.output_labels),
+    )
+    return LinearModel(arrays=arrays, axle_positions=positions, static_tyre_loads=loads, name=str(source.name), vehicle=None, source=source)
+
+
+def _check_system(source):
+    """Raise unless ``source`` is a linear continuous-time ``control.StateSpace``."""
+    import control
+
+    if isinstance(source, control.TransferFunction):
+        raise TypeError(
+            "a control.TransferFunction is not accepted: give its state space (control.ss(system)); "
+            "an improper transfer function (more zeros than poles) has none and no finite variance"
+        )
+    if not isinstance(source, control.StateSpace):
+        raise TypeError(
+            "vehicle must be a vehicle_ss.Vehicle or a linear control.StateSpace with road inputs, "
+            f"got {type(source).__name__}"
+        )
+    if not source.isctime():
+        raise ValueError(f"system {source.name!r} is discrete-time (dt={source.dt}); a continuous-time system is needed")
+
+
+def state_matrix(source):
+    """The state matrix of a vehicle or a linear continuous-time system, and the vehicle (or None)."""
+    if isinstance(source, Vehicle):
+        return _vehicle_model(source).arrays.A, source
+    _check_system(source)
+    return np.asarray(source.A, dtype=float), None
+
+
+def _road_columns(system, n, road_inputs):
+    """Input indices of ``u1..un`` and of ``du1..dun`` (None where absent)."""
+    labels = list(system.input_labels)
+    if road_inputs is None:
+        u = [labels.index(f"u{j + 1}") if f"u{j + 1}" in labels else None for j in range(n)]
+        du = [labels.index(f"du{j + 1}") if f"du{j + 1}" in labels else None for j in range(n)]
+        missing = [f"u{j + 1}" for j in range(n) if u[j] is None]
+        if missing:
+            raise ValueError(
+                f"system {system.name!r} has no road input {', '.join(missing)} (inputs: {labels}); "
+                "name its inputs u1..un, du1..dun (control.interconnect keeps names) or give road_inputs= in that order"
+            )
+    else:
+        order = list(road_inputs)
+        if len(order) not in (n, 2 * n):
+            raise ValueError(f"road_inputs must list {n} inputs (u1..u{n}) or {2 * n} (then du1..du{n}), got {len(order)}")
+        index = []
+        for item in order:
+            if isinstance(item, (int, np.integer)) and not isinstance(item, bool):
+                if not 0 <= item < len(labels):
+                    raise ValueError(f"road_inputs index {item} is out of range for {len(labels)} inputs")
+                index.append(int(item))
+            elif item in labels:
+                index.append(labels.index(item))
+            else:
+                raise ValueError(f"road_inputs names {item!r}, which is not an input of system {system.name!r} (inputs: {labels})")
+        u = index[:n]
+        du = index[n:] if len(index) == 2 * n else [None] * n
+    road = {k for k in u + du if k is not None}
+    other = [labels[k] for k in range(len(labels)) if k not in road]
+    more_axles = [label for label in other if re.fullmatch(r"d?u[0-9]+", label)]
+    if more_axles and road_inputs is None:
+        raise ValueError(
+            f"system {system.name!r} has road inputs {more_axles} beyond the {n} axle(s) of axle_positions: "
+            "give one axle position per road input u_j"
+        )
+    if other:
+        raise ValueError(
+            f"input(s) {other} of system {system.name!r} are neither road inputs nor connected: "
+            "close those loops first (control.interconnect), so that only u1..un and du1..dun remain"
+        )
+    return u, du
