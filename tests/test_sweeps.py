@@ -71,8 +71,14 @@ def test_speed_only_sweep_of_a_described_vehicle():
     for i, v in enumerate(speeds):
         reference = quiet_response(car, vs.paper_road(), v)
         assert result.rms["body_acc"][i] == pytest.approx(reference.rms["body_acc"], rel=1e-12)
-    with pytest.raises(TypeError, match="not built by a preset"):
+    # A built vehicle has no short names, but every part field sweeps.
+    with pytest.raises(ValueError, match="unknown parameter 'ks'; valid names for 'vehicle': body.mass"):
         vs.sweep(car, vs.paper_road(), 10.0, ks=[1e4])
+    damped = vs.sweep(car, vs.paper_road(), 10.0, {"axle_2.suspension_damping": [800.0, 3000.0]})
+    assert list(damped.axes) == ["axle_2.suspension_damping"]
+    for k, c in enumerate([800.0, 3000.0]):
+        reference = quiet_response(car.with_parameters({"axle_2.suspension_damping": c}), vs.paper_road(), 10.0)
+        assert damped.rms["tyre_force_2"][k] == pytest.approx(reference.rms["tyre_force_2"], rel=1e-12)
 
 
 def test_ill_conditioned_designs_fall_back_inside_a_batch():

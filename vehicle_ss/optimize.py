@@ -20,7 +20,9 @@ from typing import Mapping
 import numpy as np
 import scipy.optimize
 
+from ._progress import Progress
 from .sweeps import sweep
+from .vehicle import base_value, split_names
 
 __all__ = ["objective_value", "OptimizationResult", "optimize_suspension", "ParetoFront", "pareto_front"]
 
@@ -117,6 +119,9 @@ class OptimizationResult:
     evaluations : int
         Designs evaluated (grid and search).
     message : str
+    at_bound : Mapping[str, bool]
+        Per parameter, whether the optimum sits on a bound (within 0.1 %):
+        the true optimum may lie beyond it; widen ``bounds`` to see.
     """
 
     parameters: Mapping[str, float]
@@ -125,6 +130,7 @@ class OptimizationResult:
     feasible: bool
     evaluations: int
     message: str
+    at_bound: Mapping[str, bool]
 
 
 def optimize_suspension(
@@ -136,13 +142,14 @@ def optimize_suspension(
     bounds=None,
     limits=None,
     grid_points=7,
+    progress=None,
 ):
     """Find suspension parameters that minimise an RMS objective.
 
     Parameters
     ----------
     vehicle : Vehicle
-        A preset vehicle; its parameters are the starting design.
+        The starting design: a preset or any built vehicle.
     road : road model
     speed : float
         m/s.
@@ -150,8 +157,10 @@ def optimize_suspension(
         See :func:`objective_value`. ``"driver_acc_wk"`` (ISO 2631-1
         weighted driver acceleration) switches the ride weighting on.
     parameters : sequence of str
-        Preset parameters to vary (damping ``c1..c3``, stiffness ``k1..k3``,
-        tyres ``kt1..kt3``, ...).
+        Parameters to vary: a preset's short names (damping ``c1..c3``,
+        stiffness ``k1..k3``, tyres ``kt1..kt3``, ...) or ``<part>.<field>``
+        names for any vehicle (``axle_2.suspension_damping``); see
+        :func:`~vehicle_ss.parameter_names`.
     bounds : Mapping[str, (float, float)], optional
         Bounds per parameter (SI units, positive); default a factor 4 either
         side of the starting value.
@@ -160,24 +169,25 @@ def optimize_suspension(
         held by an exact penalty.
     grid_points : int
         Points per parameter of the starting grid (log-spaced in the bounds).
+    progress : bool, optional
+        Show progress on stderr (default: on for a terminal, after 2 s).
 
     Returns
     -------
     OptimizationResult
     """
-    base = vehicle.parameters
-    if base is None:
-        raise TypeError("optimize_suspension needs a preset vehicle (its parameters are what it varies)")
-    parameters = tuple(parameters)
+    parameters = tuple([parameters] if isinstance(parameters, str) else parameters)
     if not parameters:
-        raise ValueError("parameters must name at least one preset parameter")
+        raise ValueError("parameters must name at least one parameter")
+    split_names(vehicle, parameters)  # unknown names listed with the valid ones
     bounds = dict(bounds or {})
+    unknown = sorted(set(bounds) - set(parameters))
+    if unknown:
+        raise ValueError(f"bounds given for {unknown}, which are not among the parameters {list(parameters)}")
     lower, upper = [], []
     for name in parameters:
         if name not in bounds:
-            start = getattr(base, name, None)
-            if start is None:
-                raise ValueError(f"unknown parameter {name!r}")
+            start = base_value(vehicle, name)
             if not start > 0:
                 raise ValueError(f"parameter {name!r} starts at {start!r}; give positive bounds for it")
             bounds[name] = (start / 4.0, start * 4.0)
@@ -193,7 +203,7 @@ def optimize_suspension(
         raise ValueError("grid_points must be >= 2 with at most 200000 grid designs in all")
 
     def evaluate(**grids):
-        return sweep(vehicle, road, speed, ride_weighting=weighting, **grids)
+        return sweep(vehicle, road, speed, grids, ride_weighting=weighting, progress=False)
 
     initial = evaluate()
     checked_limits = _check_limits(limits, initial.rms)
@@ -204,21 +214,25 @@ def optimize_suspension(
         return value + 1e3 * np.abs(value) * _violation(result, checked_limits) + 1e3 * _violation(result, checked_limits)
 
     grid = {name: np.exp(np.linspace(lo, hi, grid_points)) for name, lo, hi in zip(parameters, lower, upper)}
-    coarse = evaluate(**grid)
+    coarse = sweep(vehicle, road, speed, grid, ride_weighting=weighting, progress=progress)
     scores = penalised(coarse)
     start_index = np.unravel_index(np.nanargmin(scores), scores.shape)
     x0 = np.array([np.log(grid[name][i]) for name, i in zip(parameters, start_index)])
     count = [1 + coarse.size]
 
+    meter = Progress(2000, "optimize_suspension: search evaluations (at most)", progress)
+
     def score(x):
         count[0] += 1
+        meter.advance()
         values = {name: [float(np.exp(v))] for name, v in zip(parameters, x)}
         return float(penalised(evaluate(**values)).ravel()[0])
 
-    search = scipy.optimize.minimize(
-        score, x0, method="Nelder-Mead", bounds=list(zip(lower, upper)),
-        options={"xatol": 1e-4, "fatol": 1e-10 * max(abs(initial_objective), 1e-30), "maxfev": 2000},
-    )
+    with meter:
+        search = scipy.optimize.minimize(
+            score, x0, method="Nelder-Mead", bounds=list(zip(lower, upper)),
+            options={"xatol": 1e-4, "fatol": 1e-10 * max(abs(initial_objective), 1e-30), "maxfev": 2000},
+        )
     best = {name: float(np.exp(v)) for name, v in zip(parameters, search.x)}
     final = evaluate(**{k: [v] for k, v in best.items()})
     return OptimizationResult(
@@ -228,6 +242,9 @@ def optimize_suspension(
         feasible=bool(_violation(final, checked_limits).ravel()[0] == 0.0),
         evaluations=count[0],
         message=str(search.message),
+        at_bound=MappingProxyType({
+            name: bool(min(abs(x - lo), abs(hi - x)) < 1e-3) for name, x, lo, hi in zip(parameters, search.x, lower, upper)
+        }),
     )
 
 
@@ -256,29 +273,32 @@ class ParetoFront:
     all_road_holding: np.ndarray
 
 
-def pareto_front(vehicle, road, speed, grids, comfort="driver_acc_wk", road_holding="max_dlc", limits=None):
+def pareto_front(vehicle, road, speed, grids, comfort="driver_acc_wk", road_holding="max_dlc", limits=None, progress=None):
     """Comfort versus road-holding trade-off over a grid of designs.
 
     Parameters
     ----------
     vehicle : Vehicle
-        A preset vehicle.
+        The base design: a preset or any built vehicle.
     road : road model
     speed : float
         m/s.
     grids : Mapping[str, array_like]
-        Parameter grids (outer product), as for :func:`~vehicle_ss.sweep`.
+        Parameter grids (outer product), as for :func:`~vehicle_ss.sweep`
+        (short or ``<part>.<field>`` names).
     comfort, road_holding : str or Mapping[str, float]
         The two objectives (see :func:`objective_value`).
     limits : Mapping[str, float], optional
         RMS limits a design must satisfy (a suspension-travel limit, say
         ``{"susp_defl_2": 0.03}``).
+    progress : bool, optional
+        Show progress on stderr (default: on for a terminal, after 2 s).
 
     Returns
     -------
     ParetoFront
     """
-    result = sweep(vehicle, road, speed, ride_weighting=_needs_weighting(comfort, road_holding, limits), **dict(grids))
+    result = sweep(vehicle, road, speed, dict(grids), ride_weighting=_needs_weighting(comfort, road_holding, limits), progress=progress)
     checked_limits = _check_limits(limits, result.rms)
     a = objective_value(result, comfort).ravel()
     b = objective_value(result, road_holding).ravel()

@@ -26,7 +26,9 @@ from ._arguments import check_vehicle_and_road
 from ._lti import with_ride_weighting
 from .friction import damped_arrays, linearise
 from .statespace import state_space_arrays
-from .vehicle import RAW_PARTS, mechanics, static_tyre_loads
+from ._progress import Progress
+from .parameters import design_parts
+from .vehicle import check_value, mechanics, split_names, static_tyre_loads
 
 __all__ = ["SweepResult", "sweep"]
 
@@ -113,28 +115,20 @@ def _grid_axis(name, values):
 
 
 def _parameter_designs(vehicle, grids):
-    """Validate the parameter grids; return (axes, namespace of flat arrays)."""
-    if grids and vehicle.parameters is None:
-        raise TypeError(
-            f"vehicle {vehicle.name!r} was not built by a preset, so it has no named parameters to sweep; "
-            "only speed can be swept"
-        )
-    base = vehicle.parameters
-    known = {f.name for f in fields(base)} if base is not None else set()
+    """Validate the parameter grids; return (axes, shape, batched description)."""
+    short, fields = split_names(vehicle, grids)
     axes = {}
     for name, values in grids.items():
-        if name not in known or name == "longitudinal_coupling":
-            raise ValueError(f"unknown parameter {name!r} to sweep; known: {sorted(known - {'longitudinal_coupling'})}")
         axes[name] = _grid_axis(name, values)
         for value in axes[name]:
-            base.replace(**{name: float(value)})  # the preset's own rule, naming the parameter
+            check_value(vehicle, name, float(value))  # the part's or preset's own rule, naming it
     shape = tuple(a.size for a in axes.values())
-    values = {f.name: getattr(base, f.name) for f in fields(base)} if base is not None else {}
+    values = {}
     for k, (name, axis) in enumerate(axes.items()):
         view = [1] * len(shape)
         view[k] = axis.size
         values[name] = np.broadcast_to(axis.reshape(view), shape).ravel()
-    return axes, shape, SimpleNamespace(**values)
+    return axes, shape, design_parts(vehicle, values)
 
 
 def _road_filters(road, speeds):
@@ -149,17 +143,17 @@ def _road_filters(road, speeds):
     return stacked, np.linalg.eig(stacked.A)
 
 
-def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, design_name=None, friction_velocity=None):
+def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_name=None, friction_velocity=None, progress=False):
     """Exact RMS of every output for designs x speeds (the sweep's engine).
 
     Parameters
     ----------
     vehicle : Vehicle
-        Gives the structure (a preset) and any parameters not in
-        ``parameters``.
-    parameters : SimpleNamespace
-        Every preset parameter; swept ones as 1-D arrays of one length
-        ``D`` (the designs), the rest as floats. Trusted: check first.
+        The base design (for names in messages).
+    parts : dict
+        Keyword arguments of :func:`~vehicle_ss.vehicle.mechanics` whose
+        numbers are floats or 1-D arrays of one length ``D`` (the designs),
+        from :func:`~vehicle_ss.parameters.design_parts`. Trusted: check first.
     road : road model
     speeds : ndarray, (S,)
         m/s.
@@ -169,13 +163,17 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         ``index -> str`` naming a design in error messages.
     friction_velocity : float, optional
         ``eps`` of the smoothed friction law (m/s); None for ideal Coulomb.
+    progress : bool or None
+        As for :func:`sweep`.
 
     Returns
     -------
     dict
         ``names``; ``variance`` ``(D, S, n_outputs)``; ``infinite`` mask of
         the same shape; ``static_tyre_loads`` ``(D, n)``; ``feedthrough``,
-        the vehicle's and road's largest white-noise feedthroughs.
+        the vehicle's and road's largest white-noise feedthroughs; the
+        friction's ``equivalent_damping``, ``locked`` and
+        ``friction_iterations``.
 
     Raises
     ------
@@ -185,12 +183,6 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         If a design has an undamped or unstable mode (before its solve).
     """
     design_name = design_name or (lambda index: f"design {index}")
-    describe = type(vehicle.parameters).describe if vehicle.parameters is not None else None
-    if describe is not None:
-        parts = describe(parameters, RAW_PARTS)
-    else:
-        parts = dict(bodies=vehicle.bodies, axles=vehicle.axles, hitches=vehicle.hitches,
-                     driver_seat=vehicle.driver_seat, longitudinal_coupling=vehicle.longitudinal_coupling)
     mech = mechanics(**parts)
     if mech.mass.ndim == 2:
         mech = _map_mechanics(mech, lambda v: v[None])
@@ -274,13 +266,20 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
         return np.abs(vm.D_u).max(axis=0), np.abs(vm.D_du).max(axis=0)
 
     starts = range(0, n_designs, chunk)
-    solve = solve_with_friction if with_friction else solve
-    if len(starts) > 1 and _WORKERS > 1:
-        # numpy releases the GIL in its linear algebra: chunks run in parallel.
-        with ThreadPoolExecutor(_WORKERS) as pool:
-            feedthroughs = list(pool.map(solve, starts))
-    else:
-        feedthroughs = [solve(start) for start in starts]
+    solver = solve_with_friction if with_friction else solve
+
+    def solve_and_count(start):
+        result = solver(start)
+        meter.advance(min(chunk, n_designs - start) * len(speeds))
+        return result
+
+    with Progress(n_designs * len(speeds), "sweep: designs x speeds", progress) as meter:
+        if len(starts) > 1 and _WORKERS > 1:
+            # numpy releases the GIL in its linear algebra: chunks run in parallel.
+            with ThreadPoolExecutor(_WORKERS) as pool:
+                feedthroughs = list(pool.map(solve_and_count, starts))
+        else:
+            feedthroughs = [solve_and_count(start) for start in starts]
     # Feedthroughs that any design has, to explain infinite variances.
     feedthrough = (
         np.max([f[0] for f in feedthroughs], axis=0),
@@ -294,40 +293,48 @@ def evaluate_designs(vehicle, parameters, road, speeds, ride_weighting=False, de
     }
 
 
-def sweep(vehicle, road, speed, ride_weighting=False, friction_velocity=None, **grids):
+def sweep(vehicle, road, speed, grids=None, *, ride_weighting=False, friction_velocity=None, progress=None, **preset_parameters):
     """Exact random response over a grid of parameter values.
 
     Parameters
     ----------
     vehicle : Vehicle
-        A preset vehicle (:func:`~vehicle_ss.tractor_semitrailer`, ...): its
-        parameters are the base design.
+        The base design: a preset or any built vehicle (a vehicle file's).
     road : road model
     speed : float or 1-D array_like
         m/s; an array adds a ``"speed"`` axis (the last one).
+    grids : Mapping[str, array_like], optional
+        Parameter name -> values (SI units): ``<part>.<field>`` names for any
+        vehicle (``{"axle_2.suspension_damping": grid, "trailer.mass": masses}``)
+        or a preset's short names (see :func:`~vehicle_ss.parameter_names`).
+        Several form an outer product, axes in the order given.
     ride_weighting : bool
         Add ``driver_acc_wk`` and ``driver_fore_aft_acc_wd`` (ISO 2631-1).
     friction_velocity : float, optional
         ``eps`` of the smoothed friction law ``F tanh(v / eps)``, m/s; by
         default ideal Coulomb friction (as :func:`random_response`).
-    **grids : 1-D array_like
-        Preset parameter name -> values (SI units), e.g. ``c2=np.linspace(10e3,
-        60e3, 26)`` or suspension friction ``fs1=[0, 2e3, 4e3]`` (N). Several
-        form an outer product, axes in the order given. Where any design has
-        suspension friction, every design's equivalent linearisation is
-        iterated together (a batched fixed point).
+    progress : bool, optional
+        Show progress on stderr for long sweeps (default: on for a terminal,
+        after 2 s; off otherwise).
+    **preset_parameters : 1-D array_like
+        A preset's short names as keywords, e.g. ``c2=np.linspace(10e3, 60e3,
+        26)`` or suspension friction ``fs1=[0, 2e3, 4e3]`` (N), after the
+        ``grids`` axes. Where any design has suspension friction, every
+        design's equivalent linearisation is iterated together (a batched
+        fixed point).
 
     Returns
     -------
     SweepResult
         The same numbers as :func:`~vehicle_ss.random_response` with
-        ``method="exact"`` at each grid point.
+        ``method="exact"`` at each grid point; its axes keep the names given.
 
     Raises
     ------
     ValueError
-        For an unknown parameter, a value the preset refuses, or a design
-        with a static tyre load <= 0 (its grid values named).
+        For an unknown parameter (the valid names listed), a value its part
+        or preset refuses, or a design with a static tyre load <= 0 (its grid
+        values named).
     UnstableDesignError
         If some design has an undamped or unstable mode (its grid values named).
 
@@ -342,7 +349,11 @@ def sweep(vehicle, road, speed, ride_weighting=False, friction_velocity=None, **
     speeds = _grid_axis("speed", speed)
     for v in speeds:
         check.speed(v)
-    axes, shape, parameters = _parameter_designs(vehicle, grids)
+    named = dict(grids or {})
+    twice = sorted(set(named) & set(preset_parameters))
+    if twice:
+        raise ValueError(f"parameter(s) {twice} given both in grids and as keywords")
+    axes, shape, parts = _parameter_designs(vehicle, {**named, **preset_parameters})
     if friction_velocity is not None:
         friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
 
@@ -352,8 +363,8 @@ def sweep(vehicle, road, speed, ride_weighting=False, friction_velocity=None, **
 
     try:
         result = evaluate_designs(
-            vehicle, parameters, road, speeds, ride_weighting=ride_weighting, design_name=design_values,
-            friction_velocity=friction_velocity,
+            vehicle, parts, road, speeds, ride_weighting=ride_weighting, design_name=design_values,
+            friction_velocity=friction_velocity, progress=progress,
         )
     except UnstableDesignError as error:
         raise UnstableDesignError(f"in the sweep: {error}") from None

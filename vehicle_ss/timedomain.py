@@ -34,6 +34,7 @@ from scipy import special
 
 from . import _kernels
 from . import _validation as check
+from ._progress import Progress
 from ._arguments import check_vehicle_and_road
 from .covariance import random_response
 from .stability import InfiniteVarianceWarning
@@ -561,6 +562,7 @@ def simulate_ensemble(
     bump_stop=None,
     record=(),
     substeps=2,
+    progress=None,
 ):
     """Statistics of independent time-domain realisations on a random road.
 
@@ -601,6 +603,8 @@ def simulate_ensemble(
         realisations x samples each).
     substeps : int
         Runge-Kutta steps per sample in a nonlinear run.
+    progress : bool, optional
+        Show progress on stderr (default: on for a terminal, after 2 s).
 
     Returns
     -------
@@ -636,9 +640,11 @@ def simulate_ensemble(
     offsets = _axle_offsets(vehicle, spacing)
 
     def run(k):
-        return _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seeds[k], record_rows, HISTOGRAM_EDGES)
+        result = _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seeds[k], record_rows, HISTOGRAM_EDGES)
+        meter.advance()
+        return result
 
-    with ThreadPoolExecutor(_WORKERS) as pool:
+    with Progress(realisations, "simulate_ensemble: realisations", progress) as meter, ThreadPoolExecutor(_WORKERS) as pool:
         results = list(pool.map(run, range(realisations)))
     mean_square = np.array([r[0] for r in results])  # (R, ny)
     off = np.array([r[1] for r in results])  # (R, n)

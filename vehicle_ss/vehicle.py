@@ -18,6 +18,8 @@ centre of gravity (CG), heights positive above it. SI units throughout.
 from __future__ import annotations
 
 import dataclasses
+import difflib
+import re
 from dataclasses import dataclass, field
 from collections import namedtuple
 from types import MappingProxyType, SimpleNamespace
@@ -35,6 +37,7 @@ __all__ = [
     "DriverSeat",
     "Vehicle",
     "build_vehicle",
+    "parameter_names",
 ]  # Mechanics, mechanics and static_tyre_loads are the builder's internals
 
 GRAVITY = 9.81
@@ -257,25 +260,26 @@ class Vehicle:
         """Number of generalised coordinates (degrees of freedom)."""
         return len(self.coordinate_names)
 
-    def with_parameters(self, **changes):
-        """Return the same preset vehicle with some parameters changed.
+    def with_parameters(self, changes=None, **more):
+        """Return the same vehicle with some parameters changed.
 
         Parameters
         ----------
-        **changes
-            Preset parameter names (e.g. ``c2=45e3``) and their new values,
-            SI units.
+        changes : Mapping[str, float], optional
+            Parameter name -> new value, SI units: a preset's short names
+            (``c2``) or ``<part>.<field>`` names (``axle_2.suspension_damping``,
+            ``trailer.mass``, ``hitch_1.front_x``, ``driver_seat.x``); see
+            :func:`~vehicle_ss.parameter_names`.
+        **more
+            Short names as keywords (``c2=45e3``).
 
         Returns
         -------
         Vehicle
+            A preset vehicle again where only short names changed, else a
+            built vehicle with the changed parts.
         """
-        if self.parameters is None:
-            raise TypeError(
-                f"vehicle {self.name!r} was built from a description, not a preset; "
-                "change the description and call build_vehicle instead"
-            )
-        return self.parameters.replace(**changes).build()
+        return with_parameters(self, changes, **more)
 
     def __repr__(self):
         return (
@@ -550,6 +554,11 @@ def _check_description(bodies, axles, hitches, driver_seat):
     for i, body in enumerate(bodies):
         if body.name in index:
             raise ValueError(f"two bodies are named {body.name!r}")
+        if reserved_part_name(body.name):
+            raise ValueError(
+                f"a body may not be named {body.name!r}: axle_j, hitch_j, driver_seat and driver name other "
+                "parts and outputs (choose e.g. 'tractor', 'trailer', 'body')"
+            )
         index[body.name] = i
     for j, axle in enumerate(axles):
         if axle.body not in index:
@@ -612,3 +621,149 @@ def replace_checked(instance, changes, what):
     if unknown:
         raise ValueError(f"unknown {what} parameter(s) {unknown}; known: {sorted(known)}")
     return dataclasses.replace(instance, **changes)
+
+
+# ------------------------------------------------------- named design parameters
+#
+# Every number of a vehicle can be named by part and field: a body by its
+# name (``trailer.mass``), axle j (``axle_2.suspension_damping``), hitch j
+# (``hitch_1.front_x``), the driver seat (``driver_seat.x``). A preset keeps
+# its short names (``c2``) too.
+
+_RESERVED = re.compile(r"(axle|hitch)_[0-9]+|driver_seat|driver")
+
+_NUMERIC = {
+    Body: ("mass", "pitch_inertia"),
+    Axle: ("x", "unsprung_mass", "suspension_stiffness", "suspension_damping", "tyre_stiffness", "tyre_damping", "suspension_friction"),
+    Hitch: ("front_x", "rear_x", "front_height", "rear_height"),
+    DriverSeat: ("x", "height"),
+}
+
+def part_fields(vehicle):
+    """``part name -> (kind, index, part, numeric fields)`` of a vehicle."""
+    parts = {}
+    for i, body in enumerate(vehicle.bodies):
+        parts[body.name] = ("bodies", i, body, _NUMERIC[Body] if body.pitch_inertia is not None else ("mass",))
+    for j, axle in enumerate(vehicle.axles):
+        parts[f"axle_{j + 1}"] = ("axles", j, axle, _NUMERIC[Axle])
+    for j, hitch in enumerate(vehicle.hitches):
+        parts[f"hitch_{j + 1}"] = ("hitches", j, hitch, _NUMERIC[Hitch])
+    if vehicle.driver_seat is not None:
+        parts["driver_seat"] = ("driver_seat", None, vehicle.driver_seat, _NUMERIC[DriverSeat])
+    return parts
+
+
+def parameter_names(vehicle):
+    """Every name a design parameter of ``vehicle`` can go by.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+
+    Returns
+    -------
+    tuple of str
+        The preset's short names first (for a preset vehicle), then
+        ``<part>.<field>`` for every numeric field of every part.
+    """
+    short = tuple(_preset_names(vehicle))
+    return short + tuple(f"{part}.{field}" for part, (_, _, _, names) in part_fields(vehicle).items() for field in names)
+
+
+def _preset_names(vehicle):
+    if vehicle.parameters is None:
+        return {}
+    return {name: None for name in (f.name for f in dataclasses.fields(vehicle.parameters)) if name != "longitudinal_coupling"}
+
+
+def _unknown(name, vehicle):
+    valid = parameter_names(vehicle)
+    close = difflib.get_close_matches(name, valid, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    return ValueError(f"unknown parameter {name!r}{hint}; valid names for {vehicle.name!r}: {', '.join(valid)}")
+
+
+def split_names(vehicle, names):
+    """Sort names into preset short names and ``(name, part, field)`` triples; raise on unknown ones."""
+    preset = _preset_names(vehicle)
+    parts = part_fields(vehicle)
+    short, fields = [], []
+    for name in names:
+        if not isinstance(name, str):
+            raise TypeError(f"parameter names must be strings, got {name!r}")
+        if name in preset:
+            short.append(name)
+            continue
+        part, _, field = name.partition(".")
+        if part not in parts or field not in parts[part][3]:
+            raise _unknown(name, vehicle)
+        fields.append((name, part, field))
+    return short, fields
+
+
+def base_value(vehicle, name):
+    """The vehicle's current value of a parameter (SI units)."""
+    short, fields = split_names(vehicle, [name])
+    if short:
+        return float(getattr(vehicle.parameters, name))
+    _, part, field = fields[0]
+    return float(getattr(part_fields(vehicle)[part][2], field))
+
+
+def check_value(vehicle, name, value):
+    """Raise, naming the parameter, unless ``value`` passes the part's (or preset's) own rule."""
+    short, fields = split_names(vehicle, [name])
+    if short:
+        vehicle.parameters.replace(**{name: value})
+        return
+    _, part, field = fields[0]
+    try:
+        dataclasses.replace(part_fields(vehicle)[part][2], **{field: value})
+    except (TypeError, ValueError) as error:
+        raise type(error)(f"{name}: {error}") from None
+
+
+def with_parameters(vehicle, changes=None, **more):
+    """The same vehicle with some parameters changed.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    changes : Mapping[str, float], optional
+        Parameter name -> new value, SI units: preset short names (``c2``)
+        or ``<part>.<field>`` names (``axle_2.suspension_damping``).
+    **more
+        Short names as keywords (``c2=45e3``).
+
+    Returns
+    -------
+    Vehicle
+        A preset vehicle again where only short names changed; else a built
+        vehicle (``parameters`` None) with the changed parts.
+    """
+    changes = {**dict(changes or {}), **more}
+    short, fields = split_names(vehicle, changes)
+    if short:
+        vehicle = vehicle.parameters.replace(**{name: changes[name] for name in short}).build()
+    if not fields:
+        return vehicle
+    bodies, axles, hitches = list(vehicle.bodies), list(vehicle.axles), list(vehicle.hitches)
+    seat = vehicle.driver_seat
+    where = part_fields(vehicle)
+    for name, part, field in fields:
+        check_value(vehicle, name, changes[name])
+        kind, index, _, _ = where[part]
+        if kind == "bodies":
+            bodies[index] = dataclasses.replace(bodies[index], **{field: changes[name]})
+        elif kind == "axles":
+            axles[index] = dataclasses.replace(axles[index], **{field: changes[name]})
+        elif kind == "hitches":
+            hitches[index] = dataclasses.replace(hitches[index], **{field: changes[name]})
+        else:
+            seat = dataclasses.replace(seat, **{field: changes[name]})
+    return build_vehicle(bodies, axles, hitches, seat, vehicle.longitudinal_coupling, name=vehicle.name)
+
+
+def reserved_part_name(name):
+    """True for names the parameter scheme keeps for parts (``axle_j``, ``hitch_j``, ``driver_seat``)."""
+    return bool(_RESERVED.fullmatch(name))
