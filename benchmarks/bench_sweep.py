@@ -15,6 +15,7 @@ Run: python benchmarks/bench_sweep.py
 
 import _common  # noqa: F401  (pins BLAS threads)
 
+import pathlib
 import time
 import warnings
 
@@ -81,8 +82,24 @@ def main():
     reference = control_pipeline(designs[3], road, speed)
     agreement = max(abs(check.rms[n].item() ** 2 / reference[i] - 1) for i, n in enumerate(names))
 
+    # Built vehicles (from vehicle files): the same grid by part names on the
+    # Table 1 truck read from its file, and a 9-axle B-double.
+    files = pathlib.Path(__file__).resolve().parents[1] / "examples" / "vehicles"
+    built = vs.load_vehicle(files / "table1_loaded.toml")
+    part_grid = {f"axle_{j}.suspension_damping": grid[f"c{j}"] for j in (1, 2, 3)}
+    built_time = _common.best_time(lambda: vs.sweep(built, road, speed, part_grid), repeat=3, number=1)
+    same = vs.sweep(built, road, speed, {k: v[:3] for k, v in part_grid.items()})
+    preset = vs.sweep(truck, road, speed, **{k: v[:3] for k, v in grid.items()})
+    built_agreement = max(np.max(np.abs(same.rms[n] / preset.rms[n] - 1)) for n in names)
+    b_double = vs.load_vehicle(files / "b_double.toml")
+    b_grid = {"axle_5.suspension_damping": np.linspace(8e3, 40e3, 20), "rear_trailer.mass": np.linspace(10e3, 20e3, 20)}
+    b_time = _common.best_time(lambda: vs.sweep(b_double, road, speed, b_grid), repeat=3, number=1)
+
     per_design = sweep_time / size
     print(f"tractor-semitrailer, paper road; workers: {vs.sweeps._WORKERS}")
+    print(f"  sweep of the built Table 1 truck (file, part names, {size} designs) {size / built_time:10.0f} designs/s  "
+          f"(preset / built time {sweep_time / built_time:.2f}); agreement with the preset sweep {built_agreement:.1e}")
+    print(f"  sweep of a built 9-axle B-double (400 designs)  {400 / b_time:10.0f} designs/s")
     print(f"  sweep, general grid ({size} designs)        {size / sweep_time:10.0f} designs/s  ({per_design * 1e6:.1f} us each)")
     print(f"  sweep with a speed axis ({25 * 20 * 20} designs)  {25 * 20 * 20 / speed_time:10.0f} designs/s")
     print(f"  loop of random_response(exact)             {1 / loop_time:10.0f} designs/s   sweep is {loop_time / per_design:6.1f}x faster")

@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import vehicle_ss as vs
 from vehicle_ss.cli import main
@@ -57,3 +58,77 @@ def test_version_is_written_once_and_shown():
     root = pathlib.Path(__file__).resolve().parents[1]
     assert "MIT License" in (root / "LICENSE").read_text()
     assert 'version = "' not in (root / "pyproject.toml").read_text()
+
+
+VEHICLE_FILES = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "vehicles"
+
+
+def test_a_vehicle_file_at_several_speeds_saved_as_json_and_csv(tmp_path, capsys):
+    import csv
+
+    path = VEHICLE_FILES / "truck_drawbar_trailer.toml"
+    assert main(["--vehicle", str(path), "--speed", "60,80", "--save", str(tmp_path / "r.json")]) == 0
+    out = capsys.readouterr().out
+    assert out.count("truck with drawbar trailer\n") == 2 and "speed 80 km/h" in out
+    records = json.loads((tmp_path / "r.json").read_text())
+    truck = vs.load_vehicle(path)
+    assert [r["speed_kmh"] for r in records] == pytest.approx([60.0, 80.0], rel=1e-14)
+    np.testing.assert_allclose(records[1]["dlc"], vs.random_response(truck, vs.paper_road(), 80 / 3.6).dlc, rtol=1e-12)
+    assert main(["--vehicle", str(path), "--save", str(tmp_path / "r.csv")]) == 0
+    rows = list(csv.DictReader((tmp_path / "r.csv").open()))
+    dlc = [row for row in rows if row["quantity"] == "dlc"]
+    assert [row["axle"] for row in dlc] == ["1", "2", "3", "4"]
+    at_90 = vs.random_response(truck, vs.paper_road(), 90 / 3.6).dlc
+    # The command adds the ride weighting states: the same numbers to rounding.
+    np.testing.assert_allclose([float(row["value"]) for row in dlc], at_90, rtol=1e-12)
+    rate = [row for row in rows if row["quantity"] == "lift_off_rate_per_km"]
+    # The paper's road leaves the damped tyres' lift-off rate infinite: empty, with the reason.
+    assert rate[0]["value"] == "" and "relative degree" in rate[0]["reason"]
+
+
+def test_infinite_values_are_null_with_their_reason(capsys):
+    assert main(["--load", "loaded", "--road-model", "first-order", "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "Infinity" not in text and '"inf"' not in text
+    record = json.loads(text)[0]
+    assert record["rms"]["tyre_force_1"] is None and record["dlc"] == [None, None, None]
+    assert "infinite variance" in record["reasons"]["rms.tyre_force_1"]
+    assert "infinite variance" in record["reasons"]["dlc[2]"]
+    assert record["rms"]["susp_defl_1"] > 0
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--vehicle", "x.toml", "--load", "loaded"], "--load chooses a Table 1 load case"),
+        (["--vehicle", "nowhere.toml"], "cannot read the vehicle file"),
+        (["--speed", "60,fast"], "--speed takes km/h"),
+        (["--save", "out.xlsx"], "--save writes .json or .csv"),
+        (["--pade-order", "32"], "--pade-order sets the Pade states per delay: it needs --method pade"),
+        (["--road-model", "first-order", "--nh", "5"], "--nh is the band-limited road's high cut-off"),
+        (["--road-class", "Z"], "invalid choice: 'Z'"),
+        (["--bogus"], "unrecognized arguments: --bogus"),
+    ],
+)
+def test_mistakes_are_one_line_and_a_nonzero_exit(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_road_class_is_case_insensitive(capsys):
+    assert main(["--road-class", "c", "--load", "loaded"]) == 0
+    assert "class C" in capsys.readouterr().out
+
+
+def test_a_broken_vehicle_file_from_the_shell_is_one_line(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text((VEHICLE_FILES / "b_double.toml").read_text().replace("mass = 7800.0", "mass = -1.0", 1))
+    done = subprocess.run([sys.executable, "-m", "vehicle_ss", "--vehicle", str(path)], capture_output=True, text=True)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.count("\n") == 1 and "[[body]] 1: mass of body 'tractor' must be positive" in done.stderr
+
+
+def test_a_closed_pipe_ends_quietly():
+    done = subprocess.run(f"{sys.executable} -m vehicle_ss --json | head -c 20", shell=True, capture_output=True, text=True)
+    assert done.returncode == 0 and "Traceback" not in done.stderr and "BrokenPipe" not in done.stderr

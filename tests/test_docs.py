@@ -45,13 +45,14 @@ def test_no_file_refers_to_a_document_the_repository_does_not_have():
                 assert (path.parent / link).exists(), (path.name, link)
 
 
-def test_readme_code_blocks_run():
+def test_readme_code_blocks_run(tmp_path, monkeypatch):
     import pathlib
     import re
 
     readme = pathlib.Path(__file__).resolve().parents[1] / "README.md"
     blocks = re.findall(r"```python\n(.*?)```", readme.read_text(), re.S)
     assert len(blocks) >= 3
+    monkeypatch.chdir(tmp_path)  # the README writes a vehicle file
     session = {}  # the README reads as one session: later blocks use earlier names
     for k, block in enumerate(blocks):
         exec(compile(block, f"README block {k}", "exec"), session)

@@ -9,6 +9,7 @@ Build a vehicle (:func:`tractor_semitrailer`, :func:`quarter_car`,
 
 from . import comfort as _comfort
 from . import covariance as _covariance
+from . import files as _files
 from . import frequency as _frequency
 from . import friction as _friction
 from . import metrics as _metrics
@@ -26,6 +27,7 @@ from . import timedomain as _timedomain
 from . import vehicle as _vehicle
 from .comfort import *  # noqa: F401,F403
 from .covariance import *  # noqa: F401,F403
+from .files import *  # noqa: F401,F403
 from .frequency import *  # noqa: F401,F403
 from .friction import *  # noqa: F401,F403
 from .metrics import *  # noqa: F401,F403
@@ -46,6 +48,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_comfort, _covariance, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
+    for module in (_comfort, _covariance, _files, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
     for name in module.__all__
 ]

@@ -1,49 +1,86 @@
-"""The ``vehicle-ss`` command: the paper's analysis of the tractor-semitrailer.
+"""The ``vehicle-ss`` command: random-road analysis of the Table 1 truck or a vehicle file.
 
 With no arguments it analyses Table 1 (loaded and unloaded) at 90 km/h on
 the paper's road and prints natural frequencies, RMS tyre forces, DLC and
 lift-off probability per axle, driver acceleration and deflections.
+``--vehicle FILE`` analyses a vehicle file instead (see
+:mod:`vehicle_ss.files`), ``--speed`` takes a comma-separated list, and
+``--save`` writes the results as JSON or CSV.
+
+In JSON and CSV, a value that is infinite or undefined on this road (an
+infinite variance, a DLC of it, a lift-off rate the road's roll-off leaves
+infinite) is ``null`` (an empty CSV cell) with its reason beside it, in the
+same record: ``reasons`` in JSON, the ``reason`` column in CSV.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
+import io
 import json
+import os
+import pathlib
 import sys
 import warnings
 
 from . import __version__
 from .covariance import DEFAULT_PADE_ORDER, METHODS, kmh, random_response
-from .stability import InfiniteVarianceWarning
+from .files import load_vehicle
 from .modal import modes
 from .presets import LOAD_CASES, tractor_semitrailer
 from .report import format_response
 from .road import BandLimitedRoad, FirstOrderRoad, ISO8608_CLASSES, iso8608, paper_road
+from .stability import InfiniteVarianceWarning
+from .statespace import output_unit
 
 __all__ = ["main"]
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage mistake in one line (no usage dump)."""
+
+    def error(self, message):
+        raise _UsageError(message)
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _speeds(text):
+    try:
+        values = [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--speed takes km/h as a number or a comma-separated list, got {text!r}") from None
+    if not values:
+        raise argparse.ArgumentTypeError("--speed needs at least one value, km/h")
+    return values
+
+
 def _parser():
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="vehicle-ss",
-        description="Random-road response of the paper's tractor-semitrailer (Table 1): "
+        description="Random-road response of the paper's tractor-semitrailer (Table 1) or of a vehicle file: "
         "RMS dynamic tyre loads, dynamic load coefficients, wheel lift-off probability, driver acceleration.",
     )
-    parser.add_argument("--load", type=str.lower, choices=LOAD_CASES + ("both",), default="both", help="Table 1 load case (default both)")
-    parser.add_argument("--speed", type=float, default=90.0, metavar="KMH", help="speed in km/h (default 90)")
+    parser.add_argument("--vehicle", metavar="FILE", help="a vehicle file (TOML) instead of the Table 1 truck")
+    parser.add_argument("--load", type=str.lower, choices=LOAD_CASES + ("both",), default=None, help="Table 1 load case (default both)")
+    parser.add_argument("--speed", type=_speeds, default=[90.0], metavar="KMH[,KMH...]", help="speed(s) in km/h (default 90)")
     rough = parser.add_mutually_exclusive_group()
-    rough.add_argument("--road-class", choices=list(ISO8608_CLASSES), help="ISO 8608 class (geometric-mean roughness)")
+    rough.add_argument("--road-class", type=str.upper, choices=list(ISO8608_CLASSES), help="ISO 8608 class (geometric-mean roughness)")
     rough.add_argument("--roughness", type=float, metavar="GD0", help="roughness Gd(n0) in m^3 at n0 = 0.1 cycles/m")
     parser.add_argument(
         "--road-model", choices=("band-limited", "first-order"), default="band-limited",
         help="road shaping filter (default band-limited, the paper's road)",
     )
     parser.add_argument("--nc", type=float, default=0.01, help="low cut-off, cycles/m (default 0.01)")
-    parser.add_argument("--nh", type=float, default=10.0, help="high cut-off of the band-limited road, cycles/m (default 10)")
+    parser.add_argument("--nh", type=float, default=None, help="high cut-off of the band-limited road, cycles/m (default 10)")
     parser.add_argument("--method", choices=METHODS, default="exact", help="covariance method (default exact)")
-    parser.add_argument("--pade-order", type=int, default=DEFAULT_PADE_ORDER, help="states per delay for --method pade")
-    parser.add_argument("--coupling", action="store_true", help="include the longitudinal hitch coupling")
+    parser.add_argument("--pade-order", type=int, default=None, help=f"states per delay for --method pade (default {DEFAULT_PADE_ORDER})")
+    parser.add_argument("--coupling", action="store_true", help="include the longitudinal hitch coupling (Table 1 truck)")
     parser.add_argument("--json", action="store_true", help="print machine-readable JSON")
+    parser.add_argument("--save", metavar="FILE", help="write the results to FILE: .json or .csv")
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     return parser
 
@@ -52,45 +89,105 @@ def _road(args):
     # With no road options this is paper_road() itself (roads compare by value).
     gd0 = iso8608(args.road_class) if args.road_class else (args.roughness if args.roughness is not None else paper_road().gd0)
     if args.road_model == "first-order":
+        if args.nh is not None:
+            raise ValueError("--nh is the band-limited road's high cut-off; the first-order road has none")
         return FirstOrderRoad(gd0, nc=args.nc)
-    return BandLimitedRoad(gd0, nc=args.nc, nh=args.nh)
+    return BandLimitedRoad(gd0, nc=args.nc, nh=10.0 if args.nh is None else args.nh)
 
 
-def main(argv=None):
-    """Run the command line; returns the exit status."""
-    args = _parser().parse_args(argv)
-    try:
-        road = _road(args)
-        speed = kmh(args.speed)
-        loads = LOAD_CASES if args.load == "both" else (args.load,)
-        results = []
-        for load in loads:
-            vehicle = tractor_semitrailer(load, longitudinal_coupling=args.coupling)
+def _cases(args):
+    """``(label, vehicle)`` pairs to analyse."""
+    if args.vehicle is not None:
+        if args.load is not None:
+            raise ValueError("--load chooses a Table 1 load case; it does not apply to --vehicle FILE")
+        if args.coupling:
+            raise ValueError("--coupling applies to the Table 1 truck; set longitudinal_coupling in the vehicle file")
+        vehicle = load_vehicle(args.vehicle)
+        return [(vehicle.name, vehicle)]
+    loads = LOAD_CASES if args.load in (None, "both") else (args.load,)
+    return [(f"Tractor-semitrailer, {load}", tractor_semitrailer(load, longitudinal_coupling=args.coupling)) for load in loads]
+
+
+def _analyse(args):
+    if args.pade_order is not None and args.method != "pade":
+        raise ValueError("--pade-order sets the Pade states per delay: it needs --method pade")
+    if args.save is not None and pathlib.Path(args.save).suffix.lower() not in (".json", ".csv"):
+        raise ValueError(f"--save writes .json or .csv files, got {args.save!r}")
+    road = _road(args)
+    speeds = [kmh(v) for v in args.speed]
+    results = []
+    for label, vehicle in _cases(args):
+        for speed in speeds:
             with warnings.catch_warnings():
                 # The report states each infinite variance and its cause.
                 warnings.simplefilter("ignore", InfiniteVarianceWarning)
                 response = random_response(
-                    vehicle, road, speed, method=args.method, pade_order=args.pade_order, ride_weighting=True
+                    vehicle, road, speed, method=args.method,
+                    pade_order=DEFAULT_PADE_ORDER if args.pade_order is None else args.pade_order,
+                    ride_weighting=vehicle.driver_seat is not None,
                 )
-            results.append((load, vehicle, response))
-    except (ValueError, TypeError) as error:
+            results.append((label, vehicle, response))
+    return results
+
+
+def _records(results):
+    records = []
+    for label, vehicle, response in results:
+        entry = response.to_dict()
+        entry["case"] = label
+        m = modes(vehicle)
+        entry["modes"] = [
+            {"name": name, "natural_frequency_hz": float(fn), "damping_ratio": float(z)}
+            for name, fn, z in zip(m.names, m.natural_frequency, m.damping_ratio)
+        ]
+        records.append(entry)
+    return records
+
+
+def _csv(records):
+    """Long-format CSV: one row per quantity (and axle), null values empty with their reason."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["case", "speed_kmh", "quantity", "axle", "value", "unit", "reason"])
+    per_axle = {
+        "static_tyre_loads_N": "N", "dlc": "", "lift_off_probability": "", "log10_lift_off_probability": "",
+        "linear_model_valid": "", "lift_off_rate_per_km": "1/km", "mean_lift_off_duration_s": "s",
+    }
+    for record in records:
+        case, speed = record["case"], f"{record['speed_kmh']:g}"
+        for name, value in record["rms"].items():
+            writer.writerow([case, speed, f"rms {name}", "", "" if value is None else repr(value), output_unit(name), record["reasons"].get(f"rms.{name}", "")])
+        for quantity, unit in per_axle.items():
+            for j, value in enumerate(record[quantity]):
+                reason = record["reasons"].get(f"{quantity}[{j + 1}]", "")
+                writer.writerow([case, speed, quantity.removesuffix("_N").removesuffix("_s"), j + 1, "" if value is None else repr(value), unit, reason])
+    return out.getvalue()
+
+
+def main(argv=None):
+    """Run the command line; returns the exit status (2 for a mistake, stated in one line)."""
+    try:
+        args = _parser().parse_args(argv)
+        results = _analyse(args)
+        records = _records(results) if (args.json or args.save) else None
+        if args.save is not None:
+            path = pathlib.Path(args.save)
+            text = _csv(records) if path.suffix.lower() == ".csv" else json.dumps(records, indent=2, allow_nan=False) + "\n"
+            path.write_text(text, encoding="utf-8")
+    except (_UsageError, ValueError, TypeError, OSError) as error:
         print(f"vehicle-ss: error: {error}", file=sys.stderr)
         return 2
-
-    if args.json:
-        payload = []
-        for load, vehicle, response in results:
-            entry = response.to_dict()
-            m = modes(vehicle)
-            entry["load"] = load
-            entry["modes"] = [
-                {"name": name, "natural_frequency_hz": float(fn), "damping_ratio": float(z)}
-                for name, fn, z in zip(m.names, m.natural_frequency, m.damping_ratio)
-            ]
-            payload.append(entry)
-        print(json.dumps(payload, indent=2))
+    try:
+        if args.json:
+            print(json.dumps(records, indent=2, allow_nan=False))
+        else:
+            for label, vehicle, response in results:
+                print(format_response(response, label, modes(vehicle)))
+                print()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # The reader (``| head``) has gone: stop quietly, as command-line tools do.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
         return 0
-    for load, vehicle, response in results:
-        print(format_response(response, f"Tractor-semitrailer, {load}", modes(vehicle)))
-        print()
     return 0

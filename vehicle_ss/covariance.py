@@ -208,24 +208,69 @@ class RandomResponse:
         return metrics.travel_exceedance_probability(sigma, travel)
 
     def to_dict(self):
-        """A JSON-ready summary: RMS values, per-axle measures, infinite outputs."""
-        def plain(values):
-            return [None if not np.isfinite(v) else float(v) for v in np.asarray(values, dtype=float)]
+        """A JSON-ready record of the response.
 
-        return {
+        Numbers are plain floats; a value that is infinite or undefined is
+        ``None`` (JSON ``null``) and ``reasons`` says why, keyed by
+        ``"rms.<output>"`` or ``"<field>[<axle>]"`` (axles from 1).
+
+        Returns
+        -------
+        dict
+        """
+        reasons = {}
+
+        def cause_of(name):
+            return self.infinite_variance.get(name, f"{name} is not finite on this road")
+
+        rms = {}
+        for name, value in self.rms.items():
+            rms[name] = float(value) if np.isfinite(value) else None
+            if rms[name] is None:
+                reasons[f"rms.{name}"] = cause_of(name)
+
+        def per_axle(field, values, source):
+            out = []
+            for j, value in enumerate(np.asarray(values, dtype=float)):
+                if np.isfinite(value):
+                    out.append(float(value))
+                else:
+                    out.append(None)
+                    reasons[f"{field}[{j + 1}]"] = cause_of(f"{source}_{j + 1}")
+            return out
+
+        record = {
             "vehicle": self.vehicle.name,
             "road": repr(self.road),
             "speed_m_s": self.speed,
+            "speed_kmh": self.speed * 3.6,
             "method": self.method,
-            "rms": {k: (float(v) if np.isfinite(v) else "inf") for k, v in self.rms.items()},
-            "infinite_variance": dict(self.infinite_variance),
-            "static_tyre_loads_N": plain(self.static_tyre_loads),
-            "dlc": plain(self.dlc),
-            "lift_off_probability": plain(self.lift_off_probability),
-            "log10_lift_off_probability": plain(np.asarray(self.log_lift_off_probability) / np.log(10.0)),
-            "linear_model_valid": [bool(v) for v in self.linear_model_valid],
-            "lift_off_rate_per_km": [("inf" if np.isinf(v) else float(v)) for v in self.lift_off_rate_per_km],
+            "rms": rms,
         }
+        if self.dlc is None:
+            record["road_holding_note"] = self.road_holding_note
+        else:
+            record.update(
+                static_tyre_loads_N=[float(v) for v in self.static_tyre_loads],
+                dlc=per_axle("dlc", self.dlc, "tyre_force"),
+                lift_off_probability=per_axle("lift_off_probability", self.lift_off_probability, "tyre_force"),
+                log10_lift_off_probability=per_axle(
+                    "log10_lift_off_probability", np.asarray(self.log_lift_off_probability) / np.log(10.0), "tyre_force"
+                ),
+                linear_model_valid=[bool(v) for v in self.linear_model_valid],
+                lift_off_rate_per_km=per_axle("lift_off_rate_per_km", self.lift_off_rate_per_km, "tyre_force_rate"),
+                mean_lift_off_duration_s=per_axle("mean_lift_off_duration_s", self.mean_lift_off_duration, "tyre_force_rate"),
+            )
+        if np.any(self.suspension_friction > 0.0):
+            record["friction"] = {
+                "suspension_friction_N": [float(v) for v in self.suspension_friction],
+                "friction_velocity_m_s": self.friction_velocity,
+                "equivalent_damping_N_s_m": [None if np.isinf(v) else float(v) for v in self.equivalent_damping],
+                "locked": [bool(v) for v in self.locked],
+                "iterations": self.friction_iterations,
+            }
+        record["reasons"] = reasons
+        return record
 
 
 @functools.lru_cache(maxsize=1024)

@@ -1,0 +1,199 @@
+"""Vehicle files: the builder's description in TOML, read and written.
+
+A file holds the same parts :func:`~vehicle_ss.build_vehicle` takes, with
+the builder's own field names and SI units::
+
+    name = "truck with drawbar trailer"
+    longitudinal_coupling = false          # optional
+
+    [[body]]                               # the leading body first
+    name = "truck"
+    mass = 8000.0                          # kg
+    pitch_inertia = 20000.0                # kg m^2 (leave out: bounce only)
+
+    [[axle]]                               # numbered 1, 2, ... in file order
+    body = "truck"
+    x = 2.0                                # m ahead of the body's CG
+    unsprung_mass = 500.0                  # kg
+    suspension_stiffness = 400000.0        # N/m
+    suspension_damping = 15000.0           # N s/m
+    tyre_stiffness = 1800000.0             # N/m
+    tyre_damping = 500.0                   # N s/m (optional, 0)
+    suspension_friction = 0.0              # N (optional, 0)
+
+    [[hitch]]
+    kind = "drawbar"                       # or "pin" (a fifth wheel)
+    front = "truck"
+    rear = "trailer"
+    front_x = -4.0                         # m ahead of the front body's CG
+    rear_x = 4.5                           # m ahead of the rear body's CG
+    front_height = -0.5                    # m above the CG (optional, 0)
+    rear_height = -0.2
+
+    [driver_seat]                          # optional
+    body = "truck"
+    x = 1.5
+    height = 1.0
+
+Reading uses the standard library's ``tomllib``; writing is a small writer
+of this schema (floats as their shortest exact repr, so a saved and reloaded
+vehicle has bitwise the same matrices). Every mistake is one
+:class:`VehicleFileError` line naming the file, the table and its index,
+the key and the rule.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import json
+import math
+import pathlib
+import tomllib
+
+from .vehicle import Axle, Body, DriverSeat, Hitch, Vehicle, build_vehicle
+
+__all__ = ["VehicleFileError", "load_vehicle", "save_vehicle"]
+
+
+class VehicleFileError(ValueError):
+    """A vehicle file that cannot be read as a vehicle (the message says where and why)."""
+
+
+# Table -> (part type, required keys, optional keys with their defaults).
+_TABLES = {
+    "body": (Body, ("name", "mass"), {"pitch_inertia": None}),
+    "axle": (Axle, ("body", "x", "unsprung_mass", "suspension_stiffness", "suspension_damping", "tyre_stiffness"),
+             {"tyre_damping": 0.0, "suspension_friction": 0.0}),
+    "hitch": (Hitch, ("kind", "front", "rear", "front_x", "rear_x"), {"front_height": 0.0, "rear_height": 0.0}),
+    "driver_seat": (DriverSeat, ("body", "x", "height"), {}),
+}
+_TEXT_KEYS = {"name", "body", "kind", "front", "rear"}
+_TOP = ("name", "longitudinal_coupling", "body", "axle", "hitch", "driver_seat")
+
+
+def _closest(key, valid):
+    match = difflib.get_close_matches(key, valid, n=1)
+    return f" (did you mean {match[0]!r}?)" if match else f" (valid: {', '.join(valid)})"
+
+
+def _part(path, table, index, entry):
+    """One part from its TOML table, every mistake named."""
+    kind, required, optional = _TABLES[table]
+    where = f"{path}: [[{table}]] {index}" if index is not None else f"{path}: [{table}]"
+    if not isinstance(entry, dict):
+        raise VehicleFileError(f"{where}: must be a table of keys, got {type(entry).__name__}")
+    valid = list(required) + list(optional)
+    for key in entry:
+        if key not in valid:
+            raise VehicleFileError(f"{where}: unknown key {key!r}{_closest(key, valid)}")
+    values = {}
+    for key in valid:
+        if key not in entry:
+            if key in required:
+                raise VehicleFileError(f"{where}: missing key {key!r}")
+            values[key] = optional[key]
+            continue
+        value = entry[key]
+        if key in _TEXT_KEYS:
+            if not isinstance(value, str):
+                raise VehicleFileError(f"{where}: {key!r} must be a string, got {value!r}")
+        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise VehicleFileError(f"{where}: {key!r} must be a number (SI units), got {value!r}")
+        values[key] = value
+    try:
+        return kind(**values)
+    except (TypeError, ValueError) as error:
+        raise VehicleFileError(f"{where}: {error}") from None
+
+
+def load_vehicle(path):
+    """Read a vehicle file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A TOML file in the schema of this module's docstring.
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    VehicleFileError
+        One line naming the file, the table and index, the key and the rule
+        (TOML syntax errors with their line).
+    """
+    path = pathlib.Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise VehicleFileError(f"{path}: cannot read the vehicle file ({error.strerror or error})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise VehicleFileError(f"{path}: TOML syntax: {error}") from None
+    for key in data:
+        if key not in _TOP:
+            raise VehicleFileError(f"{path}: unknown top-level key {key!r}{_closest(key, list(_TOP))}")
+    name = data.get("name", path.stem)
+    if not isinstance(name, str):
+        raise VehicleFileError(f"{path}: 'name' must be a string, got {name!r}")
+    coupling = data.get("longitudinal_coupling", False)
+    if not isinstance(coupling, bool):
+        raise VehicleFileError(f"{path}: 'longitudinal_coupling' must be true or false, got {coupling!r}")
+    lists = {}
+    for table in ("body", "axle", "hitch"):
+        entries = data.get(table, [])
+        if not isinstance(entries, list):
+            raise VehicleFileError(f"{path}: {table!r} must be an array of tables, [[{table}]]")
+        lists[table] = [_part(path, table, k + 1, entry) for k, entry in enumerate(entries)]
+    seat = _part(path, "driver_seat", None, data["driver_seat"]) if "driver_seat" in data else None
+    if not lists["body"]:
+        raise VehicleFileError(f"{path}: no [[body]] table: a vehicle needs at least one body")
+    if not lists["axle"]:
+        raise VehicleFileError(f"{path}: no [[axle]] table: a vehicle needs at least one axle")
+    try:
+        return build_vehicle(lists["body"], lists["axle"], lists["hitch"], seat, longitudinal_coupling=coupling, name=name)
+    except (TypeError, ValueError) as error:
+        raise VehicleFileError(f"{path}: {error}") from None
+
+
+def _value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value)  # a TOML basic string
+    number = float(value)
+    if not math.isfinite(number):
+        raise ValueError(f"cannot write the non-finite number {number!r}")
+    return repr(number)
+
+
+def save_vehicle(vehicle, path):
+    """Write a vehicle to a TOML file that :func:`load_vehicle` reads back.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Any vehicle (a preset is written as its parts).
+    path : str or os.PathLike
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    if not isinstance(vehicle, Vehicle):
+        raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
+    lines = [f"name = {_value(vehicle.name)}", f"longitudinal_coupling = {_value(vehicle.longitudinal_coupling)}"]
+    for table, parts in (("body", vehicle.bodies), ("axle", vehicle.axles), ("hitch", vehicle.hitches)):
+        for part in parts:
+            lines += ["", f"[[{table}]]"]
+            lines += [f"{f.name} = {_value(getattr(part, f.name))}" for f in dataclasses.fields(part) if getattr(part, f.name) is not None]
+    if vehicle.driver_seat is not None:
+        lines += ["", "[driver_seat]"]
+        lines += [f"{f.name} = {_value(getattr(vehicle.driver_seat, f.name))}" for f in dataclasses.fields(vehicle.driver_seat)]
+    path = pathlib.Path(path)
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
