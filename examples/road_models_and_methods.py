@@ -64,7 +64,10 @@ def methods():
     print("Pade cascade: states per delay -> largest relative RMS error, time per call")
     for order in (4, 8, 16, 32, 64, 128, 256):
         start = time.perf_counter()
-        pade = vs.random_response(TRUCK, road, SPEED, method="pade", pade_order=order)
+        with warnings.catch_warnings():
+            # The low orders are here to show their error, which the table states.
+            warnings.simplefilter("ignore", vs.PadeAccuracyWarning)
+            pade = vs.random_response(TRUCK, road, SPEED, method="pade", pade_order=order)
         elapsed = time.perf_counter() - start
         error = max(abs(pade.rms[k] / exact.rms[k] - 1) for k in exact.names)
         print(f"  {order:4d}  {error:9.2e}  {elapsed * 1e3:7.1f} ms")

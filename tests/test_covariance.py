@@ -47,8 +47,13 @@ def test_pade_converges_to_exact(loaded):
     exact = quiet_response(loaded, road, speed)
     errors = {}
     for order in (4, 8, 16, 32, 64, 128):
-        pade = quiet_response(loaded, road, speed, method="pade", pade_order=order)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", vs.PadeAccuracyWarning)
+            pade = quiet_response(loaded, road, speed, method="pade", pade_order=order)
         errors[order] = max(abs(pade.rms[k] / exact.rms[k] - 1) for k in exact.names)
+        # The warning comes exactly where the error passes 1 %.
+        warned = any(issubclass(w.category, vs.PadeAccuracyWarning) for w in caught)
+        assert warned == (errors[order] > vs.covariance.PADE_TOLERANCE), order
     print("pade order -> max relative RMS error", errors)
     orders = sorted(errors)
     # Monotone from order 8 on (4 is accidentally lucky on the tyre forces).
@@ -335,7 +340,7 @@ def test_covariance_is_symmetric_positive_semidefinite(ms, ks, cs, kt, ct, v):
 
 
 @settings(max_examples=20, deadline=None)
-@given(c2=st.floats(5e3, 80e3), kt3=st.floats(2e6, 9e6), v=st.floats(5.0, 35.0), factor=st.floats(0.01, 100.0))
+@given(c2=st.floats(5e3, 80e3), kt3=st.floats(2e6, 9e6), v=st.floats(5.0, 35.0), factor=st.floats(0.05, 100.0))
 def test_rms_scales_with_square_root_of_roughness(c2, kt3, v, factor):
     truck = vs.tractor_semitrailer("unloaded", c2=c2, kt3=kt3)
     base = vs.BandLimitedRoad(1e-4)

@@ -21,8 +21,8 @@ from conftest import quiet_response
 SETTINGS = settings(max_examples=int(os.environ.get("VEHICLE_SS_EXAMPLES", 15)), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 roads = st.one_of(
-    st.builds(vs.BandLimitedRoad, st.floats(1e-6, 1e-3), st.floats(0.005, 0.2), st.floats(0.5, 20.0)),
-    st.builds(vs.FirstOrderRoad, st.floats(1e-6, 1e-3), st.floats(0.005, 0.2)),
+    st.builds(vs.BandLimitedRoad, st.floats(4e-6, 1e-3), st.floats(0.005, 0.2), st.floats(0.5, 20.0)),
+    st.builds(vs.FirstOrderRoad, st.floats(4e-6, 1e-3), st.floats(0.005, 0.2)),
 )
 
 

@@ -68,9 +68,9 @@ def test_first_order_displacement_variance():
     "make, message",
     [
         (lambda: vs.FirstOrderRoad(-1e-6), "gd0 must be positive"),
-        (lambda: vs.FirstOrderRoad(1e-6, nc=0.0), "nc must be positive"),
+        (lambda: vs.FirstOrderRoad(1e-5, nc=0.0), "nc must be positive"),
         (lambda: vs.BandLimitedRoad(float("nan")), "gd0 must be finite"),
-        (lambda: vs.BandLimitedRoad(1e-6, nh=-2.0), "nh must be positive"),
+        (lambda: vs.BandLimitedRoad(1e-5, nh=-2.0), "nh must be positive"),
         (lambda: vs.paper_road().temporal_psd([1.0], 0.0), "speed must be positive"),
         (lambda: vs.paper_road().spatial_psd([-1.0]), "non-negative"),
     ],

@@ -153,7 +153,8 @@ def test_a_chain_built_by_name_equals_the_pade_path(loaded):
     P = control.lyap(chain.A, chain.B @ chain.B.T)
     P = 0.5 * (P + P.T)
     variances = np.diag(chain.C @ P @ chain.C.T)
-    r = vs.random_response(loaded, ROAD, SPEED, method="pade", pade_order=order)
+    with pytest.warns(vs.PadeAccuracyWarning, match="16 states per delay"):
+        r = vs.random_response(loaded, ROAD, SPEED, method="pade", pade_order=order)
     for k, name in enumerate(chain.output_labels):
         assert np.sqrt(variances[k]) == pytest.approx(r.rms[name], rel=1e-8), name
 

@@ -28,7 +28,7 @@ from . import _validation as check
 from . import metrics
 from ._arguments import check_vehicle_and_road
 from ._lti import pade_cascade, with_ride_weighting
-from .stability import InfiniteVarianceWarning, check_stable, infinite_variance_causes
+from .stability import InfiniteVarianceWarning, PadeAccuracyWarning, check_speed_range, check_stable, infinite_variance_causes
 from .friction import damped_arrays, linearise
 from .spectrum import Spectrum, psd_unit
 from .statespace import output_unit
@@ -205,6 +205,9 @@ class RandomResponse:
         """
         count = sum(1 for name in self.rms if name.startswith("susp_defl_") and name[10:].isdigit())
         sigma = np.array([self.rms[f"susp_defl_{j + 1}"] for j in range(count)])
+        travel = np.atleast_1d(np.asarray(travel, dtype=float))
+        if travel.ndim != 1 or travel.size not in (1, count):
+            raise ValueError(f"travel must be one value or one per axle ({count}), m, got {travel.size} values")
         return metrics.travel_exceedance_probability(sigma, travel)
 
     def to_dict(self):
@@ -279,6 +282,12 @@ def _road_filter(road, speed):
     # decomposition at a speed can be kept.
     road_filter = road.filter(speed)
     return road_filter, np.linalg.eig(road_filter.A)
+
+
+@functools.lru_cache(maxsize=256)
+def _road_poles(road):
+    """Magnitudes of the road filter's poles at 1 m/s (they scale with speed), rad/s."""
+    return np.abs(np.linalg.eigvals(road.filter(1.0).A))
 
 
 def _check_order(order):
@@ -432,9 +441,12 @@ def random_response(
     equivalent_damping = np.where(locked, np.inf, np.asarray(damping) + extra)
     aug, names, road_filter = _system(vm, model, road, speed)
     vehicle_eig = check_stable(aug.Av, model.name)
+    check_speed_range(vehicle_eig[0], _road_poles(road), speed, white_velocity=road_filter.d_du != 0.0)
     infinite = _augmented.infinite_rows(aug)
     finite_rows = np.flatnonzero(~infinite)
     cov = _covariance(aug.select(finite_rows), method, pade_order, vehicle_eig, _road_filter(road, speed)[1])
+    if method == "pade":
+        _check_pade(aug.select(finite_rows), cov, pade_order, vehicle_eig, _road_filter(road, speed)[1], names, finite_rows)
 
     variances = np.full(len(names), np.inf)
     variances[finite_rows] = np.maximum(np.diag(cov), 0.0)
@@ -471,6 +483,32 @@ def random_response(
         road_holding_note=note,
         **holding,
     )
+
+
+PADE_TOLERANCE = 0.01
+"""Largest relative RMS error of ``method="pade"`` (against exact) before a warning."""
+
+
+def _check_pade(aug, cov, order, vehicle_eig, filter_eig, names, rows):
+    """Warn where the Pade delays leave an RMS error above ``PADE_TOLERANCE``.
+
+    The exact solve costs about a twentieth of a Pade one at order 64, so
+    the check is cheap; the Pade result is still returned (it is what was
+    asked for, for studying the approximation itself).
+    """
+    exact = np.sqrt(np.maximum(_covariance(aug, "exact", order, vehicle_eig, filter_eig, diagonal_only=True), 0.0))
+    pade = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        error = np.where(exact > 0.0, np.abs(pade / exact - 1.0), 0.0)
+    worst = int(np.argmax(error))
+    if error[worst] > PADE_TOLERANCE:
+        warnings.warn(
+            f"method='pade' with {order} states per delay is {100 * error[worst]:.2g} % off the exact RMS of "
+            f"{names[rows[worst]]} at this speed (longer delays need higher orders); use method='exact' or a higher "
+            "pade_order",
+            PadeAccuracyWarning,
+            stacklevel=3,
+        )
 
 
 def _road_holding(model, rms, speed):

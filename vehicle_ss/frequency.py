@@ -48,6 +48,8 @@ class FrequencyResponse:
     label: str
 
     def __getitem__(self, name):
+        if name not in self.names:
+            raise KeyError(f"no response of output {name!r}; this one has {list(self.names)}")
         return self.response[self.names.index(name)]
 
     def magnitude(self, name):

@@ -69,6 +69,16 @@ def coordinate_label(name):
     return name.replace("_", " ")
 
 
+def _unique(names):
+    """Number repeated names: two identical trailer axles give "axle 7 hop" and "axle 7 hop (2)"."""
+    seen = {}
+    out = []
+    for name in names:
+        seen[name] = seen.get(name, 0) + 1
+        out.append(name if seen[name] == 1 else f"{name} ({seen[name]})")
+    return tuple(out)
+
+
 def _dominant(shape, mass_diagonal):
     weight = np.abs(shape) ** 2 * mass_diagonal
     return int(np.argmax(weight))
@@ -132,9 +142,9 @@ def modes(vehicle):
         damped_frequency=np.abs(eigenvalues.imag) / (2 * np.pi),
         damping_ratio=zeta,
         shapes=np.array(shapes),
-        names=tuple(names),
+        names=_unique(names),
         undamped_frequency=np.sqrt(np.maximum(omega2, 0.0)) / (2 * np.pi),
         undamped_shapes=undamped.T.copy(),
-        undamped_names=undamped_names,
+        undamped_names=_unique(undamped_names),
         coordinate_names=tuple(vehicle.coordinate_names),
     )

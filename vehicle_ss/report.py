@@ -75,7 +75,7 @@ def format_response(response, title, modes=None):
     out.append(row("dynamic load coefficient", [fmt(v, 1, ".4f") for v in r.dlc]))
     out.append(row("lift-off probability", [_probability(p, lp) for p, lp in zip(r.lift_off_probability, r.log_lift_off_probability)]))
     out.append(row("linear model valid (DLC<=0.3)", ["yes" if ok else "NO" for ok in r.linear_model_valid]))
-    out.append(row("lift-offs per km (Rice)", [fmt(v, 1, ".3g") for v in r.lift_off_rate_per_km]))
+    out.append(row("lift-offs per km (Rice)", [("not finite" if np.isinf(v) else format(v, ".3g")) for v in r.lift_off_rate_per_km]))
     out.append(row("RMS suspension deflection [mm]", [fmt(rms[f"susp_defl_{j + 1}"], 1e3, ".2f") for j in range(n)]))
     out.append(row("RMS tyre deflection [mm]", [fmt(rms[f"tyre_defl_{j + 1}"], 1e3, ".2f") for j in range(n)]))
     out.append("")
@@ -88,12 +88,18 @@ def format_response(response, title, modes=None):
             f"  ISO 2631-1 weighted: a_wz (Wk) {awz:.3f}, a_wx (Wd) {awx:.3f}, "
             f"vibration total value {float(vibration_total_value(awz, awx)):.3f} m/s^2"
         )
-    if not np.all(r.linear_model_valid):
-        bad = [str(j + 1) for j in range(n) if not r.linear_model_valid[j]]
+    stretched = [str(j + 1) for j in range(n) if np.isfinite(r.dlc[j]) and r.dlc[j] > DLC_VALIDITY_LIMIT]
+    if stretched:
         out.append(
-            f"  note: DLC above {DLC_VALIDITY_LIMIT} on axle(s) {', '.join(bad)}: the linear always-in-contact "
+            f"  note: DLC above {DLC_VALIDITY_LIMIT} on axle(s) {', '.join(stretched)}: the linear always-in-contact "
             "model is stretched there: wheel lift-off makes the tyre force non-Gaussian, so treat these numbers as indicative; "
             "vs.simulate_ensemble(vehicle, road, speed, duration, realisations, lift_off=True) gives the nonlinear answer with standard errors"
+        )
+    unbounded = [str(j + 1) for j in range(n) if np.isinf(r.dlc[j])]
+    if unbounded:
+        out.append(
+            f"  note: DLC is infinite on axle(s) {', '.join(unbounded)} (their tyre force has infinite variance on this "
+            "road, see below), so the Gaussian lift-off probability says nothing there (n/a)"
         )
     rates = [name for name in r.infinite_variance if name.startswith("tyre_force_rate_")]
     for name, cause in r.infinite_variance.items():
@@ -101,5 +107,5 @@ def format_response(response, title, modes=None):
             out.append(f"  note: {cause}")
     if rates:
         reason = r.infinite_variance[rates[0]].split("infinite variance: ", 1)[1]
-        out.append(f"  note: {', '.join(rates)} have infinite variance: {reason}")
+        out.append(f"  note: lift-offs per km are not finite on this road: {', '.join(rates)} have infinite variance: {reason}")
     return "\n".join(out)

@@ -20,6 +20,7 @@ from . import _validation as check
 from ._lti import cascade
 
 __all__ = [
+    "RoadRoughnessWarning",
     "N0",
     "ISO8608_CLASSES",
     "PAPER_S0",
@@ -45,6 +46,36 @@ ISO8608_CLASSES = {
 
 PAPER_S0 = 15e-6
 """The paper's roughness ``S0``: ``Gd(Omega0)`` at ``Omega0 = 1`` rad/m, m^3."""
+
+
+class RoadRoughnessWarning(UserWarning):
+    """A roughness beyond ISO 8608's classes A-H: legal, but check its unit (m^3)."""
+
+
+# Roughness far outside every ISO 8608 class is a unit mistake (256 for
+# 256e-6 m^3), not a road; beyond the classes by less, it is only unusual.
+_GD0_REFUSED = (1e-9, 8 * 262144e-6)
+_GD0_USUAL = (16e-6 / 4, 262144e-6)
+
+
+def _check_gd0(gd0):
+    """``gd0`` in m^3 checked: refused far outside ISO 8608's classes, warned beyond them."""
+    import warnings
+
+    gd0 = check.positive("gd0", gd0, "m^3")
+    if not _GD0_REFUSED[0] <= gd0 <= _GD0_REFUSED[1]:
+        raise ValueError(
+            f"gd0 = {gd0:g} m^3 is far outside ISO 8608's classes (A 16e-6 to H 262144e-6 m^3 at n0 = 0.1 "
+            "cycles/m): give Gd(n0) in m^3, e.g. 256e-6 for class C (iso8608('C'))"
+        )
+    if not _GD0_USUAL[0] <= gd0 <= _GD0_USUAL[1]:
+        warnings.warn(
+            f"gd0 = {gd0:g} m^3 lies beyond ISO 8608's classes A-H (class means 16e-6 to 262144e-6 m^3): "
+            "check its unit and reference frequency (n0 = 0.1 cycles/m)",
+            RoadRoughnessWarning,
+            stacklevel=3,
+        )
+    return gd0
 
 
 def iso8608(road_class):
@@ -255,7 +286,7 @@ class FirstOrderRoad(_WhiteVelocityRoad):
     nc: float = 0.01
 
     def __post_init__(self):
-        object.__setattr__(self, "gd0", check.positive("gd0", self.gd0, "m^3"))
+        object.__setattr__(self, "gd0", _check_gd0(self.gd0))
         object.__setattr__(self, "nc", check.positive("nc", self.nc, "cycles/m"))
 
     def _spatial_psd(self, n):
@@ -293,9 +324,14 @@ class BandLimitedRoad(_WhiteVelocityRoad):
     nh: float = 10.0
 
     def __post_init__(self):
-        object.__setattr__(self, "gd0", check.positive("gd0", self.gd0, "m^3"))
+        object.__setattr__(self, "gd0", _check_gd0(self.gd0))
         object.__setattr__(self, "nc", check.positive("nc", self.nc, "cycles/m"))
         object.__setattr__(self, "nh", check.positive("nh", self.nh, "cycles/m"))
+        if self.nc > self.nh:
+            raise ValueError(
+                f"nc (low cut-off, {self.nc:g} cycles/m) must not exceed nh (high cut-off, {self.nh:g} cycles/m): "
+                "the cut-offs are out of order"
+            )
 
     def _spatial_psd(self, n):
         return self.gd0 * N0**2 / ((n**2 + self.nc**2) * (1.0 + (n / self.nh) ** 2))
@@ -376,9 +412,14 @@ class RationalRoad(_Road):
     def __post_init__(self):
         object.__setattr__(self, "gain", check.positive("gain", self.gain))
         for name in ("poles", "zeros"):
-            values = np.atleast_1d(np.asarray(getattr(self, name), dtype=float)) if len(getattr(self, name)) else np.array([])
-            if values.ndim != 1 or np.iscomplexobj(values):
-                raise ValueError(f"{name} must be a sequence of real corner frequencies in cycles/m")
+            given = getattr(self, name)
+            values = np.atleast_1d(np.asarray(given, dtype=complex)) if len(given) else np.array([])
+            if values.ndim != 1 or np.any(values.imag != 0.0):
+                raise ValueError(
+                    f"{name} must be a sequence of real corner frequencies in cycles/m (the filter's sections are "
+                    f"real first-order ones), got {given!r}"
+                )
+            values = values.real
             for k, value in enumerate(values):
                 check.positive(f"{name}[{k}]", value, "cycles/m")
             object.__setattr__(self, name, tuple(float(v) for v in values))
@@ -387,6 +428,11 @@ class RationalRoad(_Road):
                 f"RationalRoad needs more poles than zeros (relative degree >= 1 for a finite displacement "
                 f"variance), got {len(self.poles)} poles and {len(self.zeros)} zeros"
             )
+
+    @property
+    def highest_corner(self):
+        """The highest corner frequency, cycles/m (content above it rolls off)."""
+        return max(self.poles + self.zeros)
 
     @property
     def relative_degree(self):

@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["UnstableDesignError", "InfiniteVarianceWarning"]
+__all__ = ["UnstableDesignError", "InfiniteVarianceWarning", "PadeAccuracyWarning"]
 
 
 class UnstableDesignError(ValueError):
     """A design with an unstable or undamped mode: no stationary response exists."""
+
+
+class PadeAccuracyWarning(UserWarning):
+    """``method="pade"`` at an order too low for the delays at this speed (the error is stated)."""
 
 
 class InfiniteVarianceWarning(UserWarning):
@@ -46,10 +50,88 @@ def check_stable(Av, vehicle_name="design", design_name=None):
         what = vehicle_name
     else:
         what = design_name(index[:-1]) if design_name is not None else f"{vehicle_name} {index[:-1]}"
-    raise UnstableDesignError(
-        f"{what} is not asymptotically stable: the mode at {abs(lam) / (2 * np.pi):.4g} Hz "
-        f"has real part {lam.real:.3g} 1/s (damping ratio {zeta:.3g}); an undamped or unstable design has "
-        "no stationary random response (its variance would be infinite): add suspension or tyre damping"
+    frequency = abs(lam) / (2 * np.pi)
+    fastest = float(size[index[:-1]][0])
+    if lam.real < 0.0 and abs(lam.imag) <= 1e-9 * fastest:
+        # A real, decaying but very slow mode: an (almost) rigid link, not a
+        # missing damper. A huge damper or stiffness locks its suspension and
+        # leaves the locked body creeping back with time constant ~ c / k.
+        advice = (
+            f"it is an overdamped mode with real part {lam.real:.3g} 1/s (time constant {-1 / lam.real:.3g} s), "
+            f"{abs(lam.real) / fastest:.1e} of the fastest mode's rate: a nearly rigid suspension (a damping or "
+            "stiffness far beyond the others) leaves a mode too slow to solve for; use realistic values"
+        )
+    else:
+        advice = (
+            f"the mode at {frequency:.4g} Hz has real part {lam.real:.3g} 1/s (damping ratio {zeta:.3g}); an undamped or "
+            "unstable design has no stationary random response (its variance would be infinite): add suspension or "
+            "tyre damping"
+        )
+    raise UnstableDesignError(f"{what} is not asymptotically stable: {advice}")
+
+
+# The covariance methods stay accurate while the road filter's fastest pole
+# lies within these ratios of the vehicle's modes (docs/model.md section 7).
+QUASI_STATIC_RATIO = 1e-2
+STIFF_RATIO = 1e5
+
+
+def check_speed_range(vehicle_eigenvalues, road_poles, speed, white_velocity=False, name="vehicle"):
+    """Raise ``ValueError`` where the speed lies outside the methods' accurate range.
+
+    Parameters
+    ----------
+    vehicle_eigenvalues : ndarray, (..., nx)
+        Eigenvalues of the vehicle's state matrix (batched allowed).
+    road_poles : ndarray, (m,)
+        Magnitudes of the road filter's poles at 1 m/s, rad/s (they scale
+        with the speed).
+    speed : float or ndarray
+        m/s, broadcasting against the batch.
+    white_velocity : bool
+        True for a road whose velocity has a white-noise part (a first-order
+        road): it excites every mode at any speed, so it has no lower limit.
+    name : str
+        Used in the message.
+
+    Notes
+    -----
+    Below the range all of the road's content (up to its fastest pole, the
+    high cut-off times the speed) lies more than ``1/QUASI_STATIC_RATIO``
+    times below the vehicle's slowest mode: the response is quasi-static
+    and the dynamic outputs' variances cancel to rounding against the road
+    displacement's (measured on Table 1, paper road: exact from 3e-4 m/s
+    up, broken near 1e-4 m/s; the range starts at 1.15e-3 m/s). Above it the
+    road's fastest pole is more than ``STIFF_RATIO`` times the vehicle's
+    fastest mode: no road vehicle's speed, and the system is too stiff.
+    """
+    magnitude = np.abs(np.asarray(vehicle_eigenvalues))
+    fastest_road = float(np.max(road_poles))
+    low = QUASI_STATIC_RATIO * magnitude.min(axis=-1) / fastest_road
+    if white_velocity:
+        low = np.zeros_like(low)
+    high = STIFF_RATIO * magnitude.max(axis=-1) / fastest_road
+    speed = np.asarray(speed, dtype=float)
+    below, above = np.broadcast_arrays(speed < low, speed > high)
+    if not (np.any(below) or np.any(above)):
+        return
+    index = np.unravel_index(np.argmax(below | above), below.shape) if below.ndim else ()
+    v = float(np.broadcast_to(speed, below.shape)[index])
+    lo, hi = float(np.broadcast_to(low, below.shape)[index]), float(np.broadcast_to(high, below.shape)[index])
+    if below[index]:
+        why = (
+            f"the road's content ends at {fastest_road * v:.3g} rad/s, more than {1 / QUASI_STATIC_RATIO:.0f} times "
+            f"below the {name}'s slowest mode: the response is quasi-static and the variances of the dynamic outputs "
+            "cancel to rounding against the road's"
+        )
+    else:
+        why = (
+            f"the road's fastest pole ({fastest_road * v:.3g} rad/s) is more than {STIFF_RATIO:.0e} times the "
+            f"{name}'s fastest mode: no road vehicle's speed, and the system is too stiff to solve accurately"
+        )
+    raise ValueError(
+        f"speed {v:g} m/s is outside the range where the covariance methods are accurate for this {name} "
+        f"and road ({lo:.3g} to {hi:.3g} m/s): {why}"
     )
 
 

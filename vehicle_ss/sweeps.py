@@ -21,7 +21,7 @@ import numpy as np
 from . import _augmented
 from . import _validation as check
 from . import metrics
-from .stability import UnstableDesignError, check_stable, infinite_variance_causes
+from .stability import UnstableDesignError, check_speed_range, check_stable, infinite_variance_causes
 from ._arguments import check_vehicle_and_road
 from ._lti import with_ride_weighting
 from .friction import damped_arrays, linearise
@@ -183,6 +183,9 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
         If a design has an undamped or unstable mode (before its solve).
     """
     design_name = design_name or (lambda index: f"design {index}")
+    unit_filter = road.filter(1.0)
+    road_poles = np.abs(np.linalg.eigvals(unit_filter.A))
+    white_velocity = unit_filter.d_du != 0.0
     mech = mechanics(**parts)
     if mech.mass.ndim == 2:
         mech = _map_mechanics(mech, lambda v: v[None])
@@ -216,6 +219,7 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
         aug = _augmented.augment(vm, road_filter, tau)
         aug, _ = _augmented.with_tyre_force_rates(aug, vm.output_names, n_axles)
         eig = check_stable(vm.A, design_name=lambda index: design_name(start + index[0]))
+        check_speed_range(eig[0], road_poles, speeds[None, :], white_velocity)
         variance[part] = _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig, filter_eig=filter_eig)
         infinite[part] = _augmented.infinite_rows(aug)
         return np.abs(vm.D_u).max(axis=(0, 1)), np.abs(vm.D_du).max(axis=(0, 1))
@@ -234,7 +238,8 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
         batch = _map_mechanics(mech, lambda v: v[design])
         filters = SimpleNamespace(**{k: np.asarray(v)[speed_index] for k, v in vars(road_filter).items()})
         tau = mech.axle_positions[design] / speeds[speed_index, None]
-        check_stable(state_space_arrays(batch, body_names).A, design_name=lambda index: design_name(design[index[0]]))
+        batch_eig = check_stable(state_space_arrays(batch, body_names).A, design_name=lambda index: design_name(design[index[0]]))
+        check_speed_range(batch_eig[0], road_poles, speeds[speed_index], white_velocity)
 
         def variances(aug, eig):
             return _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig)

@@ -41,6 +41,7 @@ from .stability import InfiniteVarianceWarning
 from .statespace import kinematic_rows, vehicle_matrices
 
 __all__ = [
+    "ProfileBandwidthWarning",
     "RoadProfile",
     "RoadProfileStream",
     "road_profile",
@@ -67,6 +68,10 @@ _CHUNK = 65536
 _WORKERS = max(1, min(2, os.cpu_count() or 1))
 
 
+class ProfileBandwidthWarning(UserWarning):
+    """A profile too coarse for the road's content or the vehicle's modes at that speed."""
+
+
 @dataclass(frozen=True, eq=False)
 class RoadProfile:
     """A sampled road profile on one wheel path.
@@ -86,9 +91,41 @@ class RoadProfile:
     elevation: np.ndarray
     slope: np.ndarray
 
+    def __post_init__(self):
+        arrays = {}
+        for name in ("position", "elevation", "slope"):
+            array = np.asarray(getattr(self, name), dtype=float)
+            if array.ndim != 1:
+                raise ValueError(f"RoadProfile.{name} must be a 1-D array, got shape {array.shape}")
+            bad = np.flatnonzero(~np.isfinite(array))
+            if bad.size:
+                raise ValueError(f"RoadProfile.{name} must be finite: sample {bad[0]} is {array[bad[0]]!r}")
+            arrays[name] = array
+        size = arrays["position"].size
+        if size < 1 or arrays["elevation"].size != size or arrays["slope"].size != size:
+            raise ValueError(
+                "RoadProfile needs position, elevation and slope of one length, at least one sample; got "
+                f"{size}, {arrays['elevation'].size}, {arrays['slope'].size}"
+            )
+        gaps = np.diff(arrays["position"])
+        if size < 2:
+            pass  # one sample (a piece of a stream): nothing to space
+        elif not np.all(gaps > 0.0):
+            k = int(np.flatnonzero(~(gaps > 0.0))[0])
+            raise ValueError(f"RoadProfile.position must increase: samples {k} and {k + 1} are at {arrays['position'][k]:g} and {arrays['position'][k + 1]:g} m")
+        elif np.max(np.abs(gaps - gaps[0])) > 1e-6 * gaps[0]:
+            raise ValueError(
+                f"RoadProfile.position must be equally spaced: gaps vary from {gaps.min():g} to {gaps.max():g} m "
+                "(resample the profile to a uniform spacing first)"
+            )
+        for name, array in arrays.items():
+            object.__setattr__(self, name, array)
+
     @property
     def spacing(self):
         """Sample spacing, m."""
+        if self.position.size < 2:
+            raise ValueError("a profile of one sample has no spacing")
         return float(self.position[1] - self.position[0])
 
 
@@ -196,7 +233,21 @@ def road_profile(road, length, spacing=0.01, seed=None):
     count = int(np.floor(length / spacing)) + 1
     if count < 2:
         raise ValueError(f"length ({length} m) must hold at least two samples of spacing {spacing} m")
+    _warn_if_coarse_for_road(road, spacing)
     return RoadProfileStream(road, spacing, seed).take(count)
+
+
+def _warn_if_coarse_for_road(road, spacing):
+    """Warn where the samples' Nyquist wavenumber cuts off the road's content."""
+    highest = getattr(road, "nh", None) or getattr(road, "highest_corner", None)
+    if highest is not None and 1.0 / (2.0 * spacing) < highest:
+        warnings.warn(
+            f"spacing {spacing:g} m resolves wavenumbers up to 1/(2 spacing) = {1 / (2 * spacing):.3g} cycles/m, "
+            f"below the road's roll-off at {highest:g} cycles/m: the shorter waves are lost between samples "
+            f"(use spacing <= {1 / (2 * highest):.3g} m)",
+            ProfileBandwidthWarning,
+            stacklevel=3,
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -341,6 +392,27 @@ def _first_order_hold(vm, step):
     return tuple(np.ascontiguousarray(a) for a in (Ad, B0, B1, vm.C, D))
 
 
+def _warn_if_coarse_for_vehicle(vehicle, spacing, speed):
+    """Warn where the profile's bandwidth ``v / (2 dx)`` cuts into what the vehicle responds to.
+
+    The vehicle responds up to about its highest natural frequency (wheel
+    hop); the band should lie well above it. Measured on Table 1 at 25 m/s
+    on the paper's road: spacing 0.5 m (a band 2.3 times the wheel hop)
+    leaves the RMS tyre force of axle 2 28 % low. The road's own roll-off is
+    checked by :func:`road_profile` (at 0.2 m it already costs 8 %).
+    """
+    highest = float(np.max(np.abs(np.linalg.eigvals(vehicle_matrices(vehicle).A)))) / (2.0 * np.pi)
+    band = speed / (2.0 * spacing)
+    if band < 5.0 * highest:
+        warnings.warn(
+            f"the profile's bandwidth at {speed:g} m/s is v/(2 spacing) = {band:.3g} Hz, under five times the vehicle's "
+            f"highest natural frequency ({highest:.3g} Hz): road content the vehicle responds to is missing and the "
+            f"results are biased low (use spacing <= {speed / (10.0 * highest):.3g} m)",
+            ProfileBandwidthWarning,
+            stacklevel=3,
+        )
+
+
 def _check_substeps(substeps):
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ValueError(f"substeps must be a whole number >= 1, got {substeps!r}")
@@ -403,6 +475,7 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
             f"wheelbase ({np.max(vehicle.axle_positions):.3g} m) plus one step"
         )
     dt = spacing / speed
+    _warn_if_coarse_for_vehicle(vehicle, spacing, speed)
     time = dt * np.arange(count)
     # Axle j is offsets_j samples behind the leading axle, which starts
     # max(offsets) samples into the profile.

@@ -502,6 +502,10 @@ def build_vehicle(bodies, axles, hitches=(), driver_seat=None, longitudinal_coup
     bodies = tuple(bodies)
     axles = tuple(axles)
     hitches = tuple(hitches)
+    if not isinstance(longitudinal_coupling, (bool, np.bool_)):
+        raise TypeError(f"longitudinal_coupling must be True or False, got {longitudinal_coupling!r}")
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a string, got {name!r}")
     _check_description(bodies, axles, hitches, driver_seat)
     mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling)
     _check_supported(mech.stiffness, mech.coordinate_names)
@@ -580,6 +584,22 @@ def _check_description(bodies, axles, hitches, driver_seat):
     for body in bodies[1:]:
         if body.name not in towed:
             raise ValueError(f"body {body.name!r} is not connected: give it a hitch to a body ahead of it")
+    for body in bodies:
+        if body.pitch_inertia is not None:
+            continue
+        # Without pitch, moments about the CG cannot balance: every force
+        # must act at the CG itself.
+        offsets = [(f"axle {j + 1}", a.x) for j, a in enumerate(axles) if a.body == body.name]
+        offsets += [(f"the {h.kind} hitch to {h.rear!r}", h.front_x) for h in hitches if h.front == body.name]
+        offsets += [(f"the {h.kind} hitch from {h.front!r}", h.rear_x) for h in hitches if h.rear == body.name]
+        off = [(what, x) for what, x in offsets if x != 0.0]
+        if off:
+            what, x = off[0]
+            raise ValueError(
+                f"body {body.name!r} has no pitch inertia (bounce only), but {what} sits at x={x:g} m from its CG: "
+                "a body that cannot pitch cannot balance the moment, so its axles and hitch points must be at x = 0 "
+                "(or give it a pitch_inertia)"
+            )
     if driver_seat is not None:
         if not isinstance(driver_seat, DriverSeat):
             raise TypeError(f"driver_seat must be a DriverSeat, got {driver_seat!r}")
