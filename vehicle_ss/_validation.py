@@ -10,7 +10,9 @@ __all__ = []  # private helpers, not re-exported
 def finite(name, value):
     """Return ``value`` as a float, or raise naming ``name`` if it is not finite."""
     if isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be a number, got {value!r} (a bool)")
+        raise TypeError(f"{name} must be a real number, got {value!r} (a bool)")
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be a real number, got {value!r} (a string)")
     try:
         number = float(value)
     except (TypeError, ValueError):

@@ -433,15 +433,17 @@ def random_response(
             vehicle.mechanics, body_names, road_filter, np.asarray(vehicle.axle_positions) / speed,
             friction, friction_velocity, variances, vehicle.name,
         )
-        vm = damped_arrays(vehicle.mechanics, body_names, np.where(locked, 0.0, extra), np.flatnonzero(locked))
-        vm = with_ride_weighting(vm) if ride_weighting else vm
+        plain = damped_arrays(vehicle.mechanics, body_names, np.where(locked, 0.0, extra), np.flatnonzero(locked))
+        vm = with_ride_weighting(plain) if ride_weighting else plain
     else:
-        vm = _weighted_arrays(model) if ride_weighting else model.arrays
+        plain = model.arrays
+        vm = _weighted_arrays(model) if ride_weighting else plain
     damping = vehicle.mechanics.suspension_damping if model.vehicle is not None else np.full(n, np.nan)
     equivalent_damping = np.where(locked, np.inf, np.asarray(damping) + extra)
     aug, names, road_filter = _system(vm, model, road, speed)
     vehicle_eig = check_stable(aug.Av, model.name)
-    check_speed_range(vehicle_eig[0], _road_poles(road), speed, white_velocity=road_filter.d_du != 0.0)
+    # The vehicle's own modes (not the ride weighting's) set the range.
+    check_speed_range(np.linalg.eigvals(plain.A), _road_poles(road), speed, white_velocity=road_filter.d_du != 0.0)
     infinite = _augmented.infinite_rows(aug)
     finite_rows = np.flatnonzero(~infinite)
     cov = _covariance(aug.select(finite_rows), method, pade_order, vehicle_eig, _road_filter(road, speed)[1])

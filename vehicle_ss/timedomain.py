@@ -99,7 +99,7 @@ class RoadProfile:
                 raise ValueError(f"RoadProfile.{name} must be a 1-D array, got shape {array.shape}")
             bad = np.flatnonzero(~np.isfinite(array))
             if bad.size:
-                raise ValueError(f"RoadProfile.{name} must be finite: sample {bad[0]} is {array[bad[0]]!r}")
+                raise ValueError(f"RoadProfile.{name} must be finite: sample {bad[0]} is {float(array[bad[0]])!r}")
             arrays[name] = array
         size = arrays["position"].size
         if size < 1 or arrays["elevation"].size != size or arrays["slope"].size != size:
