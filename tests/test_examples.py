@@ -49,3 +49,16 @@ def test_lift_off_and_friction_runs(tmp_path):
     gaussian, simulated = map(float, re.search(r"axle 3: DLC [0-9.]+, Gaussian time off the road ([0-9.]+), simulated ([0-9.]+)", out).groups())
     assert simulated > gaussian > 0.1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["friction_linearisation.png", "trailer_tyre_force_histogram.png"]
+
+
+def test_active_suspension_study_runs_quick(tmp_path):
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "active_suspension.py"), "--quick", "--plots", str(tmp_path)],
+        capture_output=True, text=True, check=True, timeout=300,
+    ).stdout
+    for text in ("passive Pareto front", "skyhook on every suspension", "groundhook on the trailer axle", "LQ optimum with preview"):
+        assert text in out
+    # The bound: optimal active control rides better than any passive design at equal road holding.
+    low, high = map(float, re.search(r"at equal worst DLC: ([0-9.]+) to ([0-9.]+)", out).groups())
+    assert 1.0 < low <= high
+    assert (tmp_path / "active_suspension.png").exists()

@@ -7,6 +7,7 @@ Build a vehicle (:func:`tractor_semitrailer`, :func:`quarter_car`,
 (:func:`kmh` converts). SI units throughout.
 """
 
+from . import active as _active
 from . import comfort as _comfort
 from . import covariance as _covariance
 from . import files as _files
@@ -25,6 +26,7 @@ from . import sweeps as _sweeps
 from . import systems as _systems
 from . import timedomain as _timedomain
 from . import vehicle as _vehicle
+from .active import *  # noqa: F401,F403
 from .comfort import *  # noqa: F401,F403
 from .covariance import *  # noqa: F401,F403
 from .files import *  # noqa: F401,F403
@@ -48,6 +50,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_comfort, _covariance, _files, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
+    for module in (_active, _comfort, _covariance, _files, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
     for name in module.__all__
 ]

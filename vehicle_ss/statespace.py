@@ -262,7 +262,7 @@ def vehicle_system(vehicle, actuators=False):
     B = np.hstack([m.B_u, m.B_du])
     D = np.hstack([m.D_u, m.D_du])
     if actuators:
-        B_act, D_act = _actuator_arrays(vehicle, m)
+        B_act, D_act = actuator_arrays(vehicle, m)
         B, D = np.hstack([B, B_act]), np.hstack([D, D_act])
         inputs += [f"actuator_{j + 1}" for j in range(n)]
     return control.ss(
@@ -274,7 +274,7 @@ def vehicle_system(vehicle, actuators=False):
     )
 
 
-def _actuator_arrays(vehicle, m):
+def actuator_arrays(vehicle, m):
     """Input and feedthrough columns of suspension forces (extension positive).
 
     A force ``f_j`` pushing body and axle j apart does the work ``f_j d_j``
