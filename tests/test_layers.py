@@ -72,7 +72,8 @@ def test_low_level_modules_import_nothing_above_them():
     assert graph["_lti"] == set()
     assert graph["_validation"] == set()
     assert graph["vehicle"] <= {"_validation"}
-    assert graph["road"] <= {"_validation", "_lti"}
+    assert graph["road"] <= {"_validation", "_lti", "spectrum"}
+    assert graph["spectrum"] == set()
 
 
 def test_numerical_modules_never_import_matplotlib():

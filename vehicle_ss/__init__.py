@@ -18,6 +18,7 @@ from . import modal as _modal
 from . import optimize as _optimize
 from . import plotting as _plotting
 from . import presets as _presets
+from . import profiles as _profiles
 from . import road as _road
 from . import statespace as _statespace
 from . import spectrum as _spectrum
@@ -37,6 +38,7 @@ from .modal import *  # noqa: F401,F403
 from .optimize import *  # noqa: F401,F403
 from .plotting import *  # noqa: F401,F403
 from .presets import *  # noqa: F401,F403
+from .profiles import *  # noqa: F401,F403
 from .road import *  # noqa: F401,F403
 from .statespace import *  # noqa: F401,F403
 from .spectrum import *  # noqa: F401,F403
@@ -50,6 +52,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_active, _comfort, _covariance, _files, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
+    for module in (_active, _comfort, _covariance, _files, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _profiles, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
     for name in module.__all__
 ]

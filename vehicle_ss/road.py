@@ -18,6 +18,7 @@ import numpy as np
 
 from . import _validation as check
 from ._lti import cascade
+from .spectrum import spatial_psd_estimate
 
 __all__ = [
     "RoadRoughnessWarning",
@@ -488,9 +489,11 @@ def fit_road(target, n_range=(0.01, 10.0), poles=4, relative_degree=1, points=20
 
     Parameters
     ----------
-    target : callable or road model or (ndarray, ndarray)
+    target : callable or road model or RoadProfile or (ndarray, ndarray)
         ``n -> Gd(n)`` (m^3, e.g. :func:`power_law_psd`), a road model (its
-        ``spatial_psd``), or measured ``(n, Gd)`` arrays.
+        ``spatial_psd``), a profile (its third-octave PSD estimate over the
+        band it resolves, mean and linear trend removed), or measured
+        ``(n, Gd)`` arrays.
     n_range : (float, float)
         Band of the fit, cycles/m (ignored for measured arrays).
     poles : int
@@ -509,6 +512,10 @@ def fit_road(target, n_range=(0.01, 10.0), poles=4, relative_degree=1, points=20
     relative_degree = int(relative_degree)
     if not 1 <= relative_degree <= poles:
         raise ValueError(f"relative_degree must be between 1 and poles={poles}, got {relative_degree}")
+    if hasattr(target, "position") and hasattr(target, "elevation"):
+        # A measured (or sampled) profile: its PSD over the band it resolves.
+        n, values = spatial_psd_estimate(target.position, target.elevation, bands="third-octave")
+        target = (n, values)
     if isinstance(target, tuple) and len(target) == 2:
         n = check.frequencies("target n", target[0])
         values = np.asarray(target[1], dtype=float)

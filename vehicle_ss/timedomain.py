@@ -50,6 +50,7 @@ __all__ = [
     "EnsembleResult",
     "simulate_ensemble",
     "BUMP_STOP_STIFFNESS_RATIO",
+    "required_substeps",
 ]
 
 BUMP_STOP_STIFFNESS_RATIO = 10.0
@@ -413,7 +414,48 @@ def _warn_if_coarse_for_vehicle(vehicle, spacing, speed):
         )
 
 
-def _check_substeps(substeps):
+def required_substeps(vehicle, step, friction, friction_velocity, travel):
+    """Runge-Kutta steps per sample that resolve the vehicle's fastest dynamics.
+
+    The fastest rate is that of the linear model with the nonlinear parts at
+    their stiffest: the smoothed friction's slope ``F / eps`` added to each
+    damper and each bump stop's stiffness to its spring, and RK4 takes steps
+    of ``h |lambda| <= 0.25``, never fewer than 2 per sample. Measured on
+    Table 1 (class A road, wheels on it): on a 0.25 m profile at 25 m/s (3
+    steps per 10 ms sample) the outputs stay within 7e-5 of their peak of
+    the exact linear run; at ``h |lambda|`` = 0.5 it is 4e-4.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    step : float
+        Sample interval, s.
+    friction, travel : ndarray
+        Per axle: friction force (N), bump-stop travel (m, inf for none).
+    friction_velocity : float
+        m/s.
+
+    Returns
+    -------
+    int
+    """
+    mech = vehicle.mechanics
+    n = vehicle.n_axles
+    rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)])
+    extra_c = np.asarray(friction, dtype=float) / friction_velocity
+    stiffness = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+    extra_k = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * stiffness, 0.0)
+    K = mech.stiffness + rows.T @ (extra_k[:, None] * rows)
+    C = mech.damping + rows.T @ (extra_c[:, None] * rows)
+    nq = vehicle.n_coordinates
+    A = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-np.linalg.solve(mech.mass, K), -np.linalg.solve(mech.mass, C)]])
+    fastest = float(np.max(np.abs(np.linalg.eigvals(A))))
+    return max(2, int(math.ceil(step * fastest / 0.25)))
+
+
+def _check_substeps(substeps, vehicle, step, friction, friction_velocity, travel):
+    if substeps is None:
+        return required_substeps(vehicle, step, friction, friction_velocity, travel)
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ValueError(f"substeps must be a whole number >= 1, got {substeps!r}")
     return int(substeps)
@@ -424,7 +466,7 @@ def _axle_offsets(vehicle, spacing):
     return np.asarray(vehicle.axle_positions) / spacing
 
 
-def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, friction_velocity=0.01, substeps=2, bump_stop=None):
+def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, friction_velocity=0.01, substeps=None, bump_stop=None):
     """Drive a vehicle over a road profile at constant speed.
 
     The last axle starts at the profile's start; the run ends when the
@@ -447,8 +489,10 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
         Suspension velocity (m/s) over which the friction force builds up
         (``tanh`` smoothing); smaller is closer to ideal dry friction and
         needs more ``substeps``.
-    substeps : int
-        Runge-Kutta steps per time step in a nonlinear run.
+    substeps : int, optional
+        Runge-Kutta steps per time step in a nonlinear run; by default as
+        many as the vehicle needs (see :func:`required_substeps`), so a
+        coarse profile needs no refining by hand.
     bump_stop : float or sequence of float, optional
         Suspension travel each way, m, beyond which a stop of
         :data:`BUMP_STOP_STIFFNESS_RATIO` times the spring stiffness engages.
@@ -463,9 +507,9 @@ def simulate(vehicle, profile, speed, lift_off=False, suspension_friction=None, 
     speed = check.speed(speed)
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
-    substeps = _check_substeps(substeps)
     travel = _bump_travel(vehicle, bump_stop)
     spacing = profile.spacing
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
     offsets = _axle_offsets(vehicle, spacing)
     length = profile.position[-1] - profile.position[0]
     count = int(np.floor((length - np.max(vehicle.axle_positions)) / spacing + 1e-9)) + 1
@@ -634,7 +678,7 @@ def simulate_ensemble(
     friction_velocity=0.01,
     bump_stop=None,
     record=(),
-    substeps=2,
+    substeps=None,
     progress=None,
 ):
     """Statistics of independent time-domain realisations on a random road.
@@ -674,8 +718,9 @@ def simulate_ensemble(
     record : sequence of str
         Outputs whose time histories to keep (memory: 8 bytes x
         realisations x samples each).
-    substeps : int
-        Runge-Kutta steps per sample in a nonlinear run.
+    substeps : int, optional
+        Runge-Kutta steps per sample in a nonlinear run (default: as many as
+        the vehicle needs, see :func:`required_substeps`).
     progress : bool, optional
         Show progress on stderr (default: on for a terminal, after 2 s).
 
@@ -693,7 +738,7 @@ def simulate_ensemble(
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
-    substeps = _check_substeps(substeps)
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
     if isinstance(record, str):
         record = (record,)
     step = spacing / speed

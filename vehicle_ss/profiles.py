@@ -1,0 +1,601 @@
+"""Measured road profiles: reading, IRI, PSD and ISO 8608 class, road models compared.
+
+:func:`read_profile` reads profilometer output (two-column text or CSV, or
+the ERD text format of the road-profile databases); :func:`iri` computes the
+International Roughness Index of a profile (ASTM E1926) or, exactly from one
+covariance solve, of a road model; :func:`profile_psd` and
+:func:`classify_road` estimate the spatial PSD, its roughness and waviness
+and the ISO 8608 class; :func:`compare_roads` tabulates how well road models
+stand for a target spectrum or a measured profile.
+
+Measured profiles carry grade and offsets that are no roughness: every
+analysis here removes the mean and the linear trend first (and says so).
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import re
+import warnings
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Mapping
+
+import numpy as np
+import scipy.linalg
+
+from . import _validation as check
+from ._arguments import check_vehicle_and_road
+from .covariance import random_response
+from . import _kernels
+from .road import N0, _Road, iso8608_class
+from .spectrum import Spectrum, detrend, psd_unit, spatial_psd_estimate
+from .stability import InfiniteVarianceWarning
+from .statespace import output_unit
+from .timedomain import RoadProfile, simulate
+from .frequency import frequency_response
+
+__all__ = [
+    "ProfileResampledWarning",
+    "read_profile",
+    "IRIResult",
+    "iri",
+    "profile_psd",
+    "RoadClassification",
+    "classify_road",
+    "RoadComparison",
+    "compare_roads",
+    "GOLDEN_CAR",
+]
+
+
+class ProfileResampledWarning(UserWarning):
+    """An unevenly spaced profile was resampled to a uniform spacing (by how much it varied is said)."""
+
+
+_LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "km": 1e3, "in": 0.0254, "inch": 0.0254, "ft": 0.3048, "feet": 0.3048, "mi": 1609.344}
+_MIN_SAMPLES = 16
+
+
+def _unit_scale(unit, what):
+    key = str(unit).strip().lower()
+    if key not in _LENGTH_UNITS:
+        raise ValueError(f"{what} unit {unit!r} is not known; use one of {sorted(_LENGTH_UNITS)}")
+    return _LENGTH_UNITS[key]
+
+
+def _profile(x, z, where):
+    """A RoadProfile from positions and elevations (m), checked, resampled if uneven."""
+    x = np.asarray(x, dtype=float)
+    z = np.asarray(z, dtype=float)
+    if x.size < _MIN_SAMPLES:
+        raise ValueError(f"{where}: a profile needs at least {_MIN_SAMPLES} samples, got {x.size}")
+    for name, values in (("position", x), ("elevation", z)):
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            raise ValueError(f"{where}: sample {bad[0] + 1} has a non-finite {name} ({values[bad[0]]})")
+    gaps = np.diff(x)
+    if np.any(gaps <= 0.0):
+        k = int(np.flatnonzero(gaps <= 0.0)[0])
+        kind = "a duplicate" if gaps[k] == 0.0 else "a decreasing"
+        raise ValueError(f"{where}: sample {k + 2} has {kind} position ({x[k + 1]:g} m after {x[k]:g} m); positions must increase")
+    spacing = float(np.median(gaps))
+    if np.max(np.abs(gaps - spacing)) > 1e-6 * spacing:
+        grid = x[0] + spacing * np.arange(int(np.floor((x[-1] - x[0]) / spacing + 1e-9)) + 1)
+        warnings.warn(
+            f"{where}: the spacing varies from {gaps.min():g} to {gaps.max():g} m; resampled (linearly) to a uniform "
+            f"{spacing:g} m, {grid.size} samples",
+            ProfileResampledWarning,
+            stacklevel=3,
+        )
+        z = np.interp(grid, x, z)
+        x = grid
+    return RoadProfile(position=x, elevation=z, slope=np.gradient(z, x))
+
+
+def read_profile(source, elevation_unit=None, position_unit="m", channel=1, spacing=None):
+    """Read a longitudinal road profile.
+
+    Parameters
+    ----------
+    source : str, os.PathLike or (array_like, array_like)
+        A file: an ERD text file (first line ``ERDFILEV2.00``) or two-column
+        text or CSV (position, elevation; comma, semicolon, tab or space
+        separated, header lines skipped); or a pair ``(x, z)`` of arrays.
+    elevation_unit : str, optional
+        Unit of the elevations: ``"m"`` (default for text and arrays), ``"mm"``,
+        ``"in"``, ... An ERD file's ``UNITSNAM`` gives it unless this is set.
+    position_unit : str
+        Unit of the positions (text and arrays; an ERD file's ``XUNITS``
+        gives it there).
+    channel : int
+        The ERD channel (1-based) to read (for example the left or right
+        wheel path).
+    spacing : float, optional
+        For a single column of elevations: the sample spacing, m.
+
+    Returns
+    -------
+    RoadProfile
+        Positions in m from the first sample, elevations in m, the slope by
+        central differences. Unevenly spaced positions are resampled to
+        their median spacing, with a :class:`ProfileResampledWarning`.
+
+    Raises
+    ------
+    ValueError
+        With the file and line: unreadable numbers, positions not
+        increasing or duplicated, a non-finite value, too few samples; an
+        ERD file whose data live in a separate binary file.
+    """
+    if isinstance(source, tuple) and len(source) == 2:
+        scale_x = _unit_scale(position_unit, "position")
+        scale_z = _unit_scale(elevation_unit or "m", "elevation")
+        x = np.asarray(source[0], dtype=float) * scale_x
+        return _profile(x - x[0] if x.size else x, np.asarray(source[1], dtype=float) * scale_z, "profile arrays")
+    path = pathlib.Path(source)
+    try:
+        text = path.read_text(encoding="utf-8", errors="strict")
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text file (a binary profile format is not read; export it as text or ERD text)") from None
+    except OSError as error:
+        raise ValueError(f"{path}: cannot read the profile ({error.strerror or error})") from None
+    lines = text.splitlines()
+    if lines and lines[0].strip().upper().startswith("ERDFILE"):
+        return _read_erd(path, lines, elevation_unit, channel)
+    return _read_columns(path, lines, elevation_unit, position_unit, spacing)
+
+
+_SPLIT = re.compile(r"[,;\t ]+")
+
+
+def _numbers(line):
+    parts = [p for p in _SPLIT.split(line.strip()) if p]
+    try:
+        return [float(p) for p in parts]
+    except ValueError:
+        return None
+
+
+def _read_columns(path, lines, elevation_unit, position_unit, spacing):
+    rows, first = [], None
+    for number, line in enumerate(lines, start=1):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        values = _numbers(line)
+        if values is None or not values:
+            if first is None:
+                continue  # header lines before the data
+            raise ValueError(f"{path}, line {number}: cannot read numbers from {line.strip()[:60]!r}")
+        if first is None:
+            first = number
+            width = len(values)
+            if width == 1 and spacing is None:
+                raise ValueError(f"{path}, line {number}: one column of elevations needs spacing= (m)")
+        if len(values) != width:
+            raise ValueError(f"{path}, line {number}: {len(values)} columns where the data started with {width}")
+        rows.append(values)
+    if first is None:
+        raise ValueError(f"{path}: no numeric data found")
+    data = np.array(rows)
+    scale_z = _unit_scale(elevation_unit or "m", "elevation")
+    if width == 1:
+        x = check.positive("spacing", spacing, "m") * np.arange(len(data))
+        z = data[:, 0]
+    else:
+        x = data[:, 0] * _unit_scale(position_unit, "position")
+        z = data[:, 1]
+    bad = np.flatnonzero(~np.isfinite(z))
+    if bad.size:
+        raise ValueError(f"{path}, line {first + int(bad[0])}: the elevation is {z[bad[0]]}")
+    gaps = np.diff(x)
+    if np.any(gaps <= 0.0):
+        k = int(np.flatnonzero(gaps <= 0.0)[0])
+        kind = "duplicates" if gaps[k] == 0.0 else "is below"
+        raise ValueError(f"{path}, line {first + k + 1}: position {x[k + 1]:g} m {kind} the one before ({x[k]:g} m); positions must increase")
+    return _profile(x - x[0], z * scale_z, str(path))
+
+
+def _read_erd(path, lines, elevation_unit, channel):
+    if len(lines) < 3:
+        raise ValueError(f"{path}: an ERD file needs a counts line and a header after its first line")
+    counts = [part.strip() for part in lines[1].split(",")]
+    if len(counts) != 7:
+        raise ValueError(f"{path}, line 2: the ERD counts line must have seven comma-separated fields, got {len(counts)}")
+    try:
+        channels, samples = int(float(counts[0])), int(float(counts[1]))
+        dx = float(counts[5])
+    except ValueError:
+        raise ValueError(f"{path}, line 2: cannot read the ERD counts {lines[1].strip()!r}") from None
+    if channels < 1 or samples < 1 or not dx > 0.0:
+        raise ValueError(f"{path}, line 2: channels ({channels}) and samples ({samples}) must be >= 1 and the spacing ({dx}) positive")
+    if isinstance(channel, bool) or not isinstance(channel, (int, np.integer)) or not 1 <= channel <= channels:
+        raise ValueError(f"channel must be a channel number from 1 to {channels} of {path}, got {channel!r}")
+    keywords, end = {}, None
+    for number in range(2, len(lines)):
+        line = lines[number].strip()
+        if line.upper() == "END":
+            end = number
+            break
+        key, _, value = line.partition(" ")
+        keywords[key.upper()] = value.strip()
+    if end is None:
+        raise ValueError(f"{path}: the ERD header has no END line")
+    numbers = []
+    for number in range(end + 1, len(lines)):
+        if not lines[number].strip():
+            continue
+        values = _numbers(lines[number])
+        if values is None:
+            raise ValueError(f"{path}, line {number + 1}: cannot read ERD data from {lines[number].strip()[:60]!r}")
+        numbers.extend(values)
+    if not numbers:
+        raise ValueError(
+            f"{path}: no data after END: this ERD file keeps its data in a separate binary file, which is not read "
+            "(export the data as ERD text)"
+        )
+    if len(numbers) != channels * samples:
+        raise ValueError(f"{path}: the counts line promises {channels} x {samples} values, the data hold {len(numbers)}")
+    data = np.array(numbers).reshape(samples, channels)
+    units = keywords.get("UNITSNAM", "").split()
+    unit = elevation_unit or (units[channel - 1] if len(units) >= channel else "m")
+    x_unit = keywords.get("XUNITS", "m").split()[0] if keywords.get("XUNITS") else "m"
+    spacing = dx * _unit_scale(x_unit, "ERD XUNITS position")
+    return _profile(spacing * np.arange(samples), data[:, channel - 1] * _unit_scale(unit, "ERD UNITSNAM elevation"), str(path))
+
+
+# ------------------------------------------------------------------------ IRI
+
+GOLDEN_CAR = dict(k1=653.0, k2=63.3, c=6.0, mu=0.15)
+"""ASTM E1926's golden quarter car, per unit sprung mass: tyre k1 (1/s^2),
+spring k2 (1/s^2), damper c (1/s), unsprung mass ratio mu."""
+IRI_SPEED = 80.0 / 3.6
+"""The golden car's speed, m/s."""
+IRI_BASE = 0.25
+"""Moving-average base length of the profile for the IRI, m."""
+
+
+def _golden_car_arrays():
+    k1, k2, c, mu = (GOLDEN_CAR[k] for k in ("k1", "k2", "c", "mu"))
+    A = np.array([[0.0, 1.0, 0.0, 0.0], [-k2, -c, k2, c], [0.0, 0.0, 0.0, 1.0], [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu]])
+    B = np.array([0.0, 0.0, 0.0, k1 / mu])
+    return A, B
+
+
+def iri_transition(spacing):
+    """Sayers' IRI state transition ``(ST, PR)`` for profile slope held over one step of ``spacing`` (m)."""
+    A, B = _golden_car_arrays()
+    dt = spacing / IRI_SPEED
+    ST = scipy.linalg.expm(A * dt)
+    PR = np.linalg.solve(A, (ST - np.eye(4)) @ B)
+    return ST, PR
+
+
+@dataclass(frozen=True)
+class IRIResult:
+    """International Roughness Index.
+
+    Attributes
+    ----------
+    iri : float or ndarray
+        m/km: of the whole profile, or one value per complete segment.
+    segment_start : ndarray or None
+        Start of each segment, m from the profile's start.
+    note : str
+        What was done (trend removed, moving average, a partial last segment dropped).
+    """
+
+    iri: object
+    segment_start: object
+    note: str
+
+
+def iri(source, segment_length=None):
+    """International Roughness Index (ASTM E1926) of a profile, or exactly of a road model.
+
+    Parameters
+    ----------
+    source : RoadProfile or road model
+        A profile: the golden quarter car at 80 km/h, the profile smoothed by a
+        250 mm moving average where its spacing is below 0.25 m, the initial
+        state from the slope over the first 11 m, and an exact state
+        transition for the slope held over each step; mean and linear trend
+        removed first. A road model: the golden car's suspension rate
+        ``r = z_s' - z_u'`` is Gaussian, so IRI = 1000 sqrt(2/pi) sigma(r) / V
+        exactly, with sigma from one covariance solve that includes the
+        moving average (see Notes).
+    segment_length : float, optional
+        For a profile: IRI per complete segment of this length (m); a partial
+        last segment is dropped (and the note says so).
+
+    Returns
+    -------
+    IRIResult
+        In m/km.
+
+    Notes
+    -----
+    The moving average of the profile over ``b`` = 0.25 m makes the golden
+    car's suspension rate ``(d(t) - d(t - b/V)) / (b/V)``, ``d`` the
+    relative displacement of the car on the raw road: for a road model that
+    is two copies of the car at "axle" positions 0 and ``b``, whose exact
+    covariance with the delay gives sigma(r).
+    """
+    if isinstance(source, _Road):
+        if segment_length is not None:
+            raise ValueError("segment_length applies to a profile; a road model's IRI is one number")
+        return _road_iri(source)
+    if not isinstance(source, RoadProfile):
+        raise TypeError(f"iri takes a RoadProfile or a road model, got {type(source).__name__}")
+    spacing = source.spacing
+    z = detrend(source.position, source.elevation)
+    base = max(1, int(round(IRI_BASE / spacing))) if spacing < IRI_BASE else 1
+    slope = (z[base:] - z[:-base]) / (base * spacing)
+    start = min(int(round(11.0 / spacing)), z.size - 1)
+    initial = (z[start] - z[0]) / (start * spacing)
+    ST, PR = iri_transition(spacing)
+    state = np.array([initial, 0.0, initial, 0.0])
+    # x_{k+1} = ST x_k + PR s_k, output x1 - x3: the compiled recursion with
+    # the input held over each step (no second input term).
+    inputs = np.ascontiguousarray(np.concatenate([slope, [0.0]])[None, :])
+    rate = np.empty((1, inputs.shape[1]))
+    _kernels.linear_steps(state, inputs, np.ascontiguousarray(ST), np.ascontiguousarray(PR[:, None]), np.zeros((4, 1)),
+                          np.array([[1.0, 0.0, -1.0, 0.0]]), np.zeros((1, 1)), rate)
+    rectified = np.abs(rate[0, 1:])
+    note = "mean and linear trend removed; " + (f"{base * spacing:g} m moving average" if base > 1 else "no moving average (spacing >= 0.25 m)")
+    if segment_length is None:
+        return IRIResult(iri=1000.0 * float(rectified.mean()), segment_start=None, note=note)
+    segment_length = check.positive("segment_length", segment_length, "m")
+    per = int(round(segment_length / spacing))
+    count = rectified.size // per
+    if count == 0:
+        raise ValueError(f"segment_length ({segment_length:g} m) is longer than the profile ({rectified.size * spacing:g} m)")
+    values = 1000.0 * rectified[: count * per].reshape(count, per).mean(axis=1)
+    dropped = rectified.size - count * per
+    if dropped:
+        note += f"; a partial last segment of {dropped * spacing:g} m dropped"
+    return IRIResult(iri=values, segment_start=segment_length * np.arange(count), note=note)
+
+
+def _road_iri(road):
+    import control
+
+    A, B = _golden_car_arrays()
+    # Two golden cars, on the road and on the road b behind; the output is
+    # the moving-averaged suspension rate (d_a - d_b) / tau_b.
+    tau = IRI_BASE / IRI_SPEED
+    Z = np.zeros((4, 4))
+    system = control.ss(
+        np.block([[A, Z], [Z, A]]),
+        np.column_stack([np.concatenate([B, np.zeros(4)]), np.concatenate([np.zeros(4), B])]),
+        np.array([[1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0, 0.0]]) / tau,
+        np.zeros((1, 2)),
+        inputs=["u1", "u2"], outputs=["iri_rate"], name="golden_car",
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", InfiniteVarianceWarning)
+        r = random_response(system, road, IRI_SPEED, axle_positions=[0.0, IRI_BASE])
+    sigma = r.rms["iri_rate"]
+    return IRIResult(iri=1000.0 * math.sqrt(2.0 / math.pi) * sigma / IRI_SPEED, segment_start=None,
+                     note="exact: E|r| = sqrt(2/pi) sigma(r) of the Gaussian suspension rate, 250 mm moving average included")
+
+
+# ------------------------------------------------------- spectra and classes
+
+def profile_psd(profile, bands=None, segment_length=None):
+    """Welch estimate of a profile's spatial PSD, one-sided ``Gd(n)`` in m^3.
+
+    Parameters
+    ----------
+    profile : RoadProfile
+    bands : {None, "octave", "third-octave"}
+        ISO 8608's band averaging (band centres 0.011 to 2.83 cycles/m,
+        those the profile resolves).
+    segment_length : float, optional
+        Welch segment length, m.
+
+    Returns
+    -------
+    Spectrum
+        Over cycles/m, the signal ``"elevation"``; mean and linear trend
+        removed first.
+    """
+    if not isinstance(profile, RoadProfile):
+        raise TypeError(f"profile must be a RoadProfile, got {type(profile).__name__}")
+    n, G = spatial_psd_estimate(profile.position, profile.elevation, bands, segment_length)
+    return Spectrum(frequency=n, psd={"elevation": G}, units={"elevation": psd_unit("m", "cycles/m")}, frequency_unit="cycles/m")
+
+
+@dataclass(frozen=True)
+class RoadClassification:
+    """Roughness and class of a profile (ISO 8608).
+
+    Attributes
+    ----------
+    gd0 : float
+        Roughness ``Gd(n0)``, m^3, of the fitted ``Gd(n0) (n/n0)^-w``.
+    w : float
+        Fitted waviness.
+    gd0_w2 : float
+        ``Gd(n0)`` with ``w`` fixed at 2, m^3: what ISO 8608 classifies.
+    iso_class : str
+        The ISO 8608 class of ``gd0_w2``.
+    band : (float, float)
+        The band the fit used, cycles/m.
+    spectrum : Spectrum
+        The octave-band PSD it was fitted to.
+    """
+
+    gd0: float
+    w: float
+    gd0_w2: float
+    iso_class: str
+    band: tuple
+    spectrum: Spectrum
+
+
+def classify_road(profile):
+    """ISO 8608 roughness, waviness and class of a profile.
+
+    Least squares in log-log on the octave-band averages over ISO 8608's
+    band 0.011 to 2.83 cycles/m, limited to the bands the profile's length
+    and spacing resolve. The log bias of the estimator is handled by taking
+    the log of band averages of the linear PSD (not averages of logs): each
+    octave band averages many Welch bins, so its mean is close to unbiased
+    and its log nearly so; and for ``w = 2`` an octave's linear mean of
+    ``n^-2`` equals the value at its geometric centre exactly.
+
+    Parameters
+    ----------
+    profile : RoadProfile
+
+    Returns
+    -------
+    RoadClassification
+    """
+    spectrum = profile_psd(profile, bands="octave")
+    n, G = spectrum.frequency, spectrum["elevation"]
+    keep = (n >= 0.011 * 0.99) & (n <= 2.83 * 1.01) & (G > 0)
+    if np.count_nonzero(keep) < 3:
+        raise ValueError(
+            f"the profile ({profile.position[-1] - profile.position[0]:g} m at {profile.spacing:g} m) resolves fewer than "
+            "three of ISO 8608's octave bands; a longer or finer profile is needed"
+        )
+    x, y = np.log(n[keep] / N0), np.log(G[keep])
+    slope, intercept = np.polyfit(x, y, 1)
+    gd0_w2 = float(np.exp(np.mean(y + 2.0 * x)))
+    return RoadClassification(
+        gd0=float(np.exp(intercept)), w=float(-slope), gd0_w2=gd0_w2, iso_class=iso8608_class(gd0_w2),
+        band=(float(n[keep].min()), float(n[keep].max())), spectrum=spectrum,
+    )
+
+
+# -------------------------------------------------------- road models compared
+
+@dataclass(frozen=True, eq=False)
+class RoadComparison:
+    """Output RMS of a vehicle on several road models against a reference.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Road model labels, in the order given.
+    outputs : tuple of str
+    rms : Mapping[str, Mapping[str, float]]
+        Model label -> output -> RMS (SI units).
+    reference : Mapping[str, float]
+        Output -> reference RMS.
+    relative_error : Mapping[str, Mapping[str, float]]
+        Model label -> output -> ``rms / reference - 1``.
+    reference_name : str
+    spectra : Mapping[str, tuple]
+        Label -> ``(n, Gd)`` of each model and of the reference, cycles/m and m^3.
+    speed : float
+        m/s.
+    """
+
+    names: tuple
+    outputs: tuple
+    rms: Mapping[str, Mapping[str, float]]
+    reference: Mapping[str, float]
+    relative_error: Mapping[str, Mapping[str, float]]
+    reference_name: str
+    spectra: Mapping[str, tuple]
+    speed: float
+
+    def table(self):
+        """The comparison as text: RMS per model and output, relative to the reference."""
+        width = max(12, *(len(name) for name in self.names), len(self.reference_name))
+        lines = [f"{'road model':<{width}s}" + "".join(f"{o:>22s}" for o in self.outputs)]
+        lines.append(f"{self.reference_name:<{width}s}" + "".join(f"{self.reference[o]:>15.4g} {output_unit(o):<6s}" for o in self.outputs))
+        for name in self.names:
+            cells = [f"{self.rms[name][o]:>10.4g} ({100 * self.relative_error[name][o]:+6.1f} %)" for o in self.outputs]
+            lines.append(f"{name:<{width}s}" + "".join(f"{c:>22s}" for c in cells))
+        return "\n".join(lines)
+
+
+DEFAULT_OUTPUTS = ("tyre_force_1", "driver_acc", "susp_defl_1")
+
+
+def compare_roads(vehicle, roads, speed, outputs=None, reference=None, band=(0.01, 10.0), skip=5.0):
+    """Output RMS of one vehicle on several road models, against a reference.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    roads : Mapping[str, road model] or sequence of road models
+        The models to compare (labelled by the mapping's keys, or by their
+        class names).
+    speed : float
+        m/s.
+    outputs : sequence of str, optional
+        Default: the front tyre force, the driver acceleration (where there
+        is a seat) and the front suspension deflection.
+    reference : callable or RoadProfile
+        A target ``n -> Gd(n)`` (m^3): the reference RMS integrates the
+        output PSD ``|H(f)|^2 Gd(f/v)/v`` with the exact wheelbase delays over
+        ``band`` only (a power law with ``w != 2`` has no finite variance
+        outside one). Or a measured profile: the reference is the vehicle's
+        linear simulation on it (mean and trend removed, the first ``skip``
+        seconds discarded).
+    band : (float, float)
+        Spatial band of the target integral, cycles/m.
+    skip : float
+        s discarded from the start of a profile simulation.
+
+    Returns
+    -------
+    RoadComparison
+    """
+    check_vehicle_and_road(vehicle)
+    speed = check.speed(speed)
+    if isinstance(roads, Mapping):
+        models = dict(roads)
+    else:
+        models = {}
+        for road in roads:
+            label = type(road).__name__
+            models[label if label not in models else f"{label} {len(models) + 1}"] = road
+    if not models:
+        raise ValueError("roads must name at least one road model")
+    for label, road in models.items():
+        check_vehicle_and_road(road=road)
+    if outputs is None:
+        outputs = tuple(o for o in DEFAULT_OUTPUTS if o != "driver_acc" or vehicle.driver_seat is not None)
+    outputs = tuple(outputs)
+    n_plot = np.geomspace(band[0], band[1], 200)
+    spectra = {}
+    if isinstance(reference, RoadProfile):
+        profile = RoadProfile(position=reference.position, elevation=detrend(reference.position, reference.elevation),
+                              slope=np.gradient(detrend(reference.position, reference.elevation), reference.position))
+        sim = simulate(vehicle, profile, speed)
+        reference_rms = {o: sim.rms(o, skip=skip) for o in outputs}
+        n_ref, G_ref = spatial_psd_estimate(profile.position, profile.elevation, bands="third-octave")
+        spectra["measured profile"] = (n_ref, G_ref)
+        reference_name = "measured profile (simulated)"
+    elif callable(reference):
+        lo, hi = (check.positive("band", b, "cycles/m") for b in band)
+        if not lo < hi:
+            raise ValueError(f"band must be increasing, got {band!r}")
+        f = np.geomspace(lo * speed, hi * speed, 4000)
+        response = frequency_response(vehicle, f, speed, outputs=outputs)
+        Gu = np.asarray(reference(f / speed), dtype=float) / speed
+        # Displacement PSD times |H|^2, integrated on a log grid (trapezoid in log f).
+        reference_rms = {o: float(np.sqrt(np.trapezoid(np.abs(response[o]) ** 2 * Gu * f, np.log(f)))) for o in outputs}
+        spectra["target"] = (n_plot, np.asarray(reference(n_plot), dtype=float))
+        reference_name = f"target over {lo:g}-{hi:g} cycles/m"
+    else:
+        raise TypeError("reference must be a target n -> Gd(n) (m^3) or a RoadProfile")
+    rms, errors = {}, {}
+    for label, road in models.items():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", InfiniteVarianceWarning)
+            r = random_response(vehicle, road, speed)
+        rms[label] = MappingProxyType({o: r.rms[o] for o in outputs})
+        errors[label] = MappingProxyType({o: r.rms[o] / reference_rms[o] - 1.0 for o in outputs})
+        spectra[label] = (n_plot, road.spatial_psd(n_plot))
+    return RoadComparison(
+        names=tuple(models), outputs=outputs, rms=MappingProxyType(rms), reference=MappingProxyType(reference_rms),
+        relative_error=MappingProxyType(errors), reference_name=reference_name, spectra=MappingProxyType(spectra), speed=speed,
+    )
