@@ -62,3 +62,30 @@ def test_active_suspension_study_runs_quick(tmp_path):
     low, high = map(float, re.search(r"at equal worst DLC: ([0-9.]+) to ([0-9.]+)", out).groups())
     assert 1.0 < low <= high
     assert (tmp_path / "active_suspension.png").exists()
+
+
+def test_measured_roads_runs(tmp_path):
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "measured_roads.py"), "--plots", str(tmp_path)],
+        capture_output=True, text=True, check=True, timeout=300,
+    ).stdout
+    measured, exact = map(float, re.search(r"IRI ([0-9.]+) m/km .*\nIRI of its road model, exact: ([0-9.]+) m/km", out).groups())
+    assert abs(measured / exact - 1) < 0.05  # 3 km of profile: about 1 % scatter
+    assert re.search(r"ISO 8608: Gd\(n0\) [0-9.e-]+ m\^3, w 2\.[3-7]\d", out) and "class C" in out
+    assert (tmp_path / "road_comparison.png").exists()
+
+
+def test_measured_roads_reads_a_profile_file(tmp_path):
+    import numpy as np
+
+    import vehicle_ss as vs
+
+    profile = vs.road_profile(vs.paper_road(), 800.0, 0.05, seed=4)
+    path = tmp_path / "profile.csv"
+    path.write_text("distance_m,elevation_mm\n" + "".join(f"{x:.2f},{z * 1e3:.6f}\n" for x, z in zip(profile.position, profile.elevation)))
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "measured_roads.py"), str(path), "--elevation-unit", "mm"],
+        capture_output=True, text=True, check=True, timeout=300,
+    ).stdout
+    assert f"profile {path}: 800 m at 0.05 m" in out and "against the profile's own simulation" in out
+    assert float(re.search(r"IRI ([0-9.]+) m/km", out).group(1)) == np.round(vs.iri(profile).iri, 2)

@@ -8,7 +8,7 @@ import numpy as np
 
 from .modal import modes as compute_modes
 
-__all__ = ["plot_frequency_response", "plot_psd", "plot_mode_shapes", "plot_pareto", "plot_sweep", "plot_tyre_force_histogram"]
+__all__ = ["plot_frequency_response", "plot_psd", "plot_mode_shapes", "plot_pareto", "plot_sweep", "plot_tyre_force_histogram", "plot_road_comparison"]
 
 
 def _figure(axes, rows=1, columns=1, **kwargs):
@@ -265,4 +265,47 @@ def plot_tyre_force_histogram(ensemble, axle, ax=None, label=None):
     ax.set_ylabel("probability density [-]")
     ax.grid(True, alpha=0.3)
     ax.legend()
+    return figure
+
+
+def plot_road_comparison(comparison, axes=None):
+    """Road models against their reference: spatial PSDs overlaid, and RMS errors per output.
+
+    Parameters
+    ----------
+    comparison : RoadComparison
+        From :func:`~vehicle_ss.compare_roads`.
+    axes : two matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left: ``Gd(n)`` of each model and of the target or measured profile
+        (m^3 over cycles/m); right: each model's RMS error against the
+        reference per output, per cent.
+    """
+    figure, axes = _figure(axes, 1, 2, figsize=(11, 4))
+    psd_ax, error_ax = np.asarray(axes).flat[0], np.asarray(axes).flat[1]
+    for label, (n, G) in comparison.spectra.items():
+        reference = label not in comparison.names
+        psd_ax.loglog(n, G, "k-" if reference else "-", linewidth=2.0 if reference else 1.2, label=label)
+    psd_ax.set(xlabel="spatial frequency [cycles/m]", ylabel="Gd(n) [m^3]", title="Road spectra")
+    psd_ax.grid(True, which="both", alpha=0.3)
+    psd_ax.legend(fontsize=8)
+    width = 0.8 / max(len(comparison.names), 1)
+    positions = np.arange(len(comparison.outputs))
+    for k, name in enumerate(comparison.names):
+        errors = np.array([100.0 * comparison.relative_error[name][o] for o in comparison.outputs])
+        where = positions + (k - (len(comparison.names) - 1) / 2) * width
+        finite = np.isfinite(errors)
+        error_ax.bar(where[finite], errors[finite], width, label=name, color=f"C{k}")
+        for x in where[~finite]:
+            # An infinite variance on that road model: no bar, said in words.
+            error_ax.annotate("inf", (x, 0.0), ha="center", va="bottom", fontsize=7, color=f"C{k}")
+    error_ax.axhline(0.0, color="0.3", linewidth=0.8)
+    error_ax.set_xticks(positions, comparison.outputs)
+    error_ax.set(ylabel="RMS error against the reference [%]", title=f"Against {comparison.reference_name}")
+    error_ax.grid(True, axis="y", alpha=0.3)
+    error_ax.legend(fontsize=8)
+    figure.tight_layout()
     return figure
