@@ -23,6 +23,7 @@ from . import road as _road
 from . import statespace as _statespace
 from . import spectrum as _spectrum
 from . import stability as _stability
+from . import study as _study
 from . import sweeps as _sweeps
 from . import systems as _systems
 from . import timedomain as _timedomain
@@ -43,6 +44,7 @@ from .road import *  # noqa: F401,F403
 from .statespace import *  # noqa: F401,F403
 from .spectrum import *  # noqa: F401,F403
 from .stability import *  # noqa: F401,F403
+from .study import *  # noqa: F401,F403
 from .sweeps import *  # noqa: F401,F403
 from .systems import *  # noqa: F401,F403
 from .timedomain import *  # noqa: F401,F403
@@ -52,6 +54,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     name
-    for module in (_active, _comfort, _covariance, _files, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _profiles, _road, _spectrum, _statespace, _stability, _sweeps, _systems, _timedomain, _vehicle)
+    for module in (_active, _comfort, _covariance, _files, _frequency, _friction, _metrics, _modal, _optimize, _plotting, _presets, _profiles, _road, _spectrum, _statespace, _stability, _study, _sweeps, _systems, _timedomain, _vehicle)
     for name in module.__all__
 ]

@@ -62,7 +62,8 @@ def _parser():
     parser = _Parser(
         prog="vehicle-ss",
         description="Random-road response of the paper's tractor-semitrailer (Table 1) or of a vehicle file: "
-        "RMS dynamic tyre loads, dynamic load coefficients, wheel lift-off probability, driver acceleration.",
+        "RMS dynamic tyre loads, dynamic load coefficients, wheel lift-off probability, driver acceleration. "
+        "'vehicle-ss report --help': the paper's study as figures and a report.",
     )
     parser.add_argument("--vehicle", metavar="FILE", help="a vehicle file (TOML) instead of the Table 1 truck")
     parser.add_argument("--load", type=str.lower, choices=LOAD_CASES + ("both",), default=None, help="Table 1 load case (default both)")
@@ -164,8 +165,51 @@ def _csv(records):
     return out.getvalue()
 
 
+def _report_parser():
+    parser = _Parser(
+        prog="vehicle-ss report",
+        description="The paper's study as a report: PNG figures, a self-contained report.html, report.md and "
+        "results.json (the numbers behind every table and figure).",
+    )
+    parser.add_argument("--vehicle", metavar="FILE", help="a vehicle file (TOML) instead of the Table 1 truck, loaded and unloaded")
+    parser.add_argument("--speed", type=float, default=90.0, metavar="KMH", help="speed in km/h (default 90)")
+    rough = parser.add_mutually_exclusive_group()
+    rough.add_argument("--road-class", type=str.upper, choices=list(ISO8608_CLASSES), help="ISO 8608 class (band-limited road)")
+    rough.add_argument("--roughness", type=float, metavar="GD0", help="roughness Gd(n0) in m^3 (band-limited road)")
+    parser.add_argument("--out", default="vehicle-ss-report", metavar="DIR", help="output folder (default ./vehicle-ss-report)")
+    parser.add_argument("--full", action="store_true", help="add ensemble lift-off points and the active-suspension bound (slower)")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    return parser
+
+
+def _report(argv):
+    from .report import write_report
+    from .study import paper_study
+
+    args = _report_parser().parse_args(argv)
+    vehicle = load_vehicle(args.vehicle) if args.vehicle else None
+    if args.road_class:
+        road = BandLimitedRoad(iso8608(args.road_class))
+    elif args.roughness is not None:
+        road = BandLimitedRoad(args.roughness)
+    else:
+        road = paper_road()
+    study = paper_study(vehicle, road, kmh(args.speed), full=args.full, quiet=args.quiet)
+    path = write_report(study, args.out)
+    if not args.quiet:
+        print(f"vehicle-ss report: written to {path.parent}", file=sys.stderr)
+    return 0
+
+
 def main(argv=None):
     """Run the command line; returns the exit status (2 for a mistake, stated in one line)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] == "report":
+        try:
+            return _report(argv[1:])
+        except (_UsageError, ValueError, TypeError, OSError) as error:
+            print(f"vehicle-ss report: error: {error}", file=sys.stderr)
+            return 2
     try:
         args = _parser().parse_args(argv)
         results = _analyse(args)

@@ -8,7 +8,10 @@ import numpy as np
 
 from .modal import modes as compute_modes
 
-__all__ = ["plot_frequency_response", "plot_psd", "plot_mode_shapes", "plot_pareto", "plot_sweep", "plot_tyre_force_histogram", "plot_road_comparison"]
+__all__ = [
+    "plot_frequency_response", "plot_psd", "plot_mode_shapes", "plot_pareto", "plot_sweep", "plot_tyre_force_histogram",
+    "plot_road_comparison", "plot_lines", "plot_profile", "plot_amplitude_histogram", "plot_lift_off_probability",
+]
 
 
 def _figure(axes, rows=1, columns=1, **kwargs):
@@ -21,7 +24,7 @@ def _figure(axes, rows=1, columns=1, **kwargs):
     return figure, axes
 
 
-def plot_frequency_response(responses, outputs, phase=True, mark_modes=True, axes=None):
+def plot_frequency_response(responses, outputs, phase=True, mark_modes=True, axes=None, labels=None):
     """Bode-style plot of road-to-output responses, designs overlaid.
 
     Parameters
@@ -36,6 +39,9 @@ def plot_frequency_response(responses, outputs, phase=True, mark_modes=True, axe
         Dotted vertical lines at each design's natural frequencies.
     axes : array of matplotlib Axes, optional
         ``(2 if phase else 1) x len(outputs)``.
+    labels : sequence of str, optional
+        Legend text per response (default each response's ``label``), to
+        tell designs of one vehicle apart ("loaded", "unloaded").
 
     Returns
     -------
@@ -50,7 +56,8 @@ def plot_frequency_response(responses, outputs, phase=True, mark_modes=True, axe
     for column, name in enumerate(outputs):
         for k, response in enumerate(responses):
             color = f"C{k}"
-            axes[0, column].loglog(response.frequency, response.magnitude(name), color=color, label=response.label)
+            label = response.label if labels is None else labels[k]
+            axes[0, column].loglog(response.frequency, response.magnitude(name), color=color, label=label)
             if phase:
                 axes[1, column].semilogx(response.frequency, response.phase(name), color=color)
             if mark_modes:
@@ -122,7 +129,8 @@ def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
     Bodies are drawn as beams from their foremost to their rearmost point
     (axles, hitch, seat), axles as points below them; the static shape is
     grey. Each shape is the real part of the state-matrix eigenvector, scaled
-    so that its largest displacement is ``scale`` metres on the drawing.
+    so that the largest displacement drawn (a beam end or an axle) is
+    ``scale`` metres, so every shape stays inside its panel.
 
     Parameters
     ----------
@@ -146,10 +154,22 @@ def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
     axes = np.asarray(axes).ravel()
     mech, index, beams = _side_view(vehicle)
     body_height, axle_height = 1.0, 0.0
+    def drawn(q):
+        """Vertical displacement of every beam end and axle for coordinates q."""
+        out = []
+        for body in vehicle.bodies:
+            xs = np.array(beams[body.name])
+            rise = mech.point_rows[f"{body.name}_bounce"] @ q
+            if f"{body.name}_pitch" in mech.point_rows:
+                rise = rise + xs * (mech.point_rows[f"{body.name}_pitch"] @ q)
+            out.extend(np.broadcast_to(rise, xs.shape))
+        out.extend(q[list(mech.axle_slots)])
+        return np.abs(np.array(out))
+
     for k in range(count):
         ax = axes[k]
         shape = mode_set.shapes[k].real
-        largest = np.max(np.abs(shape))
+        largest = np.max(drawn(shape))
         q = scale * shape / (largest if largest > 0 else 1.0)
         for body in vehicle.bodies:
             i = index[body.name]
@@ -199,7 +219,7 @@ def plot_pareto(front, ax=None):
     return figure
 
 
-def plot_sweep(result, values, axis=None, ax=None, label=None):
+def plot_sweep(result, values, axis=None, ax=None, label=None, unit=None, ylabel=None):
     """Line plot of grid values along one axis of a sweep (others at index 0).
 
     Parameters
@@ -211,6 +231,10 @@ def plot_sweep(result, values, axis=None, ax=None, label=None):
         Axis to plot along (default the first).
     ax : matplotlib Axes, optional
     label : str, optional
+    unit : str, optional
+        Unit of the swept parameter, for the x label (``"speed"`` is m/s).
+    ylabel : str, optional
+        The y label, with its unit.
 
     Returns
     -------
@@ -223,7 +247,10 @@ def plot_sweep(result, values, axis=None, ax=None, label=None):
     figure, axes = _figure(ax)
     ax = axes.flat[0]
     ax.plot(result.axes[axis], np.asarray(values)[index], label=label)
-    ax.set_xlabel(axis)
+    unit = "m/s" if unit is None and axis == "speed" else unit
+    ax.set_xlabel(f"{axis} [{unit}]" if unit else axis)
+    if ylabel:
+        ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
     if label:
         ax.legend()
@@ -308,4 +335,144 @@ def plot_road_comparison(comparison, axes=None):
     error_ax.grid(True, axis="y", alpha=0.3)
     error_ax.legend(fontsize=8)
     figure.tight_layout()
+    return figure
+
+
+def plot_lines(x, series, xlabel, ylabel, title=None, ax=None, log_x=False, log_y=False, styles=None):
+    """Curves of one or more named series against one axis.
+
+    Parameters
+    ----------
+    x : array_like
+        Shared abscissa.
+    series : Mapping[str, array_like]
+        Legend label -> values on ``x``.
+    xlabel, ylabel : str
+        Axis labels, with units (``"friction [kN]"``).
+    title : str, optional
+    ax : matplotlib Axes, optional
+    log_x, log_y : bool
+    styles : Mapping[str, str], optional
+        Label -> matplotlib format string.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    for label, values in series.items():
+        ax.plot(x, values, (styles or {}).get(label, "-"), label=label)
+    ax.set(xlabel=xlabel, ylabel=ylabel)
+    if title:
+        ax.set_title(title)
+    if log_x:
+        ax.set_xscale("log")
+    if log_y:
+        ax.set_yscale("log")
+    ax.grid(True, which="both", alpha=0.3)
+    if len(series) > 1:
+        ax.legend(fontsize=8)
+    return figure
+
+
+def plot_profile(profile, speed, duration=None, ax=None):
+    """A road profile's elevation against time at a speed, as the front axle meets it.
+
+    Parameters
+    ----------
+    profile : RoadProfile
+    speed : float
+        m/s.
+    duration : float, optional
+        Seconds to draw (default the whole profile).
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    time = (profile.position - profile.position[0]) / speed
+    keep = time <= (duration if duration is not None else time[-1])
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    ax.plot(time[keep], 1e3 * profile.elevation[keep], linewidth=0.7)
+    ax.set(xlabel="time [s]", ylabel="road elevation [mm]", title=f"Road input at {speed * 3.6:g} km/h")
+    ax.grid(True, alpha=0.3)
+    return figure
+
+
+def plot_amplitude_histogram(values, unit, ax=None, bins=60, label=None):
+    """Histogram of a signal's amplitudes against the Gaussian of the same mean and RMS.
+
+    Parameters
+    ----------
+    values : array_like
+    unit : str
+        The values' unit, for the x label.
+    ax : matplotlib Axes, optional
+    bins : int
+    label : str, optional
+        What the values are (x label).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    values = np.asarray(values, dtype=float)
+    mean, sigma = values.mean(), values.std()
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    counts, edges, _ = ax.hist(values, bins=bins, density=True, alpha=0.6, label="samples")
+    x = np.linspace(edges[0], edges[-1], 200)
+    ax.plot(x, np.exp(-0.5 * ((x - mean) / sigma) ** 2) / (sigma * np.sqrt(2 * np.pi)), "C3-", label=f"Gaussian, RMS {sigma:.3g} {unit}")
+    ax.set(xlabel=f"{label or 'amplitude'} [{unit}]", ylabel=f"probability density [1/{unit}]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return figure
+
+
+def plot_lift_off_probability(result, label=None, ax=None, simulated=None):
+    """Lift-off probability per axle against speed, log scale, the stretched range marked.
+
+    Parameters
+    ----------
+    result : SweepResult
+        A sweep over speed alone (``vs.sweep(vehicle, road, speeds)``).
+    label : str, optional
+        Name of the design in the legend (``"loaded"``).
+    ax : matplotlib Axes, optional
+    simulated : Mapping[int, (ndarray, ndarray, ndarray)], optional
+        Axle number -> (speeds m/s, lift-off fractions, standard errors)
+        from :func:`~vehicle_ss.simulate_ensemble`, drawn as points with
+        two-standard-error bars.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Speed in km/h; where an axle's DLC exceeds the linear model's limit
+        (0.3) its line is dashed and the speeds are shaded.
+    """
+    from .metrics import DLC_VALIDITY_LIMIT
+
+    speeds = np.asarray(result.axes["speed"]) * 3.6
+    figure, axes = _figure(ax)
+    ax = axes.flat[0]
+    prefix = f"{label}, " if label else ""
+    for j in range(result.dlc.shape[-1]):
+        p = result.lift_off_probability[..., j]
+        stretched = result.dlc[..., j] > DLC_VALIDITY_LIMIT
+        line, = ax.semilogy(speeds, np.where(stretched, np.nan, p), "-", label=f"{prefix}axle {j + 1}")
+        if np.any(stretched):
+            ax.semilogy(speeds, np.where(stretched, p, np.nan), "--", color=line.get_color())
+            ax.axvspan(speeds[stretched].min(), speeds[stretched].max(), color=line.get_color(), alpha=0.05)
+        if simulated and (j + 1) in simulated:
+            v, fraction, error = simulated[j + 1]
+            ax.errorbar(np.asarray(v) * 3.6, fraction, yerr=2 * np.asarray(error), fmt="o", color=line.get_color(), capsize=3)
+    ax.set(xlabel="speed [km/h]", ylabel="lift-off probability [-]",
+           title=f"Wheel lift-off (dashed, shaded: DLC > {DLC_VALIDITY_LIMIT}, the linear model stretched)")
+    # Below 1e-12 a wheel does not leave the road in any vehicle's life.
+    ax.set_ylim(1e-12, 1.0)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
     return figure

@@ -10,7 +10,7 @@ from .comfort import vibration_total_value
 from .metrics import DLC_VALIDITY_LIMIT
 from .road import iso8608_class
 
-__all__ = ["format_modes", "format_response", "describe_road"]
+__all__ = ["format_modes", "format_response", "describe_road", "write_report"]
 
 
 def describe_road(road):
@@ -109,3 +109,226 @@ def format_response(response, title, modes=None):
         reason = r.infinite_variance[rates[0]].split("infinite variance: ", 1)[1]
         out.append(f"  note: lift-offs per km are not finite on this road: {', '.join(rates)} have infinite variance: {reason}")
     return "\n".join(out)
+
+
+# ------------------------------------------------------------ the paper's report
+
+def _plain(values):
+    """JSON-ready numbers: floats, with None for what is not finite."""
+    array = np.asarray(values, dtype=float)
+    if array.ndim == 0:
+        return float(array) if np.isfinite(array) else None
+    return [_plain(v) for v in array]
+
+
+def _figures(study):
+    """``(file name, title, caption, figure)`` for every figure of the report."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import plotting
+
+    labels = list(study.cases)
+    first = labels[0]
+    vehicle = study.cases[first]
+    n = vehicle.n_axles
+    kmh = study.speed * 3.6
+    figures = []
+
+    def panels(count, width=4.2, height=3.2):
+        columns = min(3, count)
+        rows = int(np.ceil(count / columns))
+        figure, axes = plt.subplots(rows, columns, figsize=(width * columns, height * rows), squeeze=False)
+        for ax in axes.flat[count:]:
+            ax.set_visible(False)
+        return figure, axes.flat
+
+    figure = plotting.plot_profile(study.profile, study.speed, duration=5.0)
+    figures.append(("road_profile.png", "Road input", f"Elevation of a sampled profile of the road against time at {kmh:g} km/h, as the front axle meets it (the paper's fig. 4).", figure))
+    figure = plotting.plot_amplitude_histogram(1e3 * study.profile.elevation, "mm", label="road elevation")
+    figure.axes[0].set_title("Road amplitudes")
+    figures.append(("road_histogram.png", "Road amplitudes", "Histogram of the profile's elevations against the Gaussian of the same RMS (fig. 5): the road model is Gaussian.", figure))
+
+    for key, title, words in (("stiffness_psd", "Tyre force PSD, suspension stiffness changed", "every suspension's stiffness"),
+                              ("damping_psd", "Tyre force PSD, suspension damping changed", "every suspension's damping")):
+        figure, axes = panels(n)
+        for j, ax in zip(range(n), axes):
+            for factor, spectrum in getattr(study, key)[first].items():
+                plotting.plot_psd(spectrum, ax=ax, names=[f"tyre_force_{j + 1}"], labels={f"tyre_force_{j + 1}": f"x {factor:g}"})
+            ax.set_title(f"axle {j + 1}")
+        figure.suptitle(f"{title} ({first})")
+        figure.tight_layout()
+        name = "tyre_force_psd_stiffness.png" if key == "stiffness_psd" else "tyre_force_psd_damping.png"
+        figures.append((name, title, f"One-sided PSD of the dynamic tyre force of each axle with {words} scaled by the factors shown ({first}, {kmh:g} km/h){' (fig. 6)' if key == 'stiffness_psd' else ': the damping optimum lies between too little and too much'}.", figure))
+
+    figure, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for ax, (field, xlabel) in zip(axes, (("tyre_stiffness", "tyre stiffness / nominal [-]"), ("tyre_damping", "tyre damping / nominal [-]"))):
+        factors, rms = study.tyre_sweep[first][field]
+        plotting.plot_lines(factors, {f"axle {j + 1}": rms[:, j] / 1e3 for j in range(n)}, xlabel, "RMS dynamic tyre force [kN]", ax=ax)
+    figure.suptitle(f"RMS tyre force against the tyres ({first})")
+    figure.tight_layout()
+    figures.append(("tyre_rms.png", "RMS tyre force against tyre stiffness and damping", f"RMS dynamic tyre force of each axle with every tyre's stiffness or damping scaled ({first}; fig. 7).", figure))
+
+    def comparison(attribute, title, caption, scale_name):
+        names = list(getattr(study, attribute)[first].names)
+        figure, axes = panels(len(names))
+        for name, ax in zip(names, axes):
+            for label in labels:
+                spectrum = getattr(study, attribute)[label]
+                if name in spectrum:
+                    plotting.plot_psd(spectrum, ax=ax, names=[name], labels={name: label})
+            ax.set_title(name)
+        figure.suptitle(title)
+        figure.tight_layout()
+        figures.append((scale_name, title, caption, figure))
+
+    comparison("body_velocity_psd", "Body velocity PSDs", f"One-sided PSDs of the bodies' bounce and pitch rates{', loaded against unloaded' if len(labels) > 1 else ''} (fig. 8).", "body_velocity_psd.png")
+    figure, axes = plt.subplots(1, 1, figsize=(7.5, 4.5), squeeze=False)
+    for label in labels:
+        plotting.plot_lift_off_probability(study.lift_off[label], label=label if len(labels) > 1 else None, ax=axes[0, 0],
+                                           simulated=study.simulated_lift_off.get(label))
+    caption = "Probability that each wheel leaves the road against speed (Gaussian, linear model; fig. 9); dashed and shaded where the DLC exceeds 0.3 and the linear model is stretched."
+    if study.simulated_lift_off:
+        caption += " Points: time off the road in nonlinear ensembles (4 x 20 s each) with two standard errors."
+    figures.append(("lift_off.png", "Wheel lift-off against speed", caption, figure))
+    comparison("tyre_deflection_psd", "Tyre deflection PSDs", "One-sided PSDs of each tyre's deflection (fig. 10).", "tyre_deflection_psd.png")
+    comparison("axle_psd", "Axle displacement PSDs", "One-sided PSDs of each axle's vertical displacement (fig. 11).", "axle_psd.png")
+    figure = plotting.plot_mode_shapes(vehicle, study.modes[first])
+    figures.append(("mode_shapes.png", "Mode shapes", f"Side view of the vehicle deformed in each mode ({first}; fig. 12); the table below lists the frequencies and damping ratios.", figure))
+
+    figure, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for label in labels:
+        forces, rms, ride = study.friction[label]
+        suffix = f", {label}" if len(labels) > 1 else ""
+        plotting.plot_lines(forces / 1e3, {f"axle {j + 1}{suffix}": rms[:, j] / rms[0, j] for j in study.friction_axles},
+                            "friction on the leading body's suspensions [kN]", "RMS tyre force / no friction [-]", ax=axes[0])
+        if np.all(np.isfinite(ride)):
+            plotting.plot_lines(forces / 1e3, {f"a_wk{suffix}": ride}, "friction on the leading body's suspensions [kN]",
+                                "Wk-weighted driver acceleration [m/s^2]", ax=axes[1])
+    axes[0].set_title("Tyre forces (equivalent linearisation)")
+    axes[1].set_title("Ride (ISO 2631-1)")
+    figure.tight_layout()
+    figures.append(("friction.png", "Dry friction", "Ideal Coulomb friction on the leading body's suspensions (Table 1: the tractor's), linearised in the spectral method: RMS tyre forces relative to no friction, and the weighted driver acceleration.", figure))
+
+    if study.active:
+        figure, axes = plt.subplots(1, 1, figsize=(6.5, 4.2), squeeze=False)
+        lq = np.array([(acc, dlc) for _, acc, dlc in study.active["lq"]])
+        plotting.plot_lines(lq[:, 0], {"LQ with preview": lq[:, 1]}, "Wk-weighted driver acceleration [m/s^2]", "worst-axle DLC [-]",
+                            title=f"Active-suspension bound ({first})", ax=axes[0, 0], styles={"LQ with preview": "o-"})
+        axes[0, 0].plot(*study.active["passive"], "k*", markersize=10, label="passive design")
+        axes[0, 0].legend(fontsize=8)
+        figures.append(("active_bound.png", "Active-suspension bound", "The LQ optimum with road preview for three weights on the tyre forces (exact delays), against the passive design: how far passive design is from the bound for linear control.", figure))
+    return figures
+
+
+def _tables(study):
+    """``(title, header, rows)`` of the report's tables."""
+    tables = []
+    for label, r in study.responses.items():
+        n = len(r.static_tyre_loads)
+        rows = [
+            ["static tyre load [kN]"] + [f"{v / 1e3:.2f}" for v in r.static_tyre_loads],
+            ["RMS dynamic tyre force [kN]"] + [f"{r.rms[f'tyre_force_{j + 1}'] / 1e3:.3f}" if np.isfinite(r.rms[f"tyre_force_{j + 1}"]) else "not finite" for j in range(n)],
+            ["dynamic load coefficient"] + [f"{v:.4f}" if np.isfinite(v) else "not finite" for v in r.dlc],
+            ["lift-off probability"] + [_probability(p, lp) for p, lp in zip(r.lift_off_probability, r.log_lift_off_probability)],
+            ["linear model valid (DLC <= 0.3)"] + ["yes" if ok else "NO" for ok in r.linear_model_valid],
+        ]
+        tables.append((f"Per axle ({label})", ["", *[f"axle {j + 1}" for j in range(n)]], rows))
+    for label, m in study.modes.items():
+        rows = [[name, f"{fn:.3f}", f"{zeta:.3f}"] for name, fn, zeta in zip(m.names, m.natural_frequency, m.damping_ratio)]
+        tables.append((f"Modes ({label})", ["mode", "natural frequency [Hz]", "damping ratio"], rows))
+    if study.comfort:
+        rows = [[label, f"{c.weighted_vertical:.3f}", f"{c.weighted_fore_aft:.3f}", f"{c.vibration_total_value:.3f}"] for label, c in study.comfort.items()]
+        tables.append(("ISO 2631-1 ride comfort", ["case", "a_wz (Wk) [m/s^2]", "a_wx (Wd) [m/s^2]", "vibration total value [m/s^2]"], rows))
+    return tables
+
+
+def _results(study, figures):
+    def spectra(mapping):
+        return {label: {"frequency_hz": _plain(s.frequency), "psd": {k: _plain(v) for k, v in s.items()}, "units": dict(s.units)} for label, s in mapping.items()}
+
+    return {
+        "speed_m_s": study.speed,
+        "road": describe_road(study.road),
+        "notes": study.notes,
+        "cases": {label: study.responses[label].to_dict() for label in study.cases},
+        "modes": {label: [{"name": n, "natural_frequency_hz": float(f), "damping_ratio": float(z)} for n, f, z in zip(m.names, m.natural_frequency, m.damping_ratio)] for label, m in study.modes.items()},
+        "comfort": {label: {"weighted_vertical_m_s2": c.weighted_vertical, "weighted_fore_aft_m_s2": c.weighted_fore_aft, "vibration_total_value_m_s2": c.vibration_total_value} for label, c in study.comfort.items()},
+        "road_profile": {"position_m": _plain(study.profile.position[::10]), "elevation_m": _plain(study.profile.elevation[::10]), "every": "10th sample"},
+        "tyre_force_psd_stiffness": {label: {f"x{f:g}": spectra({"": s})[""] for f, s in by.items()} for label, by in study.stiffness_psd.items()},
+        "tyre_force_psd_damping": {label: {f"x{f:g}": spectra({"": s})[""] for f, s in by.items()} for label, by in study.damping_psd.items()},
+        "tyre_rms_N": {label: {field: {"factor": _plain(f), "rms": _plain(rms)} for field, (f, rms) in by.items()} for label, by in study.tyre_sweep.items()},
+        "body_velocity_psd": spectra(study.body_velocity_psd),
+        "tyre_deflection_psd": spectra(study.tyre_deflection_psd),
+        "axle_psd": spectra(study.axle_psd),
+        "lift_off": {label: {"speed_m_s": _plain(s.axes["speed"]), "probability": _plain(s.lift_off_probability), "dlc": _plain(s.dlc)} for label, s in study.lift_off.items()},
+        "friction": {label: {"friction_N": _plain(F), "rms_tyre_force_N": _plain(rms), "driver_acc_wk_m_s2": _plain(ride), "axles": [j + 1 for j in study.friction_axles]} for label, (F, rms, ride) in study.friction.items()},
+        "simulated_lift_off": {label: {str(j): {"speed_m_s": _plain(v), "fraction": _plain(f), "standard_error": _plain(e)} for j, (v, f, e) in by.items()} for label, by in study.simulated_lift_off.items()},
+        "active": {"lq": [{"tyre_force_weight": q, "driver_acc_wk_m_s2": a, "worst_dlc": d} for q, a, d in study.active.get("lq", [])], "passive": study.active.get("passive")},
+        "figures": [name for name, _, _, _ in figures],
+    }
+
+
+def write_report(study, directory):
+    """Write the study as PNG figures, ``report.html`` (self-contained), ``report.md`` and ``results.json``.
+
+    Parameters
+    ----------
+    study : Study
+        From :func:`~vehicle_ss.paper_study`.
+    directory : str or os.PathLike
+        Created if missing.
+
+    Returns
+    -------
+    pathlib.Path
+        The HTML report.
+    """
+    import base64
+    import html
+    import json
+    import pathlib
+
+    import matplotlib.pyplot as plt
+
+    out = pathlib.Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    figures = _figures(study)
+    images = {}
+    for name, _, _, figure in figures:
+        figure.savefig(out / name, dpi=110)
+        plt.close(figure)
+        images[name] = base64.b64encode((out / name).read_bytes()).decode("ascii")
+    tables = _tables(study)
+    title = "vehicle_ss report: " + ", ".join(study.cases) + f" at {study.speed * 3.6:g} km/h"
+    road = describe_road(study.road)
+
+    def html_table(head, rows):
+        cells = "".join(f"<th>{html.escape(h)}</th>" for h in head)
+        body = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row) + "</tr>" for row in rows)
+        return f"<table><tr>{cells}</tr>{body}</table>"
+
+    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>",
+             "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;margin:0.5em 0}"
+             "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}img{max-width:100%}figcaption{color:#444}</style></head><body>",
+             f"<h1>{html.escape(title)}</h1><p>Road: {html.escape(road)}.</p>"]
+    parts += [f"<p><em>{html.escape(note)}</em></p>" for note in study.notes]
+    for table_title, head, rows in tables:
+        parts.append(f"<h2>{html.escape(table_title)}</h2>" + html_table(head, rows))
+    for name, figure_title, caption, _ in figures:
+        parts.append(f"<figure><h2>{html.escape(figure_title)}</h2><img alt='{html.escape(figure_title)}' src='data:image/png;base64,{images[name]}'>"
+                     f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    parts.append("</body></html>")
+    (out / "report.html").write_text("\n".join(parts), encoding="utf-8")
+
+    md = [f"# {title}", "", f"Road: {road}.", ""] + [f"*{note}*\n" for note in study.notes]
+    for table_title, head, rows in tables:
+        md += [f"## {table_title}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        md += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows] + [""]
+    for name, figure_title, caption, _ in figures:
+        md += [f"## {figure_title}", "", f"![{figure_title}]({name})", "", caption, ""]
+    (out / "report.md").write_text("\n".join(md), encoding="utf-8")
+    (out / "results.json").write_text(json.dumps(_results(study, figures), indent=1, allow_nan=False), encoding="utf-8")
+    return out / "report.html"

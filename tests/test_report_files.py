@@ -1,0 +1,79 @@
+"""The paper's study as a report: figures, a self-contained HTML, Markdown and JSON."""
+
+import base64
+import html.parser
+import json
+import pathlib
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+import vehicle_ss as vs
+from vehicle_ss.cli import main
+
+VEHICLES = pathlib.Path(__file__).resolve().parents[1] / "examples" / "vehicles"
+
+
+class Images(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.sources, self.captions = [], 0
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "img":
+            self.sources.append(dict(attrs)["src"])
+        if tag == "figcaption":
+            self.captions += 1
+
+
+def check_report(out):
+    pngs = sorted(out.glob("*.png"))
+    assert len(pngs) >= 11
+    for png in pngs:
+        data = png.read_bytes()
+        assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 10_000, png.name
+        assert matplotlib.image.imread(png).shape[0] > 100
+    parser = Images()
+    parser.feed((out / "report.html").read_text())
+    embedded = sorted(base64.b64decode(src.split(",", 1)[1]) for src in parser.sources if src.startswith("data:image/png;base64,"))
+    # Every figure embedded (the HTML needs no other file), each with a caption.
+    assert embedded == sorted(p.read_bytes() for p in pngs) and parser.captions == len(pngs)
+    markdown = (out / "report.md").read_text()
+    assert all(f"]({p.name})" in markdown for p in pngs)
+    results = json.loads((out / "results.json").read_text())
+    assert sorted(results["figures"]) == [p.name for p in pngs]
+    return results
+
+
+def test_the_default_report(tmp_path, capsys):
+    assert main(["report", "--out", str(tmp_path), "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    results = check_report(tmp_path)
+    for load in ("loaded", "unloaded"):
+        r = vs.random_response(vs.tractor_semitrailer(load), vs.paper_road(), vs.kmh(90), ride_weighting=True)
+        np.testing.assert_allclose(results["cases"][load]["dlc"], r.dlc, rtol=1e-12)
+        assert results["cases"][load]["rms"]["driver_acc_wk"] == pytest.approx(r.rms["driver_acc_wk"], rel=1e-12)
+    assert set(results["comfort"]) == {"loaded", "unloaded"} and results["notes"] == []
+    html_text = (tmp_path / "report.html").read_text()
+    for words in ("Wheel lift-off against speed", "Mode shapes", "ISO 2631-1 ride comfort", "Dry friction", "Tyre force PSD"):
+        assert words in html_text
+
+
+def test_a_report_for_a_vehicle_file(tmp_path):
+    path = VEHICLES / "truck_drawbar_trailer.toml"
+    assert main(["report", "--vehicle", str(path), "--out", str(tmp_path), "--quiet", "--speed", "70"]) == 0
+    results = check_report(tmp_path)
+    truck = vs.load_vehicle(path)
+    r = vs.random_response(truck, vs.paper_road(), vs.kmh(70), ride_weighting=True)
+    np.testing.assert_allclose(results["cases"][truck.name]["dlc"], r.dlc, rtol=1e-12)
+    assert "one vehicle" in results["notes"][0]
+    assert "one vehicle" in (tmp_path / "report.html").read_text()
+
+
+def test_report_mistakes_are_one_line(tmp_path, capsys):
+    assert main(["report", "--speed", "0", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "speed_kmh must be positive" in err and err.count("\n") == 1
+    assert main(["report", "--vehicle", str(tmp_path / "none.toml"), "--out", str(tmp_path)]) == 2
+    assert "cannot read the vehicle file" in capsys.readouterr().err

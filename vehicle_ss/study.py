@@ -1,0 +1,229 @@
+"""The paper's study as data: every number behind the report's tables and figures.
+
+:func:`paper_study` computes, for the Table 1 truck loaded and unloaded (or
+one vehicle of the user's), the road input, the tyre-force PSDs under
+stiffness and damping changes, RMS tyre force against tyre stiffness and
+damping, body velocity, tyre deflection and axle displacement PSDs, lift-off
+against speed, modes, ride comfort and the friction study; with ``full``
+also ensemble lift-off points and the active-suspension bound. The report
+(:mod:`vehicle_ss.report`) draws and writes it.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .comfort import ride_comfort
+from .covariance import psd, random_response
+from .modal import modes
+from .presets import tractor_semitrailer
+from .road import paper_road
+from .stability import InfiniteVarianceWarning
+from .sweeps import sweep
+from .timedomain import road_profile, simulate_ensemble
+
+__all__ = ["Study", "paper_study"]
+
+FREQUENCIES = np.geomspace(0.3, 40.0, 400)
+"""Hz, for every PSD of the study."""
+SPEEDS_KMH = np.linspace(20.0, 120.0, 11)
+
+
+@dataclass(eq=False)
+class Study:
+    """The study's numbers (see :func:`paper_study`); SI units, speeds in m/s.
+
+    ``cases`` maps a label (``"loaded"``, ``"unloaded"`` or the vehicle's
+    name) to its vehicle; every other mapping is keyed by those labels.
+    ``notes`` lists what was replaced or left out (for a vehicle file).
+    """
+
+    speed: float
+    road: object
+    cases: dict
+    responses: dict
+    modes: dict
+    comfort: dict
+    profile: object
+    stiffness_psd: dict  # label -> {factor: Spectrum of tyre forces}
+    damping_psd: dict
+    tyre_sweep: dict  # label -> {"stiffness": (factors, rms (k, n)), "damping": (...)}
+    body_velocity_psd: dict
+    tyre_deflection_psd: dict
+    axle_psd: dict
+    lift_off: dict  # label -> SweepResult over speed
+    friction: dict  # label -> (friction N, rms tyre forces (k, n), weighted driver acc (k,))
+    friction_axles: tuple
+    simulated_lift_off: dict = field(default_factory=dict)
+    active: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+    timings: dict = field(default_factory=dict)
+
+
+class _Steps:
+    """Progress lines on stderr for steps that take more than a second."""
+
+    def __init__(self, quiet):
+        self.quiet = quiet
+        self.timings = {}
+
+    def __call__(self, label, work):
+        start = time.perf_counter()
+        result = work()
+        seconds = time.perf_counter() - start
+        self.timings[label] = seconds
+        if not self.quiet and seconds > 1.0:
+            print(f"vehicle-ss report: {label} ({seconds:.1f} s)", file=sys.stderr, flush=True)
+        return result
+
+
+def _scaled(vehicle, field_name, factor):
+    """The vehicle with one field of every axle scaled (by part names: works for any vehicle)."""
+    changes = {f"axle_{j + 1}.{field_name}": getattr(axle, field_name) * factor for j, axle in enumerate(vehicle.axles)}
+    return vehicle.with_parameters(changes)
+
+
+def _quiet(function, *args, **kwargs):
+    with warnings.catch_warnings():
+        # Infinite variances are part of the results (their reasons too).
+        warnings.simplefilter("ignore", InfiniteVarianceWarning)
+        return function(*args, **kwargs)
+
+
+def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True):
+    """Compute the paper's study.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        One vehicle of the user's; default the Table 1 truck, loaded and unloaded.
+    road : road model, optional
+        Default the paper's road.
+    speed : float
+        m/s (default 90 km/h).
+    full : bool
+        Add the slower parts: ensemble-simulation lift-off points and the
+        active-suspension bound.
+    quiet : bool
+        No progress lines on stderr.
+
+    Returns
+    -------
+    Study
+    """
+    road = paper_road() if road is None else road
+    step = _Steps(quiet)
+    notes = []
+    if vehicle is None:
+        cases = {load: tractor_semitrailer(load) for load in ("loaded", "unloaded")}
+    else:
+        cases = {vehicle.name: vehicle}
+        notes.append(
+            "one vehicle: the loaded/unloaded comparisons (body velocity PSDs, lift-off) show this vehicle alone, "
+            "and the stiffness and damping changes scale every axle's suspension (Table 1 names are not used)"
+        )
+    seat = {label: v.driver_seat is not None for label, v in cases.items()}
+    responses = step("random responses", lambda: {label: _quiet(random_response, v, road, speed, ride_weighting=seat[label]) for label, v in cases.items()})
+    mode_sets = {label: modes(v) for label, v in cases.items()}
+    comfort = {label: ride_comfort(v, road, speed) for label, v in cases.items() if seat[label]}
+    if not all(seat.values()):
+        notes.append("no driver seat: the ISO 2631-1 comfort summary and the driver outputs are left out")
+    profile = step("road profile", lambda: road_profile(road, speed * 20.0, 0.01, seed=1))
+    first = next(iter(cases))
+
+    def tyre_forces(v):
+        return [f"tyre_force_{j + 1}" for j in range(v.n_axles)]
+
+    def spectra(make, factors):
+        return {label: {f: _quiet(psd, make(v, f), road, speed, tyre_forces(v), f=FREQUENCIES) for f in factors} for label, v in cases.items()}
+
+    stiffness_psd = step("stiffness changes", lambda: spectra(lambda v, f: _scaled(v, "suspension_stiffness", f), (0.5, 1.0, 2.0)))
+    damping_psd = step("damping changes", lambda: spectra(lambda v, f: _scaled(v, "suspension_damping", f), (0.25, 1.0, 4.0)))
+
+    def tyre_sweep(v):
+        out = {}
+        for field_name, factors in (("tyre_stiffness", np.linspace(0.5, 2.0, 13)), ("tyre_damping", np.linspace(0.0, 4.0, 13))):
+            rows = []
+            for f in factors:
+                r = _quiet(random_response, _scaled(v, field_name, f), road, speed)
+                rows.append([r.rms[name] for name in tyre_forces(v)])
+            out[field_name] = (factors, np.array(rows))
+        return out
+
+    tyre = step("tyre changes", lambda: {label: tyre_sweep(v) for label, v in cases.items()})
+
+    def named(v, suffixes):
+        return [name for name in responses[next(k for k in cases if cases[k] is v)].rms if any(name.endswith(s) for s in suffixes)]
+
+    def output_psd(selector):
+        return {label: _quiet(psd, v, road, speed, selector(v), f=FREQUENCIES) for label, v in cases.items()}
+
+    body_velocity = output_psd(lambda v: [f"{b.name}_bounce_rate" for b in v.bodies] + [f"{b.name}_pitch_rate" for b in v.bodies if b.pitch_inertia is not None])
+    deflection = output_psd(lambda v: [f"tyre_defl_{j + 1}" for j in range(v.n_axles)])
+    axles = output_psd(lambda v: [f"axle_{j + 1}" for j in range(v.n_axles)])
+    lift_off = step("lift-off against speed", lambda: {label: _quiet(sweep, v, road, SPEEDS_KMH / 3.6) for label, v in cases.items()})
+
+    # Friction on the leading body's suspensions (Table 1: the tractor's).
+    lead = cases[first].bodies[0].name
+    friction_axles = tuple(j for j, a in enumerate(cases[first].axles) if a.body == lead)
+
+    def friction_study(v):
+        forces = np.arange(0.0, 8001.0, 500.0)
+        rows, ride = [], []
+        for F in forces:
+            amounts = [F if j in friction_axles else 0.0 for j in range(v.n_axles)]
+            r = _quiet(random_response, v, road, speed, suspension_friction=amounts, ride_weighting=v.driver_seat is not None)
+            rows.append([r.rms[name] for name in tyre_forces(v)])
+            ride.append(r.rms.get("driver_acc_wk", np.nan))
+        return forces, np.array(rows), np.array(ride)
+
+    friction = step("friction study", lambda: {label: friction_study(v) for label, v in cases.items()})
+    study = Study(
+        speed=speed, road=road, cases=cases, responses=responses, modes=mode_sets, comfort=comfort, profile=profile,
+        stiffness_psd=stiffness_psd, damping_psd=damping_psd, tyre_sweep=tyre, body_velocity_psd=body_velocity,
+        tyre_deflection_psd=deflection, axle_psd=axles, lift_off=lift_off, friction=friction,
+        friction_axles=friction_axles, notes=notes,
+    )
+    if full:
+        study.simulated_lift_off = step("ensemble lift-off points", lambda: _simulated_lift_off(cases, road))
+        study.active = step("active-suspension bound", lambda: _active_bound(cases[first], road, speed))
+    study.timings = step.timings
+    return study
+
+
+def _simulated_lift_off(cases, road):
+    """Lift-off fractions from nonlinear ensembles at a few speeds, per case and axle."""
+    speeds = np.array([40.0, 80.0, 120.0]) / 3.6
+    out = {}
+    for label, vehicle in cases.items():
+        fractions, errors = [], []
+        for k, v in enumerate(speeds):
+            e = simulate_ensemble(vehicle, road, v, duration=20.0, realisations=4, seed=100 + k, lift_off=True, progress=False)
+            fractions.append(e.lift_off_fraction)
+            errors.append(e.lift_off_fraction_standard_error)
+        fractions, errors = np.array(fractions), np.array(errors)
+        out[label] = {j + 1: (speeds, fractions[:, j], errors[:, j]) for j in range(vehicle.n_axles)}
+    return out
+
+
+def _active_bound(vehicle, road, speed):
+    """The LQ family with preview against the passive design (a_wk, worst DLC)."""
+    from .active import lq_active_suspension
+
+    if vehicle.driver_seat is None or not hasattr(road, "nh"):
+        return {}
+    points = []
+    for q in (1e-10, 1e-9, 1e-8):
+        weights = {"driver_acc_wk": 1.0, **{f"tyre_force_{j + 1}": q for j in range(vehicle.n_axles)},
+                   **{f"susp_defl_{j + 1}": 3e3 for j in range(vehicle.n_axles)}}
+        lq = lq_active_suspension(vehicle, road, speed, weights, 1e-9, pade_order=32)
+        r = _quiet(random_response, lq.closed_loop, road, speed, axle_positions=vehicle.axle_positions,
+                   static_tyre_loads=vehicle.static_tyre_loads, ride_weighting=False)
+        points.append((q, r.rms["driver_acc_wk"], float(np.max(r.dlc))))
+    passive = _quiet(random_response, vehicle, road, speed, ride_weighting=True)
+    return {"lq": points, "passive": (passive.rms["driver_acc_wk"], float(np.max(passive.dlc)))}
