@@ -77,7 +77,9 @@ def test_low_level_modules_import_nothing_above_them():
 
 
 def test_numerical_modules_never_import_matplotlib():
+    # Drawing lives in plotting and in the report writer, and only inside
+    # their functions (importing the package never imports pyplot: test_plotting).
     for path in PACKAGE.glob("*.py"):
-        if path.stem == "plotting":
+        if path.stem in ("plotting", "report"):
             continue
         assert "matplotlib" not in path.read_text(), path.name
