@@ -338,7 +338,7 @@ def plot_road_comparison(comparison, axes=None):
     return figure
 
 
-def plot_lines(x, series, xlabel, ylabel, title=None, ax=None, log_x=False, log_y=False, styles=None):
+def plot_lines(x, series, xlabel, ylabel, title=None, ax=None, log_x=False, log_y=False, styles=None, legend=None):
     """Curves of one or more named series against one axis.
 
     Parameters
@@ -354,6 +354,8 @@ def plot_lines(x, series, xlabel, ylabel, title=None, ax=None, log_x=False, log_
     log_x, log_y : bool
     styles : Mapping[str, str], optional
         Label -> matplotlib format string.
+    legend : bool, optional
+        Draw the legend (default: where there is more than one series).
 
     Returns
     -------
@@ -371,7 +373,7 @@ def plot_lines(x, series, xlabel, ylabel, title=None, ax=None, log_x=False, log_
     if log_y:
         ax.set_yscale("log")
     ax.grid(True, which="both", alpha=0.3)
-    if len(series) > 1:
+    if legend or (legend is None and len(series) > 1):
         ax.legend(fontsize=8)
     return figure
 
@@ -464,7 +466,10 @@ def plot_lift_off_probability(result, label=None, ax=None, simulated=None):
         stretched = result.dlc[..., j] > DLC_VALIDITY_LIMIT
         line, = ax.semilogy(speeds, np.where(stretched, np.nan, p), "-", label=f"{prefix}axle {j + 1}")
         if np.any(stretched):
-            ax.semilogy(speeds, np.where(stretched, p, np.nan), "--", color=line.get_color())
+            # The dashed part starts at the last valid point, so the curve has no gap.
+            dashed = stretched.copy()
+            dashed[:-1] |= stretched[1:]
+            ax.semilogy(speeds, np.where(dashed, p, np.nan), "--", color=line.get_color())
             ax.axvspan(speeds[stretched].min(), speeds[stretched].max(), color=line.get_color(), alpha=0.05)
         if simulated and (j + 1) in simulated:
             v, fraction, error = simulated[j + 1]

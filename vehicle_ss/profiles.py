@@ -65,21 +65,29 @@ def _unit_scale(unit, what):
     return _LENGTH_UNITS[key]
 
 
-def _profile(x, z, where):
-    """A RoadProfile from positions and elevations (m), checked, resampled if uneven."""
+def _profile(x, z, where, lines=None):
+    """A RoadProfile from positions and elevations (m), checked, resampled if uneven.
+
+    ``lines`` gives each sample's line in the file, for the messages.
+    """
     x = np.asarray(x, dtype=float)
     z = np.asarray(z, dtype=float)
+
+    def at(k):
+        return f"{where}, line {lines[k]}" if lines is not None else f"{where}, sample {k + 1}"
+
     if x.size < _MIN_SAMPLES:
         raise ValueError(f"{where}: a profile needs at least {_MIN_SAMPLES} samples, got {x.size}")
     for name, values in (("position", x), ("elevation", z)):
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
-            raise ValueError(f"{where}: sample {bad[0] + 1} has a non-finite {name} ({values[bad[0]]})")
+            raise ValueError(f"{at(int(bad[0]))}: the {name} is {float(values[bad[0]])}")
     gaps = np.diff(x)
     if np.any(gaps <= 0.0):
         k = int(np.flatnonzero(gaps <= 0.0)[0])
-        kind = "a duplicate" if gaps[k] == 0.0 else "a decreasing"
-        raise ValueError(f"{where}: sample {k + 2} has {kind} position ({x[k + 1]:g} m after {x[k]:g} m); positions must increase")
+        kind = "duplicates" if gaps[k] == 0.0 else "is below"
+        raise ValueError(f"{at(k + 1)}: position {x[k + 1]:g} m {kind} the one before ({x[k]:g} m); positions must increase")
+    x = x - x[0]  # positions from the first sample (after the messages quoted the file's own)
     spacing = float(np.median(gaps))
     if np.max(np.abs(gaps - spacing)) > 1e-6 * spacing:
         grid = x[0] + spacing * np.arange(int(np.floor((x[-1] - x[0]) / spacing + 1e-9)) + 1)
@@ -133,7 +141,7 @@ def read_profile(source, elevation_unit=None, position_unit="m", channel=1, spac
         scale_x = _unit_scale(position_unit, "position")
         scale_z = _unit_scale(elevation_unit or "m", "elevation")
         x = np.asarray(source[0], dtype=float) * scale_x
-        return _profile(x - x[0] if x.size else x, np.asarray(source[1], dtype=float) * scale_z, "profile arrays")
+        return _profile(x, np.asarray(source[1], dtype=float) * scale_z, "profile arrays")
     path = pathlib.Path(source)
     try:
         text = path.read_text(encoding="utf-8", errors="strict")
@@ -159,7 +167,7 @@ def _numbers(line):
 
 
 def _read_columns(path, lines, elevation_unit, position_unit, spacing):
-    rows, first = [], None
+    rows, numbers, first = [], [], None
     for number, line in enumerate(lines, start=1):
         if not line.strip() or line.lstrip().startswith("#"):
             continue
@@ -176,6 +184,7 @@ def _read_columns(path, lines, elevation_unit, position_unit, spacing):
         if len(values) != width:
             raise ValueError(f"{path}, line {number}: {len(values)} columns where the data started with {width}")
         rows.append(values)
+        numbers.append(number)
     if first is None:
         raise ValueError(f"{path}: no numeric data found")
     data = np.array(rows)
@@ -186,15 +195,7 @@ def _read_columns(path, lines, elevation_unit, position_unit, spacing):
     else:
         x = data[:, 0] * _unit_scale(position_unit, "position")
         z = data[:, 1]
-    bad = np.flatnonzero(~np.isfinite(z))
-    if bad.size:
-        raise ValueError(f"{path}, line {first + int(bad[0])}: the elevation is {z[bad[0]]}")
-    gaps = np.diff(x)
-    if np.any(gaps <= 0.0):
-        k = int(np.flatnonzero(gaps <= 0.0)[0])
-        kind = "duplicates" if gaps[k] == 0.0 else "is below"
-        raise ValueError(f"{path}, line {first + k + 1}: position {x[k + 1]:g} m {kind} the one before ({x[k]:g} m); positions must increase")
-    return _profile(x - x[0], z * scale_z, str(path))
+    return _profile(x, z * scale_z, str(path), lines=numbers)
 
 
 def _read_erd(path, lines, elevation_unit, channel):

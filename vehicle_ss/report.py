@@ -217,8 +217,9 @@ def _figures(study):
         lq = np.array([(acc, dlc) for _, acc, dlc in study.active["lq"]])
         plotting.plot_lines(lq[:, 0], {"LQ with preview": lq[:, 1]}, "Wk-weighted driver acceleration [m/s^2]", "worst-axle DLC [-]",
                             title=f"Active-suspension bound ({first})", ax=axes[0, 0], styles={"LQ with preview": "o-"})
-        axes[0, 0].plot(*study.active["passive"], "k*", markersize=10, label="passive design")
-        axes[0, 0].legend(fontsize=8)
+        passive_acc, passive_dlc = study.active["passive"]
+        plotting.plot_lines([passive_acc], {"passive design": [passive_dlc]}, "Wk-weighted driver acceleration [m/s^2]",
+                            "worst-axle DLC [-]", ax=axes[0, 0], styles={"passive design": "k*"}, legend=True)
         figures.append(("active_bound.png", "Active-suspension bound", "The LQ optimum with road preview for three weights on the tyre forces (exact delays), against the passive design: how far passive design is from the bound for linear control.", figure))
     return figures
 
