@@ -92,3 +92,11 @@ def test_bad_designs_are_named():
         vs.lq_active_suspension(truck, ROAD, SPEED, {"driver_acc_wk": -1.0}, RHO)
     with pytest.raises(ValueError, match="pade_order must be a whole number >= 1"):
         vs.lq_active_suspension(truck, ROAD, SPEED, WEIGHTS, RHO, pade_order=0)
+
+
+def test_a_rational_road_gets_a_controller_on_its_filter_states():
+    truck = vs.tractor_semitrailer()
+    road = vs.fit_road(vs.paper_road(), poles=3, relative_degree=2)
+    lq = vs.lq_active_suspension(truck, road, SPEED, {"driver_acc_wk": 1.0, "susp_defl_2": 100.0}, RHO, pade_order=8)
+    assert lq.closed_loop is None and lq.cost > 0
+    assert lq.controller.input_labels[-3:] == ["road_1", "road_2", "road_3"]

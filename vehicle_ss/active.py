@@ -48,10 +48,12 @@ class ActiveSuspension:
         band-limited road; the filter's states ``road_1..`` otherwise);
         states: its Pade copies for the rear axles and the ride-weighting
         filters; outputs ``actuator_1..n`` (N).
-    closed_loop : control.StateSpace
+    closed_loop : control.StateSpace or None
         Vehicle and controller, inputs ``u1..un``, ``du1..dun``; outputs the
         vehicle's, the weighted ``driver_acc_wk`` and
         ``driver_fore_aft_acc_wd`` (with a driver seat) and ``actuator_j``.
+        None for a road other than band-limited, whose filter states (the
+        controller's ``road_k`` inputs) are not ``u1``, ``du1``.
     cost : float
         The Riccati prediction ``trace(Bw^T P Bw)`` of ``J`` (SI units of the
         weighted variances).
@@ -189,7 +191,9 @@ def lq_active_suspension(vehicle, road, speed, weights, control_weight, pade_ord
     K, P, _ = control.lqr(A, B, 0.5 * (Q + Q.T), 0.5 * (R + R.T), N)
     cost = float(Bw @ P @ Bw)
     controller = _controller(vehicle, vm, A, B, K, nv, m, road, plant)
-    closed = _closed_loop(vehicle, plant, controller)
+    # The ready-made loop takes the front road as u1, du1: the band-limited
+    # road's filter states; another road's filter states are the user's block.
+    closed = _closed_loop(vehicle, plant, controller) if hasattr(road, "nh") else None
     return ActiveSuspension(
         controller=controller, closed_loop=closed, cost=cost, gain=K, weights=dict(weights),
         control_weight=control_weight, pade_order=pade_order,
@@ -218,28 +222,23 @@ def _controller(vehicle, vm, A, B, K, nv, m, road, plant):
 
 
 def _closed_loop(vehicle, plant, controller):
+    """Vehicle (with the ride weighting) and controller, the road inputs left open."""
     import control
 
     n = vehicle.n_axles
-    vm_states = [name for name in controller.input_labels if name not in ("u1", "du1") and not name.startswith("road_")]
-    # The plant shows its states as outputs (for the controller) next to its outputs.
-    extra = [name for name in vm_states if name not in plant.output_names]
-    if extra:
-        raise ValueError(f"vehicle states {extra} have no output of the same name to measure them by")
-    B = np.hstack([plant.B_u])
+    road = [f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)]
+    # The controller measures the vehicle's states through the outputs of
+    # the same names (every coordinate and rate is an output).
+    measured = [name for name in controller.input_labels if name not in ("u1", "du1")]
+    missing = [name for name in measured if name not in plant.output_names]
+    if missing:
+        raise ValueError(f"vehicle states {missing} have no output of the same name to measure them by")
     block = control.ss(
-        plant.A, B, plant.C, plant.D_u,
-        inputs=[f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)] + [f"actuator_{j + 1}" for j in range(n)],
+        plant.A, plant.B_u, plant.C, plant.D_u,
+        inputs=road + [f"actuator_{j + 1}" for j in range(n)],
         outputs=list(plant.output_names), states=list(plant.state_names), name="vehicle",
     )
-    if any(name.startswith("road_") for name in controller.input_labels):
-        raise ValueError(
-            "the closed loop needs the front road's filter states as inputs, which only a band-limited road "
-            "(states u1, du1) provides; use controller with your own road block"
-        )
-    outputs = list(plant.output_names) + [f"actuator_{j + 1}" for j in range(n)]
     return control.interconnect(
-        [block, controller],
-        inputs=[f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)],
-        outputs=outputs, check_unused=False, name="lq_closed_loop",
+        [block, controller], inputs=road, outputs=list(plant.output_names) + [f"actuator_{j + 1}" for j in range(n)],
+        check_unused=False, name="lq_closed_loop",
     )

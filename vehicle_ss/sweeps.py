@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from types import MappingProxyType, SimpleNamespace
 from typing import Mapping
 
@@ -116,7 +116,7 @@ def _grid_axis(name, values):
 
 def _parameter_designs(vehicle, grids):
     """Validate the parameter grids; return (axes, shape, batched description)."""
-    short, fields = split_names(vehicle, grids)
+    split_names(vehicle, grids)  # an unknown name is refused, the valid ones listed
     axes = {}
     for name, values in grids.items():
         axes[name] = _grid_axis(name, values)

@@ -770,17 +770,17 @@ def with_parameters(vehicle, changes=None, **more):
     bodies, axles, hitches = list(vehicle.bodies), list(vehicle.axles), list(vehicle.hitches)
     seat = vehicle.driver_seat
     where = part_fields(vehicle)
-    for name, part, field in fields:
+    for name, part, field_name in fields:
         check_value(vehicle, name, changes[name])
         kind, index, _, _ = where[part]
         if kind == "bodies":
-            bodies[index] = dataclasses.replace(bodies[index], **{field: changes[name]})
+            bodies[index] = dataclasses.replace(bodies[index], **{field_name: changes[name]})
         elif kind == "axles":
-            axles[index] = dataclasses.replace(axles[index], **{field: changes[name]})
+            axles[index] = dataclasses.replace(axles[index], **{field_name: changes[name]})
         elif kind == "hitches":
-            hitches[index] = dataclasses.replace(hitches[index], **{field: changes[name]})
+            hitches[index] = dataclasses.replace(hitches[index], **{field_name: changes[name]})
         else:
-            seat = dataclasses.replace(seat, **{field: changes[name]})
+            seat = dataclasses.replace(seat, **{field_name: changes[name]})
     return build_vehicle(bodies, axles, hitches, seat, vehicle.longitudinal_coupling, name=vehicle.name)
 
 
