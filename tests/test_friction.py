@@ -193,3 +193,17 @@ def test_bad_friction_fields_are_named():
         vs.Axle("body", 0.0, 40.0, 20e3, 1e3, 200e3, suspension_friction=float("nan"))
     with pytest.raises(ValueError, match="fs1 must be finite"):
         vs.sweep(vs.tractor_semitrailer(), ROAD, SPEED, fs1=[0.0, np.inf])
+
+
+def test_friction_alone_damps_a_leaf_spring():
+    """No viscous damper, only Coulomb friction: the friction-free car is
+    undamped, so the iteration starts from the Coulomb damping at 1 m/s RMS
+    and still reaches the fixed point c = sqrt(2/pi) F / sigma(c)."""
+    F = 300.0
+    leaf = vs.quarter_car(300.0, 40.0, 2e4, 0.0, 2e5, 0.0, fs=F)
+    r = vs.random_response(leaf, ROAD, 20.0)
+    c = r.equivalent_damping[0]
+    damped = vs.random_response(vs.quarter_car(300.0, 40.0, 2e4, c, 2e5, 0.0), ROAD, 20.0)
+    assert c == pytest.approx(math.sqrt(2 / math.pi) * F / damped.rms["susp_defl_rate_1"], rel=1e-9)
+    with pytest.raises(vs.UnstableDesignError):
+        vs.random_response(leaf, ROAD, 20.0, suspension_friction=0.0)  # nothing damps it

@@ -423,7 +423,6 @@ def random_response(
     extra, iterations = np.zeros(n), 0
     if np.any(friction > 0.0):
         body_names = [body.name for body in vehicle.bodies]
-        check_stable(model.arrays.A, model.name)  # the friction-free start
         road_filter, filter_eig = _road_filter(road, speed)
 
         def variances(aug, vehicle_eig):

@@ -108,7 +108,7 @@ def _residual(mapped, point, has_friction):
     return np.max(np.where(has_friction, relative, 0.0), axis=-1)
 
 
-def solve_fixed_point(rate_rms, damping, friction, friction_velocity=None, may_lock=True, tolerance=1e-10, max_iterations=500):
+def solve_fixed_point(rate_rms, damping, friction, friction_velocity=None, may_lock=True, tolerance=1e-10, max_iterations=500, start=None):
     """Equivalent friction damping of many designs: ``k = k_F(sigma(c + k))``.
 
     Parameters
@@ -125,6 +125,9 @@ def solve_fixed_point(rate_rms, damping, friction, friction_velocity=None, may_l
     may_lock : bool or ndarray of bool, (..., n)
         Suspensions that may be reported as ``diverging`` (those already
         checked against the rigid limit and found free are not).
+    start : ndarray, (..., n), optional
+        The equivalent damping to start from, N s/m (default 0: the
+        friction-free damping).
     tolerance : float
         Relative change of the total damping at which to stop.
     max_iterations : int
@@ -155,9 +158,10 @@ def solve_fixed_point(rate_rms, damping, friction, friction_velocity=None, may_l
         sigma = rate_rms(extra)
         return damping + equivalent_friction_damping(friction, sigma, friction_velocity)
 
-    # The first point: the friction-free damping (k = 0).
-    accepted = damping.copy()
-    mapped = total_map(np.zeros_like(damping))
+    # The first point: the friction-free damping (k = 0), or the start given.
+    start = np.zeros_like(damping) if start is None else np.broadcast_to(np.asarray(start, dtype=float), damping.shape)
+    accepted = damping + start
+    mapped = total_map(start)
     first = mapped.copy()
     previous = None  # (c, h) of the point kept before, for the secant
     iterations = np.ones(batch, dtype=int)
@@ -222,6 +226,15 @@ def solve_fixed_point(rate_rms, damping, friction, friction_velocity=None, may_l
         reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
     iterations = np.where(np.any(has_friction, axis=-1), iterations, 0)
     return mapped - damping, iterations, diverging
+
+
+def starting_damping(damping, friction):
+    """Where to start the fixed point: 0, or for a suspension with friction
+    and no damper (a leaf spring) the Coulomb equivalent at 1 m/s RMS, since
+    the friction-free design is undamped there."""
+    damping = np.asarray(damping, dtype=float)
+    friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
+    return np.where((damping == 0.0) & (friction > 0.0), COULOMB_GAIN * friction / 1.0, 0.0)
 
 
 def damped_arrays(mech, body_names, extra, locked=()):
@@ -291,7 +304,9 @@ def linearise(mech, body_names, road_filter, tau, friction, friction_velocity, v
         vm = damped_arrays(mech, body_names, extra)
         return _rms(vm, rate_names, road_filter, tau, variances, vehicle_name)
 
-    extra, iterations, diverging = solve_fixed_point(rate_rms, damping, friction, friction_velocity)
+    extra, iterations, diverging = solve_fixed_point(
+        rate_rms, damping, friction, friction_velocity, start=starting_damping(damping, friction)
+    )
     locked = np.zeros(damping.shape, dtype=bool)
     if damping.ndim == 1:
         if np.any(diverging):

@@ -24,7 +24,7 @@ from . import metrics
 from .stability import UnstableDesignError, check_speed_range, check_stable, infinite_variance_causes
 from ._arguments import check_vehicle_and_road
 from ._lti import with_ride_weighting
-from .friction import damped_arrays, linearise
+from .friction import damped_arrays, linearise, starting_damping
 from .statespace import state_space_arrays
 from ._progress import Progress
 from .parameters import design_parts
@@ -238,7 +238,8 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
         batch = _map_mechanics(mech, lambda v: v[design])
         filters = SimpleNamespace(**{k: np.asarray(v)[speed_index] for k, v in vars(road_filter).items()})
         tau = mech.axle_positions[design] / speeds[speed_index, None]
-        batch_eig = check_stable(state_space_arrays(batch, body_names).A, design_name=lambda index: design_name(design[index[0]]))
+        start = starting_damping(batch.suspension_damping, batch.suspension_friction)
+        batch_eig = check_stable(damped_arrays(batch, body_names, start).A, design_name=lambda index: design_name(design[index[0]]))
         check_speed_range(batch_eig[0], road_poles, speeds[speed_index], white_velocity)
 
         def variances(aug, eig):
