@@ -198,19 +198,23 @@ def _figures(study):
     figure = plotting.plot_mode_shapes(vehicle, study.modes[first])
     figures.append(("mode_shapes.png", "Mode shapes", f"Side view of the vehicle deformed in each mode ({first}; fig. 12); the table below lists the frequencies and damping ratios.", figure))
 
-    figure, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    with_ride = all(np.all(np.isfinite(study.friction[label][2])) for label in labels)
+    figure, axes = plt.subplots(1, 2 if with_ride else 1, figsize=(10 if with_ride else 5.5, 3.8), squeeze=False)
+    axes = axes[0]
     for label in labels:
         forces, rms, ride = study.friction[label]
         suffix = f", {label}" if len(labels) > 1 else ""
         plotting.plot_lines(forces / 1e3, {f"axle {j + 1}{suffix}": rms[:, j] / rms[0, j] for j in study.friction_axles},
                             "friction on the leading body's suspensions [kN]", "RMS tyre force / no friction [-]", ax=axes[0])
-        if np.all(np.isfinite(ride)):
+        if with_ride:
             plotting.plot_lines(forces / 1e3, {f"a_wk{suffix}": ride}, "friction on the leading body's suspensions [kN]",
                                 "Wk-weighted driver acceleration [m/s^2]", ax=axes[1])
     axes[0].set_title("Tyre forces (equivalent linearisation)")
-    axes[1].set_title("Ride (ISO 2631-1)")
+    if with_ride:
+        axes[1].set_title("Ride (ISO 2631-1)")
     figure.tight_layout()
-    figures.append(("friction.png", "Dry friction", "Ideal Coulomb friction on the leading body's suspensions (Table 1: the tractor's), linearised in the spectral method: RMS tyre forces relative to no friction, and the weighted driver acceleration.", figure))
+    top = study.friction[labels[0]][0][-1] / 1e3
+    figures.append(("friction.png", "Dry friction", f"Ideal Coulomb friction of 0 to {top:.3g} kN on the leading body's suspensions (Table 1: the tractor's), linearised in the spectral method: RMS tyre forces relative to no friction{', and the weighted driver acceleration' if with_ride else ''}.", figure))
 
     if study.active:
         figure, axes = plt.subplots(1, 1, figsize=(6.5, 4.2), squeeze=False)

@@ -172,8 +172,16 @@ def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True):
     lead = cases[first].bodies[0].name
     friction_axles = tuple(j for j, a in enumerate(cases[first].axles) if a.body == lead)
 
+    # Table 1: the paper's 0 to 8 kN; another vehicle: up to 10 % of the
+    # largest static load on those axles (about the same share for Table 1).
+    def friction_range(v):
+        if vehicle is None:
+            return np.arange(0.0, 8001.0, 500.0)
+        top = 0.1 * max(v.static_tyre_loads[j] for j in friction_axles)
+        return np.linspace(0.0, top, 17)
+
     def friction_study(v):
-        forces = np.arange(0.0, 8001.0, 500.0)
+        forces = friction_range(v)
         rows, ride = [], []
         for F in forces:
             amounts = [F if j in friction_axles else 0.0 for j in range(v.n_axles)]
