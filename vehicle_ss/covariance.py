@@ -441,8 +441,10 @@ def random_response(
     equivalent_damping = np.where(locked, np.inf, np.asarray(damping) + extra)
     aug, names, road_filter = _system(vm, model, road, speed)
     vehicle_eig = check_stable(aug.Av, model.name)
-    # The vehicle's own modes (not the ride weighting's) set the range.
-    check_speed_range(np.linalg.eigvals(plain.A), _road_poles(road), speed, white_velocity=road_filter.d_du != 0.0)
+    # The vehicle's own modes (not the ride weighting's) set the range;
+    # without weighting they are the ones the stability check just found.
+    own = vehicle_eig[0] if vm is plain else np.linalg.eigvals(plain.A)
+    check_speed_range(own, _road_poles(road), speed, white_velocity=road_filter.d_du != 0.0)
     infinite = _augmented.infinite_rows(aug)
     finite_rows = np.flatnonzero(~infinite)
     cov = _covariance(aug.select(finite_rows), method, pade_order, vehicle_eig, _road_filter(road, speed)[1])
