@@ -207,3 +207,15 @@ def test_friction_alone_damps_a_leaf_spring():
     assert c == pytest.approx(math.sqrt(2 / math.pi) * F / damped.rms["susp_defl_rate_1"], rel=1e-9)
     with pytest.raises(vs.UnstableDesignError):
         vs.random_response(leaf, ROAD, 20.0, suspension_friction=0.0)  # nothing damps it
+
+
+def test_a_leaf_spring_beside_a_locked_suspension():
+    # The front has friction and no damper (nor tyre damping); the rear's
+    # friction locks it, so the fixed point restarts on the rigid model,
+    # which must start from the leaf spring's damping again (from zero it
+    # is undamped: UnstableDesignError).
+    car = vs.half_car(1200.0, 1800.0, 1.2, 1.4, 40.0, 45.0, 2.2e4, 2.5e4, 0.0, 1.8e3, 2e5, 2e5, 0.0, 30.0, fs_f=300.0, fs_r=3e4)
+    r = vs.random_response(car, ROAD, 20.0)
+    np.testing.assert_array_equal(r.locked, [False, True])
+    c = r.equivalent_damping[0]
+    assert c == pytest.approx(math.sqrt(2 / math.pi) * 300.0 / r.rms["susp_defl_rate_1"], rel=1e-9)

@@ -316,16 +316,18 @@ def linearise(mech, body_names, road_filter, tau, friction, friction_velocity, v
     # Designs heading for a lock go one by one through the rigid check;
     # batched, every array (the road filter's too) leads with the designs.
     for d in np.flatnonzero(np.any(diverging, axis=-1)):
-        single = mech._replace(
-            **{k: v[d] for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
-            point_rows={k: v[d] for k, v in mech.point_rows.items()},
-        )
-        filter_d = SimpleNamespace(**{k: np.asarray(v)[d] for k, v in vars(road_filter).items()})
+        single = mech.map(lambda v: v[d])
+        filter_d = design_filter(road_filter, d)
         extra[d], more, locked[d] = _lock(
             single, body_names, filter_d, tau[d], friction[d], variances, vehicle_name, extra[d], diverging[d]
         )
         iterations[d] += more
     return extra, iterations, locked
+
+
+def design_filter(road_filter, d):
+    """Design ``d``'s road filter from a namespace of arrays that lead with the designs."""
+    return SimpleNamespace(**{k: np.asarray(v)[d] for k, v in vars(road_filter).items()})
 
 
 def _lock(mech, body_names, road_filter, tau, friction, variances, vehicle_name, extra, diverging):
@@ -354,6 +356,8 @@ def _lock(mech, body_names, road_filter, tau, friction, variances, vehicle_name,
             vm_ = damped_arrays(mech, body_names, extra_, locked)
             return _rms(vm_, rate_names, road_filter, tau, variances, vehicle_name)
 
-        extra, count, diverging = solve_fixed_point(rate_rms, damping, active, None, may_lock=may_lock)
+        extra, count, diverging = solve_fixed_point(
+            rate_rms, damping, active, None, may_lock=may_lock, start=starting_damping(damping, active)
+        )
         iterations += int(count)
     return extra, iterations, np.isin(np.arange(n), sorted(locked))

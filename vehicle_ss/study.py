@@ -157,9 +157,6 @@ def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True):
 
     tyre = step("tyre changes", lambda: {label: tyre_sweep(v) for label, v in cases.items()})
 
-    def named(v, suffixes):
-        return [name for name in responses[next(k for k in cases if cases[k] is v)].rms if any(name.endswith(s) for s in suffixes)]
-
     def output_psd(selector):
         return {label: _quiet(psd, v, road, speed, selector(v), f=FREQUENCIES) for label, v in cases.items()}
 

@@ -24,7 +24,7 @@ from . import metrics
 from .stability import UnstableDesignError, check_speed_range, check_stable, infinite_variance_causes
 from ._arguments import check_vehicle_and_road
 from ._lti import with_ride_weighting
-from .friction import damped_arrays, linearise, starting_damping
+from .friction import damped_arrays, design_filter, linearise, starting_damping
 from .statespace import state_space_arrays
 from ._progress import Progress
 from .parameters import design_parts
@@ -97,14 +97,6 @@ class SweepResult:
         """Grid point (axis name -> value) where ``values`` (grid-shaped) is smallest."""
         index = np.unravel_index(np.nanargmin(values), self.shape)
         return {name: float(axis[i]) for (name, axis), i in zip(self.axes.items(), index)}
-
-
-def _map_mechanics(mech, function):
-    """Apply ``function`` to every array of ``mech`` (slicing, adding a batch axis)."""
-    return mech._replace(
-        **{k: function(v) for k, v in mech._asdict().items() if isinstance(v, np.ndarray)},
-        point_rows={k: function(v) for k, v in mech.point_rows.items()},
-    )
 
 
 def _grid_axis(name, values):
@@ -188,7 +180,7 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
     white_velocity = unit_filter.d_du != 0.0
     mech = mechanics(**parts)
     if mech.mass.ndim == 2:
-        mech = _map_mechanics(mech, lambda v: v[None])
+        mech = mech.map(lambda v: v[None])
     n_designs = mech.mass.shape[0]
     loads = static_tyre_loads(mech)
     bad = np.argwhere(~(loads > 0.0))
@@ -202,7 +194,7 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
     road_filter, filter_eig = _road_filters(road, speeds)
 
     def vehicle_arrays(part):
-        vm = state_space_arrays(_map_mechanics(mech, lambda v: v[part]), body_names)
+        vm = state_space_arrays(mech.map(lambda v: v[part]), body_names)
         return with_ride_weighting(vm) if ride_weighting else vm
 
     n_axles = loads.shape[-1]
@@ -235,11 +227,11 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
         part = np.arange(start, min(start + chunk, n_designs))
         design = np.repeat(part, len(speeds))
         speed_index = np.tile(np.arange(len(speeds)), part.size)
-        batch = _map_mechanics(mech, lambda v: v[design])
+        batch = mech.map(lambda v: v[design])
         filters = SimpleNamespace(**{k: np.asarray(v)[speed_index] for k, v in vars(road_filter).items()})
         tau = mech.axle_positions[design] / speeds[speed_index, None]
-        start = starting_damping(batch.suspension_damping, batch.suspension_friction)
-        batch_eig = check_stable(damped_arrays(batch, body_names, start).A, design_name=lambda index: design_name(design[index[0]]))
+        guess = starting_damping(batch.suspension_damping, batch.suspension_friction)
+        batch_eig = check_stable(damped_arrays(batch, body_names, guess).A, design_name=lambda index: design_name(design[index[0]]))
         check_speed_range(batch_eig[0], road_poles, speeds[speed_index], white_velocity)
 
         def variances(aug, eig):
@@ -254,10 +246,10 @@ def evaluate_designs(vehicle, parts, road, speeds, ride_weighting=False, design_
         rows_infinite = _augmented.infinite_rows(aug)
         for k in np.flatnonzero(~free):
             # A locked suspension changes the state: that design alone.
-            single = _map_mechanics(batch, lambda v: v[k])
+            single = batch.map(lambda v: v[k])
             vm_k = damped_arrays(single, body_names, extra[k], np.flatnonzero(stuck[k]))
             vm_k = with_ride_weighting(vm_k) if ride_weighting else vm_k
-            filter_k = SimpleNamespace(**{key: np.asarray(v)[k] for key, v in vars(filters).items()})
+            filter_k = design_filter(filters, k)
             aug_k, names_k = _augmented.with_tyre_force_rates(_augmented.augment(vm_k, filter_k, tau[k]), vm_k.output_names, n_axles)
             rows = [names_k.index(name) for name in names]
             aug_k = aug_k.select(rows)

@@ -312,6 +312,13 @@ class Mechanics(NamedTuple):
     suspension_damping: np.ndarray  # (..., n) N s/m
     suspension_friction: np.ndarray  # (..., n) N
 
+    def map(self, function):
+        """The same mechanics with ``function`` applied to every array (slicing designs, adding a batch axis)."""
+        return self._replace(
+            **{k: function(v) for k, v in self._asdict().items() if isinstance(v, np.ndarray)},
+            point_rows={k: function(v) for k, v in self.point_rows.items()},
+        )
+
 
 def _fields(part):
     return tuple(part) if isinstance(part, tuple) else tuple(getattr(part, f.name) for f in dataclasses.fields(part))
