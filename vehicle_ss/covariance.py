@@ -298,7 +298,7 @@ def _check_order(order):
 
 @functools.lru_cache(maxsize=256)
 def _weighted_arrays(model):
-    # A vehicle's model is cached (same object each call), so this is too.
+    """A vehicle's arrays with the ride weighting (its model is cached, so this is too)."""
     return with_ride_weighting(model.arrays)
 
 
@@ -436,7 +436,12 @@ def random_response(
         vm = with_ride_weighting(plain) if ride_weighting else plain
     else:
         plain = model.arrays
-        vm = _weighted_arrays(model) if ride_weighting else plain
+        if not ride_weighting:
+            vm = plain
+        else:
+            # A vehicle's model is the same object each call (worth caching);
+            # a system's is new each time.
+            vm = _weighted_arrays(model) if model.vehicle is not None else with_ride_weighting(plain)
     damping = vehicle.mechanics.suspension_damping if model.vehicle is not None else np.full(n, np.nan)
     equivalent_damping = np.where(locked, np.inf, np.asarray(damping) + extra)
     aug, names, road_filter = _system(vm, model, road, speed)
