@@ -134,9 +134,16 @@ def with_tyre_force_rates(aug, output_names, n_axles):
     -------
     (Augmented, tuple of str)
     """
-    present = [j for j in range(n_axles) if f"tyre_force_{j + 1}" in output_names]
-    rows = [output_names.index(f"tyre_force_{j + 1}") for j in present]
-    names = tuple(output_names) + tuple(f"tyre_force_rate_{j + 1}" for j in present)
+    present = [f"{j + 1}" for j in range(n_axles) if f"tyre_force_{j + 1}" in output_names]
+    # A system with one road input per wheel (docs/model.md section 15) has each wheel's force too.
+    present += [
+        f"{j + 1}_{side}"
+        for j in range(n_axles)
+        for side in ("left", "right")
+        if f"tyre_force_{j + 1}_{side}" in output_names
+    ]
+    rows = [output_names.index(f"tyre_force_{k}") for k in present]
+    names = tuple(output_names) + tuple(f"tyre_force_rate_{k}" for k in present)
     return _augmented.with_rates(aug, rows), names
 
 
@@ -577,14 +584,11 @@ def _solve_piece(piece, road, speeds, settings):
     filters, filter_eig = _stacked_filters(road, speeds)
     ride_weighting = settings.ride_weighting
     vm = designs.vehicle_arrays(slice(0, D), ride_weighting, speed_axis=True)
-    names = tuple(vm.output_names) + tuple(
-        f"tyre_force_rate_{j + 1}" for j in range(n) if f"tyre_force_{j + 1}" in vm.output_names
-    )
     tau = designs.axle_positions[:, None, :] / speeds[None, :, None]
     contact = designs.contact_length
     filters = with_windows(filters, None if contact is None else contact[:, None, :], speeds[None, :])
     aug = _augmented.augment(vm, filters, tau)
-    aug, _ = with_tyre_force_rates(aug, vm.output_names, n)
+    aug, names = with_tyre_force_rates(aug, vm.output_names, n)
     eig = check_stable(vm.A, designs.name, design_name=lambda index: designs.design_name(index[0]))
     own = eig[0]
     if ride_weighting:

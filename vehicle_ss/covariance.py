@@ -31,7 +31,7 @@ from .spectrum import Spectrum, psd_unit
 from .stability import InfiniteVarianceWarning, PadeAccuracyWarning, check_stable
 from .statespace import output_unit
 from .systems import linear_model
-from .twotrack import TwoTrackRoad, roll_matrices
+from .twotrack import TwoTrackRoad, roll_matrices, wheel_combinations
 from .vehicle import Vehicle
 
 __all__ = [
@@ -304,6 +304,11 @@ def quiet_response(
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if method == "pade":
         pade_order = _check_order(pade_order)
+    if model.difference is not None:
+        if ride_weighting:
+            raise NotImplementedError("ride_weighting is not supported on a system with per-wheel road inputs yet")
+        _friction_argument(model, suspension_friction, friction_velocity)  # a system has no friction to give
+        return two_track_system_response(model, road, speed, method, pade_order)
     if model.vehicle is not None and model.vehicle.three_dimensional:
         if ride_weighting or suspension_friction is not None or friction_velocity is not None:
             raise NotImplementedError(
@@ -515,6 +520,10 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
     """
     check_vehicle_and_road(road=road)
     model = linear_model(vehicle, axle_positions, None, road_inputs)
+    if model.difference is not None:
+        raise NotImplementedError(
+            "psd of a system with per-wheel road inputs is not supported yet; random_response analyses it"
+        )
     speed = check.speed(speed)
     if f is None:
         raise ValueError("f (frequencies in Hz) is required")
@@ -544,32 +553,6 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
 
 
 # Section 15: three-dimensional vehicles, the pitch-plane system plus the roll system.
-def _wheel_combinations(sum_names, diff_names, n_axles):
-    """``name -> ((sum name, weight), (difference name, weight))`` of every output of a 3-D vehicle."""
-    combos = {}
-    for name in sum_names:
-        combos[name] = ((name, 1.0), None)
-    if "driver_acc" in combos and "driver_acc" in diff_names:
-        combos["driver_acc"] = (("driver_acc", 1.0), ("driver_acc", 1.0))
-    for j in range(1, n_axles + 1):
-        for base, half in (
-            (f"tyre_force_{j}", 0.5),
-            (f"tyre_force_rate_{j}", 0.5),
-            (f"tyre_defl_{j}", 1.0),
-            (f"susp_defl_{j}", 1.0),
-            (f"susp_defl_rate_{j}", 1.0),
-        ):
-            if base not in sum_names or base not in diff_names:
-                continue
-            stem, _, number = base.rpartition("_")
-            for side, sign in (("left", 1.0), ("right", -1.0)):
-                combos[f"{stem}_{number}_{side}"] = ((base, half), (base, sign))
-    for name in diff_names:
-        if name not in combos and not name.startswith(("tyre_", "susp_")):
-            combos[name] = (None, (name, 1.0))
-    return combos
-
-
 def two_track_response(vehicle, road, speed, method="exact", pade_order=64):
     """The random response of a three-dimensional vehicle on a (two-track) road, without warnings.
 
@@ -610,7 +593,46 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64):
         source=vehicle,
     )
     difference = response_of_model(roll, road.half_difference, speed, method, pade_order)
-    combos = _wheel_combinations(total.names, difference.names, vehicle.n_axles)
+    combos = wheel_combinations(total.names, difference.names, vehicle.n_axles)
+    return _two_track_result(vehicle, road, method, total, difference, combos, vehicle.static_tyre_loads)
+
+
+def two_track_system_response(model, road, speed, method="exact", pade_order=64):
+    """The random response of a system with one road input per wheel on a (two-track) road, without warnings.
+
+    The system's arrays driven by the half-sum run on the half-sum
+    profile, those driven by the half-difference on the half-difference
+    profile; since the two profiles are uncorrelated, their covariances add
+    (docs/model.md section 15).
+
+    Parameters
+    ----------
+    model : LinearModel
+        With ``difference`` arrays (see :func:`~vehicle_ss.systems.linear_model`).
+    road : RoadModel or TwoTrackRoad
+        A one-track road is a two-track road of coherence 1.
+    speed : float
+        m/s.
+    method : {"exact", "pade", "frequency"}
+    pade_order : int
+
+    Returns
+    -------
+    TwoTrackResponse
+    """
+    from dataclasses import replace
+
+    if not isinstance(road, TwoTrackRoad):
+        road = TwoTrackRoad(road, 1.0)
+    total = response_of_model(replace(model, difference=None), road.half_sum, speed, method, pade_order)
+    half = replace(model, arrays=model.difference, difference=None)
+    difference = response_of_model(half, road.half_difference, speed, method, pade_order)
+    combos = {name: ((name, 1.0), (name, 1.0)) for name in total.names}
+    return _two_track_result(model.source, road, method, total, difference, combos, model.static_tyre_loads)
+
+
+def _two_track_result(source, road, method, total, difference, combos, static_tyre_loads):
+    """The :class:`TwoTrackResponse` of the half-sum's and the half-difference's responses combined by ``combos``."""
     names = tuple(combos)
     parts = []
     causes = {}
@@ -632,14 +654,22 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64):
     rms = dict(zip(names, np.sqrt(np.maximum(variance, 0.0)).tolist()))
     cov = np.array(cov[np.ix_(finite, finite)])
     cov.setflags(write=False)
-    n = vehicle.n_axles
-    force = np.array([[rms[f"tyre_force_{j + 1}_{side}"] for side in ("left", "right")] for j in range(n)])
-    rate = np.array(
-        [[rms.get(f"tyre_force_rate_{j + 1}_{side}", np.inf) for side in ("left", "right")] for j in range(n)]
-    )
-    wheels = metrics.road_holding(force, rate, np.asarray(vehicle.static_tyre_loads)[:, None] / 2.0, speed)
+    n = total.friction.suspension_friction.size
+    wheels = None
+    if static_tyre_loads is not None and all(f"tyre_force_{j + 1}_left" in rms for j in range(n)):
+        force = np.array([[rms[f"tyre_force_{j + 1}_{side}"] for side in ("left", "right")] for j in range(n)])
+        rate = np.array(
+            [[rms.get(f"tyre_force_rate_{j + 1}_{side}", np.inf) for side in ("left", "right")] for j in range(n)]
+        )
+        wheels = metrics.road_holding(force, rate, np.asarray(static_tyre_loads)[:, None] / 2.0, total.speed)
+    holding, note = total.road_holding, total.road_holding_note
+    if not isinstance(source, Vehicle):
+        # A system's axle totals may take a half-difference part (a vehicle's do not): from the combined RMS.
+        holding, note = road_holding_of(
+            None if static_tyre_loads is None else np.asarray(static_tyre_loads), rms, n, total.speed
+        )
     return TwoTrackResponse(
-        vehicle=vehicle,
+        vehicle=source,
         road=road,
         speed=total.speed,
         method=method,
@@ -648,9 +678,9 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64):
         covariance=cov,
         covariance_names=tuple(names[i] for i in finite),
         infinite_variance=FrozenMapping(causes),
-        road_holding=total.road_holding,
+        road_holding=holding,
         friction=total.friction,
-        road_holding_note=total.road_holding_note,
+        road_holding_note=note,
         pade_error=total.pade_error,
         wheel_road_holding=wheels,
         coherence_fit_error=road.coherence_fit_error,

@@ -19,6 +19,7 @@ from ._immutable import ReadOnlyArrays
 from .modal import modes
 from .naming import base_value, parameter_names
 from .systems import linear_model
+from .twotrack import SIDES, per_wheel_arrays, two_track_matrices, wheel_input_names
 from .vehicle import Vehicle
 
 __all__ = ["FrequencyResponse", "frequency_response"]
@@ -103,7 +104,9 @@ class FrequencyResponse(ReadOnlyArrays):
         return name
 
 
-def frequency_response(vehicle, f, speed, outputs=None, label=None, *, axle_positions=None, road_inputs=None):
+def frequency_response(
+    vehicle, f, speed, outputs=None, label=None, *, input=None, axle_positions=None, road_inputs=None
+):
     """Frequency responses per unit road displacement, wheelbase filter included.
 
     Parameters
@@ -119,6 +122,15 @@ def frequency_response(vehicle, f, speed, outputs=None, label=None, *, axle_posi
         Output names (default all).
     label : str, optional
         Name of the design in plots (default the vehicle's name).
+    input : str, optional
+        What drives the responses. Default: the road, every axle's input
+        delayed by its wheelbase (on both wheel paths alike for a
+        three-dimensional vehicle or a system with per-wheel inputs).
+        ``"left"`` or ``"right"``: one wheel path alone, the other at rest
+        (per unit displacement of that path at the leading axle). A road
+        input's name (``"u2"``; ``"u2_left"`` for a three-dimensional
+        vehicle, see :func:`~vehicle_ss.vehicle_system`): that input alone,
+        per unit displacement (m) with its rate, no delay.
     axle_positions, road_inputs
         For a system (see :func:`~vehicle_ss.systems.linear_model`).
 
@@ -129,7 +141,26 @@ def frequency_response(vehicle, f, speed, outputs=None, label=None, *, axle_posi
     model = linear_model(vehicle, axle_positions, None, road_inputs)
     f = check.frequencies("f", f)
     speed = check.speed(speed)
-    vm = model.arrays
+    vm, columns = _per_input_arrays(model)
+    n = model.n_axles
+    wheels = columns != n
+    u_names = wheel_input_names(n)[0] if wheels else tuple(f"u{j + 1}" for j in range(n))
+    if input is None:
+        mask = np.ones(columns)
+    elif input in ("left", "right"):
+        if not wheels:
+            raise ValueError(
+                f"input={input!r} needs two wheel paths (a three-dimensional vehicle or a system with inputs "
+                f"u<j>_left, u<j>_right); {model.name!r} has one road input per axle"
+            )
+        mask = np.zeros(columns)
+        mask[SIDES.index(input) :: 2] = 1.0
+    elif input in u_names:
+        mask = np.zeros(columns)
+        mask[u_names.index(input)] = 1.0
+    else:
+        paths = "'left', 'right', " if wheels else ""
+        raise ValueError(f"input must be None, {paths}or a road input of {list(u_names)}, got {input!r}")
     names = vm.output_names if outputs is None else tuple([outputs] if isinstance(outputs, str) else outputs)
     for name in names:
         if name not in vm.output_names:
@@ -146,7 +177,10 @@ def frequency_response(vehicle, f, speed, outputs=None, label=None, *, axle_posi
         direct = np.einsum("ij,kj->ki", vm.D_u[rows], delay) + s[:, None] * np.einsum("ij,kj->ki", vm.D_du[rows], delay)
         return (x @ vm.C[rows].T + direct).T
 
-    delay = np.exp(-s[:, None] * (model.axle_positions / speed)[None, :])  # (K, n)
+    positions = np.repeat(model.axle_positions, 2) if wheels else model.axle_positions
+    single = input is not None and input not in ("left", "right")
+    delay = np.ones((s.size, columns)) if single else np.exp(-s[:, None] * (positions / speed)[None, :])
+    delay = delay * mask  # (K, columns)
     design = {}
     if isinstance(vehicle, Vehicle):
         design = {name: base_value(vehicle, name) for name in parameter_names(vehicle) if "." in name}
@@ -157,6 +191,17 @@ def frequency_response(vehicle, f, speed, outputs=None, label=None, *, axle_posi
         natural_frequencies=modes(vehicle).natural_frequency,
         speed=speed,
         label=model.name if label is None else str(label),
-        undelayed=respond(np.ones_like(delay)),
+        undelayed=respond(np.ones_like(delay) * mask),
         design=design,
     )
+
+
+def _per_input_arrays(model):
+    """The model's arrays with one input column per road input (per wheel where it has two paths), and their count."""
+    if model.vehicle is not None and model.vehicle.three_dimensional:
+        arrays = two_track_matrices(model.vehicle)
+    elif model.difference is not None:
+        arrays = per_wheel_arrays(model.arrays, model.difference)
+    else:
+        arrays = model.arrays
+    return arrays, arrays.B_u.shape[1]

@@ -261,13 +261,28 @@ def vehicle_system(vehicle, actuators=False):
         Inputs ``u1..un`` (road displacement under axle j, m) and
         ``du1..dun`` (its rate, m/s), then ``actuator_j``; states
         ``<coordinate>`` and ``<coordinate>_rate``; outputs as in
-        :func:`vehicle_matrices`.
+        :func:`vehicle_matrices`. A three-dimensional vehicle has one
+        road input per wheel instead, ``u1_left, u1_right, ..., un_right``
+        (m) then ``du1_left, ..., dun_right`` (m/s), states over the
+        pitch-plane and the roll coordinates, and the outputs of its random
+        response (per wheel and roll ones included; docs/model.md section
+        15); :func:`~vehicle_ss.random_response` analyses such a system on
+        a :class:`~vehicle_ss.TwoTrackRoad`.
     """
     import control
 
-    m = vehicle_matrices(vehicle)
     n = vehicle.n_axles
-    inputs = [f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)]
+    if vehicle.three_dimensional:
+        if actuators:
+            raise NotImplementedError("actuators=True is not supported on a three-dimensional vehicle yet")
+        from .twotrack import two_track_matrices, wheel_input_names
+
+        m = two_track_matrices(vehicle)
+        u_names, du_names = wheel_input_names(n)
+        inputs = list(u_names) + list(du_names)
+    else:
+        m = vehicle_matrices(vehicle)
+        inputs = [f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)]
     B = np.hstack([m.B_u, m.B_du])
     D = np.hstack([m.D_u, m.D_du])
     if actuators:
@@ -313,7 +328,12 @@ _UNITS = (
     ("susp_defl_rate_", "m/s"),
     ("susp_defl_", "m"),
     ("tyre_defl_", "m"),
+    ("load_transfer_", "1"),
     ("_pitch_acc", "rad/s^2"),
+    ("_roll_acc", "rad/s^2"),
+    ("_roll_rate", "rad/s"),
+    ("_roll", "rad"),
+    ("_acc_kinematic", "m/s^2"),
     ("_pitch_rate", "rad/s"),
     ("_pitch", "rad"),
     ("_acc_wk", "m/s^2"),
@@ -333,12 +353,19 @@ def output_unit(name):
     name : str
         An output name of :func:`output_names` (or ``tyre_force_rate_j``,
         ``lock_force_j``, the ISO 2631 weighted ``driver_acc_wk``,
-        ``driver_fore_aft_acc_wd``).
+        ``driver_fore_aft_acc_wd``, and a three-dimensional vehicle's
+        per-wheel ``tyre_force_j_left`` ..., roll ``<body>_roll`` ...,
+        ``load_transfer_j`` (``"1"``: a ratio) and ``driver_lat_acc``).
 
     Returns
     -------
     str
     """
+    for side in ("_left", "_right"):
+        # A wheel's output (three-dimensional vehicles) has its axle's unit.
+        stem = name[: -len(side)]
+        if name.endswith(side) and stem.rpartition("_")[2].isdigit():
+            name = stem
     for pattern, unit in _UNITS:
         numbered = not pattern.startswith("_") and name.startswith(pattern) and name[len(pattern) :].isdigit()
         if numbered or (pattern.startswith("_") and name.endswith(pattern)):

@@ -42,6 +42,11 @@ class LinearModel:
         The vehicle, when built from one.
     source : Vehicle or control.StateSpace
         What was given.
+    difference : VehicleMatrices or None
+        For a system with one road input per wheel (``u<j>_left``,
+        ``u<j>_right``, ...): the arrays driven by the half-difference
+        ``(u_jL - u_jR)/2``, while ``arrays`` are driven by the half-sum
+        (docs/model.md section 15); None for one road input per axle.
     """
 
     arrays: VehicleMatrices
@@ -50,6 +55,7 @@ class LinearModel:
     name: str
     vehicle: Vehicle | None
     source: object
+    difference: VehicleMatrices | None = None
 
     @property
     def n_axles(self):
@@ -87,7 +93,11 @@ def linear_model(source, axle_positions=None, static_tyre_loads=None, road_input
     road_inputs : sequence of str or int, optional
         For a system whose input names were lost (``control.feedback`` and
         ``control.series`` lose them): its inputs in the order
-        ``u1..un`` then (optionally) ``du1..dun``, by label or index.
+        ``u1..un`` then (optionally) ``du1..dun``, by label or index. A
+        system whose inputs are ``u<j>_left``, ``u<j>_right`` (and
+        ``du<j>_left``, ``du<j>_right``), as :func:`~vehicle_ss.vehicle_system`
+        of a three-dimensional vehicle names them, is found by name and has
+        two wheel paths.
 
     Returns
     -------
@@ -127,7 +137,11 @@ def linear_model(source, axle_positions=None, static_tyre_loads=None, road_input
     for j, value in enumerate(positions):
         check.non_negative(f"axle_positions[{j}]", value, "m")
     n = positions.size
-    u_columns, du_columns = _road_columns(source, n, road_inputs)
+    wheels = _wheel_columns(source, n) if road_inputs is None else None
+    if wheels is None:
+        u_columns, du_columns = _road_columns(source, n, road_inputs)
+    else:
+        u_columns, du_columns = wheels
     loads = None
     if static_tyre_loads is not None:
         loads = np.atleast_1d(np.asarray(static_tyre_loads, dtype=float))
@@ -137,23 +151,29 @@ def linear_model(source, axle_positions=None, static_tyre_loads=None, road_input
             check.positive(f"static_tyre_loads[{j}]", value, "N")
     A, B, C, D = (np.asarray(getattr(source, name), dtype=float) for name in "ABCD")
 
-    def columns(matrix, index):
-        out = np.zeros((matrix.shape[0], n))
+    def columns(matrix, index, width):
+        out = np.zeros((matrix.shape[0], width))
         for j, k in enumerate(index):
             if k is not None:
                 out[:, j] = matrix[:, k]
         return out
 
+    width = len(u_columns)
     arrays = VehicleMatrices(
         A=A,
-        B_u=columns(B, u_columns),
-        B_du=columns(B, du_columns),
+        B_u=columns(B, u_columns, width),
+        B_du=columns(B, du_columns, width),
         C=C,
-        D_u=columns(D, u_columns),
-        D_du=columns(D, du_columns),
+        D_u=columns(D, u_columns, width),
+        D_du=columns(D, du_columns, width),
         state_names=tuple(source.state_labels),
         output_names=tuple(source.output_labels),
     )
+    difference = None
+    if wheels is not None:
+        from .twotrack import half_sum_and_difference
+
+        arrays, difference = half_sum_and_difference(arrays)
     return LinearModel(
         arrays=arrays,
         axle_positions=positions,
@@ -161,6 +181,7 @@ def linear_model(source, axle_positions=None, static_tyre_loads=None, road_input
         name=str(source.name),
         vehicle=None,
         source=source,
+        difference=difference,
     )
 
 
@@ -190,6 +211,40 @@ def state_matrix(source):
         return _vehicle_model(source).arrays.A, source
     _check_system(source)
     return np.asarray(source.A, dtype=float), None
+
+
+def _wheel_columns(system, n):
+    """Input indices of each wheel's ``u<j>_left, u<j>_right`` and ``du<j>_...`` (None where absent), or None.
+
+    None when the system has no per-wheel road input (one input per axle);
+    a system with some must have ``u<j>_left`` and ``u<j>_right`` for every
+    axle, and no other input.
+    """
+    from .twotrack import wheel_input_names
+
+    labels = list(system.input_labels)
+    u_names, du_names = wheel_input_names(n)
+    if not any(
+        label in u_names or label in du_names or re.fullmatch(r"d?u[0-9]+_(left|right)", label) for label in labels
+    ):
+        return None
+    missing = [name for name in u_names if name not in labels]
+    if missing:
+        raise ValueError(
+            f"system {system.name!r} has per-wheel road inputs but not {', '.join(missing)} (inputs: {labels}); "
+            f"a system with two wheel paths needs u<j>_left and u<j>_right for each of the {n} axle(s) of "
+            "axle_positions (du<j>_left, du<j>_right optional), as vehicle_system of a three-dimensional vehicle has"
+        )
+    other = [label for label in labels if label not in u_names and label not in du_names]
+    if other:
+        raise ValueError(
+            f"input(s) {other} of system {system.name!r} are neither road inputs of its {n} axle(s) nor connected: "
+            "close those loops first (control.interconnect), so that only u<j>_left, u<j>_right, du<j>_left "
+            "and du<j>_right remain"
+        )
+    u = [labels.index(name) for name in u_names]
+    du = [labels.index(name) if name in labels else None for name in du_names]
+    return u, du
 
 
 def _road_columns(system, n, road_inputs):

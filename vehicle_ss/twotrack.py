@@ -128,6 +128,189 @@ def roll_matrices(vehicle):
     )
 
 
+def wheel_combinations(sum_names, diff_names, n_axles):
+    """``name -> ((sum name, weight), (difference name, weight))`` of every output of a 3-D vehicle.
+
+    An output is ``weight_s y_s + weight_d y_d`` of the pitch-plane system's
+    output ``y_s`` (driven by the half-sum) and the roll system's ``y_d``
+    (driven by the half-difference); None where a system has no part.
+    """
+    combos = {}
+    for name in sum_names:
+        combos[name] = ((name, 1.0), None)
+    if "driver_acc" in combos and "driver_acc" in diff_names:
+        combos["driver_acc"] = (("driver_acc", 1.0), ("driver_acc", 1.0))
+    for j in range(1, n_axles + 1):
+        for base, half in (
+            (f"tyre_force_{j}", 0.5),
+            (f"tyre_force_rate_{j}", 0.5),
+            (f"tyre_defl_{j}", 1.0),
+            (f"susp_defl_{j}", 1.0),
+            (f"susp_defl_rate_{j}", 1.0),
+        ):
+            if base not in sum_names or base not in diff_names:
+                continue
+            stem, _, number = base.rpartition("_")
+            for side, sign in (("left", 1.0), ("right", -1.0)):
+                combos[f"{stem}_{number}_{side}"] = ((base, half), (base, sign))
+    for name in diff_names:
+        if name not in combos and not name.startswith(("tyre_", "susp_")):
+            combos[name] = (None, (name, 1.0))
+    return combos
+
+
+SIDES = ("left", "right")
+"""The wheel sides, in the order of every per-wheel array and input pair."""
+
+
+def wheel_input_names(n_axles):
+    """The road inputs of a three-dimensional vehicle's system, in order.
+
+    Parameters
+    ----------
+    n_axles : int
+
+    Returns
+    -------
+    (tuple of str, tuple of str)
+        ``u1_left, u1_right, ..., un_right`` (road displacement under each
+        wheel, m) and ``du1_left, ..., dun_right`` (its rate, m/s).
+    """
+    u = tuple(f"u{j + 1}_{side}" for j in range(n_axles) for side in SIDES)
+    return u, tuple("d" + name for name in u)
+
+
+@functools.lru_cache(maxsize=256)
+def two_track_matrices(vehicle):
+    """The whole three-dimensional vehicle as state-space arrays driven by each wheel's road input.
+
+    The pitch-plane system (driven by the half-sum ``(u_jL + u_jR)/2``)
+    and the roll system (driven by the half-difference ``(u_jL - u_jR)/2``)
+    side by side: state ``[x_pitch, x_roll]``, input columns ``u1_left,
+    u1_right, u2_left, ...`` (see :func:`wheel_input_names`), outputs every
+    output of the vehicle's random response except the tyre force rates:
+    the pitch-plane ones (axle totals), the per-wheel ones and the roll
+    ones (docs/model.md section 15).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A three-dimensional vehicle.
+
+    Returns
+    -------
+    VehicleMatrices
+        ``B_u``, ``B_du``, ``D_u``, ``D_du`` with ``2 n_axles`` columns, one
+        per wheel, left before right for each axle.
+    """
+    from .statespace import vehicle_matrices
+
+    pitch, roll = vehicle_matrices(vehicle), roll_matrices(vehicle)
+    n = vehicle.n_axles
+    nxp, nxr = pitch.A.shape[0], roll.A.shape[0]
+    A = np.zeros((nxp + nxr, nxp + nxr))
+    A[:nxp, :nxp], A[nxp:, nxp:] = pitch.A, roll.A
+
+    def per_wheel(sum_part, difference_part):
+        # u_s = (u_L + u_R)/2 and u_d = (u_L - u_R)/2: column L gets (S + D)/2, column R (S - D)/2.
+        out = np.empty(sum_part.shape[:-1] + (2 * n,))
+        out[..., 0::2] = (sum_part + difference_part) / 2.0
+        out[..., 1::2] = (sum_part - difference_part) / 2.0
+        return out
+
+    B_u = per_wheel(np.vstack([pitch.B_u, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_u]))
+    B_du = per_wheel(np.vstack([pitch.B_du, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_du]))
+    combos = wheel_combinations(pitch.output_names, roll.output_names, n)
+    names = tuple(combos)
+    C = np.zeros((len(names), nxp + nxr))
+    D_u_s, D_du_s, D_u_d, D_du_d = (np.zeros((len(names), n)) for _ in range(4))
+    for i, name in enumerate(names):
+        in_sum, in_difference = combos[name]
+        if in_sum is not None:
+            k, w = pitch.output_names.index(in_sum[0]), in_sum[1]
+            C[i, :nxp] += w * pitch.C[k]
+            D_u_s[i], D_du_s[i] = w * pitch.D_u[k], w * pitch.D_du[k]
+        if in_difference is not None:
+            k, w = roll.output_names.index(in_difference[0]), in_difference[1]
+            C[i, nxp:] += w * roll.C[k]
+            D_u_d[i], D_du_d[i] = w * roll.D_u[k], w * roll.D_du[k]
+    return VehicleMatrices(
+        A=A,
+        B_u=B_u,
+        B_du=B_du,
+        C=C,
+        D_u=per_wheel(D_u_s, D_u_d),
+        D_du=per_wheel(D_du_s, D_du_d),
+        state_names=pitch.state_names + roll.state_names,
+        output_names=names,
+    )
+
+
+def half_sum_and_difference(arrays):
+    """A per-wheel system's arrays driven by the half-sum and by the half-difference of each axle's inputs.
+
+    With ``u_L = u_s + u_d`` and ``u_R = u_s - u_d``, the columns ``B_L u_L
+    + B_R u_R`` become ``(B_L + B_R) u_s + (B_L - B_R) u_d``.
+
+    Parameters
+    ----------
+    arrays : VehicleMatrices
+        Input columns per wheel, left before right for each axle.
+
+    Returns
+    -------
+    (VehicleMatrices, VehicleMatrices)
+        One road input per axle each: the half-sum's, the half-difference's.
+    """
+
+    def pair(sign):
+        def fold(matrix):
+            return matrix[:, 0::2] + sign * matrix[:, 1::2]
+
+        return VehicleMatrices(
+            A=arrays.A,
+            B_u=fold(arrays.B_u),
+            B_du=fold(arrays.B_du),
+            C=arrays.C,
+            D_u=fold(arrays.D_u),
+            D_du=fold(arrays.D_du),
+            state_names=arrays.state_names,
+            output_names=arrays.output_names,
+        )
+
+    return pair(1.0), pair(-1.0)
+
+
+def per_wheel_arrays(half_sum, half_difference):
+    """The inverse of :func:`half_sum_and_difference`: input columns per wheel, left before right.
+
+    Parameters
+    ----------
+    half_sum, half_difference : VehicleMatrices
+        One road input per axle each.
+
+    Returns
+    -------
+    VehicleMatrices
+    """
+
+    def unfold(s, d):
+        out = np.empty(s.shape[:-1] + (2 * s.shape[-1],))
+        out[..., 0::2], out[..., 1::2] = (s + d) / 2.0, (s - d) / 2.0
+        return out
+
+    return VehicleMatrices(
+        A=half_sum.A,
+        B_u=unfold(half_sum.B_u, half_difference.B_u),
+        B_du=unfold(half_sum.B_du, half_difference.B_du),
+        C=half_sum.C,
+        D_u=unfold(half_sum.D_u, half_difference.D_u),
+        D_du=unfold(half_sum.D_du, half_difference.D_du),
+        state_names=half_sum.state_names,
+        output_names=half_sum.output_names,
+    )
+
+
 class _ScaledRoad(RoadModel):
     """A road model whose profile is ``scale`` times another's (PSD times ``scale^2``)."""
 

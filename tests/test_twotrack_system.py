@@ -1,0 +1,98 @@
+"""A three-dimensional vehicle as a control.StateSpace with per-wheel road inputs (docs/model.md section 15)."""
+
+import numpy as np
+import pytest
+
+import vehicle_ss as vs
+from tests.test_twotrack import SPEED, finite, three_dimensional
+from vehicle_ss.twotrack import TwoTrackRoad
+
+
+@pytest.fixture(scope="module")
+def truck3d():
+    return three_dimensional()
+
+
+def system_response(system, vehicle, road, **options):
+    return vs.random_response(
+        system,
+        road,
+        SPEED,
+        axle_positions=vehicle.axle_positions,
+        static_tyre_loads=vehicle.static_tyre_loads,
+        **options,
+    )
+
+
+def test_pitch_plane_vehicle_system_keeps_its_inputs():
+    system = vs.vehicle_system(vs.tractor_semitrailer())
+    assert list(system.input_labels) == ["u1", "u2", "u3", "du1", "du2", "du3"]
+
+
+def test_three_dimensional_vehicle_system_has_per_wheel_inputs(truck3d):
+    system = vs.vehicle_system(truck3d)
+    wheels = [f"u{j}_{side}" for j in (1, 2, 3) for side in ("left", "right")]
+    assert list(system.input_labels) == wheels + ["d" + name for name in wheels]
+    assert system.nstates == 12 + 8  # the pitch-plane state and the roll state (one roll group, three axles)
+    assert {"tyre_force_2_left", "trailer_roll", "load_transfer_3", "driver_lat_acc"} <= set(system.output_labels)
+    with pytest.raises(NotImplementedError, match="actuators"):
+        vs.vehicle_system(truck3d, actuators=True)
+
+
+@pytest.mark.parametrize("road", [TwoTrackRoad(vs.paper_road(), 0.4), vs.paper_road()], ids=["gamma=0.4", "one track"])
+@pytest.mark.parametrize("method", ["exact", "frequency"])
+def test_system_agrees_with_the_vehicle(truck3d, road, method):
+    own = vs.random_response(truck3d, road, SPEED, method=method)
+    system = system_response(vs.vehicle_system(truck3d), truck3d, road, method=method)
+    assert isinstance(system, vs.TwoTrackResponse)
+    assert set(system.names) == set(own.names)
+    assert set(system.infinite_variance) == set(own.infinite_variance)
+    for name in finite(own):
+        # The same systems solved with the other one's states alongside (uncontrollable there): rounding only.
+        assert system.variance(name) == pytest.approx(own.variance(name), rel=1e-10, abs=1e-300), name
+    np.testing.assert_allclose(system.wheel_dlc, own.wheel_dlc, rtol=1e-10)
+    np.testing.assert_allclose(system.dlc, own.dlc, rtol=1e-10)
+
+
+def test_system_with_half_its_wheel_inputs_is_refused(truck3d):
+    import control
+
+    system = vs.vehicle_system(truck3d)
+    keep = [k for k, name in enumerate(system.input_labels) if not name.endswith("right")]
+    part = control.ss(
+        system.A, system.B[:, keep], system.C, system.D[:, keep], inputs=[system.input_labels[k] for k in keep]
+    )
+    with pytest.raises(ValueError, match="u1_right"):
+        vs.random_response(part, vs.paper_road(), SPEED, axle_positions=truck3d.axle_positions)
+
+
+def test_frequency_response_from_each_wheel_path(truck3d):
+    f = np.linspace(0.2, 20.0, 40)
+    both = vs.frequency_response(truck3d, f, SPEED)
+    plane = vs.frequency_response(vs.tractor_semitrailer(), f, SPEED)
+    # Identical paths: the pitch-plane responses, no roll (rounding only).
+    np.testing.assert_allclose(both["tyre_force_2"], plane["tyre_force_2"], rtol=1e-12)
+    assert np.all(both["trailer_roll"] == 0.0)
+    left = vs.frequency_response(truck3d, f, SPEED, input="left")
+    right = vs.frequency_response(truck3d, f, SPEED, input="right")
+    # Linearity: the two paths add up to the road; a symmetric vehicle rolls oppositely on each.
+    np.testing.assert_allclose(left["tyre_force_2_left"] + right["tyre_force_2_left"], both["tyre_force_2_left"])
+    np.testing.assert_allclose(left["trailer_roll"], -right["trailer_roll"], rtol=1e-12)
+    assert np.abs(left["trailer_roll"]).max() > 0.0
+    np.testing.assert_allclose(left["tyre_force_2_left"], right["tyre_force_2_right"], rtol=1e-12)
+    system = vs.frequency_response(
+        vs.vehicle_system(truck3d), f, SPEED, input="left", axle_positions=truck3d.axle_positions
+    )
+    np.testing.assert_allclose(system["load_transfer_1"], left["load_transfer_1"], rtol=1e-12)
+
+
+def test_frequency_response_from_one_wheel_input(truck3d):
+    f = np.array([0.0, 1.0, 10.0])
+    one = vs.frequency_response(truck3d, f, SPEED, input="u2_left")
+    # A steady rise under one wheel compresses its tyre (compression positive) and lifts the left side.
+    assert one["tyre_force_2_left"][0].real > 0.0
+    assert one["trailer_roll"][0].real > 0.0  # the left side rises: positive roll
+    with pytest.raises(ValueError, match="u2_left"):
+        vs.frequency_response(truck3d, f, SPEED, input="u2")
+    with pytest.raises(ValueError, match="two wheel paths"):
+        vs.frequency_response(vs.tractor_semitrailer(), f, SPEED, input="left")
