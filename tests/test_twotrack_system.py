@@ -96,3 +96,27 @@ def test_frequency_response_from_one_wheel_input(truck3d):
         vs.frequency_response(truck3d, f, SPEED, input="u2")
     with pytest.raises(ValueError, match="two wheel paths"):
         vs.frequency_response(vs.tractor_semitrailer(), f, SPEED, input="left")
+
+
+@pytest.mark.slow  # ten panels drawn: over 0.25 s
+def test_mode_shapes_of_a_three_dimensional_vehicle():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    mode_set = vs.modes(truck)
+    figure = vs.plot_mode_shapes(truck, mode_set, scale=0.5)
+    texts = [t.get_text() for legend in figure.legends for t in legend.get_texts()]
+    assert "bodies, left side, in the mode" in texts and "axles, right side, in the mode" in texts
+    panels = [ax for ax in figure.axes if ax.get_visible()]
+    assert len(panels) == len(mode_set)
+    k = mode_set.names.index("trailer roll")
+    assert "roll" in panels[k].get_title() and "[m]" in panels[k].get_ylabel()
+    lines = {line.get_label(): line for line in panels[k].get_lines()}
+    left = np.asarray(lines["bodies, left side, in the mode"].get_ydata()) - 1.0
+    right = np.asarray(lines["bodies, right side, in the mode"].get_ydata()) - 1.0
+    # The body roll mode's largest drawn displacement is a body's edge: exactly the scale, the sides opposite.
+    assert np.max(np.abs(left)) == pytest.approx(0.5, rel=1e-12)
+    np.testing.assert_array_equal(left, -right)
+    pitch = mode_set.names.index("trailer pitch")
+    assert "roll" not in panels[pitch].get_title()

@@ -258,6 +258,45 @@ def _side_view(vehicle):
     return mech, index, beams
 
 
+def _mode_rises(vehicle, beams):
+    """``shape -> (body -> rise at its beam's rear and front end, axle rises, roll mode?)``, m per unit shape.
+
+    A pitch-plane shape (zero over the roll coordinates) gives each point's
+    vertical displacement in the side view. A roll shape of a
+    three-dimensional vehicle gives the rise of the left side (the right
+    side's is opposite): ``y phi_b`` for a body at ``y`` = half the widest
+    tyre track, ``t_j/2 phi_j`` for the left wheel of axle ``j``
+    (docs/model.md section 15: a point at ``y`` rises by ``y phi``).
+    """
+    mech = vehicle.mechanics
+    nq = vehicle.n_coordinates
+    roll_rows = None
+    if vehicle.three_dimensional:
+        from .modal import _roll_system
+
+        roll = _roll_system(vehicle)
+        edge = max(axle.track for axle in vehicle.axles) / 2.0
+        roll_rows = (roll["body_row"], roll["axle_row"], edge)
+
+    def rises(shape):
+        pitch, rolling = shape[:nq], shape[nq:]
+        if roll_rows is not None and np.max(np.abs(rolling), initial=0.0) > np.max(np.abs(pitch), initial=0.0):
+            body_row, axle_row, edge = roll_rows
+            bodies = {b.name: np.full(2, edge * (body_row[i] @ rolling)) for i, b in enumerate(vehicle.bodies)}
+            axles = np.array([a.track / 2.0 * (axle_row[j] @ rolling) for j, a in enumerate(vehicle.axles)])
+            return bodies, axles, True
+        bodies = {}
+        for body in vehicle.bodies:
+            xs = np.array(beams[body.name][::-1])  # rear, front
+            rise = mech.point_rows[f"{body.name}_bounce"] @ pitch * np.ones(2)
+            if f"{body.name}_pitch" in mech.point_rows:
+                rise = rise + xs * (mech.point_rows[f"{body.name}_pitch"] @ pitch)
+            bodies[body.name] = rise
+        return bodies, pitch[list(mech.axle_slots)], False
+
+    return rises
+
+
 def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
     """The vehicle's side view deformed in each mode, one panel per mode.
 
@@ -268,7 +307,11 @@ def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
     ``scale`` metres, so every shape stays inside its panel: a mode shape
     has no absolute size, only the ratios within a panel count. A key
     (static and deformed bodies and axles) and a scale bar of ``scale`` m
-    say so in the figure.
+    say so in the figure. A roll mode of a three-dimensional vehicle is
+    drawn as the rise of each side in the same side view (docs/model.md
+    section 15: a point at lateral ``y`` rises by ``y phi``): the left
+    side solid (bodies at half the widest tyre track, wheels at half their
+    axle's track), the right side dashed, opposite.
 
     Parameters
     ----------
@@ -292,41 +335,34 @@ def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
     axes = np.asarray(axes).ravel()
     mech, index, beams = _side_view(vehicle)
     body_height, axle_height = 1.0, 0.0
-
-    def drawn(q):
-        """Vertical displacement of every beam end and axle for coordinates q."""
-        out = []
-        for body in vehicle.bodies:
-            xs = np.array(beams[body.name])
-            rise = mech.point_rows[f"{body.name}_bounce"] @ q
-            if f"{body.name}_pitch" in mech.point_rows:
-                rise = rise + xs * (mech.point_rows[f"{body.name}_pitch"] @ q)
-            out.extend(np.broadcast_to(rise, xs.shape))
-        out.extend(q[list(mech.axle_slots)])
-        return np.abs(np.array(out))
+    rises = _mode_rises(vehicle, beams)
 
     for k in range(count):
         ax = axes[k]
         shape = mode_set.shapes[k].real
-        largest = np.max(drawn(shape))
-        q = scale * shape / (largest if largest > 0 else 1.0)
+        body_rise, axle_rise, roll = rises(shape)
+        drawn = np.abs(np.concatenate([np.ravel(list(body_rise.values())), axle_rise]))
+        largest = np.max(drawn)
+        factor = scale / (largest if largest > 0 else 1.0)
+        sides = ((1.0, "-", "left side, "), (-1.0, "--", "right side, ")) if roll else ((1.0, "-", ""),)
         for body in vehicle.bodies:
-            i = index[body.name]
-            x0 = mech.body_positions[i]
+            x0 = mech.body_positions[index[body.name]]
             front, rear = beams[body.name]
             xs = np.array([rear, front])
-            rise = mech.point_rows[f"{body.name}_bounce"] @ q
-            if f"{body.name}_pitch" in mech.point_rows:
-                rise = rise + xs * (mech.point_rows[f"{body.name}_pitch"] @ q)
             ax.plot(x0 + xs, [body_height, body_height], color="0.8", linewidth=3, label="bodies, static")
-            ax.plot(x0 + xs, body_height + rise * np.ones(2), color="C0", linewidth=3, label="bodies, in the mode")
+            for sign, style, side in sides:
+                rise = sign * factor * body_rise[body.name]
+                ax.plot(x0 + xs, body_height + rise, style, color="C0", linewidth=3, label=f"bodies, {side}in the mode")
         for j, axle in enumerate(vehicle.axles):
             x = mech.body_positions[index[axle.body]] + axle.x
-            z = q[mech.axle_slots[j]]
             ax.plot([x], [axle_height], "o", color="0.8", label="axles, static")
-            ax.plot([x], [axle_height + z], "o", color="C3", label="axles, in the mode")
+            for sign, _, side in sides:
+                marker = "o" if sign > 0 else "s"
+                z = sign * factor * axle_rise[j]
+                ax.plot([x], [axle_height + z], marker, color="C3", label=f"axles, {side}in the mode")
         ax.set_title(
-            f"{mode_set.names[k]}: {mode_set.natural_frequency[k]:.2f} Hz, zeta {mode_set.damping_ratio[k]:.2f}",
+            f"{mode_set.names[k]}: {mode_set.natural_frequency[k]:.2f} Hz, zeta {mode_set.damping_ratio[k]:.2f}"
+            + (" (roll: each side's rise)" if roll else ""),
             fontsize=9,
         )
         ax.set_yticks([])
@@ -345,8 +381,10 @@ def plot_mode_shapes(vehicle, mode_set=None, scale=0.6, axes=None):
         )
     for ax in axes[count:]:
         ax.set_visible(False)
-    handles, texts = axes[0].get_legend_handles_labels()
-    unique = dict(zip(texts, handles))
+    unique = {}
+    for ax in axes[:count]:  # every panel's entries: a roll panel adds the right side's
+        handles, texts = ax.get_legend_handles_labels()
+        unique.update((text, handle) for text, handle in zip(texts, handles) if text not in unique)
     figure.legend(unique.values(), unique.keys(), loc="lower center", ncol=len(unique), fontsize=8, frameon=False)
     figure.tight_layout(rect=(0.0, 0.06 if rows > 1 else 0.1, 1.0, 1.0))
     return figure
