@@ -120,3 +120,41 @@ def test_mode_shapes_of_a_three_dimensional_vehicle():
     np.testing.assert_array_equal(left, -right)
     pitch = mode_set.names.index("trailer pitch")
     assert "roll" not in panels[pitch].get_title()
+
+
+@pytest.mark.parametrize("friction_velocity", [None, 0.01], ids=["Coulomb", "tanh"])
+def test_friction_per_side_on_identical_paths_is_the_pitch_plane_friction(truck3d, friction_velocity):
+    plane = vs.random_response(
+        vs.tractor_semitrailer(),
+        vs.paper_road(),
+        SPEED,
+        suspension_friction=1500.0,
+        friction_velocity=friction_velocity,
+    )
+    both = vs.random_response(
+        truck3d,
+        TwoTrackRoad(vs.paper_road(), 1.0),
+        SPEED,
+        suspension_friction=1500.0,
+        friction_velocity=friction_velocity,
+    )
+    # The same fixed point of the same rates, the 3-D one converged to 1e-12 (the pitch plane's to 1e-10, whose
+    # RMS move far less than the damping): measured 4e-13.
+    np.testing.assert_allclose(both.equivalent_damping, plane.equivalent_damping, rtol=1e-10)
+    for name in finite(plane):
+        assert both.variance(name) == pytest.approx(plane.variance(name), rel=1e-10, abs=1e-300), name
+    assert both.rms["trailer_roll"] == 0.0
+    assert np.all(both.suspension_friction == 1500.0) and both.friction_iterations > 1
+
+
+def test_friction_per_side_takes_the_roll_part_of_each_side_s_rate(truck3d):
+    road = TwoTrackRoad(vs.paper_road(), 0.3)
+    r = vs.random_response(truck3d, road, SPEED, suspension_friction=1500.0)
+    # The fixed point: k_j = sqrt(2/pi) F_j / sigma_side, sigma_side the side's deflection rate (both parts).
+    extra = r.equivalent_damping - np.array([a.suspension_damping for a in truck3d.axles])
+    side = np.array([r.rms[f"susp_defl_rate_{j}_left"] for j in (1, 2, 3)])
+    np.testing.assert_allclose(extra, np.sqrt(2 / np.pi) * 1500.0 / side, rtol=1e-11)  # the 1e-12 stop, with margin
+    # Roll adds to each side's rate: the side's rate exceeds the axle's pitch-plane one.
+    assert np.all(side > np.array([r.rms[f"susp_defl_rate_{j}"] for j in (1, 2, 3)]))
+    # The result's vehicle is the one analysed, with its friction.
+    assert r.vehicle is truck3d

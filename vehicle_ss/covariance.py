@@ -31,7 +31,7 @@ from .spectrum import Spectrum, psd_unit
 from .stability import InfiniteVarianceWarning, PadeAccuracyWarning, check_stable
 from .statespace import output_unit
 from .systems import linear_model
-from .twotrack import TwoTrackRoad, roll_matrices, wheel_combinations
+from .twotrack import TwoTrackRoad, roll_matrices, side_friction_fixed_point, wheel_combinations
 from .vehicle import Vehicle
 
 __all__ = [
@@ -310,11 +310,10 @@ def quiet_response(
         _friction_argument(model, suspension_friction, friction_velocity)  # a system has no friction to give
         return two_track_system_response(model, road, speed, method, pade_order)
     if model.vehicle is not None and model.vehicle.three_dimensional:
-        if ride_weighting or suspension_friction is not None or friction_velocity is not None:
-            raise NotImplementedError(
-                "ride_weighting and suspension friction are not supported on a three-dimensional vehicle yet"
-            )
-        return two_track_response(model.vehicle, road, speed, method, pade_order)
+        if ride_weighting:
+            raise NotImplementedError("ride_weighting is not supported on a three-dimensional vehicle yet")
+        friction, friction_velocity = _friction_argument(model, suspension_friction, friction_velocity)
+        return two_track_response(model.vehicle, road, speed, method, pade_order, friction, friction_velocity)
     friction, friction_velocity = _friction_argument(model, suspension_friction, friction_velocity)
     response = response_of_model(
         model, road, speed, method, pade_order, bool(ride_weighting), friction, friction_velocity
@@ -553,7 +552,7 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
 
 
 # Section 15: three-dimensional vehicles, the pitch-plane system plus the roll system.
-def two_track_response(vehicle, road, speed, method="exact", pade_order=64):
+def two_track_response(vehicle, road, speed, method="exact", pade_order=64, friction=None, friction_velocity=None):
     """The random response of a three-dimensional vehicle on a (two-track) road, without warnings.
 
     The pitch-plane system runs on the half-sum profile, the roll system on
@@ -562,27 +561,49 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64):
     Parameters
     ----------
     vehicle : Vehicle
-        A three-dimensional vehicle (no suspension friction).
+        A three-dimensional vehicle.
     road : RoadModel or TwoTrackRoad
         A one-track road is a two-track road of coherence 1.
     speed : float
         m/s.
     method : {"exact", "pade", "frequency"}
     pade_order : int
+    friction : ndarray, optional
+        Coulomb friction force of each axle's suspension, N, split equally
+        between its sides (default: the axles' ``suspension_friction``);
+        linearised per side (:func:`~vehicle_ss.twotrack.side_friction_fixed_point`).
+    friction_velocity : float, optional
+        ``eps`` of the smoothed law, m/s; None for ideal Coulomb.
 
     Returns
     -------
     TwoTrackResponse
     """
+    from dataclasses import replace
+
     from .systems import LinearModel
 
-    if np.any(np.asarray(vehicle.mechanics.suspension_friction) > 0.0):
-        raise NotImplementedError(
-            "suspension friction on a three-dimensional vehicle is not supported yet (friction per side); "
-            "set suspension_friction to 0"
-        )
     if not isinstance(road, TwoTrackRoad):
         road = TwoTrackRoad(road, 1.0)
+    if friction is None:
+        friction = np.array(vehicle.mechanics.suspension_friction, dtype=float)
+    friction = np.asarray(friction, dtype=float)
+    if np.any(friction > 0.0):
+        _, response, extra, iterations = side_friction_fixed_point(
+            vehicle,
+            friction,
+            friction_velocity,
+            lambda design: two_track_response(design, road, speed, method, pade_order, np.zeros_like(friction)),
+        )
+        damping = np.array([a.suspension_damping for a in vehicle.axles], dtype=float)
+        state = FrictionState(
+            suspension_friction=friction,
+            friction_velocity=friction_velocity,
+            equivalent_damping=damping + extra,
+            locked=np.zeros(friction.shape, dtype=bool),
+            friction_iterations=iterations,
+        )
+        return replace(response, vehicle=vehicle, friction=state)
     total = response_of_model(linear_model(vehicle), road.half_sum, speed, method, pade_order)
     roll = LinearModel(
         arrays=roll_matrices(vehicle),

@@ -311,6 +311,97 @@ def per_wheel_arrays(half_sum, half_difference):
     )
 
 
+def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tolerance=1e-12):
+    """Equivalent damping of dry friction split between each axle's two sides (docs/model.md, three dimensions).
+
+    Each side of axle ``j`` carries half the axle's friction force ``F_j``
+    at its spring (lateral ``+-s_j/2``); its relative velocity is the
+    side's suspension deflection rate, whose variance is the half-sum
+    part's plus the half-difference part's (uncorrelated for a real
+    coherence), ``sigma_side^2 = sigma(susp_defl_rate_j)^2 + sigma(s_j/2
+    (phi_b - phi_j)')^2``, the same on both sides of a symmetric vehicle.
+    The Gaussian equivalent damping of a side is ``k_F(F_j/2,
+    sigma_side)``; both laws are proportional to the force, so the axle's
+    two sides together add ``k_F(F_j, sigma_side)`` to its total damping,
+    which keeps the vehicle symmetric (both systems take it). The fixed
+    point ``k = k_F(F, sigma_side(c + k))`` is solved as the pitch plane's
+    (:func:`~vehicle_ss.friction.solve_fixed_point`); on identical paths
+    ``sigma_side`` is the pitch-plane rate and the result is the
+    pitch-plane one.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A three-dimensional vehicle.
+    friction : ndarray, (n_axles,)
+        Coulomb friction force of each axle's suspension (both sides), N.
+    friction_velocity : float or None
+        ``eps`` of the smoothed law, m/s; None for ideal Coulomb.
+    respond : callable
+        ``friction-free Vehicle -> TwoTrackResponse`` on the road and at the
+        speed analysed.
+    tolerance : float
+        Relative change of the total damping at which to stop (tighter than
+        the pitch plane's 1e-10, so that the two fixed points meet to
+        rounding where they must).
+
+    Returns
+    -------
+    (Vehicle, TwoTrackResponse, ndarray, int)
+        The friction-free vehicle with the equivalent damping, its
+        response, the equivalent friction damping per axle (N s/m) and the
+        covariance solves taken.
+
+    Raises
+    ------
+    NotImplementedError
+        Where a suspension heads for locking (the rigid limit of a side is
+        not built for three-dimensional vehicles yet).
+    """
+    from dataclasses import replace
+
+    from .friction import solve_fixed_point, starting_damping
+    from .vehicle import build_vehicle
+
+    damping = np.array([a.suspension_damping for a in vehicle.axles], dtype=float)
+    friction = np.asarray(friction, dtype=float)
+    kept = {}
+
+    def design(extra):
+        axles = [
+            replace(a, suspension_damping=float(c + k), suspension_friction=0.0)
+            for a, c, k in zip(vehicle.axles, damping, extra)
+        ]
+        return build_vehicle(
+            vehicle.bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.longitudinal_coupling, vehicle.name
+        )
+
+    def side_rate_rms(extra):
+        damped = design(extra)
+        response = respond(damped)
+        kept[tuple(np.asarray(extra).tolist())] = (damped, response)
+        # Both sides alike (a symmetric vehicle): the left side's rate is the side's.
+        return np.array([response.rms[f"susp_defl_rate_{j + 1}_left"] for j in range(vehicle.n_axles)])
+
+    extra, iterations, diverging = solve_fixed_point(
+        side_rate_rms,
+        damping,
+        friction,
+        friction_velocity,
+        tolerance=tolerance,
+        start=starting_damping(damping, friction),
+    )
+    if np.any(diverging):
+        axles = ", ".join(f"axle_{j + 1}" for j in np.flatnonzero(diverging))
+        raise NotImplementedError(
+            f"the friction of {axles} locks the suspension on this road (its equivalent damping grows without "
+            "bound); a locked side is not supported on a three-dimensional vehicle yet: lower suspension_friction"
+        )
+    key = tuple(np.asarray(extra).tolist())
+    damped, response = kept[key] if key in kept else (design(extra), respond(design(extra)))
+    return damped, response, extra, int(iterations)
+
+
 class _ScaledRoad(RoadModel):
     """A road model whose profile is ``scale`` times another's (PSD times ``scale^2``)."""
 
