@@ -158,3 +158,44 @@ def test_friction_per_side_takes_the_roll_part_of_each_side_s_rate(truck3d):
     assert np.all(side > np.array([r.rms[f"susp_defl_rate_{j}"] for j in (1, 2, 3)]))
     # The result's vehicle is the one analysed, with its friction.
     assert r.vehicle is truck3d
+
+
+@pytest.mark.slow  # over 0.25 s (0.9 s): two frequency integrations with the coherence applied at every node
+def test_exact_on_fitted_filters_against_the_frequency_method_with_the_coherence_applied_directly():
+    from vehicle_ss import _augmented, _engine
+    from vehicle_ss.systems import LinearModel, linear_model
+    from vehicle_ss.twotrack import DIRECT_COHERENCE_LIMIT, chrono_coherence, coherence_remainder_covariance
+
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    road = TwoTrackRoad(vs.paper_road(), chrono_coherence("C", 1.83), path_spacing=1.83)
+    exact = vs.random_response(truck, road, SPEED)
+    direct = vs.random_response(truck, road, SPEED, method="frequency")
+    # The bound: frequency integration of |H|^2 |S_fitted - S_target| over the band the direct method applies
+    # the coherence in, each half on its own system (the pitch-plane one for the half-sum).
+    n_top = DIRECT_COHERENCE_LIMIT * road.n_range[1]
+    path = road.path_road
+    bound = {}
+    for model, half, sign in (
+        (linear_model(truck), road.half_sum, 1.0),
+        (LinearModel(*_roll_model_fields(truck)), road.half_difference, -1.0),
+    ):
+
+        def gap(n, half=half, sign=sign):
+            target = (1.0 + sign * road.coherence_at(n)) / 2.0
+            return np.where(n < n_top, np.abs(half.spatial_psd(n) / path.spatial_psd(n) - target), 0.0)
+
+        aug, names = _engine.augmented_system(model.arrays, path, SPEED, model.axle_positions)
+        finite_rows = [k for k, bad in enumerate(_augmented.infinite_rows(aug)) if not bad]
+        cov = coherence_remainder_covariance(aug.select(finite_rows), SPEED, gap, n_top)
+        bound[sign] = dict(zip([names[k] for k in finite_rows], np.diag(cov)))
+    for name in ("trailer_roll", "driver_lat_acc", "load_transfer_3", "tyre_force_2", "trailer_acc"):
+        assert abs(exact.rms[name] / direct.rms[name] - 1.0) < 0.03, name
+        allowed = bound[1.0].get(name, 0.0) + bound[-1.0].get(name, 0.0)
+        # Bound plus the integration's own accuracy (1e-8 of the variance, as for a constant coherence).
+        assert abs(exact.variance(name) - direct.variance(name)) <= allowed + 1e-8 * direct.variance(name), name
+
+
+def _roll_model_fields(truck):
+    from vehicle_ss.twotrack import roll_matrices
+
+    return roll_matrices(truck), np.asarray(truck.axle_positions), None, "roll", None, truck

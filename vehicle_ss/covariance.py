@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -31,7 +31,15 @@ from .spectrum import Spectrum, psd_unit
 from .stability import InfiniteVarianceWarning, PadeAccuracyWarning, check_stable
 from .statespace import output_unit
 from .systems import linear_model
-from .twotrack import TwoTrackRoad, roll_matrices, side_friction_fixed_point, wheel_combinations
+from .twotrack import (
+    DIRECT_COHERENCE_LIMIT,
+    TwoTrackRoad,
+    _ScaledRoad,
+    coherence_remainder_covariance,
+    roll_matrices,
+    side_friction_fixed_point,
+    wheel_combinations,
+)
 from .vehicle import Vehicle
 
 __all__ = [
@@ -579,7 +587,6 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
     -------
     TwoTrackResponse
     """
-    from dataclasses import replace
 
     from .systems import LinearModel
 
@@ -604,7 +611,6 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
             friction_iterations=iterations,
         )
         return replace(response, vehicle=vehicle, friction=state)
-    total = response_of_model(linear_model(vehicle), road.half_sum, speed, method, pade_order)
     roll = LinearModel(
         arrays=roll_matrices(vehicle),
         axle_positions=np.asarray(vehicle.axle_positions),
@@ -613,7 +619,7 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
         vehicle=None,
         source=vehicle,
     )
-    difference = response_of_model(roll, road.half_difference, speed, method, pade_order)
+    total, difference = _half_responses(linear_model(vehicle), roll, road, speed, method, pade_order)
     combos = wheel_combinations(total.names, difference.names, vehicle.n_axles)
     return _two_track_result(vehicle, road, method, total, difference, combos, vehicle.static_tyre_loads)
 
@@ -641,15 +647,53 @@ def two_track_system_response(model, road, speed, method="exact", pade_order=64)
     -------
     TwoTrackResponse
     """
-    from dataclasses import replace
 
     if not isinstance(road, TwoTrackRoad):
         road = TwoTrackRoad(road, 1.0)
-    total = response_of_model(replace(model, difference=None), road.half_sum, speed, method, pade_order)
     half = replace(model, arrays=model.difference, difference=None)
-    difference = response_of_model(half, road.half_difference, speed, method, pade_order)
+    total, difference = _half_responses(replace(model, difference=None), half, road, speed, method, pade_order)
     combos = {name: ((name, 1.0), (name, 1.0)) for name in total.names}
     return _two_track_result(model.source, road, method, total, difference, combos, model.static_tyre_loads)
+
+
+def _half_responses(sum_model, difference_model, road, speed, method, pade_order):
+    """The responses of the half-sum's and the half-difference's models on their profiles.
+
+    By their rational filters (exact for a constant coherence, fitted
+    otherwise); for ``method="frequency"`` and a coherence that depends on
+    ``n``, the coherence applied directly instead: each on the path's own
+    filter with the PSD factor ``(1 +- gamma(n))/2`` in the integrand, the
+    cross-check of the fitted filters (docs/model.md, three dimensions).
+    """
+    if method != "frequency" or not callable(road.coherence):
+        return (
+            response_of_model(sum_model, road.half_sum, speed, method, pade_order),
+            response_of_model(difference_model, road.half_difference, speed, method, pade_order),
+        )
+    n_top = DIRECT_COHERENCE_LIMIT * road.n_range[1]
+    out = []
+    for model, sign in ((sum_model, 1.0), (difference_model, -1.0)):
+
+        def weight(n, sign=sign):
+            return (1.0 + sign * road.coherence_at(n)) / 2.0
+
+        top = float(weight(np.array([n_top]))[0])
+        base = response_of_model(model, _ScaledRoad(road.path_road, np.sqrt(top)), speed, "frequency")
+        aug, names = _engine.augmented_system(
+            model.arrays, road.path_road, speed, model.axle_positions, _engine.contact_lengths(model)
+        )
+        rows = [names.index(name) for name in base.covariance_names]
+        cov = base.covariance + coherence_remainder_covariance(aug.select(rows), speed, weight, n_top)
+        cov.setflags(write=False)
+        rms = dict(base.rms)
+        rms.update(zip(base.covariance_names, np.sqrt(np.maximum(np.diag(cov), 0.0)).tolist()))
+        holding, note = road_holding_of(model.static_tyre_loads, rms, model.n_axles, speed)
+        out.append(
+            replace(
+                base, road=road, covariance=cov, rms=FrozenMapping(rms), road_holding=holding, road_holding_note=note
+            )
+        )
+    return tuple(out)
 
 
 def _two_track_result(source, road, method, total, difference, combos, static_tyre_loads):

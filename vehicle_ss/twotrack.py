@@ -402,6 +402,59 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
     return damped, response, extra, int(iterations)
 
 
+DIRECT_COHERENCE_LIMIT = 10.0
+"""``method="frequency"`` applies a frequency-dependent coherence up to this many times the fit band's upper end."""
+
+
+def coherence_remainder_covariance(aug, speed, weight, n_top):
+    """``(1/pi) int_0^{w_top} Re H(iw) (g(n) - g(n_top)) H(iw)^* dw``: the coherence's part beyond a constant.
+
+    With ``H`` the delayed transfer from the unit-intensity noise of one
+    wheel path's road filter (its PSD ``S``) to the outputs, the covariance
+    on the profile of PSD ``g(n) S(n)`` is that of ``g(n_top) S`` (the
+    frequency method on the scaled filter, tails included) plus this
+    integral, with ``n = w / (2 pi v)`` and ``w_top = 2 pi v n_top``.
+
+    Parameters
+    ----------
+    aug : Augmented
+        One design on one path's road filter, finite-variance outputs only.
+    speed : float
+        m/s.
+    weight : callable
+        ``g(n)``, the PSD factor at spatial frequency ``n`` (cycles/m).
+    n_top : float
+        Spatial frequency above which ``g`` is held at ``g(n_top)``, cycles/m.
+
+    Returns
+    -------
+    ndarray, (ny, ny)
+    """
+    from . import _augmented
+
+    A, _, _ = _augmented.full_arrays(aug)
+    poles = np.linalg.eigvals(A)
+    d = np.asarray(aug.tau)[:, None] - np.asarray(aug.tau)[None, :]
+    longest = float(np.max(np.abs(d)))
+    oscillation_width = 4.0 * math.pi / longest if longest > 0 else np.inf
+    omega_top = 2.0 * math.pi * speed * n_top
+    edges = _augmented._panel_edges(poles, omega_top, oscillation_width)
+    mid, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * (edges[1:] - edges[:-1])
+    omega = (mid[:, None] + half[:, None] * _augmented._GAUSS_NODES[None, :]).ravel()
+    n = omega / (2.0 * math.pi * speed)
+    factor = (half[:, None] * _augmented._GAUSS_WEIGHTS[None, :]).ravel() * (
+        np.asarray(weight(n), dtype=float) - float(weight(np.array([n_top]))[0])
+    )
+    ny = aug.Cv.shape[0]
+    total = np.zeros((ny, ny), dtype=complex)
+    chunk = 4096
+    for start in range(0, omega.size, chunk):
+        H = _augmented.delayed_transfer(aug, omega[start : start + chunk])
+        total += (H * factor[start : start + chunk, None]).T @ H.conj()
+    cov = total.real / math.pi
+    return 0.5 * (cov + cov.T)
+
+
 class _ScaledRoad(RoadModel):
     """A road model whose profile is ``scale`` times another's (PSD times ``scale^2``)."""
 
