@@ -56,6 +56,7 @@ from .metrics import (
     travel_exceedance_probability,
 )
 from .modal import Modes, kinetic_energy_split, modes
+from .mounts import OCCUPANT_MODELS, Mount, Seat
 from .naming import parameter_names
 from .optimize import OptimizationResult, ParetoFront, optimize_suspension, pareto_front
 from .parts import GRAVITY, Axle, Body, DriverSeat, Hitch
@@ -153,6 +154,10 @@ __all__ = [
     "compare_roads",
     "DLC_VALIDITY_LIMIT",
     "DriverSeat",
+    # Section 19: mounts between bodies and the suspended seat.
+    "Mount",
+    "Seat",
+    "OCCUPANT_MODELS",
     "dynamic_load_coefficient",
     "EnsembleResult",
     "equivalent_friction_damping",

@@ -184,10 +184,16 @@ def with_ride_weighting(vm, seat_body=None):
     output keeps its index. The arrays do not say which body carries the
     seat, so the caller who knows the vehicle passes it.
     """
-    if "driver_acc" not in vm.output_names:
+    seated = "seat_acc" in vm.output_names
+    if "driver_acc" not in vm.output_names and not seated:
         raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
-    vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
-    vm = append_weighting(vm, "driver_fore_aft_acc", weighting_arrays(WD_PARAMETERS), "driver_fore_aft_acc_wd")
+    if "driver_acc" in vm.output_names:
+        vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
+        vm = append_weighting(vm, "driver_fore_aft_acc", weighting_arrays(WD_PARAMETERS), "driver_fore_aft_acc_wd")
+    if seated:  # docs/model.md section 19: the suspended seat's surface and its floor, for the SEAT value
+        vm = append_weighting(vm, "seat_acc", weighting_arrays(WK_PARAMETERS), "seat_acc_wk")
+        vm = append_weighting(vm, "seat_floor_acc", weighting_arrays(WK_PARAMETERS), "seat_floor_acc_wk")
+        vm = append_weighting(vm, "seat_fore_aft_acc", weighting_arrays(WD_PARAMETERS), "seat_fore_aft_acc_wd")
     pitch = f"{seat_body}_pitch_acc"
     if seat_body is not None and pitch in vm.output_names:
         vm = append_weighting(vm, pitch, weighting_arrays(WE_PARAMETERS), f"{pitch}_we")

@@ -102,6 +102,20 @@ class ResultParts:
         return metrics.travel_exceedance_probability(sigma, travel)
 
     @property
+    def seat_value(self):
+        """The SEAT value of ISO 10326-1, ``rms(seat_acc_wk) / rms(seat_floor_acc_wk)`` (docs/model.md section 19).
+
+        Below 1 the suspended seat isolates the driver from its floor on
+        this road at this speed. Needs a vehicle with a :class:`~vehicle_ss.Seat`
+        and ``ride_weighting=True``; otherwise a ValueError says which.
+        """
+        if "seat_acc_wk" not in self.rms:
+            raise ValueError(
+                "seat_value needs a suspended seat (build_vehicle(..., seat=Seat(...))) and ride_weighting=True"
+            )
+        return np.asarray(self.rms["seat_acc_wk"]) / np.asarray(self.rms["seat_floor_acc_wk"])
+
+    @property
     def road_damage_factor(self):
         """Fourth-power-law damage per axle relative to the static load, ``1 + 6 DLC^2 + 3 DLC^4``."""
         if self.road_holding is None:

@@ -19,6 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import mounts as _mounts
 from . import plausibility
 from .parts import GRAVITY, Axle, Body, DriverSeat, Hitch, pitches, reserved_part_name
 
@@ -50,6 +51,9 @@ class Mechanics(NamedTuple):
     suspension_friction: np.ndarray  # (..., n) N
     suspension_stiffness: np.ndarray  # (..., n) N/m
     contact_length: np.ndarray  # (..., n) m
+    # Section 19: per mount (None without mounts), for the mount_force_j outputs.
+    mount_stiffness: np.ndarray = None  # (..., n_mounts) N/m
+    mount_damping: np.ndarray = None  # (..., n_mounts) N s/m
 
     def map(self, function):
         """The same mechanics with ``function`` applied to every array (slicing designs, adding a batch axis)."""
@@ -67,7 +71,7 @@ def _outer(a, b):
     return a[..., :, None] * b[..., None, :]
 
 
-def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False):
+def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False, mounts=(), seat=None):
     """Derive ``M, C, K, Cf, Kf`` and the kinematic rows from a description.
 
     Trusts its input (see :func:`build_vehicle` for the checks). Numeric
@@ -83,7 +87,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
     batch = np.broadcast_shapes(
         *(
             np.shape(v)
-            for part in (*bodies, *axles, *hitches, driver_seat)
+            for part in (*bodies, *axles, *hitches, driver_seat, *mounts, seat)
             if part is not None
             for v in _fields(part)
             if v is not None and not isinstance(v, str)
@@ -105,7 +109,10 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
     for j in range(len(axles)):
         axle_slot.append(len(names))
         names.append(f"axle_{j + 1}")
+    seat_slot = {name: len(names) + k for k, name in enumerate(_mounts.seat_coordinates(seat))}
+    names += list(seat_slot)
     nq = len(names)
+    mounted = _mounts.mounted_bodies(bodies, mounts)
 
     def unit(slot):
         row = np.zeros(nq)
@@ -123,6 +130,14 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
     longitudinal = [None] * len(bodies)
     cg_position = [0.0] * len(bodies)
     for i in range(len(bodies)):
+        if i in mounted:
+            # Section 19: a body on mounts has its own bounce; fore-aft it moves with its carrier's CG.
+            mount = mounted[i]
+            lower = index[mount.lower]
+            bounce[i] = unit(bounce_slot[i])
+            longitudinal[i] = longitudinal[lower]
+            cg_position[i] = cg_position[lower] + np.asarray(mount.lower_x, dtype=float) - mount.upper_x
+            continue
         if i not in towing_hitch:
             bounce[i] = unit(bounce_slot[i])
             longitudinal[i] = np.zeros(nq)
@@ -171,6 +186,11 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         gravity_force[..., slot] -= GRAVITY * np.asarray(axle.unsprung_mass, dtype=float)
         position.append(np.broadcast_to(cg_position[b] + np.asarray(axle.x, dtype=float), batch))
     position = np.stack(position, axis=-1)
+    arrays = dict(mass=mass, damping=damping, stiffness=stiffness, gravity_force=gravity_force, point_rows=point_rows)
+    _mounts.add_mounts_and_seat(
+        arrays, bodies, mounts, seat, bounce, pitch, longitudinal, unit, scalar, batch, seat_slot
+    )
+    mass, damping, stiffness, gravity_force = (arrays[k] for k in ("mass", "damping", "stiffness", "gravity_force"))
 
     if longitudinal_coupling and hitches:
         # Eliminating the free common longitudinal coordinate (zero total
@@ -178,6 +198,8 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         unit_mass = [np.asarray(body.mass, dtype=float) for body in bodies]
         for axle in axles:
             unit_mass[index[axle.body]] = unit_mass[index[axle.body]] + axle.unsprung_mass
+        if seat is not None:
+            unit_mass[index[seat.body]] = unit_mass[index[seat.body]] + _mounts.seat_mass_on_body(seat)
         unit_mass = np.stack([np.broadcast_to(m, batch) for m in unit_mass], axis=-1)  # (..., nb)
         rows = np.stack([np.broadcast_to(r, batch + (nq,)) for r in longitudinal], axis=-2)  # (..., nb, nq)
         total = unit_mass.sum(axis=-1)[..., None]
@@ -192,6 +214,9 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
     else:
         longitudinal = [np.zeros(nq) for _ in bodies]
 
+    if seat is not None:  # after the coupling: fore-aft in the zero-momentum frame, as the driver's
+        b = index[seat.body]
+        point_rows["seat_fore_aft"] = np.broadcast_to(longitudinal[b] - scalar(seat.height) * pitch[b], batch + (nq,))
     if driver_seat is not None:
         b = index[driver_seat.body]
         point_rows["driver_vertical"] = np.broadcast_to(bounce[b] + scalar(driver_seat.x) * pitch[b], batch + (nq,))
@@ -222,6 +247,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         suspension_friction=per_axle("suspension_friction"),
         suspension_stiffness=per_axle("suspension_stiffness"),
         contact_length=per_axle("contact_length"),
+        **dict(zip(("mount_stiffness", "mount_damping"), _mounts.mount_arrays(mounts, batch))),
     )
 
 
@@ -310,7 +336,7 @@ def _free_motions(mech, bodies, axles, hitches, free):
     return motions
 
 
-def _check_description(bodies, axles, hitches, driver_seat):
+def _check_description(bodies, axles, hitches, driver_seat, mounts=(), seat=None):
     if not bodies:
         raise ValueError("a vehicle needs at least one body")
     if not axles:
@@ -343,9 +369,9 @@ def _check_description(bodies, axles, hitches, driver_seat):
         towed[hitch.rear] = hitch
     if bodies[0].name in towed:
         raise ValueError(f"the leading body {bodies[0].name!r} cannot be towed")
-    for body in bodies[1:]:
-        if body.name not in towed:
-            raise ValueError(f"body {body.name!r} is not connected: give it a hitch to a body ahead of it")
+    # Section 19: every body but the first hangs from an earlier one by one chain of hitches or mounts.
+    _mounts.check_mounts_and_seat(bodies, axles, hitches, mounts, seat)
+    _mounts.carriers(bodies, hitches, mounts)
     for body in bodies:
         if pitches(body):
             continue

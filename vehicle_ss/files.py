@@ -37,6 +37,24 @@ the builder's own field names and SI units::
     x = 1.5
     height = 1.0
 
+    [[mount]]                              # optional, numbered mount_1, ... (docs/model.md section 19)
+    upper = "cab"                          # the carried body
+    lower = "truck"                        # the carrying body, earlier in [[body]]
+    upper_x = 0.9                          # m ahead of the upper body's CG
+    lower_x = 2.0                          # m ahead of the lower body's CG
+    stiffness = 60000.0                    # N/m
+    damping = 4000.0                       # N s/m
+
+    [seat]                                 # optional, the suspended seat
+    body = "cab"
+    x = 0.0
+    height = 1.0
+    mass = 20.0                            # kg, the seat's moving mass
+    stiffness = 6500.0                     # N/m
+    damping = 500.0                        # N s/m
+    travel = 0.075                         # m (optional)
+    occupant = "boileau-rakheja-1998"      # or a rigid mass in kg (optional: none)
+
 Reading uses the standard library's ``tomllib``; writing is a small writer
 of this schema (floats as their shortest exact repr, so a saved and reloaded
 vehicle has bitwise the same matrices). Every mistake is one
@@ -55,6 +73,7 @@ import pathlib
 import tomllib
 
 from . import plausibility
+from .mounts import Mount, Seat
 from .parts import ROLL_FIELDS, Axle, Body, DriverSeat, Hitch
 from .vehicle import Vehicle, build_vehicle
 
@@ -89,10 +108,17 @@ _TABLES = {
         {"front_height": 0.0, "rear_height": 0.0, "roll_stiffness": None},
     ),
     "driver_seat": (DriverSeat, ("body", "x", "height"), {"y": 0.0}),
+    # Section 19: mounts between bodies and the suspended seat.
+    "mount": (Mount, ("upper", "lower", "upper_x", "lower_x", "stiffness", "damping"), {"friction": 0.0, "y": 0.0}),
+    "seat": (
+        Seat,
+        ("body", "x", "height", "mass", "stiffness", "damping"),
+        {"friction": 0.0, "travel": None, "occupant": None, "y": 0.0},
+    ),
 }
-_TEXT_KEYS = {"name", "body", "kind", "front", "rear"}
+_TEXT_KEYS = {"name", "body", "kind", "front", "rear", "upper", "lower"}
 _BOOLEAN_KEYS = {"driven"}
-_TOP = ("name", "longitudinal_coupling", "body", "axle", "hitch", "driver_seat")
+_TOP = ("name", "longitudinal_coupling", "body", "axle", "hitch", "driver_seat", "mount", "seat")
 
 
 def _default_roll_field(part, f):
@@ -123,7 +149,10 @@ def _part(path, table, index, entry):
             values[key] = optional[key]
             continue
         value = entry[key]
-        if key in _TEXT_KEYS:
+        if key == "occupant":  # a rigid mass (kg) or an occupant model's name
+            if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+                raise VehicleFileError(f"{where}: 'occupant' must be a mass in kg or a model name, got {value!r}")
+        elif key in _TEXT_KEYS:
             if not isinstance(value, str):
                 raise VehicleFileError(f"{where}: {key!r} must be a string, got {value!r}")
         elif key in _BOOLEAN_KEYS:
@@ -177,12 +206,13 @@ def load_vehicle(path):
     if not isinstance(coupling, bool):
         raise VehicleFileError(f"{path}: 'longitudinal_coupling' must be true or false, got {coupling!r}")
     lists = {}
-    for table in ("body", "axle", "hitch"):
+    for table in ("body", "axle", "hitch", "mount"):
         entries = data.get(table, [])
         if not isinstance(entries, list):
             raise VehicleFileError(f"{path}: {table!r} must be an array of tables, [[{table}]]")
         lists[table] = [_part(path, table, k + 1, entry) for k, entry in enumerate(entries)]
     seat = _part(path, "driver_seat", None, data["driver_seat"]) if "driver_seat" in data else None
+    suspended = _part(path, "seat", None, data["seat"]) if "seat" in data else None
     if not lists["body"]:
         raise VehicleFileError(f"{path}: no [[body]] table: a vehicle needs at least one body")
     if not lists["axle"]:
@@ -190,7 +220,14 @@ def load_vehicle(path):
     try:
         with plausibility.labelled(lambda what: f"{path}: {what}"):
             return build_vehicle(
-                lists["body"], lists["axle"], lists["hitch"], seat, longitudinal_coupling=coupling, name=name
+                lists["body"],
+                lists["axle"],
+                lists["hitch"],
+                seat,
+                longitudinal_coupling=coupling,
+                name=name,
+                mounts=lists["mount"],
+                seat=suspended,
             )
     except (TypeError, ValueError) as error:
         raise VehicleFileError(f"{path}: {error}") from None
@@ -223,7 +260,8 @@ def save_vehicle(vehicle, path):
     if not isinstance(vehicle, Vehicle):
         raise TypeError(f"vehicle must be a vehicle_ss.Vehicle, got {type(vehicle).__name__}")
     lines = [f"name = {_value(vehicle.name)}", f"longitudinal_coupling = {_value(vehicle.longitudinal_coupling)}"]
-    for table, parts in (("body", vehicle.bodies), ("axle", vehicle.axles), ("hitch", vehicle.hitches)):
+    tables = (("body", vehicle.bodies), ("axle", vehicle.axles), ("hitch", vehicle.hitches), ("mount", vehicle.mounts))
+    for table, parts in tables:
         for part in parts:
             lines += ["", f"[[{table}]]"]
             lines += [
@@ -237,6 +275,13 @@ def save_vehicle(vehicle, path):
             f"{f.name} = {_value(getattr(vehicle.driver_seat, f.name))}"
             for f in dataclasses.fields(vehicle.driver_seat)
             if not _default_roll_field(vehicle.driver_seat, f)
+        ]
+    if vehicle.seat is not None:
+        lines += ["", "[seat]"]
+        lines += [
+            f"{f.name} = {_value(getattr(vehicle.seat, f.name))}"
+            for f in dataclasses.fields(vehicle.seat)
+            if getattr(vehicle.seat, f.name) is not None and not _default_roll_field(vehicle.seat, f)
         ]
     path = pathlib.Path(path)
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")

@@ -8,6 +8,7 @@ import numpy as np
 import scipy.linalg
 
 from ._immutable import ReadOnlyArrays
+from .mounts import energy_terms, seat_mass_on_body
 from .systems import state_matrix
 
 __all__ = ["Modes", "modes", "kinetic_energy_split"]
@@ -135,6 +136,7 @@ def _energy_terms(vehicle):
         row = np.zeros(nq)
         row[vehicle.mechanics.axle_slots[j]] = 1.0
         terms.append((f"axle {j + 1}", [float(axle.unsprung_mass)], [row]))
+    terms += energy_terms(vehicle)  # section 19: the suspended seat and its occupant
     if vehicle.longitudinal_coupling:
         terms += _fore_aft_terms(vehicle)
     if not vehicle.three_dimensional:
@@ -190,7 +192,13 @@ def _fore_aft_terms(vehicle):
         return np.asarray(rows[f"{name}_pitch"]) if f"{name}_pitch" in rows else np.zeros(nq)
 
     longitudinal = {}
+    carried = {}  # section 19: a body on mounts moves fore-aft with its carrier's CG
+    for mount in getattr(vehicle, "mounts", ()):
+        carried.setdefault(mount.upper, mount.lower)
     for body in vehicle.bodies:
+        if body.name in carried:
+            longitudinal[body.name] = longitudinal[carried[body.name]]
+            continue
         if body.name not in towing:
             longitudinal[body.name] = np.zeros(nq)
             continue
@@ -201,6 +209,8 @@ def _fore_aft_terms(vehicle):
     unit_mass = np.array([body.mass for body in vehicle.bodies], dtype=float)
     for axle in vehicle.axles:
         unit_mass[index[axle.body]] += axle.unsprung_mass
+    if getattr(vehicle, "seat", None) is not None:
+        unit_mass[index[vehicle.seat.body]] += seat_mass_on_body(vehicle.seat)
     momentum = sum(m * longitudinal[body.name] for m, body in zip(unit_mass, vehicle.bodies))
     total = unit_mass.sum()
     return [

@@ -38,6 +38,12 @@ def part_fields(vehicle):
         parts[f"hitch_{j + 1}"] = ("hitches", j, hitch, numeric(hitch))
     if vehicle.driver_seat is not None:
         parts["driver_seat"] = ("driver_seat", None, vehicle.driver_seat, numeric(vehicle.driver_seat))
+    # Section 19: mount_j and the suspended seat (its travel a parameter where it has one).
+    for j, mount in enumerate(getattr(vehicle, "mounts", ())):
+        parts[f"mount_{j + 1}"] = ("mounts", j, mount, numeric(mount))
+    seat = getattr(vehicle, "seat", None)
+    if seat is not None:
+        parts["seat"] = ("seat", None, seat, numeric(seat) + (("travel",) if seat.travel is not None else ()))
     return parts
 
 
@@ -176,8 +182,8 @@ def changed_parts(vehicle, changes):
     (Vehicle, tuple or None)
         The vehicle with the short names applied (a preset vehicle again,
         rebuilt by its parameter set), and ``(bodies, axles, hitches,
-        driver_seat)`` with the part fields applied, or None where no part
-        field changed.
+        driver_seat, mounts, seat)`` with the part fields applied, or None
+        where no part field changed.
     """
     short, fields = split_names(vehicle, changes)
     if short:
@@ -185,14 +191,22 @@ def changed_parts(vehicle, changes):
     if not fields:
         return vehicle, None
     parts = {"bodies": list(vehicle.bodies), "axles": list(vehicle.axles), "hitches": list(vehicle.hitches)}
-    seat = vehicle.driver_seat
+    parts["mounts"] = list(getattr(vehicle, "mounts", ()))
+    single = {"driver_seat": vehicle.driver_seat, "seat": getattr(vehicle, "seat", None)}
     where = part_fields(vehicle)
     for name, part, field_name in fields:
         check_value(vehicle, name, changes[name])
         kind, index, _, _ = where[part]
         with plausibility.quiet():  # checked just now, under the name the user gave
-            if kind == "driver_seat":
-                seat = dataclasses.replace(seat, **{field_name: changes[name]})
+            if kind in single:
+                single[kind] = dataclasses.replace(single[kind], **{field_name: changes[name]})
             else:
                 parts[kind][index] = dataclasses.replace(parts[kind][index], **{field_name: changes[name]})
-    return vehicle, (parts["bodies"], parts["axles"], parts["hitches"], seat)
+    return vehicle, (
+        parts["bodies"],
+        parts["axles"],
+        parts["hitches"],
+        single["driver_seat"],
+        parts["mounts"],
+        single["seat"],
+    )

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from . import mounts as _mounts
 from .naming import part_fields, split_names
 from .parts import RAW_PARTS, Axle, Body, DriverSeat, Hitch
 
@@ -41,6 +42,8 @@ def design_parts(vehicle, values):
         parts.setdefault("hitches", ())
         parts.setdefault("driver_seat", None)
         parts.setdefault("longitudinal_coupling", False)
+        parts.setdefault("mounts", ())
+        parts.setdefault("seat", None)
     else:
         parts = dict(
             bodies=tuple(_raw(b) for b in vehicle.bodies),
@@ -48,8 +51,11 @@ def design_parts(vehicle, values):
             hitches=tuple(_raw(h) for h in vehicle.hitches),
             driver_seat=None if vehicle.driver_seat is None else _raw(vehicle.driver_seat),
             longitudinal_coupling=vehicle.longitudinal_coupling,
+            # Section 19: the mounts and the suspended seat.
+            mounts=tuple(_mounts.raw(m) for m in vehicle.mounts),
+            seat=None if vehicle.seat is None else _mounts.raw(vehicle.seat),
         )
-    for kind in ("bodies", "axles", "hitches"):
+    for kind in ("bodies", "axles", "hitches", "mounts"):
         parts[kind] = list(parts[kind])
     where = part_fields(vehicle)
     for name, part, field in fields:
@@ -58,7 +64,7 @@ def design_parts(vehicle, values):
             parts[kind] = parts[kind]._replace(**{field: values[name]})
         else:
             parts[kind][index] = parts[kind][index]._replace(**{field: values[name]})
-    for kind in ("bodies", "axles", "hitches"):
+    for kind in ("bodies", "axles", "hitches", "mounts"):
         parts[kind] = tuple(parts[kind])
     return parts
 

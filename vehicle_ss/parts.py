@@ -26,7 +26,7 @@ __all__ = ["GRAVITY", "Body", "Axle", "Hitch", "DriverSeat"]
 GRAVITY = 9.81
 """Acceleration due to gravity, m/s^2 (docs/model.md section 2)."""
 
-_RESERVED = re.compile(r"(axle|hitch)_[0-9]+|driver_seat|driver")
+_RESERVED = re.compile(r"(axle|hitch|mount)_[0-9]+|driver_seat|driver|seat")
 
 
 def pitches(body):
@@ -35,7 +35,7 @@ def pitches(body):
 
 
 def reserved_part_name(name):
-    """True for names the parameter scheme keeps for parts (``axle_j``, ``hitch_j``, ``driver_seat``)."""
+    """True for names the parameter scheme keeps for parts (``axle_j``, ``hitch_j``, ``mount_j``, ``driver_seat``, ``seat``)."""
     return bool(_RESERVED.fullmatch(name))
 
 

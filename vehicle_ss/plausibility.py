@@ -190,7 +190,7 @@ _RANGES = (
         5.0,
         1e5,
         True,
-        ("Axle.suspension_friction",),
+        ("Axle.suspension_friction", "Mount.friction", "Seat.friction"),
         (("kN", 1e3),),
         "Coulomb friction of 0.5-15 % of the static load (struts to multi-leaf springs) on 1 kN and more; up to "
         "100 kN, an axle group's whole static load, beyond which no suspension ever slips (a locked study goes "
@@ -215,7 +215,7 @@ _RANGES = (
         -30.0,
         30.0,
         False,
-        ("Axle.x", "Hitch.front_x", "Hitch.rear_x", "DriverSeat.x"),
+        ("Axle.x", "Hitch.front_x", "Hitch.rear_x", "DriverSeat.x", "Mount.upper_x", "Mount.lower_x", "Seat.x"),
         _LENGTH_MISTAKES,
         "Distance from a body's CG: at most the body's length; the longest single units (a 13.6 m semitrailer, "
         "an extendable trailer) stay well inside 30 m. Table 1: -5.6 to 4.6 m.",
@@ -226,7 +226,7 @@ _RANGES = (
         -5.0,
         5.0,
         False,
-        ("Hitch.front_height", "Hitch.rear_height", "DriverSeat.height", "Body.cg_above_roll_axis"),
+        ("Hitch.front_height", "Hitch.rear_height", "DriverSeat.height", "Body.cg_above_roll_axis", "Seat.height"),
         _LENGTH_MISTAKES,
         "Height above a body's CG: road vehicles are at most about 4 m tall (Directive 96/53/EC). "
         "Table 1: -1.04 to 0.99 m.",
@@ -282,7 +282,7 @@ _RANGES = (
         -2.0,
         2.0,
         False,
-        ("DriverSeat.y",),
+        ("DriverSeat.y", "Mount.y", "Seat.y"),
         _LENGTH_MISTAKES,
         "Lateral distance from the vehicle's centre line, left positive: within the 2.55 m maximum width "
         "(Directive 96/53/EC), with margin.",
@@ -308,6 +308,84 @@ _RANGES = (
         (("km/h", 1 / 3.6),),
         "70 m/s = 252 km/h: trucks are limited to 90 km/h (Directive 92/6/EEC), most fast cars to 250 km/h. "
         "The likely mistake above it is km/h given as m/s (90 km/h as 90 m/s).",
+    ),
+    # Section 19: mounts between bodies and the suspended seat.
+    PlausibleRange(
+        "mount stiffness",
+        "N/m",
+        5e3,
+        5e7,
+        False,
+        ("Mount.stiffness",),
+        (("kN/m", 1e3), ("MN/m", 1e6)),
+        "k = m (2 pi f)^2 per mount: a cab suspension's spring of 1-3 Hz on a quarter of a 300 kg to 2 t cab "
+        "(12 to 700 kN/m), up to rubber cab and engine mounts (10-20 Hz on their share, a few MN/m), with margin; "
+        "a rigid link is better a stiffer mount than a number beyond 5e7.",
+    ),
+    PlausibleRange(
+        "mount damping",
+        "N s/m",
+        10.0,
+        1e5,
+        True,
+        ("Mount.damping",),
+        (("kN s/m", 1e3),),
+        "c = 2 zeta sqrt(k m) with damping ratios 0.05 (rubber) to 0.6 (a cab damper) over the stiffnesses and "
+        "masses above. 0: no damper.",
+    ),
+    PlausibleRange(
+        "seat mass",
+        "kg",
+        2.0,
+        100.0,
+        False,
+        ("Seat.mass",),
+        _MASS_MISTAKES,
+        "The moving part of a suspended seat (cushion, pan, upper linkage): about 10-30 kg for truck seats; 2 kg "
+        "for a cushion alone, 100 kg for a heavy seat with its upper frame.",
+    ),
+    PlausibleRange(
+        "occupant mass",
+        "kg",
+        20.0,
+        200.0,
+        False,
+        ("Seat.occupant",),
+        _MASS_MISTAKES,
+        "The part of a seated adult's mass the seat carries (about 75 % of body mass with the feet on the floor): "
+        "a 30 kg person to a 250 kg one.",
+    ),
+    PlausibleRange(
+        "seat stiffness",
+        "N/m",
+        1e3,
+        1e6,
+        False,
+        ("Seat.stiffness",),
+        (("kN/m", 1e3),),
+        "k = m (2 pi f)^2 with seat-occupant bounce frequencies of 1-2 Hz (suspended seats) to 4-5 Hz (a foam "
+        "cushion) on 25-150 kg: 1e3 to 1.5e5 N/m, up to 1e6 for a stiff static seat.",
+    ),
+    PlausibleRange(
+        "seat damping",
+        "N s/m",
+        10.0,
+        2e4,
+        True,
+        ("Seat.damping",),
+        (("kN s/m", 1e3),),
+        "c = 2 zeta sqrt(k m) with damping ratios 0.1-1 over the seat stiffnesses and masses above. 0: no damper.",
+    ),
+    PlausibleRange(
+        "seat travel",
+        "m",
+        0.01,
+        0.3,
+        False,
+        ("Seat.travel",),
+        _LENGTH_MISTAKES,
+        "Travel from the static position to an end stop: suspended truck seats have 50-100 mm each way "
+        "(100-200 mm overall); 10 mm for a cushion, 300 mm with margin.",
     ),
 )
 

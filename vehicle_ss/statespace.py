@@ -166,6 +166,14 @@ def state_space_arrays(mech, body_names, locked=()):
         add(f"tyre_defl_{j + 1}", position(axle), -unit_u)
         add(f"susp_defl_{j + 1}", position(rows[f"susp_defl_{j + 1}"]))
         add(f"susp_defl_rate_{j + 1}", rate(rows[f"susp_defl_{j + 1}"]))
+    # Section 19: mounts (deflection, extension positive; force, compression positive) and the seat.
+    for j in range(0 if mech.mount_stiffness is None else mech.mount_stiffness.shape[-1]):
+        row = rows[f"mount_defl_{j + 1}"]
+        add(f"mount_defl_{j + 1}", position(row))
+        k, c = mech.mount_stiffness[..., j, None], mech.mount_damping[..., j, None]
+        add(f"mount_force_{j + 1}", -k * position(row) - c * rate(row))
+    if "seat_defl" in rows:
+        add("seat_defl", position(rows["seat_defl"]))
     for name, rate_name, acc_name, row in kinematic_rows(mech, body_names):
         if name is None:
             add(acc_name, *through_acceleration(row))
@@ -223,6 +231,13 @@ def kinematic_rows(mech, body_names):
     if "driver_vertical" in rows:
         result.append((None, None, "driver_acc", rows["driver_vertical"]))
         result.append((None, None, "driver_fore_aft_acc", rows["driver_fore_aft"]))
+    if "seat_vertical" in rows:  # section 19: the suspended seat and its occupant
+        result.append((None, None, "seat_acc", rows["seat_vertical"]))
+        result.append((None, None, "seat_floor_acc", rows["seat_floor"]))
+        result.append((None, None, "seat_fore_aft_acc", rows["seat_fore_aft"]))
+        for name in rows:
+            if name.startswith("occupant_"):
+                result.append((None, None, f"{name}_acc", rows[name]))
     return result
 
 
@@ -310,6 +325,8 @@ _UNITS = (
     ("tyre_force_rate_", "N/s"),
     ("tyre_force_", "N"),
     ("lock_force_", "N"),
+    ("mount_force_", "N"),
+    ("mount_defl_", "m"),
     ("susp_defl_rate_", "m/s"),
     ("susp_defl_", "m"),
     ("tyre_defl_", "m"),
@@ -344,5 +361,7 @@ def output_unit(name):
         if numbered or (pattern.startswith("_") and name.endswith(pattern)):
             return unit
     if name.startswith("axle_") and name[5:].isdigit():
+        return "m"
+    if name == "seat_defl":
         return "m"
     raise ValueError(f"no unit known for output {name!r}")

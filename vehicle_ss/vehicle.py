@@ -25,6 +25,7 @@ from .assembly import (
     static_tyre_loads,
     three_dimensional,
 )
+from .mounts import static_mount_loads
 from .parts import DriverSeat
 
 __all__ = ["Vehicle", "build_vehicle", "with_parameters"]
@@ -67,6 +68,10 @@ class Vehicle:
         The same arrays as one named tuple.
     parameters : object or None
         The preset's parameter set, when built by a preset.
+    mounts : tuple of Mount
+        The mounts between bodies (docs/model.md section 19), numbered ``mount_j``.
+    seat : Seat or None
+        The driver's suspended seat (docs/model.md section 19).
     """
 
     name: str
@@ -78,6 +83,8 @@ class Vehicle:
     mechanics: Mechanics = field(repr=False)
     static_tyre_loads: np.ndarray
     parameters: object = None
+    mounts: tuple = ()
+    seat: object = None
 
     coordinate_names = property(lambda self: self.mechanics.coordinate_names)
     mass_matrix = property(lambda self: self.mechanics.mass)
@@ -87,6 +94,11 @@ class Vehicle:
     road_stiffness_matrix = property(lambda self: self.mechanics.road_stiffness)
     axle_positions = property(lambda self: self.mechanics.axle_positions)
     point_rows = property(lambda self: self.mechanics.point_rows)
+
+    @property
+    def static_mount_loads(self):
+        """Static force each mount carries, N (compression positive), from ``K q0 = Q_gravity``."""
+        return _frozen(static_mount_loads(self))
 
     @property
     def n_axles(self):
@@ -132,7 +144,15 @@ class Vehicle:
 
 
 def build_vehicle(
-    bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False, name="vehicle", parameters=None
+    bodies,
+    axles,
+    hitches=(),
+    driver_seat=None,
+    longitudinal_coupling=False,
+    name="vehicle",
+    parameters=None,
+    mounts=(),
+    seat=None,
 ):
     """Derive the equations of motion of a pitch-plane vehicle.
 
@@ -153,6 +173,14 @@ def build_vehicle(
     parameters : object, optional
         A preset parameter set to keep with the vehicle (see
         :meth:`Vehicle.with_parameters`).
+    mounts : sequence of Mount, optional
+        Springs and dampers by which a body (a cab) hangs from an earlier one
+        (the frame) instead of a hitch (docs/model.md section 19); adds the
+        outputs ``mount_defl_j`` and ``mount_force_j``.
+    seat : Seat, optional
+        The driver's suspended seat (docs/model.md section 19); adds the
+        outputs ``seat_acc``, ``seat_floor_acc``, ``seat_fore_aft_acc`` and
+        ``seat_defl``.
 
     Returns
     -------
@@ -168,14 +196,15 @@ def build_vehicle(
     bodies = tuple(bodies)
     axles = tuple(axles)
     hitches = tuple(hitches)
+    mounts = tuple(mounts)
     if not isinstance(longitudinal_coupling, (bool, np.bool_)):
         raise TypeError(f"longitudinal_coupling must be True or False, got {longitudinal_coupling!r}")
     if not isinstance(name, str):
         raise TypeError(f"name must be a string, got {name!r}")
-    _check_description(bodies, axles, hitches, driver_seat)
+    _check_description(bodies, axles, hitches, driver_seat, mounts, seat)
     if three_dimensional(bodies):
         check_three_dimensional(bodies, axles, hitches)
-    mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling)
+    mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling, mounts, seat)
     _check_wheelbase(mech.axle_positions, axles)
     _check_supported(mech, bodies, axles, hitches)
     loads = static_tyre_loads(mech)
@@ -195,6 +224,8 @@ def build_vehicle(
         mechanics=frozen_mechanics(mech),
         static_tyre_loads=_frozen(loads),
         parameters=parameters,
+        mounts=mounts,
+        seat=seat,
     )
 
 
@@ -219,5 +250,7 @@ def with_parameters(vehicle, changes=None, **more):
     vehicle, parts = naming.changed_parts(vehicle, {**dict(changes or {}), **more})
     if parts is None:
         return vehicle
-    bodies, axles, hitches, seat = parts
-    return build_vehicle(bodies, axles, hitches, seat, vehicle.longitudinal_coupling, name=vehicle.name)
+    bodies, axles, hitches, driver_seat, mounts, seat = parts
+    return build_vehicle(
+        bodies, axles, hitches, driver_seat, vehicle.longitudinal_coupling, name=vehicle.name, mounts=mounts, seat=seat
+    )
