@@ -300,6 +300,9 @@ def _support_span(vehicle, body):
     points = [axle.x for axle in vehicle.axles if axle.body == body.name]
     points += [hitch.front_x for hitch in vehicle.hitches if hitch.front == body.name and hitch.kind == "pin"]
     points += [hitch.rear_x for hitch in vehicle.hitches if hitch.rear == body.name and hitch.kind == "pin"]
+    # Section 19: mounts carry weight too (a cab has no axle; its mounts are its supports).
+    points += [m.upper_x for m in getattr(vehicle, "mounts", ()) if m.upper == body.name]
+    points += [m.lower_x for m in getattr(vehicle, "mounts", ()) if m.lower == body.name]
     return min(points), max(points)
 
 
@@ -345,6 +348,8 @@ def _mode_names(vehicle, parts, shares, shapes):
             return f"{parts[k]} {motion}"
         if k < bodies + vehicle.n_axles:
             return f"{parts[k]} hop"
+        if parts[k] == "seat" or parts[k].startswith("occupant "):  # section 19: vertical masses
+            return f"{parts[k]} bounce"
         return parts[k]
 
     names = []

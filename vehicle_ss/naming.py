@@ -72,7 +72,7 @@ def _preset_names(vehicle):
     return {
         name: None
         for name in (f.name for f in dataclasses.fields(vehicle.parameters))
-        if name != "longitudinal_coupling"
+        if name not in ("longitudinal_coupling", "occupant")  # not numbers: no design parameters
     }
 
 

@@ -18,6 +18,7 @@ from .vehicle import build_vehicle
 __all__ = [
     "TractorSemitrailerParameters",
     "TractorSemitrailerRollParameters",
+    "TractorSemitrailerCabParameters",
     "QuarterCarParameters",
     "HalfCarParameters",
     "tractor_semitrailer",
@@ -60,8 +61,8 @@ def _validate(parameters, kinds):
             if not isinstance(value, bool):
                 raise TypeError(f"longitudinal_coupling must be True or False, got {value!r}")
             continue
-        if value is None and f.default is None:
-            continue
+        if (value is None and f.default is None) or f.name in getattr(parameters, "_NOT_NUMBERS", ()):
+            continue  # the occupant is a name, a mass or None: the Seat checks it
         rule, unit = _KINDS[kinds[f.name]]
         object.__setattr__(
             parameters, f.name, rule(f.name, value) if rule is check.finite else rule(f.name, value, unit)
@@ -98,6 +99,10 @@ def _part_type(part):
         return "Axle"
     if part.startswith("hitch_"):
         return "Hitch"
+    if part.startswith("mount_"):
+        return "Mount"
+    if part == "seat":
+        return "Seat"
     return "DriverSeat" if part == "driver_seat" else "Body"
 
 
@@ -398,6 +403,143 @@ class TractorSemitrailerRollParameters(TractorSemitrailerParameters):
 
 
 @dataclass(frozen=True)
+class TractorSemitrailerCabParameters(TractorSemitrailerParameters):
+    """Table 1's tractor-semitrailer with the tractor split into frame and cab, cab mounts and a suspended seat.
+
+    docs/model.md section 19: the cab (with the seat and its occupant) of
+    mass ``Mc`` and pitch inertia ``Ic`` sits ``bc`` ahead of the tractor
+    CG; the frame (the body ``tractor``) takes the rest, so that the total
+    mass, the CG and the pitch inertia about it are Table 1's ``Mt`` and
+    ``It``. Table 1 has no cab: the cab, mount and seat values are
+    representative of a sleeper cab on a full cab suspension and an
+    air-suspended seat (section 19 gives the reasoning).
+
+    Parameters
+    ----------
+    b1, b2, b5, b3, b4, a1, a2, bd, ad, Mt, It, Ms, Is, M1, M2, M3, k1, k2, k3, c1, c2, c3 : float
+        As for :class:`TractorSemitrailerParameters` (Table 1; m, kg, kg m^2, N/m, N s/m),
+        measured from the whole tractor's CG.
+    kt1, kt2, kt3, ct1, ct2, ct3, fs1, fs2, fs3 : float
+        As for :class:`TractorSemitrailerParameters` (N/m, N s/m, N).
+    longitudinal_coupling : bool
+        As for :class:`TractorSemitrailerParameters`.
+    Mc : float
+        Mass of the cab with its seat and driver, kg.
+    Ic : float
+        Its pitch inertia about its own CG, kg m^2.
+    bc : float
+        Its CG ahead of the tractor's CG, m.
+    bmf, bmr : float
+        Front mount ahead of, rear mount behind the cab's CG, m.
+    kmf, kmr : float
+        Stiffness of the front and rear mounts, N/m.
+    cmf, cmr : float
+        Damping of the front and rear mounts, N s/m.
+    ms : float
+        The seat's moving mass, kg.
+    ks, cs : float
+        Seat suspension stiffness, N/m, and damping, N s/m.
+    travel : float
+        Seat travel from the static position to either end stop, m.
+    occupant : None, float or str
+        The seat's occupant (:class:`~vehicle_ss.Seat`): the Boileau-Rakheja
+        driver by default, a rigid mass (kg) or None.
+    """
+
+    Mc: float = 1200.0
+    Ic: float = 1000.0
+    bc: float = 1.1
+    bmf: float = 0.9
+    bmr: float = 0.9
+    kmf: float = 60e3
+    kmr: float = 60e3
+    cmf: float = 4e3
+    cmr: float = 4e3
+    ms: float = 20.0
+    ks: float = 6.5e3
+    cs: float = 500.0
+    travel: float = 0.075
+    occupant: object = "boileau-rakheja-1998"
+
+    _PRESET = "tractor-semitrailer, cab"
+    _NOT_NUMBERS = ("occupant",)
+    SHORT_NAMES = MappingProxyType(
+        {
+            **TractorSemitrailerParameters.SHORT_NAMES,
+            "Mc": "cab.mass",
+            "Ic": "cab.pitch_inertia",
+            "bc": "driver_seat.x",
+            "bmf": "mount_1.upper_x",
+            "bmr": "-mount_2.upper_x",
+            "kmf": "mount_1.stiffness",
+            "kmr": "mount_2.stiffness",
+            "cmf": "mount_1.damping",
+            "cmr": "mount_2.damping",
+            "ms": "seat.mass",
+            "ks": "seat.stiffness",
+            "cs": "seat.damping",
+            "travel": "seat.travel",
+        }
+    )
+    _KINDS = {
+        **TractorSemitrailerParameters._KINDS,
+        **_kinds(
+            mass="Mc ms",
+            inertia="Ic",
+            length="bc bmf bmr",
+            stiffness="kmf kmr ks",
+            damping="cmf cmr cs",
+            distance="travel",
+        ),
+    }
+
+    @classmethod
+    def load_case(cls, load="loaded"):
+        """Table 1 parameters for ``load`` in ``LOAD_CASES`` with the default cab, mounts and seat."""
+        base = TractorSemitrailerParameters.load_case(load)
+        return cls(**{f.name: getattr(base, f.name) for f in fields(base)})
+
+    @staticmethod
+    def describe(p, parts):
+        """Bodies, axles, hitch, mounts, seat and floor point of parameters ``p`` made with ``parts``."""
+        model = getattr(parts, "OCCUPANTS", None) or _occupant_models()
+        occupant = model[p.occupant].total_mass if isinstance(p.occupant, str) else (p.occupant or 0.0)
+        seated = p.ms + occupant  # the seat and its occupant, at bd
+        cab = p.Mc - seated
+        x_cab = (p.Mc * p.bc - seated * p.bd) / cab  # the cab body's CG, so that cab + seat have theirs at bc
+        I_cab = p.Ic - cab * (x_cab - p.bc) ** 2 - seated * (p.bd - p.bc) ** 2
+        frame = p.Mt - p.Mc
+        x_f = -p.Mc * p.bc / frame  # the frame's CG, so that frame + cab have theirs at the tractor's
+        I_f = p.It - p.Ic - p.Mc * p.bc**2 - frame * x_f**2
+        return dict(
+            bodies=(
+                parts.Body("tractor", frame, I_f),
+                parts.Body("trailer", p.Ms, p.Is),
+                parts.Body("cab", cab, I_cab),
+            ),
+            axles=(
+                parts.Axle("tractor", p.b1 - x_f, p.M1, p.k1, p.c1, p.kt1, p.ct1, p.fs1),
+                parts.Axle("tractor", -p.b2 - x_f, p.M2, p.k2, p.c2, p.kt2, p.ct2, p.fs2, driven=True),
+                parts.Axle("trailer", -p.b4, p.M3, p.k3, p.c3, p.kt3, p.ct3, p.fs3),
+            ),
+            hitches=(parts.Hitch("pin", "tractor", "trailer", -p.b5 - x_f, p.b3, -p.a1, -p.a2),),
+            mounts=(
+                parts.Mount("cab", "tractor", p.bc + p.bmf - x_cab, p.bc + p.bmf - x_f, p.kmf, p.cmf),
+                parts.Mount("cab", "tractor", p.bc - p.bmr - x_cab, p.bc - p.bmr - x_f, p.kmr, p.cmr),
+            ),
+            seat=parts.Seat("cab", p.bd - x_cab, p.ad, p.ms, p.ks, p.cs, 0.0, p.travel, p.occupant),
+            driver_seat=parts.DriverSeat("cab", p.bd - x_cab, p.ad),
+            longitudinal_coupling=p.longitudinal_coupling,
+        )
+
+
+def _occupant_models():
+    from .mounts import OCCUPANT_MODELS
+
+    return OCCUPANT_MODELS
+
+
+@dataclass(frozen=True)
 class QuarterCarParameters(_Preset):
     """A quarter car: sprung mass on a suspension on an unsprung mass on a tyre.
 
@@ -532,7 +674,7 @@ class HalfCarParameters(_Preset):
         )
 
 
-def tractor_semitrailer(load="loaded", roll=False, **overrides):
+def tractor_semitrailer(load="loaded", roll=False, cab=False, **overrides):
     """The paper's tractor-semitrailer, Table 1, with optional overrides.
 
     Parameters
@@ -544,6 +686,11 @@ def tractor_semitrailer(load="loaded", roll=False, **overrides):
         vehicle of :class:`TractorSemitrailerRollParameters` (Table 1 plus
         tracks, roll inertias, CG heights above the roll axes and roll
         stiffnesses, docs/model.md section 15), for two-track roads.
+    cab : bool
+        True: the tractor split into frame and cab on two mounts, with a
+        suspended seat and the Boileau-Rakheja driver
+        (:class:`TractorSemitrailerCabParameters`, docs/model.md section 19;
+        pitch plane only, not with ``roll=True``).
     **overrides
         Table 1 symbols (docs/model.md section 2) in SI units (``c2=45e3``, ``kt3=5e6``,
         ``Ms=12000.0``, ...) and ``longitudinal_coupling=True``; with ``roll=True``
@@ -565,7 +712,12 @@ def tractor_semitrailer(load="loaded", roll=False, **overrides):
     """
     if not isinstance(roll, bool):
         raise TypeError(f"roll must be True or False, got {roll!r}")
+    if not isinstance(cab, bool):
+        raise TypeError(f"cab must be True or False, got {cab!r}")
+    if cab and roll:
+        raise ValueError("cab=True is a pitch-plane preset for now: mounts and seats are not three-dimensional yet")
     preset = TractorSemitrailerRollParameters if roll else TractorSemitrailerParameters
+    preset = TractorSemitrailerCabParameters if cab else preset
     return preset.load_case(load).replace(**overrides).build()
 
 
@@ -635,6 +787,7 @@ PRESET_NAMES = MappingProxyType(
         for preset in (
             TractorSemitrailerParameters,
             TractorSemitrailerRollParameters,
+            TractorSemitrailerCabParameters,
             QuarterCarParameters,
             HalfCarParameters,
         )
