@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import vehicle_ss as vs
+from vehicle_ss.mounts import seat_mass_on_body
 
 VEHICLES = pathlib.Path(__file__).resolve().parents[1] / "examples" / "vehicles"
 MATRICES = (
@@ -23,6 +24,8 @@ MATRICES = (
 def test_shipped_vehicle_files_load_and_stand_in_static_equilibrium(path):
     vehicle = vs.load_vehicle(path)
     weight = vs.GRAVITY * (sum(b.mass for b in vehicle.bodies) + sum(a.unsprung_mass for a in vehicle.axles))
+    if vehicle.seat is not None:  # the seat and its occupant weigh too (docs/model.md section 19)
+        weight += vs.GRAVITY * seat_mass_on_body(vehicle.seat)
     # Static equilibrium: the tyres carry the whole weight (rounding only).
     assert vehicle.static_tyre_loads.sum() == pytest.approx(weight, rel=1e-12)
     assert np.all(vehicle.static_tyre_loads > 0)
@@ -37,6 +40,7 @@ def test_the_shipped_files_cover_the_promised_vehicles():
         "truck_drawbar_trailer",
         "b_double",
         "tractor_semitrailer_roll",
+        "table1_loaded_cab_seat",
     }
     for load in ("loaded", "unloaded"):
         from_file = vs.load_vehicle(VEHICLES / f"table1_{load}.toml")
