@@ -44,6 +44,7 @@ from .exposure import EXPOSURE_LIMITS, DailyExposure, Leg, Mission, daily_exposu
 from .files import VehicleFileError, load_vehicle, save_vehicle
 from .frequency import FrequencyResponse, frequency_response
 from .friction import FrictionLinearisationWarning, equivalent_friction_damping
+from .groups import AxleGroup  # load-sharing axle groups (docs/model.md section 19)
 from .metrics import (
     DLC_VALIDITY_LIMIT,
     dynamic_load_coefficient,
@@ -145,6 +146,7 @@ __all__ = [
     "ActiveSuspension",
     "AUTOMATIC_PADE_ORDERS",
     "Axle",
+    "AxleGroup",
     "BandLimitedRoad",
     "Body",
     "BUMP_STOP_STIFFNESS_RATIO",

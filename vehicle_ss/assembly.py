@@ -19,6 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import groups as _groups
 from . import plausibility
 from .parts import GRAVITY, Axle, Body, DriverSeat, Hitch, pitches, reserved_part_name
 
@@ -50,6 +51,7 @@ class Mechanics(NamedTuple):
     suspension_friction: np.ndarray  # (..., n) N
     suspension_stiffness: np.ndarray  # (..., n) N/m
     contact_length: np.ndarray  # (..., n) m
+    groups: tuple = ()  # (name, kind, axle indices) of each load-sharing group (docs/model.md section 19)
 
     def map(self, function):
         """The same mechanics with ``function`` applied to every array (slicing designs, adding a batch axis)."""
@@ -67,12 +69,15 @@ def _outer(a, b):
     return a[..., :, None] * b[..., None, :]
 
 
-def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False):
+def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False, groups=()):
     """Derive ``M, C, K, Cf, Kf`` and the kinematic rows from a description.
 
     Trusts its input (see :func:`build_vehicle` for the checks). Numeric
     fields may be numpy arrays with common batch dimensions; the structure
     (body names, which axle hangs where, hitch kinds) is shared.
+
+    ``groups`` are load-sharing axle groups (:class:`~vehicle_ss.AxleGroup`
+    or their batched twins, docs/model.md section 19).
 
     Returns
     -------
@@ -89,6 +94,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
             if v is not None and not isinstance(v, str)
         )
     )
+    batch = np.broadcast_shapes(batch, _groups.batch_shape(groups))
 
     # Independent coordinates: bodies in order (bounce unless pinned, then
     # pitch), then the axles; the tractor-semitrailer's q = [z_t, th_t, th_s, z_1, z_2, z_3].
@@ -105,6 +111,8 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
     for j in range(len(axles)):
         axle_slot.append(len(names))
         names.append(f"axle_{j + 1}")
+    first_beam_slot = len(names)
+    names += _groups.coordinate_names(groups, axles)  # section 19: the walking beams' own coordinates
     nq = len(names)
 
     def unit(slot):
@@ -161,8 +169,11 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         deflection = bounce[b] + scalar(axle.x) * pitch[b] - unit(slot)
         point_rows[f"susp_defl_{j + 1}"] = np.broadcast_to(deflection, batch + (nq,))
         spring = _outer(deflection, deflection)
-        stiffness = stiffness + scalar(axle.suspension_stiffness)[..., None] * spring
-        damping = damping + scalar(axle.suspension_damping)[..., None] * spring
+        own_spring, own_damper = _groups.own_suspension(groups, j)  # section 19: a group carries the axle
+        if own_spring:
+            stiffness = stiffness + scalar(axle.suspension_stiffness)[..., None] * spring
+        if own_damper:
+            damping = damping + scalar(axle.suspension_damping)[..., None] * spring
         stiffness[..., slot, slot] += axle.tyre_stiffness
         damping[..., slot, slot] += axle.tyre_damping
         road_stiffness[..., slot, j] = axle.tyre_stiffness
@@ -171,6 +182,11 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         gravity_force[..., slot] -= GRAVITY * np.asarray(axle.unsprung_mass, dtype=float)
         position.append(np.broadcast_to(cg_position[b] + np.asarray(axle.x, dtype=float), batch))
     position = np.stack(position, axis=-1)
+    if groups:
+        extra = _groups.group_terms(groups, axles, index, bounce, pitch, axle_slot, first_beam_slot, nq, batch)
+        mass, stiffness, damping = mass + extra["mass"], stiffness + extra["stiffness"], damping + extra["damping"]
+        gravity_force = gravity_force + extra["gravity_force"]
+        point_rows.update(extra["rows"])
 
     if longitudinal_coupling and hitches:
         # Eliminating the free common longitudinal coordinate (zero total
@@ -200,8 +216,13 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         )
 
     def per_axle(attribute):
+        # An axle rigid on its walking beam (suspension_stiffness None) has an infinitely stiff suspension.
         return np.stack(
-            [np.broadcast_to(np.asarray(getattr(a, attribute), dtype=float), batch) for a in axles], axis=-1
+            [
+                np.broadcast_to(np.asarray(np.inf if v is None else v, dtype=float), batch)
+                for v in (getattr(a, attribute) for a in axles)
+            ],
+            axis=-1,
         )
 
     return Mechanics(
@@ -222,6 +243,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         suspension_friction=per_axle("suspension_friction"),
         suspension_stiffness=per_axle("suspension_stiffness"),
         contact_length=per_axle("contact_length"),
+        groups=_groups.structure(groups),
     )
 
 
@@ -324,7 +346,7 @@ def _check_description(bodies, axles, hitches, driver_seat):
             raise ValueError(f"two bodies are named {body.name!r}")
         if reserved_part_name(body.name):
             raise ValueError(
-                f"a body may not be named {body.name!r}: axle_j, hitch_j, driver_seat and driver name other "
+                f"a body may not be named {body.name!r}: axle_j, hitch_j, group_j, driver_seat and driver name other "
                 "parts and outputs (choose e.g. 'tractor', 'trailer', 'body')"
             )
         index[body.name] = i

@@ -37,6 +37,18 @@ the builder's own field names and SI units::
     x = 1.5
     height = 1.0
 
+    [[group]]                              # optional: a load-sharing axle group (docs/model.md section 19)
+    kind = "walking_beam"                  # or "rocker" (then only kind and axles)
+    axles = [2, 3]                         # axle numbers, 1 the first [[axle]]
+    pivot_x = -2.65                        # m ahead of the body's CG
+    stiffness = 800000.0                   # N/m, body to pivot
+    damping = 30000.0                      # N s/m
+    mass = 0.0                             # kg (optional, 0)
+    pitch_inertia = 0.0                    # kg m^2 (optional: leave out for none)
+
+An axle rigid on its walking beam leaves out ``suspension_stiffness`` and
+has ``suspension_damping = 0.0``.
+
 Reading uses the standard library's ``tomllib``; writing is a small writer
 of this schema (floats as their shortest exact repr, so a saved and reloaded
 vehicle has bitwise the same matrices). Every mistake is one
@@ -55,6 +67,7 @@ import pathlib
 import tomllib
 
 from . import plausibility
+from .groups import AxleGroup
 from .parts import ROLL_FIELDS, Axle, Body, DriverSeat, Hitch
 from .vehicle import Vehicle, build_vehicle
 
@@ -70,8 +83,9 @@ _TABLES = {
     "body": (Body, ("name", "mass"), {"pitch_inertia": None, "roll_inertia": None, "cg_above_roll_axis": 0.0}),
     "axle": (
         Axle,
-        ("body", "x", "unsprung_mass", "suspension_stiffness", "suspension_damping", "tyre_stiffness"),
+        ("body", "x", "unsprung_mass", "suspension_damping", "tyre_stiffness"),
         {
+            "suspension_stiffness": None,  # None only on a walking beam (docs/model.md section 19)
             "tyre_damping": 0.0,
             "suspension_friction": 0.0,
             "contact_length": 0.0,
@@ -89,10 +103,15 @@ _TABLES = {
         {"front_height": 0.0, "rear_height": 0.0, "roll_stiffness": None},
     ),
     "driver_seat": (DriverSeat, ("body", "x", "height"), {"y": 0.0}),
+    "group": (
+        AxleGroup,
+        ("kind", "axles"),
+        {"pivot_x": None, "stiffness": None, "damping": None, "pitch_inertia": None, "mass": 0.0},
+    ),
 }
 _TEXT_KEYS = {"name", "body", "kind", "front", "rear"}
 _BOOLEAN_KEYS = {"driven"}
-_TOP = ("name", "longitudinal_coupling", "body", "axle", "hitch", "driver_seat")
+_TOP = ("name", "longitudinal_coupling", "body", "axle", "hitch", "driver_seat", "group")
 
 
 def _default_roll_field(part, f):
@@ -126,6 +145,12 @@ def _part(path, table, index, entry):
         if key in _TEXT_KEYS:
             if not isinstance(value, str):
                 raise VehicleFileError(f"{where}: {key!r} must be a string, got {value!r}")
+        elif key == "axles":
+            if not isinstance(value, list) or not all(isinstance(n, int) and not isinstance(n, bool) for n in value):
+                raise VehicleFileError(
+                    f"{where}: 'axles' must be an array of axle numbers (1 the first), got {value!r}"
+                )
+            value = tuple(value)
         elif key in _BOOLEAN_KEYS:
             if not isinstance(value, bool):
                 raise VehicleFileError(f"{where}: {key!r} must be true or false, got {value!r}")
@@ -177,7 +202,7 @@ def load_vehicle(path):
     if not isinstance(coupling, bool):
         raise VehicleFileError(f"{path}: 'longitudinal_coupling' must be true or false, got {coupling!r}")
     lists = {}
-    for table in ("body", "axle", "hitch"):
+    for table in ("body", "axle", "hitch", "group"):
         entries = data.get(table, [])
         if not isinstance(entries, list):
             raise VehicleFileError(f"{path}: {table!r} must be an array of tables, [[{table}]]")
@@ -190,7 +215,13 @@ def load_vehicle(path):
     try:
         with plausibility.labelled(lambda what: f"{path}: {what}"):
             return build_vehicle(
-                lists["body"], lists["axle"], lists["hitch"], seat, longitudinal_coupling=coupling, name=name
+                lists["body"],
+                lists["axle"],
+                lists["hitch"],
+                seat,
+                longitudinal_coupling=coupling,
+                name=name,
+                groups=lists["group"],
             )
     except (TypeError, ValueError) as error:
         raise VehicleFileError(f"{path}: {error}") from None
@@ -201,6 +232,8 @@ def _value(value):
         return "true" if value else "false"
     if isinstance(value, str):
         return json.dumps(value)  # a TOML basic string
+    if isinstance(value, tuple):
+        return "[" + ", ".join(str(int(n)) for n in value) + "]"  # a group's axle numbers
     number = float(value)
     if not math.isfinite(number):
         raise ValueError(f"cannot write the non-finite number {number!r}")
@@ -231,6 +264,13 @@ def save_vehicle(vehicle, path):
                 for f in dataclasses.fields(part)
                 if getattr(part, f.name) is not None and not _default_roll_field(part, f)
             ]
+    for group in vehicle.groups:  # docs/model.md section 19
+        lines += ["", "[[group]]"]
+        lines += [
+            f"{f.name} = {_value(getattr(group, f.name))}"
+            for f in dataclasses.fields(group)
+            if getattr(group, f.name) is not None
+        ]
     if vehicle.driver_seat is not None:
         lines += ["", "[driver_seat]"]
         lines += [

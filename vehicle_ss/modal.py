@@ -8,6 +8,7 @@ import numpy as np
 import scipy.linalg
 
 from ._immutable import ReadOnlyArrays
+from .groups import energy_terms as group_energy_terms
 from .systems import state_matrix
 
 __all__ = ["Modes", "modes", "kinetic_energy_split"]
@@ -135,6 +136,7 @@ def _energy_terms(vehicle):
         row = np.zeros(nq)
         row[vehicle.mechanics.axle_slots[j]] = 1.0
         terms.append((f"axle {j + 1}", [float(axle.unsprung_mass)], [row]))
+    terms += group_energy_terms(vehicle)  # docs/model.md section 19: each walking beam
     if vehicle.longitudinal_coupling:
         terms += _fore_aft_terms(vehicle)
     if not vehicle.three_dimensional:

@@ -33,11 +33,14 @@ def part_fields(vehicle):
         names = numeric(body) if pitches(body) else tuple(f for f in numeric(body) if f != "pitch_inertia")
         parts[body.name] = ("bodies", i, body, names)
     for j, axle in enumerate(vehicle.axles):
-        parts[f"axle_{j + 1}"] = ("axles", j, axle, numeric(axle))
+        # An axle rigid on its walking beam has no suspension_stiffness (None) to vary.
+        parts[f"axle_{j + 1}"] = ("axles", j, axle, tuple(f for f in numeric(axle) if getattr(axle, f) is not None))
     for j, hitch in enumerate(vehicle.hitches):
         parts[f"hitch_{j + 1}"] = ("hitches", j, hitch, numeric(hitch))
     if vehicle.driver_seat is not None:
         parts["driver_seat"] = ("driver_seat", None, vehicle.driver_seat, numeric(vehicle.driver_seat))
+    for j, group in enumerate(getattr(vehicle, "groups", ())):  # docs/model.md section 19
+        parts[f"group_{j + 1}"] = ("groups", j, group, group.parameter_fields())
     return parts
 
 
@@ -176,8 +179,8 @@ def changed_parts(vehicle, changes):
     (Vehicle, tuple or None)
         The vehicle with the short names applied (a preset vehicle again,
         rebuilt by its parameter set), and ``(bodies, axles, hitches,
-        driver_seat)`` with the part fields applied, or None where no part
-        field changed.
+        driver_seat, groups)`` with the part fields applied, or None where no
+        part field changed.
     """
     short, fields = split_names(vehicle, changes)
     if short:
@@ -185,6 +188,7 @@ def changed_parts(vehicle, changes):
     if not fields:
         return vehicle, None
     parts = {"bodies": list(vehicle.bodies), "axles": list(vehicle.axles), "hitches": list(vehicle.hitches)}
+    parts["groups"] = list(vehicle.groups)
     seat = vehicle.driver_seat
     where = part_fields(vehicle)
     for name, part, field_name in fields:
@@ -195,4 +199,4 @@ def changed_parts(vehicle, changes):
                 seat = dataclasses.replace(seat, **{field_name: changes[name]})
             else:
                 parts[kind][index] = dataclasses.replace(parts[kind][index], **{field_name: changes[name]})
-    return vehicle, (parts["bodies"], parts["axles"], parts["hitches"], seat)
+    return vehicle, (parts["bodies"], parts["axles"], parts["hitches"], seat, parts["groups"])

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from .groups import raw_group
 from .naming import part_fields, split_names
 from .parts import RAW_PARTS, Axle, Body, DriverSeat, Hitch
 
@@ -41,6 +42,7 @@ def design_parts(vehicle, values):
         parts.setdefault("hitches", ())
         parts.setdefault("driver_seat", None)
         parts.setdefault("longitudinal_coupling", False)
+        parts.setdefault("groups", ())
     else:
         parts = dict(
             bodies=tuple(_raw(b) for b in vehicle.bodies),
@@ -48,8 +50,9 @@ def design_parts(vehicle, values):
             hitches=tuple(_raw(h) for h in vehicle.hitches),
             driver_seat=None if vehicle.driver_seat is None else _raw(vehicle.driver_seat),
             longitudinal_coupling=vehicle.longitudinal_coupling,
+            groups=tuple(raw_group(g) for g in vehicle.groups),
         )
-    for kind in ("bodies", "axles", "hitches"):
+    for kind in ("bodies", "axles", "hitches", "groups"):
         parts[kind] = list(parts[kind])
     where = part_fields(vehicle)
     for name, part, field in fields:
@@ -58,7 +61,7 @@ def design_parts(vehicle, values):
             parts[kind] = parts[kind]._replace(**{field: values[name]})
         else:
             parts[kind][index] = parts[kind][index]._replace(**{field: values[name]})
-    for kind in ("bodies", "axles", "hitches"):
+    for kind in ("bodies", "axles", "hitches", "groups"):
         parts[kind] = tuple(parts[kind])
     return parts
 

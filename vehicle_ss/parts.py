@@ -26,7 +26,7 @@ __all__ = ["GRAVITY", "Body", "Axle", "Hitch", "DriverSeat"]
 GRAVITY = 9.81
 """Acceleration due to gravity, m/s^2 (docs/model.md section 2)."""
 
-_RESERVED = re.compile(r"(axle|hitch)_[0-9]+|driver_seat|driver")
+_RESERVED = re.compile(r"(axle|hitch|group)_[0-9]+|driver_seat|driver")
 
 
 def pitches(body):
@@ -35,7 +35,7 @@ def pitches(body):
 
 
 def reserved_part_name(name):
-    """True for names the parameter scheme keeps for parts (``axle_j``, ``hitch_j``, ``driver_seat``)."""
+    """True for names the parameter scheme keeps for parts (``axle_j``, ``hitch_j``, ``group_j``, ``driver_seat``)."""
     return bool(_RESERVED.fullmatch(name))
 
 
@@ -120,7 +120,11 @@ class Axle:
         Axle (unsprung) mass, kg.
     suspension_stiffness, suspension_damping : float
         Linear spring, N/m, and viscous damper, N s/m, between the body point
-        above the axle and the axle.
+        above the axle and the axle. On a walking beam
+        (:class:`~vehicle_ss.AxleGroup`) they are the bushing between the
+        beam's end and the axle; ``suspension_stiffness=None`` with
+        ``suspension_damping=0`` makes the axle rigid on the beam (only
+        there).
     tyre_stiffness, tyre_damping : float
         Linear spring, N/m, and damper, N s/m, between the axle and the road
         (point contact).
@@ -180,9 +184,13 @@ class Axle:
             ("suspension_friction", "N", check.non_negative),
             ("contact_length", "m", check.non_negative),
         ):
+            if attribute == "suspension_stiffness" and self.suspension_stiffness is None:
+                continue  # rigid on a walking beam (the builder checks that it is on one)
             value = rule(f"{attribute} of {what}", getattr(self, attribute), unit)
             object.__setattr__(self, attribute, value)
         for attribute in ("x", *NUMERIC_FIELDS[Axle][1:]):
+            if getattr(self, attribute) is None:
+                continue
             plausibility.check_field("Axle", attribute, getattr(self, attribute), f"{attribute} of {what}")
         for attribute, unit in (("track", "m"), ("spring_track", "m"), ("roll_inertia", "kg m^2")):
             if getattr(self, attribute) is not None:

@@ -145,7 +145,7 @@ _RANGES = (
         3e3,
         1e7,
         False,
-        ("Axle.suspension_stiffness",),
+        ("Axle.suspension_stiffness", "AxleGroup.stiffness"),
         (("kN/m", 1e3), ("MN/m", 1e6)),
         "k = m (2 pi f)^2 with body bounce frequencies of 0.7-3 Hz on 150 kg (a small car's corner) to 30 t "
         "(a loaded axle group). Table 1: 385 and 640 kN/m.",
@@ -156,7 +156,7 @@ _RANGES = (
         100.0,
         5e5,
         True,
-        ("Axle.suspension_damping",),
+        ("Axle.suspension_damping", "AxleGroup.damping"),
         (("kN s/m", 1e3),),
         "c = 2 zeta sqrt(k m) with damping ratios 0.1-0.6 over the suspension stiffnesses and masses above. "
         "0: no damper (friction or the tyre damps). Table 1: 12.4 and 30 kN s/m.",
@@ -197,6 +197,29 @@ _RANGES = (
         "there). 0: none (not in Table 1).",
     ),
     PlausibleRange(
+        "walking beam mass",
+        "kg",
+        5.0,
+        2000.0,
+        True,
+        ("AxleGroup.mass",),
+        _MASS_MISTAKES,
+        "A walking beam is a steel beam about as long as the tandem's axle spread (1.2-1.6 m) with one beam per side: "
+        "from a light trailer's (a few kg) to the pair of a heavy bogie's (a few 100 kg), with margin up to 2 t. "
+        "0: massless (its axles' masses carry it, docs/model.md section 19).",
+    ),
+    PlausibleRange(
+        "walking beam pitch inertia",
+        "kg m^2",
+        0.05,
+        2000.0,
+        True,
+        ("AxleGroup.pitch_inertia",),
+        (("t m^2", 1e3), ("g m^2", 1e-3)),
+        "m L^2 / 12 of a uniform beam over the masses above and lengths of 1-3 m: 5 kg x (1 m)^2 / 12 = 0.4, "
+        "2000 kg x (3 m)^2 / 12 = 1500 kg m^2, with margin. 0: no inertia beyond the axles on its ends.",
+    ),
+    PlausibleRange(
         "contact length",
         "m",
         0.02,
@@ -215,7 +238,7 @@ _RANGES = (
         -30.0,
         30.0,
         False,
-        ("Axle.x", "Hitch.front_x", "Hitch.rear_x", "DriverSeat.x"),
+        ("Axle.x", "Hitch.front_x", "Hitch.rear_x", "DriverSeat.x", "AxleGroup.pivot_x"),
         _LENGTH_MISTAKES,
         "Distance from a body's CG: at most the body's length; the longest single units (a 13.6 m semitrailer, "
         "an extendable trailer) stay well inside 30 m. Table 1: -5.6 to 4.6 m.",

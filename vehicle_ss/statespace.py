@@ -166,6 +166,24 @@ def state_space_arrays(mech, body_names, locked=()):
         add(f"tyre_defl_{j + 1}", position(axle), -unit_u)
         add(f"susp_defl_{j + 1}", position(rows[f"susp_defl_{j + 1}"]))
         add(f"susp_defl_rate_{j + 1}", rate(rows[f"susp_defl_{j + 1}"]))
+    if mech.groups:
+        # Section 19: each group's linearised dynamic load-sharing deviation, a combination of the tyre forces.
+        from .assembly import static_tyre_loads
+        from .groups import load_sharing_weights
+
+        force = [names.index(f"tyre_force_{j + 1}") for j in range(n)]
+        for name, weights in load_sharing_weights(mech, static_tyre_loads(mech)):
+            add(
+                name,
+                *(
+                    np.einsum("...j,...jx->...x", weights, np.stack([r[k] for k in force], axis=-2))
+                    for r in (
+                        C_rows,
+                        Du_rows,
+                        Ddu_rows,
+                    )
+                ),
+            )
     for name, rate_name, acc_name, row in kinematic_rows(mech, body_names):
         if name is None:
             add(acc_name, *through_acceleration(row))
@@ -220,6 +238,10 @@ def kinematic_rows(mech, body_names):
         row = np.zeros(batch + (nq,))
         row[..., slot] = 1.0
         result.append((f"axle_{j + 1}", f"axle_{j + 1}_rate", f"axle_{j + 1}_acc", row))
+    for name, _kind, _members in mech.groups:  # section 19: a walking beam's bounce and pitch
+        if f"{name}_bounce" in rows:
+            result.append((f"{name}_bounce", f"{name}_bounce_rate", f"{name}_acc", rows[f"{name}_bounce"]))
+            result.append((f"{name}_pitch", f"{name}_pitch_rate", f"{name}_pitch_acc", rows[f"{name}_pitch"]))
     if "driver_vertical" in rows:
         result.append((None, None, "driver_acc", rows["driver_vertical"]))
         result.append((None, None, "driver_fore_aft_acc", rows["driver_fore_aft"]))
@@ -345,4 +367,7 @@ def output_unit(name):
             return unit
     if name.startswith("axle_") and name[5:].isdigit():
         return "m"
+    group, _, axle = name.partition("_load_sharing_")
+    if group.startswith("group_") and group[6:].isdigit() and axle.isdigit():
+        return "1"  # a load-sharing coefficient's deviation (docs/model.md section 19)
     raise ValueError(f"no unit known for output {name!r}")

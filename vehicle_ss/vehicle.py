@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import groups as _groups
 from . import naming
 from .assembly import (
     Mechanics,
@@ -67,6 +68,9 @@ class Vehicle:
         The same arrays as one named tuple.
     parameters : object or None
         The preset's parameter set, when built by a preset.
+    groups : tuple of AxleGroup
+        The load-sharing axle groups (``group_1``, ...; docs/model.md
+        section 19).
     """
 
     name: str
@@ -78,6 +82,7 @@ class Vehicle:
     mechanics: Mechanics = field(repr=False)
     static_tyre_loads: np.ndarray
     parameters: object = None
+    groups: tuple = ()
 
     coordinate_names = property(lambda self: self.mechanics.coordinate_names)
     mass_matrix = property(lambda self: self.mechanics.mass)
@@ -97,6 +102,25 @@ class Vehicle:
     def three_dimensional(self):
         """True when a body has a roll inertia: the vehicle rolls (docs/model.md section 15)."""
         return any(body.roll_inertia is not None for body in self.bodies)
+
+    @property
+    def load_sharing(self):
+        """Static load-sharing coefficients ``n P_i / sum_j P_j`` of each group (docs/model.md section 19).
+
+        Returns
+        -------
+        Mapping[str, ndarray]
+            ``group_g`` -> one dimensionless coefficient per axle of the
+            group, in the group's axle order (read-only).
+        """
+        from ._immutable import FrozenMapping
+
+        return FrozenMapping(
+            {
+                name: _frozen(_groups.static_load_sharing(self.static_tyre_loads, members))
+                for name, _, members in self.mechanics.groups
+            }
+        )
 
     @property
     def n_coordinates(self):
@@ -132,7 +156,14 @@ class Vehicle:
 
 
 def build_vehicle(
-    bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False, name="vehicle", parameters=None
+    bodies,
+    axles,
+    hitches=(),
+    driver_seat=None,
+    longitudinal_coupling=False,
+    name="vehicle",
+    parameters=None,
+    groups=(),
 ):
     """Derive the equations of motion of a pitch-plane vehicle.
 
@@ -153,6 +184,9 @@ def build_vehicle(
     parameters : object, optional
         A preset parameter set to keep with the vehicle (see
         :meth:`Vehicle.with_parameters`).
+    groups : sequence of AxleGroup, optional
+        Load-sharing axle groups (walking beams, rockers), named
+        ``group_1``, ... in this order (docs/model.md section 19).
 
     Returns
     -------
@@ -163,19 +197,22 @@ def build_vehicle(
     ValueError
         If the description is inconsistent (unknown body names, a body towed
         twice or not at all), not statically supported, or gives a static
-        tyre load <= 0.
+        tyre load <= 0; or if a group does not fit the axles (an axle in
+        two groups, a group spanning two bodies).
     """
     bodies = tuple(bodies)
     axles = tuple(axles)
     hitches = tuple(hitches)
+    groups = tuple(groups)
     if not isinstance(longitudinal_coupling, (bool, np.bool_)):
         raise TypeError(f"longitudinal_coupling must be True or False, got {longitudinal_coupling!r}")
     if not isinstance(name, str):
         raise TypeError(f"name must be a string, got {name!r}")
     _check_description(bodies, axles, hitches, driver_seat)
+    _groups.check_groups(bodies, axles, groups)
     if three_dimensional(bodies):
         check_three_dimensional(bodies, axles, hitches)
-    mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling)
+    mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling, groups)
     _check_wheelbase(mech.axle_positions, axles)
     _check_supported(mech, bodies, axles, hitches)
     loads = static_tyre_loads(mech)
@@ -195,6 +232,7 @@ def build_vehicle(
         mechanics=frozen_mechanics(mech),
         static_tyre_loads=_frozen(loads),
         parameters=parameters,
+        groups=groups,
     )
 
 
@@ -219,5 +257,5 @@ def with_parameters(vehicle, changes=None, **more):
     vehicle, parts = naming.changed_parts(vehicle, {**dict(changes or {}), **more})
     if parts is None:
         return vehicle
-    bodies, axles, hitches, seat = parts
-    return build_vehicle(bodies, axles, hitches, seat, vehicle.longitudinal_coupling, name=vehicle.name)
+    bodies, axles, hitches, seat, groups = parts
+    return build_vehicle(bodies, axles, hitches, seat, vehicle.longitudinal_coupling, name=vehicle.name, groups=groups)

@@ -1,0 +1,433 @@
+"""Load-sharing axle groups: walking beams and rocker-equalised leaf springs.
+
+A group joins axles of one body so that they share its load
+(docs/model.md section 19). :class:`AxleGroup` describes one and checks its
+numbers; :func:`check_groups` checks a vehicle's groups against its axles;
+:func:`group_terms` gives what the groups add to the equations of motion
+(:func:`~vehicle_ss.assembly.mechanics` calls it) and
+:func:`load_sharing_weights` the linearised dynamic load-sharing outputs as
+combinations of the tyre forces.
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validation as check
+from . import plausibility
+from .parts import GRAVITY
+
+__all__ = ["AxleGroup", "KINDS"]
+
+KINDS = ("walking_beam", "rocker")
+"""The kinds of load-sharing group (docs/model.md section 19)."""
+
+# Kind -> (fields it needs, fields it may take); any other group field must stay at its default.
+_KIND_FIELDS = {
+    "walking_beam": (("pivot_x", "stiffness", "damping"), ("pitch_inertia", "mass")),
+    "rocker": ((), ()),
+}
+_DEFAULTS = {"pivot_x": None, "stiffness": None, "damping": None, "pitch_inertia": None, "mass": 0.0}
+_MEANING = {
+    "pivot_x": "the beam's pivot, m ahead of the body's CG",
+    "stiffness": "the spring between body and pivot, N/m",
+    "damping": "the damper between body and pivot, N s/m",
+    "pitch_inertia": "the beam's pitch inertia about its pivot, kg m^2",
+    "mass": "the beam's mass, kg",
+}
+
+GROUP_FIELDS = ("pivot_x", "stiffness", "damping", "pitch_inertia", "mass")
+"""The numeric fields of a group: the ``group_g.<field>`` parameters its kind uses."""
+
+
+@dataclass(frozen=True)
+class AxleGroup:
+    """A load-sharing group of axles on one body (docs/model.md section 19).
+
+    Parameters
+    ----------
+    kind : {"walking_beam", "rocker"}
+        ``"walking_beam"``: a rigid beam pivoted on a spring and damper to
+        the body, its two axles at the beam's ends; an axle of the group
+        with ``suspension_stiffness=None`` and ``suspension_damping=0`` is
+        rigid on its beam end, one with values sits in a bushing.
+        ``"rocker"``: each axle on its own leaf spring (its
+        ``suspension_stiffness``), neighbouring springs joined by an
+        equal-armed rocker on the body, so that every spring carries the
+        same force; the dampers (``suspension_damping``) act between body
+        and axle.
+    axles : sequence of int
+        The group's axles by number (1 is the first axle given to
+        :func:`~vehicle_ss.build_vehicle`): two for a walking beam, two or
+        more for a rocker.
+    pivot_x : float, optional
+        Walking beam: position of the beam's pivot ahead of the body's CG,
+        m (negative behind).
+    stiffness : float, optional
+        Walking beam: the spring between the body and the beam's pivot, N/m.
+    damping : float, optional
+        Walking beam: the damper beside that spring, N s/m (0: none).
+    pitch_inertia : float or None
+        Walking beam: the beam's pitch moment of inertia about its pivot,
+        kg m^2 (None: 0; its axles' masses give it inertia when they are
+        rigid on it).
+    mass : float
+        Walking beam: the beam's mass, kg, its CG at the pivot (default 0).
+
+    Raises
+    ------
+    ValueError
+        For an unknown kind, a field the kind needs left out or one it does
+        not use given, a value that breaks its rule, or axle numbers that
+        are not distinct whole numbers >= 1 (two for a walking beam).
+    """
+
+    kind: str
+    axles: tuple
+    pivot_x: float | None = None
+    stiffness: float | None = None
+    damping: float | None = None
+    pitch_inertia: float | None = None
+    mass: float = 0.0
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"AxleGroup.kind must be one of {', '.join(map(repr, KINDS))}, got {self.kind!r}")
+        object.__setattr__(self, "axles", _axle_numbers(self.kind, self.axles))
+        what = f"the {self.kind} group of axles {list(self.axles)}"
+        needed, optional = _KIND_FIELDS[self.kind]
+        for name in needed:
+            if getattr(self, name) is None:
+                raise ValueError(f"{name} of {what} is missing: a {self.kind} needs it ({_MEANING[name]})")
+        for name in GROUP_FIELDS:
+            if name not in needed + optional and getattr(self, name) != _DEFAULTS[name]:
+                raise ValueError(
+                    f"{name} of {what}: a {self.kind} takes no {name} (its springs and dampers are its axles'; "
+                    "docs/model.md section 19)"
+                )
+        if self.kind != "walking_beam":
+            return
+        rules = {
+            "pivot_x": (check.finite, None),
+            "stiffness": (check.positive, "N/m"),
+            "damping": (check.non_negative, "N s/m"),
+            "pitch_inertia": (check.non_negative, "kg m^2"),
+            "mass": (check.non_negative, "kg"),
+        }
+        for name, (rule, unit) in rules.items():
+            value = getattr(self, name)
+            if value is None:
+                continue
+            value = rule(f"{name} of {what}", value) if unit is None else rule(f"{name} of {what}", value, unit)
+            object.__setattr__(self, name, value)
+            plausibility.check_field("AxleGroup", name, value, f"{name} of {what}")
+
+    def parameter_fields(self):
+        """The numeric fields of this group that are design parameters (``group_g.<field>``)."""
+        needed, optional = _KIND_FIELDS[self.kind]
+        return tuple(f for f in GROUP_FIELDS if f in needed + optional and getattr(self, f) is not None)
+
+
+GroupValues = namedtuple(
+    "GroupValues", "kind axles pivot_x stiffness damping pitch_inertia mass", defaults=(None, None, None, None, 0.0)
+)
+"""The unchecked twin of :class:`AxleGroup` whose numbers may be arrays (one value per design)."""
+
+
+def raw_group(group):
+    """The unchecked, batchable twin of a checked group."""
+    return GroupValues(*(getattr(group, name) for name in GroupValues._fields))
+
+
+def _axle_numbers(kind, axles):
+    try:
+        numbers = tuple(axles)
+    except TypeError:
+        raise TypeError(f"AxleGroup.axles must be a sequence of axle numbers (1 is the first), got {axles!r}") from None
+    for number in numbers:
+        if isinstance(number, (bool, np.bool_)) or not isinstance(number, (int, np.integer)) or number < 1:
+            raise ValueError(
+                f"AxleGroup.axles must be whole axle numbers >= 1 (1 is the first axle), got {list(numbers)!r}"
+            )
+    numbers = tuple(int(n) for n in numbers)
+    if len(set(numbers)) != len(numbers):
+        raise ValueError(f"AxleGroup.axles names an axle twice: {list(numbers)}")
+    if kind == "walking_beam" and len(numbers) != 2:
+        raise ValueError(f"a walking_beam joins two axles (one at each end of the beam), got {list(numbers)}")
+    if len(numbers) < 2:
+        raise ValueError(f"a {kind} group needs at least two axles to share a load, got {list(numbers)}")
+    return numbers
+
+
+def rigid(axle):
+    """True for an axle rigid on its walking beam's end (``suspension_stiffness`` None)."""
+    return axle.suspension_stiffness is None
+
+
+def check_groups(bodies, axles, groups):
+    """Refuse groups that do not fit the vehicle's axles, naming the group and the rule.
+
+    Also refuses an axle with ``suspension_stiffness=None`` outside a
+    walking beam (only a beam can carry a rigid axle).
+    """
+    member = {}
+    for g, group in enumerate(groups):
+        name = f"group_{g + 1}"
+        if not isinstance(group, AxleGroup):
+            raise TypeError(f"groups must hold AxleGroup values, got {group!r}")
+        for number in group.axles:
+            if number > len(axles):
+                raise ValueError(f"{name} names axle {number}, but the vehicle has {len(axles)} axles")
+            if number in member:
+                raise ValueError(f"axle {number} is in two groups ({member[number]} and {name}): an axle shares once")
+            member[number] = name
+        carriers = sorted({axles[n - 1].body for n in group.axles})
+        if len(carriers) > 1:
+            raise ValueError(
+                f"{name} spans two bodies ({', '.join(map(repr, carriers))}): a group's axles hang from one body"
+            )
+    if groups and any(getattr(b, "roll_inertia", None) is not None for b in bodies):
+        raise ValueError("axle groups are pitch-plane only for now: a three-dimensional vehicle may not have groups")
+    for j, axle in enumerate(axles):
+        name = member.get(j + 1)
+        group = groups[int(name[6:]) - 1] if name else None
+        if rigid(axle) and (group is None or group.kind != "walking_beam"):
+            raise ValueError(
+                f"axle {j + 1} has suspension_stiffness None (rigid), which only an axle on a walking beam may have "
+                "(give it a stiffness, N/m, or put it in a walking_beam group)"
+            )
+        if rigid(axle) and axle.suspension_damping != 0.0:
+            raise ValueError(
+                f"axle {j + 1} is rigid on its walking beam (suspension_stiffness None) but has suspension_damping "
+                f"{axle.suspension_damping!r}: a rigid axle has no damper (0), a bushing needs a stiffness"
+            )
+        if group is not None and axle.suspension_friction != 0.0:
+            raise ValueError(
+                f"axle {j + 1} is in {name} and has suspension_friction {axle.suspension_friction!r}: friction in a "
+                "load-sharing group is not modelled yet (docs/model.md section 19); set it to 0"
+            )
+    for g, group in enumerate(groups):
+        if group.kind == "walking_beam":
+            _check_beam(f"group_{g + 1}", group, [axles[n - 1] for n in group.axles])
+
+
+def _check_beam(name, group, members):
+    fixed = [a for a in members if rigid(a)]
+    inertia = group.pitch_inertia or 0.0
+    if len(fixed) == 2 and fixed[0].x == fixed[1].x:
+        raise ValueError(f"{name}: the beam's two axles are both at x = {fixed[0].x:g} m; a beam needs two ends")
+    if len(fixed) == 1 and not (inertia > 0.0 or (group.mass > 0.0 and fixed[0].x != group.pivot_x)):
+        raise ValueError(
+            f"{name}: with one bushed axle the beam pitches on its own, so it needs inertia: give pitch_inertia > 0"
+        )
+    if not fixed and not (group.mass > 0.0 and inertia > 0.0):
+        raise ValueError(
+            f"{name}: with both axles in bushings the beam moves on its own, so it needs mass > 0 and "
+            "pitch_inertia > 0 (else the mass matrix is singular)"
+        )
+
+
+def batch_shape(groups):
+    """The common batch shape of the groups' numbers (sweeps give arrays)."""
+    return np.broadcast_shapes(
+        *(np.shape(getattr(g, f)) for g in groups for f in GROUP_FIELDS if getattr(g, f) is not None)
+    )
+
+
+def own_suspension(groups, axle_index):
+    """Whether axle ``axle_index`` (0-based) keeps its own spring and its own damper between body and axle.
+
+    A rocker's axles keep their dampers (the springs become the group's); a
+    walking beam's axles keep neither (a bushing acts on the beam's end).
+    """
+    for group in groups:
+        if axle_index + 1 in group.axles:
+            return False, group.kind == "rocker"
+    return True, True
+
+
+def coordinate_names(groups, axles):
+    """The walking beams' own coordinates, appended after the axles' (docs/model.md section 19)."""
+    names = []
+    for g, group in enumerate(groups):
+        if group.kind != "walking_beam":
+            continue
+        fixed = sum(rigid(axles[n - 1]) for n in group.axles)
+        names += [f"group_{g + 1}_bounce", f"group_{g + 1}_pitch"][fixed:] if fixed < 2 else []
+    return names
+
+
+def _outer(a, b):
+    return a[..., :, None] * b[..., None, :]
+
+
+def group_terms(groups, axles, body_index, bounce, pitch, axle_slot, first_slot, nq, batch):
+    """What the groups add to ``M, C, K`` and the gravity forces, and their rows over ``q``.
+
+    Parameters
+    ----------
+    groups : sequence of AxleGroup or GroupValues
+    axles : sequence of Axle or its batched twin
+    body_index : Mapping[str, int]
+    bounce, pitch : list of ndarray
+        Each body's bounce (m) and pitch (rad) rows over ``q``.
+    axle_slot : sequence of int
+        Coordinate index of each axle.
+    first_slot : int
+        Index of the first beam coordinate (after the axles').
+    nq : int
+    batch : tuple
+        The designs' batch shape.
+
+    Returns
+    -------
+    dict
+        ``mass`` (kg, kg m^2), ``stiffness`` (N/m), ``damping`` (N s/m), each
+        ``batch + (nq, nq)``; ``gravity_force`` (N), ``batch + (nq,)``;
+        ``rows``: ``group_g_bounce`` (m) and ``group_g_pitch`` (rad) of each
+        walking beam.
+    """
+
+    def unit(slot):
+        row = np.zeros(nq)
+        row[slot] = 1.0
+        return row
+
+    def scalar(value):
+        return np.asarray(value, dtype=float)[..., None]
+
+    terms = {
+        "mass": np.zeros(batch + (nq, nq)),
+        "stiffness": np.zeros(batch + (nq, nq)),
+        "damping": np.zeros(batch + (nq, nq)),
+        "gravity_force": np.zeros(batch + (nq,)),
+        "rows": {},
+    }
+    slot = first_slot
+    for g, group in enumerate(groups):
+        members = [n - 1 for n in group.axles]
+        b = body_index[axles[members[0]].body]
+        # Body point above axle i minus axle i: section 3's r_i.
+        above = {i: bounce[b] + scalar(axles[i].x) * pitch[b] - unit(axle_slot[i]) for i in members}
+        if group.kind == "rocker":
+            # The equaliser makes every spring carry one force: one spring of the series stiffness on sum r_i.
+            series = 1.0 / sum(1.0 / np.asarray(axles[i].suspension_stiffness, dtype=float) for i in members)
+            total = sum(above[i] for i in members)
+            terms["stiffness"] = terms["stiffness"] + scalar(series)[..., None] * _outer(total, total)
+            continue
+        p = scalar(group.pivot_x)
+        fixed = [i for i in members if rigid(axles[i])]
+        if len(fixed) == 2:
+            # Both axles on the beam's ends: the axles' coordinates carry the beam.
+            j, k = fixed
+            beam_pitch = (unit(axle_slot[j]) - unit(axle_slot[k])) / (scalar(axles[j].x) - scalar(axles[k].x))
+            beam_bounce = unit(axle_slot[j]) - (scalar(axles[j].x) - p) * beam_pitch
+        elif len(fixed) == 1:
+            beam_pitch = unit(slot)
+            slot += 1
+            beam_bounce = unit(axle_slot[fixed[0]]) - (scalar(axles[fixed[0]].x) - p) * beam_pitch
+        else:
+            beam_bounce, beam_pitch = unit(slot), unit(slot + 1)
+            slot += 2
+        beam_bounce = np.broadcast_to(beam_bounce, batch + (nq,))
+        beam_pitch = np.broadcast_to(beam_pitch, batch + (nq,))
+        inertia = 0.0 if group.pitch_inertia is None else group.pitch_inertia
+        terms["mass"] = (
+            terms["mass"]
+            + scalar(group.mass)[..., None] * _outer(beam_bounce, beam_bounce)
+            + scalar(inertia)[..., None] * _outer(beam_pitch, beam_pitch)
+        )
+        terms["gravity_force"] = terms["gravity_force"] - GRAVITY * scalar(group.mass) * beam_bounce
+        spring = bounce[b] + p * pitch[b] - beam_bounce  # d_g, extension positive
+        terms["stiffness"] = terms["stiffness"] + scalar(group.stiffness)[..., None] * _outer(spring, spring)
+        terms["damping"] = terms["damping"] + scalar(group.damping)[..., None] * _outer(spring, spring)
+        for i in members:
+            if rigid(axles[i]):
+                continue
+            bushing = beam_bounce + (scalar(axles[i].x) - p) * beam_pitch - unit(axle_slot[i])  # e_i
+            terms["stiffness"] = terms["stiffness"] + scalar(axles[i].suspension_stiffness)[..., None] * _outer(
+                bushing, bushing
+            )
+            terms["damping"] = terms["damping"] + scalar(axles[i].suspension_damping)[..., None] * _outer(
+                bushing, bushing
+            )
+        terms["rows"][f"group_{g + 1}_bounce"] = beam_bounce
+        terms["rows"][f"group_{g + 1}_pitch"] = beam_pitch
+    return terms
+
+
+def structure(groups):
+    """``(name, kind, 0-based axle indices)`` of each group: the part of a group the arrays keep."""
+    return tuple((f"group_{g + 1}", group.kind, tuple(n - 1 for n in group.axles)) for g, group in enumerate(groups))
+
+
+def static_load_sharing(loads, members):
+    """Static load-sharing coefficients ``LSC_i = n P_i / sum_j P_j`` of one group (dimensionless).
+
+    Parameters
+    ----------
+    loads : ndarray, (..., n_axles)
+        Static tyre loads, N.
+    members : sequence of int
+        The group's axles, 0-based.
+
+    Returns
+    -------
+    ndarray, (..., len(members))
+    """
+    share = np.asarray(loads, dtype=float)[..., list(members)]
+    return len(members) * share / share.sum(axis=-1, keepdims=True)
+
+
+def load_sharing_weights(mech, loads):
+    """The outputs ``group_g_load_sharing_i`` as weights over the tyre forces (docs/model.md section 19).
+
+    ``delta_i = n / S (F_i - (P_i / S) sum_j F_j)``, ``S = sum_j P_j``: the
+    dynamic load-sharing coefficient's deviation from the static one,
+    linearised about the static loads.
+
+    Parameters
+    ----------
+    mech : Mechanics
+    loads : ndarray, (..., n_axles)
+        Static tyre loads, N.
+
+    Returns
+    -------
+    list of (str, ndarray)
+        Output name and its weights over ``tyre_force_1..n`` (1/N), batched
+        like ``loads``.
+    """
+    result = []
+    loads = np.asarray(loads, dtype=float)
+    for name, _kind, members in mech.groups:
+        members = list(members)
+        total = loads[..., members].sum(axis=-1)
+        count = len(members)
+        for i in members:
+            weights = np.zeros(loads.shape)
+            weights[..., members] = -count * loads[..., i, None] / total[..., None] ** 2
+            weights[..., i] += count / total
+            result.append((f"{name}_load_sharing_{i + 1}", weights))
+    return result
+
+
+def energy_terms(vehicle):
+    """The walking beams' parts of the kinetic-energy split: ``("group g beam", weights, rows)``."""
+    terms = []
+    for g, group in enumerate(getattr(vehicle, "groups", ())):
+        if group.kind != "walking_beam":
+            continue
+        rows = vehicle.point_rows
+        inertia = 0.0 if group.pitch_inertia is None else group.pitch_inertia
+        terms.append(
+            (
+                f"group {g + 1} beam",
+                [float(group.mass), float(inertia)],
+                [np.asarray(rows[f"group_{g + 1}_bounce"]), np.asarray(rows[f"group_{g + 1}_pitch"])],
+            )
+        )
+    return terms
