@@ -294,3 +294,36 @@ def test_an_implausible_group_value_warns_with_the_likely_unit():
         _beam(stiffness=900.0)  # 900 kN/m given in kN/m
     messages = [str(w.message) for w in record if issubclass(w.category, vs.PlausibilityWarning)]
     assert len(messages) == 1 and "kN/m" in messages[0]
+
+
+def _beam_with_spread(spread):
+    """The rigid beam truck with its pivot moved until the static load-sharing spread is ``spread``."""
+    from scipy.optimize import brentq
+
+    def off(pivot):
+        return float(np.ptp(rigid_beam_truck(pivot=pivot).load_sharing["group_1"])) - spread
+
+    return rigid_beam_truck(pivot=brentq(off, PIVOT, PIVOT + 0.3, xtol=1e-12))
+
+
+@pytest.mark.slow  # two bounce tests per axle: 0.4 s each
+@pytest.mark.parametrize("spread, passed", [(0.049, True), (0.051, False)])
+def test_the_verdict_judges_each_group_against_the_5_percent_static_load_sharing(spread, passed):
+    truck = _beam_with_spread(spread)
+    r = vs.road_friendliness(truck, vs.paper_road(), vs.kmh(60), procedure="pull_down")
+    (row,) = [c for c in r.criteria if c.quantity.startswith("static load sharing")]
+    assert row.part == "group_1" and row.limit == 0.05 and row.passed is passed
+    assert row.value == pytest.approx(spread, abs=1e-9)  # brentq's 1e-12 m on the pivot
+    np.testing.assert_array_equal(r.load_sharing["group_1"], truck.load_sharing["group_1"])
+    response = quiet_response(truck, vs.paper_road(), vs.kmh(60))
+    assert r.dynamic_load_sharing["group_1"][1] == response.rms["group_1_load_sharing_3"]
+    (damper,) = [c for c in r.criteria if c.part == "axle_2" and c.quantity == "hydraulic damper fitted"]
+    assert damper.value == CG  # a rigid axle's damper is its beam's
+
+
+def test_removing_the_dampers_of_a_beam_axle_removes_the_beams():
+    from vehicle_ss.groups import damper_parameters
+
+    truck = rigid_beam_truck()
+    assert damper_parameters(truck, 1) == {"axle_2.suspension_damping": 0.0, "group_1.damping": 0.0}
+    assert damper_parameters(truck, 0) == {"axle_1.suspension_damping": 0.0}

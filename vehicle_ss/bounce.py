@@ -39,6 +39,7 @@ from . import _validation as check
 from . import plausibility
 from ._arguments import check_vehicle_and_road
 from ._immutable import ReadOnlyArrays, read_only
+from .groups import damper_parameters
 from .modal import modes
 from .profiles import ProfileBandwidthWarning, RoadProfile
 from .timedomain import _bump_travel, _dynamics, _friction_values, required_substeps, simulate
@@ -472,7 +473,7 @@ def bounce_test(
     linear_frequency = float(m.natural_frequency[k])
     duration = max(MINIMUM_RECORD, DECAY_CYCLES / linear_frequency)
     with plausibility.quiet():  # the vehicle as given has had its say; removing a damper is the test's
-        undamped = vehicle.with_parameters({f"axle_{axle + 1}.suspension_damping": 0.0})
+        undamped = vehicle.with_parameters(damper_parameters(vehicle, axle))  # a walking beam's damper too
     traces = []
     for built in (vehicle, undamped):
         if procedure == "step":

@@ -431,3 +431,59 @@ def energy_terms(vehicle):
             )
         )
     return terms
+
+
+def bump_stop_reference_stiffness(vehicle):
+    """Each axle's suspension stiffness that its bump stop is scaled by, N/m.
+
+    The axle's own ``suspension_stiffness``; for an axle rigid on a walking
+    beam (None) the beam's spring, which carries it (docs/model.md section
+    19): the stop acts between chassis and axle, along ``susp_defl_j``.
+    """
+    stiffness = [axle.suspension_stiffness for axle in vehicle.axles]
+    for group in getattr(vehicle, "groups", ()):
+        for number in group.axles:
+            if stiffness[number - 1] is None:
+                stiffness[number - 1] = group.stiffness
+    return np.array(stiffness, dtype=float)
+
+
+def damper_parameters(vehicle, axle_index):
+    """The parameters that remove axle ``axle_index``'s (0-based) hydraulic dampers, set to 0 (Annex II point 2.4).
+
+    The axle's own ``suspension_damping``; on a walking beam the beam's
+    damper too (``group_g.damping``: it is the damper the axle's load goes
+    through; docs/model.md section 19).
+    """
+    names = {f"axle_{axle_index + 1}.suspension_damping": 0.0}
+    for g, group in enumerate(getattr(vehicle, "groups", ())):
+        if axle_index + 1 in group.axles and group.kind == "walking_beam":
+            names[f"group_{g + 1}.damping"] = 0.0
+    return names
+
+
+def static_load_sharing_spread(vehicle):
+    """Each group's ``max LSC - min LSC``: the largest difference of two axles' static loads over the mean load.
+
+    Returns
+    -------
+    dict
+        ``group_g`` -> the spread (dimensionless); VSB 11 Appendix 1 asks
+        the static loads of any two axles of a group to be within 5 % of
+        each other (docs/model.md section 19 reads "of each other" as
+        relative to the group's mean axle load).
+    """
+    return {name: float(np.ptp(values)) for name, values in vehicle.load_sharing.items()}
+
+
+def hydraulic_damping(vehicle, axle_index):
+    """The hydraulic damping an axle's load goes through, N s/m (Annex II point 2.2's "hydraulic damper").
+
+    The axle's ``suspension_damping``, plus its walking beam's damper
+    (docs/model.md section 19).
+    """
+    damping = vehicle.axles[axle_index].suspension_damping
+    for group in getattr(vehicle, "groups", ()):
+        if axle_index + 1 in group.axles and group.kind == "walking_beam":
+            damping += group.damping
+    return damping

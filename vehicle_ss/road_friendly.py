@@ -28,8 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._arguments import check_vehicle_and_road
-from ._immutable import ReadOnlyArrays, read_only
+from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
 from .bounce import PROCEDURES, bounce_test
+from .groups import hydraulic_damping, static_load_sharing_spread
 
 __all__ = ["EU_RULE", "VSB11_RULE", "Criterion", "RoadFriendliness", "road_friendliness"]
 
@@ -62,7 +63,8 @@ class Criterion:
     rule : str
         :data:`EU_RULE` or :data:`VSB11_RULE` with its point.
     part : str
-        ``"axle_j"`` (or ``"vehicle"`` for a rule about groups).
+        ``"axle_j"``, ``"group_g"`` for a rule about a load-sharing group
+        (``"vehicle"`` where the vehicle has none).
     quantity : str
         What is judged.
     unit : str
@@ -135,6 +137,14 @@ class RoadFriendliness(ReadOnlyArrays):
     criteria : tuple of Criterion
     passed : bool
         True when every row that applies passed.
+    load_sharing : Mapping[str, ndarray]
+        ``group_g`` -> the static load-sharing coefficient of each of its
+        axles, ``n P_i / sum_j P_j`` (docs/model.md section 19; empty
+        without groups).
+    dynamic_load_sharing : Mapping[str, ndarray] or None
+        ``group_g`` -> the RMS deviation of each axle's dynamic
+        load-sharing coefficient from the static one on the stated road and
+        speed (linearised, docs/model.md section 19); None without a road.
     """
 
     procedure: str
@@ -149,6 +159,8 @@ class RoadFriendliness(ReadOnlyArrays):
     lift_off_probability: np.ndarray | None
     road_damage: np.ndarray | None
     criteria: tuple
+    load_sharing: object = None
+    dynamic_load_sharing: object = None
 
     @property
     def passed(self):
@@ -196,7 +208,7 @@ def _criteria(vehicle, tests):
                 "N s/m",
                 ">",
                 0.0,
-                axle.suspension_damping,
+                hydraulic_damping(vehicle, j),  # a walking beam's damper counts for its axles
                 eu,
                 eu_note,
             ),
@@ -257,19 +269,25 @@ def _criteria(vehicle, tests):
                 note=unmeasured,
             ),
         ]
-    rows.append(
-        _row(
-            f"{VSB11_RULE}",
-            "vehicle",
-            "static load sharing, any two axles",
-            "",
-            "<=",
-            LOAD_SHARING_LIMIT,
-            None,
-            applies=False,
-            note="no load-sharing axle groups (independent axles)",
+    spreads = static_load_sharing_spread(vehicle)  # docs/model.md section 19: one row per group
+    for group, spread in spreads.items():
+        rows.append(
+            _row(f"{VSB11_RULE}", group, "static load sharing, any two axles", "", "<=", LOAD_SHARING_LIMIT, spread)
         )
-    )
+    if not spreads:
+        rows.append(
+            _row(
+                f"{VSB11_RULE}",
+                "vehicle",
+                "static load sharing, any two axles",
+                "",
+                "<=",
+                LOAD_SHARING_LIMIT,
+                None,
+                applies=False,
+                note="no load-sharing axle groups (independent axles)",
+            )
+        )
     return tuple(rows)
 
 
@@ -311,7 +329,7 @@ def road_friendliness(
         bounce_test(vehicle, f"axle_{j + 1}", procedure, suspension_friction, friction_velocity, bump_stop)
         for j in range(vehicle.n_axles)
     )
-    dlc = lift_off = damage = None
+    dlc = lift_off = damage = dynamic = None
     if road is not None:
         from .covariance import quiet_response  # the verdict states what is infinite; it does not warn
 
@@ -320,6 +338,12 @@ def road_friendliness(
         lift_off = read_only(np.asarray(response.lift_off_probability, dtype=float))
         damage = read_only(response.road_damage(4.0))
         speed = float(speed)
+        dynamic = FrozenMapping(
+            {
+                name: read_only(np.array([response.rms[f"{name}_load_sharing_{i + 1}"] for i in members]))
+                for name, _, members in vehicle.mechanics.groups
+            }
+        )
     return RoadFriendliness(
         procedure=procedure,
         tests=tests,
@@ -333,4 +357,6 @@ def road_friendliness(
         lift_off_probability=lift_off,
         road_damage=damage,
         criteria=_criteria(vehicle, tests),
+        load_sharing=vehicle.load_sharing,
+        dynamic_load_sharing=dynamic,
     )

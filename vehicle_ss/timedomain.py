@@ -39,6 +39,7 @@ from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
 from ._progress import Progress
 from ._workers import check_workers, executor_for
 from .covariance import response_of_model
+from .groups import bump_stop_reference_stiffness
 from .profiles import ProfileBandwidthWarning, RoadProfile, RoadProfileStream, warn_if_coarse_for_road
 from .statespace import kinematic_rows, vehicle_matrices
 from .systems import linear_model
@@ -297,7 +298,7 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
             Cx[i], Du[i], Ddu[i], Cacc[i] = 0.0, 0.0, 0.0, row
         for j, i in enumerate(tyre_rows):
             Cx[i], Du[i], Ddu[i], Cf[i, j] = 0.0, 0.0, 0.0, 1.0
-        suspension_stiffness = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+        suspension_stiffness = bump_stop_reference_stiffness(vehicle)  # a rigid beam axle: its beam's spring
         bump_stiffness = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * suspension_stiffness, 0.0)
         arrays = (
             M_inv @ K,
@@ -484,7 +485,7 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     n = vehicle.n_axles
     rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)])
     extra_c = np.asarray(friction, dtype=float) / friction_velocity
-    stiffness = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+    stiffness = bump_stop_reference_stiffness(vehicle)
     extra_k = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * stiffness, 0.0)
     K = mech.stiffness + rows.T @ (extra_k[:, None] * rows)
     C = mech.damping + rows.T @ (extra_c[:, None] * rows)
