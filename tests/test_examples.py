@@ -120,3 +120,14 @@ def test_coherence_study_runs(tmp_path, capsys, monkeypatch):
             assert all(w > a for w, a in zip(wheel, axle, strict=True)) and lateral[0] > lateral[1] > 0.0
     assert "Chrono class C" in out
     assert (tmp_path / "coherence_study.png").stat().st_size > 10_000
+
+
+def test_axle_groups_runs(capsys, monkeypatch):
+    out = run_example("axle_groups.py", capsys=capsys, monkeypatch=monkeypatch)
+    # Both groups share their static load equally (pivot at the beam's centre, equal drive axle masses; rockers).
+    assert out.count("(spread 0.000)") == 4
+    dlc = [[float(v) for v in line.split()] for line in re.findall(r"DLC per axle:\s+([0-9. ]+)", out)]
+    assert len(dlc) == 3
+    # The walking beam's pitch is damped by the tyres only: its drive axles' DLC is far above the others'.
+    assert min(dlc[1][1:3]) > 2 * max(dlc[0][1:3] + dlc[2][1:3])
+    assert "group_1 dynamic load sharing, RMS deviation" in out

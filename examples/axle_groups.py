@@ -1,0 +1,92 @@
+"""Load-sharing axle groups: a 6x4 tractor with a tridem semitrailer, independent axles against groups.
+
+The tractor of ``examples/vehicles/tractor_6x4_tridem_semitrailer.toml``
+(tandem drive axles 2 and 3) with its tridem semitrailer (axles 4-6), built
+three ways (docs/model.md section 19):
+
+* independent axles, as in the file;
+* the drive tandem on a walking beam (both axles rigid on the beam, the
+  beam pivoted at its centre on the two axles' springs and dampers in one)
+  and the trailer tridem on rocker-equalised leaf springs;
+* every group on rockers.
+
+For each: the static load sharing of each axle set, the bounce-test verdict
+(pull-down), and on an ISO 8608 class B road at 80 km/h the DLC, the
+RMS deviation of the dynamic load sharing and the fourth-power road damage
+per axle; then the DLC simulated on a sampled class B profile.
+
+Run ``python examples/axle_groups.py``.
+"""
+
+import dataclasses
+import pathlib
+import warnings
+
+import numpy as np
+
+import vehicle_ss as vs
+from vehicle_ss.groups import static_load_sharing
+
+FILE = pathlib.Path(__file__).resolve().parent / "vehicles" / "tractor_6x4_tridem_semitrailer.toml"
+DRIVE, TRIDEM = (2, 3), (4, 5, 6)
+SPEED = vs.kmh(80)
+
+
+def variants():
+    """The three builds of the same vehicle."""
+    base = vs.load_vehicle(FILE)
+    axles = [dataclasses.replace(a, driven=j + 1 in DRIVE) for j, a in enumerate(base.axles)]
+    parts = dict(bodies=base.bodies, axles=axles, hitches=base.hitches, driver_seat=base.driver_seat)
+    independent = vs.build_vehicle(**parts, name="independent")
+    # The beam carries both drive axles rigidly; its spring and damper are the two axles' in parallel.
+    beam_axles = list(axles)
+    for j in DRIVE:
+        beam_axles[j - 1] = dataclasses.replace(axles[j - 1], suspension_stiffness=None, suspension_damping=0.0)
+    x2, x3 = (axles[j - 1].x for j in DRIVE)
+    beam = vs.AxleGroup(
+        "walking_beam",
+        DRIVE,
+        pivot_x=(x2 + x3) / 2,
+        stiffness=sum(axles[j - 1].suspension_stiffness for j in DRIVE),
+        damping=sum(axles[j - 1].suspension_damping for j in DRIVE),
+        pitch_inertia=30.0,  # kg m^2: two steel beams of about 100 kg and 1.3 m, m L^2 / 12 each
+        mass=200.0,
+    )
+    rocker_tridem = vs.AxleGroup("rocker", TRIDEM)
+    walking = vs.build_vehicle(
+        **{**parts, "axles": beam_axles}, groups=[beam, rocker_tridem], name="walking beam + rocker"
+    )
+    rockers = vs.build_vehicle(**parts, groups=[vs.AxleGroup("rocker", DRIVE), rocker_tridem], name="rockers")
+    return independent, walking, rockers
+
+
+def main():
+    road = vs.BandLimitedRoad(vs.iso8608("B"))
+    profile = vs.road_profile(road, length=2000.0, spacing=0.05, seed=7)
+    for vehicle in variants():
+        print(f"\n== {vehicle.name} ==")
+        loads = vehicle.static_tyre_loads
+        for label, members in (("drive tandem", DRIVE), ("trailer tridem", TRIDEM)):
+            lsc = static_load_sharing(loads, [j - 1 for j in members])
+            shares = ", ".join(f"{value:.3f}" for value in lsc)
+            print(f"static load sharing, {label} (axles {members}): {shares}  (spread {np.ptp(lsc):.3f})")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
+            verdict = vs.road_friendliness(vehicle, road, SPEED, procedure="pull_down")
+            response = vs.random_response(vehicle, road, SPEED)
+        failed = sorted({f"{row.part}: {row.quantity}" for row in verdict.criteria if row.passed is False})
+        print(f"road friendly (pull-down, Annex II and VSB 11): {'yes' if verdict.passed else 'no'}")
+        for item in failed:
+            print(f"  fails {item}")
+        print("class B, 80 km/h:")
+        print("  DLC per axle:          " + " ".join(f"{d:.3f}" for d in response.dlc))
+        print("  road damage per axle:  " + " ".join(f"{d:.3f}" for d in response.road_damage(4.0)))
+        for name, values in (verdict.dynamic_load_sharing or {}).items():
+            print(f"  {name} dynamic load sharing, RMS deviation: " + " ".join(f"{v:.3f}" for v in values))
+        run = vs.simulate(vehicle, profile, SPEED)
+        simulated = [run.rms[f"tyre_force_{j + 1}"] / loads[j] for j in range(vehicle.n_axles)]
+        print("  DLC simulated on a class B profile (2 km): " + " ".join(f"{d:.3f}" for d in simulated))
+
+
+if __name__ == "__main__":
+    main()
