@@ -19,6 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import groups as _groups
 from . import mounts as _mounts
 from . import plausibility
 from .parts import GRAVITY, Axle, Body, DriverSeat, Hitch, pitches, reserved_part_name
@@ -54,6 +55,7 @@ class Mechanics(NamedTuple):
     # Section 19: per mount (None without mounts), for the mount_force_j outputs.
     mount_stiffness: np.ndarray = None  # (..., n_mounts) N/m
     mount_damping: np.ndarray = None  # (..., n_mounts) N s/m
+    groups: tuple = ()  # (name, kind, axle indices) of each load-sharing group (docs/model.md section 21)
 
     def map(self, function):
         """The same mechanics with ``function`` applied to every array (slicing designs, adding a batch axis)."""
@@ -71,12 +73,17 @@ def _outer(a, b):
     return a[..., :, None] * b[..., None, :]
 
 
-def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False, mounts=(), seat=None):
+def mechanics(
+    bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling=False, mounts=(), seat=None, groups=()
+):
     """Derive ``M, C, K, Cf, Kf`` and the kinematic rows from a description.
 
     Trusts its input (see :func:`build_vehicle` for the checks). Numeric
     fields may be numpy arrays with common batch dimensions; the structure
     (body names, which axle hangs where, hitch kinds) is shared.
+
+    ``groups`` are load-sharing axle groups (:class:`~vehicle_ss.AxleGroup`
+    or their batched twins, docs/model.md section 19).
 
     Returns
     -------
@@ -93,6 +100,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
             if v is not None and not isinstance(v, str)
         )
     )
+    batch = np.broadcast_shapes(batch, _groups.batch_shape(groups))
 
     # Independent coordinates: bodies in order (bounce unless pinned, then
     # pitch), then the axles; the tractor-semitrailer's q = [z_t, th_t, th_s, z_1, z_2, z_3].
@@ -111,6 +119,8 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         names.append(f"axle_{j + 1}")
     seat_slot = {name: len(names) + k for k, name in enumerate(_mounts.seat_coordinates(seat))}
     names += list(seat_slot)
+    first_beam_slot = len(names)
+    names += _groups.coordinate_names(groups, axles)  # section 21: the walking beams' own coordinates
     nq = len(names)
     mounted = _mounts.mounted_bodies(bodies, mounts)
 
@@ -176,8 +186,11 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         deflection = bounce[b] + scalar(axle.x) * pitch[b] - unit(slot)
         point_rows[f"susp_defl_{j + 1}"] = np.broadcast_to(deflection, batch + (nq,))
         spring = _outer(deflection, deflection)
-        stiffness = stiffness + scalar(axle.suspension_stiffness)[..., None] * spring
-        damping = damping + scalar(axle.suspension_damping)[..., None] * spring
+        own_spring, own_damper = _groups.own_suspension(groups, j)  # section 21: a group carries the axle
+        if own_spring:
+            stiffness = stiffness + scalar(axle.suspension_stiffness)[..., None] * spring
+        if own_damper:
+            damping = damping + scalar(axle.suspension_damping)[..., None] * spring
         stiffness[..., slot, slot] += axle.tyre_stiffness
         damping[..., slot, slot] += axle.tyre_damping
         road_stiffness[..., slot, j] = axle.tyre_stiffness
@@ -186,6 +199,11 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         gravity_force[..., slot] -= GRAVITY * np.asarray(axle.unsprung_mass, dtype=float)
         position.append(np.broadcast_to(cg_position[b] + np.asarray(axle.x, dtype=float), batch))
     position = np.stack(position, axis=-1)
+    if groups:
+        extra = _groups.group_terms(groups, axles, index, bounce, pitch, axle_slot, first_beam_slot, nq, batch)
+        mass, stiffness, damping = mass + extra["mass"], stiffness + extra["stiffness"], damping + extra["damping"]
+        gravity_force = gravity_force + extra["gravity_force"]
+        point_rows.update(extra["rows"])
     arrays = dict(mass=mass, damping=damping, stiffness=stiffness, gravity_force=gravity_force, point_rows=point_rows)
     _mounts.add_mounts_and_seat(
         arrays, bodies, mounts, seat, bounce, pitch, longitudinal, unit, scalar, batch, seat_slot
@@ -225,8 +243,13 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         )
 
     def per_axle(attribute):
+        # An axle rigid on its walking beam (suspension_stiffness None) has an infinitely stiff suspension.
         return np.stack(
-            [np.broadcast_to(np.asarray(getattr(a, attribute), dtype=float), batch) for a in axles], axis=-1
+            [
+                np.broadcast_to(np.asarray(np.inf if v is None else v, dtype=float), batch)
+                for v in (getattr(a, attribute) for a in axles)
+            ],
+            axis=-1,
         )
 
     return Mechanics(
@@ -248,6 +271,7 @@ def mechanics(bodies, axles, hitches=(), driver_seat=None, longitudinal_coupling
         suspension_stiffness=per_axle("suspension_stiffness"),
         contact_length=per_axle("contact_length"),
         **dict(zip(("mount_stiffness", "mount_damping"), _mounts.mount_arrays(mounts, batch))),
+        groups=_groups.structure(groups),
     )
 
 
@@ -350,7 +374,7 @@ def _check_description(bodies, axles, hitches, driver_seat, mounts=(), seat=None
             raise ValueError(f"two bodies are named {body.name!r}")
         if reserved_part_name(body.name):
             raise ValueError(
-                f"a body may not be named {body.name!r}: axle_j, hitch_j, driver_seat and driver name other "
+                f"a body may not be named {body.name!r}: axle_j, hitch_j, group_j, driver_seat and driver name other "
                 "parts and outputs (choose e.g. 'tractor', 'trailer', 'body')"
             )
         index[body.name] = i

@@ -8,6 +8,7 @@ import numpy as np
 import scipy.linalg
 
 from ._immutable import ReadOnlyArrays
+from .groups import energy_terms as group_energy_terms
 from .mounts import energy_terms, seat_mass_on_body
 from .systems import state_matrix
 
@@ -137,6 +138,7 @@ def _energy_terms(vehicle):
         row[vehicle.mechanics.axle_slots[j]] = 1.0
         terms.append((f"axle {j + 1}", [float(axle.unsprung_mass)], [row]))
     terms += energy_terms(vehicle)  # section 19: the suspended seat and its occupant
+    terms += group_energy_terms(vehicle)  # docs/model.md section 21: each walking beam
     if vehicle.longitudinal_coupling:
         terms += _fore_aft_terms(vehicle)
     if not vehicle.three_dimensional:

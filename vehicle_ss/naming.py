@@ -33,7 +33,8 @@ def part_fields(vehicle):
         names = numeric(body) if pitches(body) else tuple(f for f in numeric(body) if f != "pitch_inertia")
         parts[body.name] = ("bodies", i, body, names)
     for j, axle in enumerate(vehicle.axles):
-        parts[f"axle_{j + 1}"] = ("axles", j, axle, numeric(axle))
+        # An axle rigid on its walking beam has no suspension_stiffness (None) to vary.
+        parts[f"axle_{j + 1}"] = ("axles", j, axle, tuple(f for f in numeric(axle) if getattr(axle, f) is not None))
     for j, hitch in enumerate(vehicle.hitches):
         parts[f"hitch_{j + 1}"] = ("hitches", j, hitch, numeric(hitch))
     if vehicle.driver_seat is not None:
@@ -44,6 +45,8 @@ def part_fields(vehicle):
     seat = getattr(vehicle, "seat", None)
     if seat is not None:
         parts["seat"] = ("seat", None, seat, numeric(seat) + (("travel",) if seat.travel is not None else ()))
+    for j, group in enumerate(getattr(vehicle, "groups", ())):  # docs/model.md section 21
+        parts[f"group_{j + 1}"] = ("groups", j, group, group.parameter_fields())
     return parts
 
 
@@ -182,8 +185,8 @@ def changed_parts(vehicle, changes):
     (Vehicle, tuple or None)
         The vehicle with the short names applied (a preset vehicle again,
         rebuilt by its parameter set), and ``(bodies, axles, hitches,
-        driver_seat, mounts, seat)`` with the part fields applied, or None
-        where no part field changed.
+        driver_seat, mounts, seat, groups)`` with the part fields applied, or
+        None where no part field changed.
     """
     short, fields = split_names(vehicle, changes)
     if short:
@@ -192,6 +195,7 @@ def changed_parts(vehicle, changes):
         return vehicle, None
     parts = {"bodies": list(vehicle.bodies), "axles": list(vehicle.axles), "hitches": list(vehicle.hitches)}
     parts["mounts"] = list(getattr(vehicle, "mounts", ()))
+    parts["groups"] = list(getattr(vehicle, "groups", ()))
     single = {"driver_seat": vehicle.driver_seat, "seat": getattr(vehicle, "seat", None)}
     where = part_fields(vehicle)
     for name, part, field_name in fields:
@@ -209,4 +213,5 @@ def changed_parts(vehicle, changes):
         single["driver_seat"],
         parts["mounts"],
         single["seat"],
+        parts["groups"],
     )

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 
 from . import mounts as _mounts
+from .groups import raw_group
 from .naming import part_fields, split_names
 from .parts import RAW_PARTS, Axle, Body, DriverSeat, Hitch
 
@@ -44,6 +45,7 @@ def design_parts(vehicle, values):
         parts.setdefault("longitudinal_coupling", False)
         parts.setdefault("mounts", ())
         parts.setdefault("seat", None)
+        parts.setdefault("groups", ())
     else:
         parts = dict(
             bodies=tuple(_raw(b) for b in vehicle.bodies),
@@ -51,11 +53,12 @@ def design_parts(vehicle, values):
             hitches=tuple(_raw(h) for h in vehicle.hitches),
             driver_seat=None if vehicle.driver_seat is None else _raw(vehicle.driver_seat),
             longitudinal_coupling=vehicle.longitudinal_coupling,
-            # Section 19: the mounts and the suspended seat.
+            # Section 19: the mounts, the suspended seat and the load-sharing groups.
             mounts=tuple(_mounts.raw(m) for m in vehicle.mounts),
             seat=None if vehicle.seat is None else _mounts.raw(vehicle.seat),
+            groups=tuple(raw_group(g) for g in vehicle.groups),
         )
-    for kind in ("bodies", "axles", "hitches", "mounts"):
+    for kind in ("bodies", "axles", "hitches", "mounts", "groups"):
         parts[kind] = list(parts[kind])
     where = part_fields(vehicle)
     for name, part, field in fields:
@@ -64,7 +67,7 @@ def design_parts(vehicle, values):
             parts[kind] = parts[kind]._replace(**{field: values[name]})
         else:
             parts[kind][index] = parts[kind][index]._replace(**{field: values[name]})
-    for kind in ("bodies", "axles", "hitches", "mounts"):
+    for kind in ("bodies", "axles", "hitches", "mounts", "groups"):
         parts[kind] = tuple(parts[kind])
     return parts
 

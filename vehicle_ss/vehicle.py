@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import groups as _groups
 from . import naming
 from .assembly import (
     Mechanics,
@@ -72,6 +73,9 @@ class Vehicle:
         The mounts between bodies (docs/model.md section 19), numbered ``mount_j``.
     seat : Seat or None
         The driver's suspended seat (docs/model.md section 19).
+    groups : tuple of AxleGroup
+        The load-sharing axle groups (``group_1``, ...; docs/model.md
+        section 19).
     """
 
     name: str
@@ -85,6 +89,7 @@ class Vehicle:
     parameters: object = None
     mounts: tuple = ()
     seat: object = None
+    groups: tuple = ()
 
     coordinate_names = property(lambda self: self.mechanics.coordinate_names)
     mass_matrix = property(lambda self: self.mechanics.mass)
@@ -109,6 +114,25 @@ class Vehicle:
     def three_dimensional(self):
         """True when a body has a roll inertia: the vehicle rolls (docs/model.md section 15)."""
         return any(body.roll_inertia is not None for body in self.bodies)
+
+    @property
+    def load_sharing(self):
+        """Static load-sharing coefficients ``n P_i / sum_j P_j`` of each group (docs/model.md section 21).
+
+        Returns
+        -------
+        Mapping[str, ndarray]
+            ``group_g`` -> one dimensionless coefficient per axle of the
+            group, in the group's axle order (read-only).
+        """
+        from ._immutable import FrozenMapping
+
+        return FrozenMapping(
+            {
+                name: _frozen(_groups.static_load_sharing(self.static_tyre_loads, members))
+                for name, _, members in self.mechanics.groups
+            }
+        )
 
     @property
     def n_coordinates(self):
@@ -153,6 +177,7 @@ def build_vehicle(
     parameters=None,
     mounts=(),
     seat=None,
+    groups=(),
 ):
     """Derive the equations of motion of a pitch-plane vehicle.
 
@@ -181,6 +206,9 @@ def build_vehicle(
         The driver's suspended seat (docs/model.md section 19); adds the
         outputs ``seat_acc``, ``seat_floor_acc``, ``seat_fore_aft_acc`` and
         ``seat_defl``.
+    groups : sequence of AxleGroup, optional
+        Load-sharing axle groups (walking beams, rockers), named
+        ``group_1``, ... in this order (docs/model.md section 21).
 
     Returns
     -------
@@ -191,20 +219,23 @@ def build_vehicle(
     ValueError
         If the description is inconsistent (unknown body names, a body towed
         twice or not at all), not statically supported, or gives a static
-        tyre load <= 0.
+        tyre load <= 0; or if a group does not fit the axles (an axle in
+        two groups, a group spanning two bodies).
     """
     bodies = tuple(bodies)
     axles = tuple(axles)
     hitches = tuple(hitches)
     mounts = tuple(mounts)
+    groups = tuple(groups)
     if not isinstance(longitudinal_coupling, (bool, np.bool_)):
         raise TypeError(f"longitudinal_coupling must be True or False, got {longitudinal_coupling!r}")
     if not isinstance(name, str):
         raise TypeError(f"name must be a string, got {name!r}")
     _check_description(bodies, axles, hitches, driver_seat, mounts, seat)
+    _groups.check_groups(bodies, axles, groups)
     if three_dimensional(bodies):
         check_three_dimensional(bodies, axles, hitches)
-    mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling, mounts, seat)
+    mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling, mounts, seat, groups)
     _check_wheelbase(mech.axle_positions, axles)
     _check_supported(mech, bodies, axles, hitches)
     loads = static_tyre_loads(mech)
@@ -226,6 +257,7 @@ def build_vehicle(
         parameters=parameters,
         mounts=mounts,
         seat=seat,
+        groups=groups,
     )
 
 
@@ -250,7 +282,15 @@ def with_parameters(vehicle, changes=None, **more):
     vehicle, parts = naming.changed_parts(vehicle, {**dict(changes or {}), **more})
     if parts is None:
         return vehicle
-    bodies, axles, hitches, driver_seat, mounts, seat = parts
+    bodies, axles, hitches, driver_seat, mounts, seat, groups = parts
     return build_vehicle(
-        bodies, axles, hitches, driver_seat, vehicle.longitudinal_coupling, name=vehicle.name, mounts=mounts, seat=seat
+        bodies,
+        axles,
+        hitches,
+        driver_seat,
+        vehicle.longitudinal_coupling,
+        name=vehicle.name,
+        mounts=mounts,
+        seat=seat,
+        groups=groups,
     )
