@@ -230,3 +230,61 @@ def test_report_out_that_is_a_file_is_one_line(tmp_path, capsys):
     assert main(["report", "--out", str(target), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "is a file" in err and "Errno" not in err
+
+
+def test_hours_adds_the_daily_exposure_of_the_library(capsys):
+    assert main(["--load", "loaded", "--speed", "60,90", "--hours", "6"]) == 0
+    out = capsys.readouterr().out
+    assert "Daily exposure, 6 h a day" in out and "2002/44/EC" in out
+    truck = vs.tractor_semitrailer("loaded")
+    for column, kmh in enumerate((60, 90)):
+        e = vs.daily_exposure(quiet_response(truck, vs.paper_road(), kmh / 3.6, ride_weighting=True), hours=6.0)
+        row = next(line for line in out.splitlines() if line.strip().startswith("A(8) [m/s^2]"))
+        assert float(row.split()[2 + column]) == pytest.approx(e.a8, abs=5e-4)  # printed to 3 decimals
+        row = next(line for line in out.splitlines() if line.strip().startswith("hours to A(8) limit"))
+        assert float(row.split()[-2 + column]) == pytest.approx(e.hours_to_a8_limit, rel=5e-3)  # 3 figures
+    assert main(["--load", "loaded"]) == 0
+    assert "Daily exposure" not in capsys.readouterr().out  # without --hours, nothing said
+
+
+def test_hours_in_json_and_csv(tmp_path, capsys):
+    assert main(["--load", "unloaded", "--hours", "4", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)[0]["daily_exposure"]
+    r = quiet_response(vs.tractor_semitrailer("unloaded"), vs.paper_road(), 90 / 3.6, ride_weighting=True)
+    e = vs.daily_exposure(r, hours=4.0)
+    assert record["a8"] == pytest.approx(e.a8, rel=1e-12) and record["vdv"] == pytest.approx(e.vdv, rel=1e-12)
+    assert record["hours"] == 4.0 and record["governing_axis"] == e.governing_axis
+    assert record["hours_to_vdv_limit"] == pytest.approx(e.hours_to_vdv_limit, rel=1e-12)
+    assert main(["--load", "unloaded", "--hours", "4", "--save", str(tmp_path / "r.csv")]) == 0
+    import csv
+
+    row = next(row for row in csv.DictReader((tmp_path / "r.csv").open()) if row["quantity"] == "daily_exposure a8")
+    assert float(row["value"]) == pytest.approx(e.a8, rel=1e-12) and row["unit"] == "m/s^2"
+    assert main(["--load", "unloaded", "--save", str(tmp_path / "plain.csv")]) == 0
+    assert "daily_exposure" not in (tmp_path / "plain.csv").read_text()
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--hours", "0"], "--hours is the driving time a day: it must be above 0 and at most 24 h, got 0"),
+        (["--hours", "-3"], "above 0 and at most 24 h, got -3"),
+        (["--hours", "24.5"], "above 0 and at most 24 h, got 24.5"),
+        (["--hours", "nan"], "above 0 and at most 24 h, got nan"),
+        (["--hours", "eight"], "--hours takes the hours of driving a day, a number, got 'eight'"),
+    ],
+)
+def test_bad_hours_are_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_hours_without_a_driver_seat_says_so(tmp_path, capsys):
+    text = (VEHICLE_FILES / "truck_drawbar_trailer.toml").read_text()
+    path = tmp_path / "no_seat.toml"
+    path.write_text(text.split("[driver_seat]")[0])
+    assert vs.load_vehicle(path).driver_seat is None
+    assert main(["--vehicle", str(path), "--hours", "8"]) == 2
+    err = capsys.readouterr().err
+    assert "--hours needs a driver seat" in err and err.count("\n") == 1

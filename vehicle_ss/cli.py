@@ -19,6 +19,7 @@ import argparse
 import csv
 import io
 import json
+import math
 import os
 import pathlib
 import sys
@@ -30,7 +31,7 @@ from .files import load_vehicle
 from .modal import modes
 from .plausibility import PlausibilityWarning
 from .presets import LOAD_CASES, tractor_semitrailer
-from .report import format_response, format_road_friendliness, format_speed_table
+from .report import format_daily_exposure, format_response, format_road_friendliness, format_speed_table
 from .road import ISO8608_CLASSES, BandLimitedRoad, FirstOrderRoad, iso8608, paper_road
 from .statespace import output_unit
 from .units import kmh
@@ -78,6 +79,19 @@ def _speeds(text):
     return values
 
 
+def _hours(text):
+    """``--hours``: the driving time a day, h, above 0 and at most 24 (a daily exposure)."""
+    try:
+        hours = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--hours takes the hours of driving a day, a number, got {text!r}") from None
+    if not (hours > 0.0 and hours <= 24.0):  # also refuses NaN
+        raise argparse.ArgumentTypeError(
+            f"--hours is the driving time a day: it must be above 0 and at most 24 h, got {text}"
+        )
+    return hours
+
+
 def _parser():
     """The command's parser: the analysis options, and one subparser per entry of :data:`SUBCOMMANDS`."""
     parser = _Parser(
@@ -121,6 +135,14 @@ def _parser():
     )
     parser.add_argument(
         "--coupling", action="store_true", help="include the longitudinal hitch coupling (Table 1 truck)"
+    )
+    parser.add_argument(
+        "--hours",
+        type=_hours,
+        default=None,
+        metavar="H",
+        help="hours of this driving a day: adds the daily exposure A(8) and VDV against Directive 2002/44/EC "
+        "(needs a driver seat)",
     )
     parser.add_argument("--json", action="store_true", help="print machine-readable JSON")
     parser.add_argument("--save", metavar="FILE", help="write the results to FILE: .json or .csv")
@@ -180,13 +202,42 @@ def _analyse(args):
                     ride_weighting=vehicle.driver_seat is not None,
                 )
             results.append((label, vehicle, response, given))
+    if args.hours is not None:
+        return [(*entry, _exposure(entry, args.hours)) for entry in results]
     return results
+
+
+def _exposure(entry, hours):
+    """The daily exposure of one analysed case and speed, or a clear error naming ``--hours``."""
+    from .exposure import daily_exposure
+
+    label, vehicle, response, _ = entry
+    if vehicle.driver_seat is None:
+        raise ValueError(f"--hours needs a driver seat: {label!r} has none (add [driver_seat] to the vehicle file)")
+    try:
+        return daily_exposure(response, hours=hours)
+    except ValueError as error:
+        raise ValueError(f"--hours: no daily exposure for {label!r}: {error}") from None
+
+
+def _exposure_record(exposure):
+    """A daily exposure as JSON: hours never reached (``inf``, no vibration) are null with their reason."""
+    record = exposure.to_dict()
+    reasons = {}
+    for name, value in record.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            record[name] = None
+            reasons[name] = "never reached: no weighted vibration"
+    record["reasons"] = reasons
+    return record
 
 
 def _records(results):
     records = []
-    for label, vehicle, response, given in results:
+    for label, vehicle, response, given, *exposure in results:
         entry = response.to_dict()
+        if exposure:
+            entry["daily_exposure"] = _exposure_record(exposure[0])
         # The km/h typed, not its round trip through m/s (60 -> 60.00000000000001).
         entry["speed_kmh"] = given
         entry["case"] = label
@@ -241,7 +292,35 @@ def _csv(records):
                         reason,
                     ]
                 )
+        exposure = record.get("daily_exposure")
+        for quantity, unit in () if exposure is None else _EXPOSURE_CSV.items():
+            value = exposure[quantity]
+            writer.writerow(
+                [
+                    case,
+                    speed,
+                    f"daily_exposure {quantity}",
+                    "",
+                    "" if value is None else (value if isinstance(value, str) else repr(value)),
+                    unit,
+                    exposure["reasons"].get(quantity, ""),
+                ]
+            )
     return out.getvalue()
+
+
+_EXPOSURE_CSV = {
+    "hours": "h",
+    "a8": "m/s^2",
+    "governing_axis": "",
+    "vdv": "m/s^1.75",
+    "vdv_governing_axis": "",
+    "hours_to_a8_action": "h",
+    "hours_to_a8_limit": "h",
+    "hours_to_vdv_action": "h",
+    "hours_to_vdv_limit": "h",
+}
+"""The daily-exposure rows of the CSV (with ``--hours``) and their units."""
 
 
 def _report_arguments(parser):
@@ -410,7 +489,12 @@ def _main(argv):
                 if len(group) == 1:
                     print(format_response(group[0][2], label, modes(vehicle)))
                 else:
-                    print(format_speed_table([response for _, _, response, _ in group], label, modes(vehicle)))
+                    print(format_speed_table([entry[2] for entry in group], label, modes(vehicle)))
+                if args.hours is not None:
+                    print()
+                    print(
+                        format_daily_exposure([entry[4] for entry in group], [f"{entry[3]:g} km/h" for entry in group])
+                    )
                 print()
         sys.stdout.flush()
     except BrokenPipeError:

@@ -11,7 +11,14 @@ from .comfort import vibration_total_value
 from .metrics import DLC_VALIDITY_LIMIT
 from .road import BandLimitedRoad, FirstOrderRoad, RationalRoad, iso8608_class
 
-__all__ = ["format_modes", "format_response", "format_speed_table", "describe_road", "write_report"]
+__all__ = [
+    "format_daily_exposure",
+    "format_modes",
+    "format_response",
+    "format_speed_table",
+    "describe_road",
+    "write_report",
+]
 
 
 def describe_road(road):
@@ -883,3 +890,82 @@ def format_road_friendliness(result):
         lines.append(f"road statistics at {result.speed * 3.6:g} km/h; damage^4 = E[max(P + F, 0)^4] / P^4")
     lines += ["", result.table()]
     return "\n".join(lines)
+
+
+def _hours_text(hours):
+    """Hours to reach a value: ``never`` for ``inf`` (no vibration), else h to three figures."""
+    return "never" if not np.isfinite(hours) else f"{hours:.3g}"
+
+
+def exposure_rows(exposure):
+    """``(label, text)`` rows of a :class:`~vehicle_ss.DailyExposure`, for the terminal and the report.
+
+    Parameters
+    ----------
+    exposure : DailyExposure
+
+    Returns
+    -------
+    list of (str, str)
+    """
+    from .exposure import EXPOSURE_LIMITS
+
+    e = exposure
+
+    def reached(quantity):
+        # The limit value lies above the action value: the higher one reached says both.
+        names = [name for name in (f"{quantity}_limit", f"{quantity}_action") if name in e.exceeds]
+        return names[0].split("_")[1] if names else "neither"
+
+    return [
+        ("A(8) [m/s^2]", f"{e.a8:.3f}"),
+        ("A(8) governing axis", e.governing_axis),
+        ("daily VDV [m/s^1.75]", f"{e.vdv:.2f}"),
+        ("VDV governing axis", e.vdv_governing_axis),
+        (f"hours to A(8) action {EXPOSURE_LIMITS['a8_action']:g} [h]", _hours_text(e.hours_to_a8_action)),
+        (f"hours to A(8) limit {EXPOSURE_LIMITS['a8_limit']:g} [h]", _hours_text(e.hours_to_a8_limit)),
+        (f"hours to VDV action {EXPOSURE_LIMITS['vdv_action']:g} [h]", _hours_text(e.hours_to_vdv_action)),
+        (f"hours to VDV limit {EXPOSURE_LIMITS['vdv_limit']:g} [h]", _hours_text(e.hours_to_vdv_limit)),
+        ("A(8) reaches (action, limit)", reached("a8")),
+        ("VDV reaches (action, limit)", reached("vdv")),
+    ]
+
+
+def format_daily_exposure(exposures, labels):
+    """The daily exposure of one or more drives as a table: one column per drive (speed).
+
+    Parameters
+    ----------
+    exposures : sequence of DailyExposure
+        From :func:`~vehicle_ss.daily_exposure`, the same hours each.
+    labels : sequence of str
+        Column headings, one per exposure (``"90 km/h"``).
+
+    Returns
+    -------
+    str
+        The table under a title naming the hours, Directive 2002/44/EC and
+        its action and limit values; a note where the vehicle has no
+        lateral axis.
+    """
+    from .exposure import EXPOSURE_LIMITS
+
+    limits = EXPOSURE_LIMITS
+    title = (
+        f"Daily exposure, {exposures[0].hours:g} h a day of this driving (Directive 2002/44/EC: "
+        f"A(8) action {limits['a8_action']:g}, limit {limits['a8_limit']:g} m/s^2; VDV action "
+        f"{limits['vdv_action']:g}, limit {limits['vdv_limit']:g} m/s^1.75)"
+    )
+    width = max(12, 2 + max(len(label) for label in labels))
+    columns = [exposure_rows(e) for e in exposures]
+    out = [_wrap(title, indent="", hanging="  "), "  " + " " * 34 + "".join(f"{t:>{width}s}" for t in labels)]
+    for k, (label, _) in enumerate(columns[0]):
+        out.append(f"  {label:<34s}" + "".join(f"{rows[k][1]:>{width}s}" for rows in columns))
+    if not all(e.lateral_modelled for e in exposures):
+        out.append(
+            _wrap(
+                "note: a pitch-plane vehicle has no lateral axis: a_wy is taken as 0 (a governing y axis "
+                "would be missed)"
+            )
+        )
+    return "\n".join(out)
