@@ -288,3 +288,51 @@ def test_hours_without_a_driver_seat_says_so(tmp_path, capsys):
     assert main(["--vehicle", str(path), "--hours", "8"]) == 2
     err = capsys.readouterr().err
     assert "--hours needs a driver seat" in err and err.count("\n") == 1
+
+
+def test_sensitivity_prints_the_ranked_table_of_the_library(capsys):
+    assert main(["sensitivity", "--output", "dlc_3", "--top", "6", "--road-class", "B", "--speed", "80"]) == 0
+    out = capsys.readouterr().out
+    sens = vs.sensitivity(vs.tractor_semitrailer("loaded"), vs.BandLimitedRoad(vs.iso8608("B")), 80 / 3.6)
+    rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
+    assert [row[1] for row in rows] == [name for name, _ in sens.ranked("dlc_3")[:6]]
+    # The effect is printed to 4 significant figures.
+    np.testing.assert_allclose([float(row[-2]) for row in rows], [e for _, e in sens.ranked("dlc_3")[:6]], rtol=5e-4)
+    assert "Tractor-semitrailer, loaded" in out and "80 km/h" in out and "class B" in out
+
+
+def test_sensitivity_without_an_output_gives_each_output_its_five(capsys):
+    assert main(["sensitivity", "--load", "unloaded"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    sens = vs.sensitivity(vs.tractor_semitrailer("unloaded"), vs.paper_road(), 90 / 3.6)
+    for output in ("tyre_force_2", "dlc_1", "driver_acc_wk"):
+        names = [name for name, _ in sens.ranked(output)[:5]]
+        assert f"{output} " in out and ", ".join(f"{n} " for n in names[:1]) in out
+        start = out.index(f" {output} ")
+        assert all(name in out[start : start + 400] for name in names)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["sensitivity", "--output", "bogus"], "--output 'bogus' is not an output of 'Tractor-semitrailer, loaded'"),
+        (["sensitivity", "--top", "0"], "--top is how many parameters to show: at least 1"),
+        (["sensitivity", "--vehicle", "x.toml", "--load", "loaded"], "--load chooses a Table 1 load case"),
+    ],
+)
+def test_sensitivity_mistakes_are_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_sensitivity_of_what_it_cannot_differentiate_is_one_line(tmp_path, capsys):
+    path = tmp_path / "rubbing.toml"
+    path.write_text(
+        (VEHICLE_FILES / "truck_drawbar_trailer.toml")
+        .read_text()
+        .replace("suspension_friction = 0.0", "suspension_friction = 1500.0")
+    )
+    assert main(["sensitivity", "--vehicle", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "no sensitivities for 'truck with drawbar trailer'" in err and err.count("\n") == 1

@@ -31,7 +31,14 @@ from .files import load_vehicle
 from .modal import modes
 from .plausibility import PlausibilityWarning
 from .presets import LOAD_CASES, tractor_semitrailer
-from .report import format_daily_exposure, format_response, format_road_friendliness, format_speed_table
+from .report import (
+    describe_road,
+    format_daily_exposure,
+    format_response,
+    format_road_friendliness,
+    format_sensitivity,
+    format_speed_table,
+)
 from .road import ISO8608_CLASSES, BandLimitedRoad, FirstOrderRoad, iso8608, paper_road
 from .statespace import output_unit
 from .units import kmh
@@ -429,12 +436,64 @@ def _road_friendly(args):
     return 0
 
 
+def _sensitivity_arguments(parser):
+    parser.add_argument("--vehicle", metavar="FILE", help="a vehicle file (TOML) instead of the Table 1 truck")
+    parser.add_argument(
+        "--load", type=str.lower, choices=LOAD_CASES, default=None, help="Table 1 load case (default loaded)"
+    )
+    parser.add_argument(
+        "--output",
+        metavar="NAME",
+        help="one output (an RMS output such as tyre_force_2, dlc_J or lift_off_probability_J): every parameter "
+        "ranked by its effect; default: the five parameters that move each output most",
+    )
+    parser.add_argument(
+        "--top", type=int, default=None, metavar="N", help="parameters per output (default all with --output, else 5)"
+    )
+    _roughness_arguments(parser)
+    parser.add_argument("--speed", type=float, default=90.0, metavar="KMH", help="speed in km/h (default 90)")
+
+
+def _sensitivity(args):
+    from .sensitivity import sensitivity
+
+    if args.top is not None and args.top < 1:
+        raise ValueError(f"--top is how many parameters to show: at least 1, got {args.top}")
+    if args.vehicle is not None and args.load is not None:
+        raise ValueError("--load chooses a Table 1 load case; it does not apply to --vehicle FILE")
+    vehicle = load_vehicle(args.vehicle) if args.vehicle else tractor_semitrailer(args.load or "loaded")
+    label = vehicle.name if args.vehicle else f"Tractor-semitrailer, {args.load or 'loaded'}"
+    if args.road_class:
+        road = BandLimitedRoad(iso8608(args.road_class))
+    elif args.roughness is not None:
+        road = BandLimitedRoad(args.roughness)
+    else:
+        road = paper_road()
+    given = _speeds(str(args.speed))[0]
+    try:
+        with plausibility.quiet():
+            result = sensitivity(vehicle, road, kmh(given))
+    except NotImplementedError as error:
+        raise ValueError(f"no sensitivities for {label!r}: {error}") from None
+    if args.output is not None and args.output not in result.outputs:
+        raise ValueError(f"--output {args.output!r} is not an output of {label!r}; valid: {', '.join(result.outputs)}")
+    print(f"{label}: exact sensitivities at {given:g} km/h on {describe_road(road)}; method {result.method}")
+    print(format_sensitivity(result, args.output, args.top))
+    return 0
+
+
 SUBCOMMANDS = {
     "road-friendly": (
         "Is the suspension road friendly? The virtual bounce test of every axle against Directive 96/53/EC "
         "Annex II and VSB 11 (2004), with DLC, lift-off and road damage on a stated road and speed.",
         _road_friendly_arguments,
         _road_friendly,
+    ),
+    "sensitivity": (
+        "What moves it: every output's RMS, DLC and lift-off probability differentiated exactly with respect to "
+        "every parameter, ranked by effect.",
+        _sensitivity_arguments,
+        _sensitivity,
     ),
     "report": (
         "The paper's study as a report: PNG figures, a self-contained report.html, report.md and results.json "

@@ -14,6 +14,7 @@ from .road import BandLimitedRoad, FirstOrderRoad, RationalRoad, iso8608_class
 __all__ = [
     "format_daily_exposure",
     "format_modes",
+    "format_sensitivity",
     "format_response",
     "format_speed_table",
     "describe_road",
@@ -969,3 +970,131 @@ def format_daily_exposure(exposures, labels):
             )
         )
     return "\n".join(out)
+
+
+_ROAD_PARAMETER_UNITS = {"gd0": "m^3", "nc": "cycles/m", "nh": "cycles/m"}
+
+
+def statistic_unit(name):
+    """SI unit of a row of a :class:`~vehicle_ss.Sensitivity`: an output's, ``""`` for DLC and probabilities.
+
+    Parameters
+    ----------
+    name : str
+        An output name, ``dlc_j`` or ``lift_off_probability_j``.
+
+    Returns
+    -------
+    str
+    """
+    from .statespace import output_unit
+
+    stem, _, number = name.rpartition("_")
+    if stem in ("dlc", "lift_off_probability") and number.isdigit():
+        return ""
+    try:
+        return output_unit(name)
+    except ValueError:
+        return ""
+
+
+def sensitivity_parameter_unit(name):
+    """SI unit of a column of a :class:`~vehicle_ss.Sensitivity` (``""`` where unknown).
+
+    Parameters
+    ----------
+    name : str
+        ``<part>.<field>``, ``gd0``, ``nc``, ``nh`` or ``speed``.
+
+    Returns
+    -------
+    str
+    """
+    from .plotting import parameter_unit
+
+    if name in _ROAD_PARAMETER_UNITS:
+        return _ROAD_PARAMETER_UNITS[name]
+    return parameter_unit(name) or ""
+
+
+def top_parameters(result, output, count=5):
+    """The ``count`` parameters that move ``output`` most: ``(parameter, effect, elasticity)`` triples.
+
+    The effect is :meth:`~vehicle_ss.Sensitivity.ranked`'s derivative times
+    the parameter's scale (its magnitude; 1 SI unit, 1 m for a position,
+    where it is zero), in the output's unit: to first order the change of
+    the output for a change of the parameter by its own size.
+
+    Parameters
+    ----------
+    result : Sensitivity
+    output : str
+        One of ``result.outputs``.
+    count : int or None
+        How many (None: every parameter).
+
+    Returns
+    -------
+    list of (str, float, float)
+        The elasticity is NaN where it is undefined (``result.reasons``).
+    """
+    row = result.outputs.index(output) if output in result.outputs else None
+    ranked = result.ranked(output)
+    ranked = ranked if count is None else ranked[:count]
+    return [(name, effect, float(result.elasticity[row, result.parameters.index(name)])) for name, effect in ranked]
+
+
+def _signed(value, spec):
+    return "undefined" if not np.isfinite(value) else format(value, "+" + spec)
+
+
+def format_sensitivity(result, output=None, top=None):
+    """The sensitivities as text: one output's ranked parameters, or every output's largest few.
+
+    Parameters
+    ----------
+    result : Sensitivity
+        From :func:`~vehicle_ss.sensitivity`.
+    output : str, optional
+        One of ``result.outputs``: every parameter ranked by its effect on
+        it (``top`` of them), with value, effect and elasticity. Default:
+        for every output the ``top`` (default 5) parameters that move it most.
+    top : int, optional
+        How many parameters per output (default all for one output, 5 for every output).
+
+    Returns
+    -------
+    str
+    """
+    lines = [
+        _wrap(
+            "effect: derivative x |parameter| (1 SI unit, 1 m for a position, where the parameter is 0), in the "
+            "output's unit: to first order the change for a 100 % change of the parameter; elasticity: "
+            "d ln(value) / d ln(parameter)",
+            indent="",
+            hanging="  ",
+        )
+    ]
+    if output is not None:
+        row = result.outputs.index(output) if output in result.outputs else None
+        triples = top_parameters(result, output, top)
+        unit = statistic_unit(output)
+        value = result.values[row] if row is not None else float("nan")
+        lines.append(f"{output} = {value:.4g} {unit}".rstrip())
+        lines.append(f"  {'rank':>4}  {'parameter':<30} {'value':>12} {'unit':<9} {'effect':>12} {'elasticity':>11}")
+        for k, (name, effect, elasticity) in enumerate(triples):
+            q = result.parameters.index(name)
+            lines.append(
+                f"  {k + 1:>4}  {name:<30} {result.parameter_values[q]:>12.4g} "
+                f"{sensitivity_parameter_unit(name):<9} {_signed(effect, '.4g'):>12} {_signed(elasticity, '.4f'):>11}"
+            )
+        reasons = sorted({why for (o, _), why in result.reasons.items() if o == output})
+        lines += [_wrap(f"note: {why}") for why in reasons]
+        return "\n".join(lines)
+    count = 5 if top is None else top
+    lines.append(f"  {'output':<26} {'unit':<8} the {count} parameters that move it most (effect)")
+    for name in result.outputs:
+        triples = top_parameters(result, name, count)
+        text = ", ".join(f"{p} {_signed(effect, '.3g')}" for p, effect, _ in triples)
+        lines.append(_wrap(f"{name:<26} {statistic_unit(name):<8} {text}", indent="  ", hanging=" " * 38))
+    return "\n".join(lines)
