@@ -66,6 +66,14 @@ def test_the_default_report(tmp_path, capsys):
     assert "table below" not in markdown and markdown.index("### Modes (loaded)") < markdown.index(
         "the Modes table above"
     )
+    # The design sections: daily exposure, the road-friendliness verdict (loaded: maximum load), sensitivities.
+    section = results["sections"][0]
+    assert set(section["daily_exposure"]) == {"loaded", "unloaded"} and results["hours"] == 8.0
+    assert set(section["road_friendliness"]) == {"loaded"} and set(section["sensitivity"]) == {"loaded", "unloaded"}
+    assert {"elasticities_loaded.png", "elasticities_unloaded.png"} <= set(results["figures"])
+    assert "### Daily exposure, 8 h a day (Directive 2002/44/EC)" in markdown
+    assert "### Road friendliness (loaded, bounce test 'step')" in markdown
+    assert "### What moves each output (unloaded)" in markdown
     html_text = (tmp_path / "report.html").read_text()
     for words in (
         "Wheel lift-off against speed",
@@ -141,3 +149,78 @@ def test_the_active_figure_draws_both_controllers_and_states_the_actuator_forces
     assert len(active["lq"]) == len(active["no_preview"]) == 3
     caption = _actuator_caption(active["lq_details"])
     assert caption.count("RMS actuator forces") == 3 and "kN" in caption and "from the Riccati cost" in caption
+
+
+@pytest.fixture(scope="module")
+def study_at_80():
+    """Table 1 at 80 km/h with a 6 h day (about 0.6 s: no figures drawn)."""
+    return vs.paper_study(None, None, vs.kmh(80), hours=6.0, workers=1)
+
+
+@pytest.mark.slow  # the study behind it: 0.7 s
+def test_the_daily_exposure_section_is_the_library_s(study_at_80):
+    from vehicle_ss.report import _design_tables, _results
+
+    section = study_at_80.sections[0]
+    tables = {title: (head, rows) for title, head, rows in _design_tables(study_at_80, section)}
+    head, rows = tables["Daily exposure, 6 h a day (Directive 2002/44/EC)"]
+    assert head == ["", "loaded", "unloaded"]
+    for column, load in enumerate(head[1:]):
+        r = vs.random_response(vs.tractor_semitrailer(load), vs.paper_road(), vs.kmh(80), ride_weighting=True)
+        e = vs.daily_exposure(r, hours=6.0)
+        values = {row[0]: row[1 + column] for row in rows}
+        assert float(values["A(8) [m/s^2]"]) == pytest.approx(e.a8, abs=5e-4)  # printed to 3 decimals
+        assert float(values["daily VDV [m/s^1.75]"]) == pytest.approx(e.vdv, abs=5e-3)  # 2 decimals
+        assert float(values["hours to A(8) limit 1.15 [h]"]) == pytest.approx(e.hours_to_a8_limit, rel=5e-3)
+        assert values["A(8) governing axis"] == e.governing_axis
+        saved = _results(study_at_80, [])["sections"][0]["daily_exposure"][load]
+        assert saved["a8"] == pytest.approx(e.a8, rel=1e-12) and saved["hours"] == 6.0
+
+
+@pytest.mark.slow  # the study behind it: 0.7 s
+def test_the_road_friendliness_section_lists_every_criterion(study_at_80):
+    from vehicle_ss.report import _design_tables, _results
+
+    verdict = vs.road_friendliness(vs.tractor_semitrailer("loaded"), vs.paper_road(), vs.kmh(80))
+    tables = {title: (head, rows) for title, head, rows in _design_tables(study_at_80, study_at_80.sections[0])}
+    title = next(t for t in tables if t.startswith("Road friendliness (loaded"))
+    head, rows = tables[title]
+    assert head == ["rule", "part", "quantity", "unit", "limit", "value", "verdict", "note"]
+    assert len(rows) == len(verdict.criteria)
+    words = {None: "not applicable", True: "passed", False: "FAILED"}
+    for row, criterion in zip(rows, verdict.criteria):
+        assert row[:4] == [criterion.rule, criterion.part, criterion.quantity, criterion.unit]
+        assert row[6] == words[criterion.passed]
+        assert row[5] == "-" if criterion.value is None else float(row[5]) == pytest.approx(criterion.value, rel=5e-4)
+    assert title.endswith("not road friendly" if not verdict.passed else ": road friendly")
+    saved = _results(study_at_80, [])["sections"][0]["road_friendliness"]["loaded"]
+    assert saved["passed"] == verdict.passed and [c["passed"] for c in saved["criteria"]] == [
+        c.passed for c in verdict.criteria
+    ]
+    assert not any(t.startswith("Road friendliness (unloaded") for t in tables)  # judged at maximum load only
+
+
+@pytest.mark.slow  # the study behind it: 0.7 s
+def test_the_sensitivity_section_names_each_output_s_five(study_at_80):
+    from vehicle_ss.report import _design_tables
+
+    sens = vs.sensitivity(vs.tractor_semitrailer("unloaded"), vs.paper_road(), vs.kmh(80))
+    tables = {title: rows for title, _, rows in _design_tables(study_at_80, study_at_80.sections[0])}
+    rows = next(rows for title, rows in tables.items() if title.startswith("What moves each output (unloaded)"))
+    assert [row[0] for row in rows] == list(sens.outputs)
+    for row in rows:
+        assert [cell.split()[0] for cell in row[3:]] == [name for name, _ in sens.ranked(row[0])[:5]]
+    force = next(row for row in rows if row[0] == "tyre_force_3")
+    assert force[1] == "N" and float(force[2]) == pytest.approx(
+        sens.values[sens.outputs.index("tyre_force_3")], rel=5e-4
+    )
+    rate = next(row for row in rows if row[0] == "tyre_force_rate_1")
+    assert rate[2] == "not finite"  # infinite on the paper's road, not shown as a number
+
+
+def test_report_hours_out_of_range_is_one_line(tmp_path, capsys):
+    assert main(["report", "--hours", "30", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "above 0 and at most 24 h, got 30" in err and err.count("\n") == 1
+    with pytest.raises(ValueError, match="at most 24 h"):
+        vs.paper_study(None, None, 25.0, hours=0.0)

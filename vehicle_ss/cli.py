@@ -19,7 +19,6 @@ import argparse
 import csv
 import io
 import json
-import math
 import os
 import pathlib
 import sys
@@ -33,6 +32,7 @@ from .plausibility import PlausibilityWarning
 from .presets import LOAD_CASES, tractor_semitrailer
 from .report import (
     describe_road,
+    exposure_record,
     format_daily_exposure,
     format_response,
     format_road_friendliness,
@@ -227,24 +227,12 @@ def _exposure(entry, hours):
         raise ValueError(f"--hours: no daily exposure for {label!r}: {error}") from None
 
 
-def _exposure_record(exposure):
-    """A daily exposure as JSON: hours never reached (``inf``, no vibration) are null with their reason."""
-    record = exposure.to_dict()
-    reasons = {}
-    for name, value in record.items():
-        if isinstance(value, float) and not math.isfinite(value):
-            record[name] = None
-            reasons[name] = "never reached: no weighted vibration"
-    record["reasons"] = reasons
-    return record
-
-
 def _records(results):
     records = []
     for label, vehicle, response, given, *exposure in results:
         entry = response.to_dict()
         if exposure:
-            entry["daily_exposure"] = _exposure_record(exposure[0])
+            entry["daily_exposure"] = exposure_record(exposure[0])
         # The km/h typed, not its round trip through m/s (60 -> 60.00000000000001).
         entry["speed_kmh"] = given
         entry["case"] = label
@@ -352,6 +340,13 @@ def _report_arguments(parser):
     parser.add_argument(
         "--full", action="store_true", help="add ensemble lift-off points and the active-suspension bound (slower)"
     )
+    parser.add_argument(
+        "--hours",
+        type=_hours,
+        default=None,
+        metavar="H",
+        help="hours of driving a day for the daily-exposure section (default 8, the reference period)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     parser.add_argument(
         "--workers",
@@ -377,7 +372,7 @@ def _report(args):
         road = BandLimitedRoad(args.roughness)
     else:
         road = paper_road()
-    study = paper_study(vehicle, road, speeds, full=args.full, quiet=args.quiet, workers=args.workers)
+    study = paper_study(vehicle, road, speeds, full=args.full, quiet=args.quiet, workers=args.workers, hours=args.hours)
     path = write_report(study, out)
     if not args.quiet:
         print(f"vehicle-ss report: written to {path.parent}", file=sys.stderr)

@@ -584,6 +584,23 @@ def _figures(study):
         )
     )
 
+    for label, result in sections[0].sensitivity.items():
+        figure = plotting.plot_elasticities(result)
+        figure.axes[0].set_title(f"Elasticities ({label}, {_kmh(sections[0].speed)} km/h)")
+        figure.tight_layout()
+        slug = label if study.table1 else ""
+        figures.append(
+            (
+                f"elasticities{'_' + slug if slug else ''}.png",
+                f"Elasticities{f' ({label})' if len(labels) > 1 else ''}",
+                f"Elasticity d ln(value) / d ln(parameter) of every RMS output, DLC and lift-off probability "
+                f"against every parameter ({label}, {_kmh(sections[0].speed)} km/h; exact derivatives, "
+                "docs/model.md section 18); blank where undefined (a parameter of value zero). The tables "
+                "'What moves each output' list each output's five largest effects.",
+                figure,
+            )
+        )
+
     if study.active:
         figure, axes = plt.subplots(1, 1, figsize=(6.5, 4.2), squeeze=False)
         curves = {"LQ with preview": study.active["lq"], "LQ without preview": study.active.get("no_preview", [])}
@@ -679,8 +696,62 @@ def _tables(study):
                     rows,
                 )
             )
+        tables += _design_tables(study, section)
         out.append((f"At {_kmh(section.speed)} km/h", tables))
     return out
+
+
+def _design_tables(study, section):
+    """The daily exposure, road-friendliness and sensitivity tables of one section (empty where not computed)."""
+    tables = []
+    if section.exposure:
+        labels = list(section.exposure)
+        columns = [exposure_rows(section.exposure[label]) for label in labels]
+        rows = [[name] + [column[k][1] for column in columns] for k, (name, _) in enumerate(columns[0])]
+        tables.append(
+            (
+                f"Daily exposure, {study.hours:g} h a day (Directive 2002/44/EC)",
+                ["", *labels],
+                rows,
+            )
+        )
+    for label, verdict in section.road_friendliness.items():
+        rows = [
+            [
+                row.rule,
+                row.part,
+                row.quantity,
+                row.unit,
+                f"{row.relation} {row.limit:g}",
+                "-" if row.value is None else f"{row.value:.4g}",
+                "not applicable" if row.passed is None else ("passed" if row.passed else "FAILED"),
+                row.note,
+            ]
+            for row in verdict.criteria
+        ]
+        tables.append(
+            (
+                f"Road friendliness ({label}, bounce test '{verdict.procedure}'): "
+                + ("road friendly" if verdict.passed else "not road friendly"),
+                ["rule", "part", "quantity", "unit", "limit", "value", "verdict", "note"],
+                rows,
+            )
+        )
+    for label, result in section.sensitivity.items():
+        rows = []
+        for output in result.outputs:
+            value = result.values[result.outputs.index(output)]
+            cells = [f"{name} {_signed(effect, '.3g')}" for name, effect, _ in top_parameters(result, output, 5)]
+            shown = f"{value:.4g}" if np.isfinite(value) else "not finite"
+            rows.append([output, statistic_unit(output), shown, *cells])
+        tables.append(
+            (
+                f"What moves each output ({label}): the five largest effects, derivative x |parameter|",
+                ["output", "unit", "value", "1st", "2nd", "3rd", "4th", "5th"],
+                rows,
+            )
+        )
+    return tables
 
 
 def _results(study, figures):
@@ -731,10 +802,34 @@ def _results(study, figures):
                 }
                 for label, (F, rms, ride) in section.friction.items()
             },
+            "daily_exposure": {label: exposure_record(e) for label, e in section.exposure.items()},
+            "road_friendliness": {
+                label: {
+                    "procedure": verdict.procedure,
+                    "passed": verdict.passed,
+                    "criteria": [
+                        {
+                            "rule": row.rule,
+                            "part": row.part,
+                            "quantity": row.quantity,
+                            "unit": row.unit,
+                            "relation": row.relation,
+                            "limit": row.limit,
+                            "value": row.value,
+                            "passed": row.passed,
+                            "note": row.note,
+                        }
+                        for row in verdict.criteria
+                    ],
+                }
+                for label, verdict in section.road_friendliness.items()
+            },
+            "sensitivity": {label: result.to_dict() for label, result in section.sensitivity.items()},
         }
 
     return {
         "speeds_kmh": [float(_kmh(v)) for v in study.speeds],
+        "hours": study.hours,
         "road": describe_road(study.road),
         "notes": study.notes,
         "sections": [section_results(section) for section in study.sections],
@@ -930,6 +1025,28 @@ def exposure_rows(exposure):
         ("A(8) reaches (action, limit)", reached("a8")),
         ("VDV reaches (action, limit)", reached("vdv")),
     ]
+
+
+def exposure_record(exposure):
+    """A daily exposure as JSON-ready data: hours never reached (``inf``, no vibration) are None with their reason.
+
+    Parameters
+    ----------
+    exposure : DailyExposure
+
+    Returns
+    -------
+    dict
+        :meth:`~vehicle_ss.DailyExposure.to_dict` with ``reasons``.
+    """
+    record = exposure.to_dict()
+    reasons = {}
+    for name, value in record.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            record[name] = None
+            reasons[name] = "never reached: no weighted vibration"
+    record["reasons"] = reasons
+    return record
 
 
 def format_daily_exposure(exposures, labels):

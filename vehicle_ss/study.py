@@ -54,6 +54,9 @@ class StudySection:
     tyre_deflection_psd: dict
     axle_psd: dict
     friction: dict  # label -> (friction N, rms tyre forces (k, n), weighted driver acc (k,))
+    exposure: dict = field(default_factory=dict)  # label -> DailyExposure (cases with a driver seat)
+    road_friendliness: dict = field(default_factory=dict)  # label -> RoadFriendliness (at maximum load)
+    sensitivity: dict = field(default_factory=dict)  # label -> Sensitivity
 
 
 @dataclass(eq=False)
@@ -83,6 +86,7 @@ class Study:
     active: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
+    hours: float = 8.0
 
     speed = property(lambda self: self.speeds[0])
     responses = property(lambda self: self.sections[0].responses)
@@ -131,7 +135,7 @@ def _speeds(speed):
     return tuple(float(v) for v in values)
 
 
-def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True, workers=None, executor=None):
+def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True, workers=None, executor=None, hours=None):
     """Compute the paper's study.
 
     Parameters
@@ -157,6 +161,9 @@ def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True, wor
     executor : concurrent.futures.Executor, optional
         Runs those steps instead (a process pool, a dask cluster's
         ``Client.get_executor()``); not together with ``workers``.
+    hours : float, optional
+        h of driving a day for the daily exposure (Directive 2002/44/EC),
+        above 0 and at most 24; default 8, the reference period.
 
     Returns
     -------
@@ -169,6 +176,7 @@ def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True, wor
         a list of distinct positive speeds.
     """
     check_workers(workers, executor)
+    hours = 8.0 if hours is None else _daily_hours(hours)
     road = paper_road() if road is None else road
     speeds = _speeds(speed)
     step = _Steps(quiet)
@@ -194,7 +202,9 @@ def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True, wor
     sections = []
     for v in speeds:
         where = f" at {v * 3.6:.4g} km/h" if len(speeds) > 1 else ""
-        sections.append(_section(cases, road, v, vehicle is None, friction_axles, seat, step, where))
+        section = _section(cases, road, v, vehicle is None, friction_axles, seat, step, where)
+        _add_design_sections(section, cases, road, vehicle is None, hours, step, where, notes)
+        sections.append(section)
     lift_off = step(
         "lift-off against speed",
         lambda: {
@@ -212,6 +222,7 @@ def paper_study(vehicle=None, road=None, speed=25.0, full=False, quiet=True, wor
         sections=tuple(sections),
         table1=vehicle is None,
         notes=notes,
+        hours=hours,
     )
     if full:
         study.simulated_lift_off = step(
@@ -304,6 +315,60 @@ def _section(cases, road, speed, table1, friction_axles, seat, step, where):
         axle_psd=axles,
         friction=friction,
     )
+
+
+def _daily_hours(hours):
+    """The report's hours of driving a day: above 0 and at most 24, h."""
+    value = float(hours)
+    if not (0.0 < value <= 24.0):  # also refuses NaN
+        raise ValueError(f"hours is the driving time a day: it must be above 0 and at most 24 h, got {hours!r}")
+    return value
+
+
+def _add_design_sections(section, cases, road, table1, hours, step, where, notes):
+    """The daily exposure, the road-friendliness verdict and the sensitivities of one speed, into ``section``.
+
+    What a case cannot give (no driver seat: no exposure; friction or
+    another feature the sensitivities do not differentiate yet) is left out
+    with one note in ``notes`` (once, not per speed).
+    """
+    from .exposure import daily_exposure
+    from .road_friendly import road_friendliness
+    from .sensitivity import sensitivity
+
+    speed = section.speed
+    for label, response in section.responses.items():
+        if cases[label].driver_seat is not None and "driver_acc_wk" in response.rms:
+            section.exposure[label] = daily_exposure(response, hours=hours)
+
+    def add_note(text):
+        if text not in notes:
+            notes.append(text)
+
+    def verdicts():
+        # The regulation judges a vehicle at its maximum load (Annex II point 2.1): Table 1 loaded.
+        out = {}
+        for label, v in cases.items():
+            if table1 and label != "loaded":
+                continue
+            try:
+                out[label] = road_friendliness(v, road, speed)
+            except (ValueError, NotImplementedError) as error:
+                add_note(f"road-friendliness verdict left out for {label}: {error}")
+        return out
+
+    section.road_friendliness.update(step(f"road-friendliness verdict{where}", verdicts))
+
+    def sensitivities():
+        out = {}
+        for label, v in cases.items():
+            try:
+                out[label] = sensitivity(v, road, speed)
+            except NotImplementedError as error:
+                add_note(f"sensitivities left out for {label}: {error}")
+        return out
+
+    section.sensitivity.update(step(f"sensitivities{where}", sensitivities))
 
 
 def _simulated_lift_off(cases, road, workers=None, executor=None):
