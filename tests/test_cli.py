@@ -336,3 +336,55 @@ def test_sensitivity_of_what_it_cannot_differentiate_is_one_line(tmp_path, capsy
     assert main(["sensitivity", "--vehicle", str(path)]) == 2
     err = capsys.readouterr().err
     assert "no sensitivities for 'truck with drawbar trailer'" in err and err.count("\n") == 1
+
+
+def test_a_three_dimensional_truck_on_two_tracks_prints_each_wheel(capsys):
+    assert main(["--roll", "--load", "loaded", "--coherence", "0.5", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)[0]
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5)
+    r = quiet_response(truck, road, 90 / 3.6)
+    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-12)
+    np.testing.assert_allclose(record["wheels"]["lift_off_probability"], r.wheel_lift_off_probability, rtol=1e-12)
+    assert record["case"] == "Tractor-semitrailer, loaded, roll"
+    assert main(["--roll", "--load", "loaded", "--coherence", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "coherence 0.5" in out and "Per wheel, left | right" in out and "trailer roll" in out
+    row = next(line for line in out.splitlines() if line.strip().startswith("axle 3 ") and "|" in line)
+    cells = row.split()
+    assert float(cells[-5]) == pytest.approx(r.wheel_dlc[2, 1], abs=5e-5)  # printed to 4 decimals
+    assert float(cells[-1]) == pytest.approx(r.rms["load_transfer_3"], abs=5e-5)
+    roll = next(line for line in out.splitlines() if "RMS trailer roll" in line)
+    assert float(roll.split()[-2]) == pytest.approx(1e3 * r.rms["trailer_roll"], abs=5e-4)  # mrad, 3 decimals
+    assert "driver lateral acceleration" in out
+
+
+def test_the_chrono_coherence_takes_the_road_class_and_the_mean_track(capsys):
+    assert main(["--roll", "--load", "unloaded", "--coherence", "chrono", "--road-class", "B", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)[0]
+    truck = vs.tractor_semitrailer("unloaded", roll=True)
+    spacing = float(np.mean([axle.track for axle in truck.axles]))
+    road = vs.TwoTrackRoad(vs.BandLimitedRoad(vs.iso8608("B")), vs.chrono_coherence("B", spacing), spacing)
+    r = quiet_response(truck, road, 90 / 3.6)
+    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-12)
+    assert main(["--roll", "--load", "unloaded", "--coherence", "chrono", "--path-spacing", "1.5"]) == 0
+    assert "ChronoCoherence(omega_p=3, p=1.3, w=2, a=1, spacing=1.5), path spacing 1.5 m" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--coherence", "0.5"], "'Tractor-semitrailer, loaded' is a pitch-plane vehicle (use --roll"),
+        (["--roll", "--coherence", "1.5"], "--coherence must lie in [0, 1]"),
+        (["--roll", "--coherence", "nan"], "--coherence must lie in [0, 1]"),
+        (["--roll", "--coherence", "high"], "--coherence takes a number in [0, 1] or 'chrono'"),
+        (["--roll", "--path-spacing", "2"], "--path-spacing is the distance between the wheel paths: it needs"),
+        (["--roll", "--coherence", "chrono", "--path-spacing", "0"], "--path-spacing must be positive, m, got 0"),
+        (["--roll", "--coherence", "chrono", "--road-class", "F"], "classes A, B, C, D, E; this road is class F"),
+        (["--roll", "--vehicle", "x.toml"], "--roll chooses the three-dimensional Table 1 truck"),
+    ],
+)
+def test_two_track_mistakes_are_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1

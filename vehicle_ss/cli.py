@@ -24,6 +24,8 @@ import pathlib
 import sys
 import warnings
 
+import numpy as np
+
 from . import __version__, plausibility
 from .covariance import DEFAULT_PADE_ORDER, METHODS, quiet_response
 from .files import load_vehicle
@@ -38,6 +40,8 @@ from .report import (
     format_road_friendliness,
     format_sensitivity,
     format_speed_table,
+    format_wheels,
+    wheel_record,
 )
 from .road import ISO8608_CLASSES, BandLimitedRoad, FirstOrderRoad, iso8608, paper_road
 from .statespace import output_unit
@@ -99,6 +103,21 @@ def _hours(text):
     return hours
 
 
+def _coherence(text):
+    """``--coherence``: ``chrono`` or a number in [0, 1]."""
+    if text.strip().lower() == "chrono":
+        return "chrono"
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--coherence takes a number in [0, 1] or 'chrono', got {text!r}") from None
+    if not 0.0 <= value <= 1.0:  # also refuses NaN
+        raise argparse.ArgumentTypeError(
+            f"--coherence must lie in [0, 1] (1: identical wheel paths, 0: independent), got {text}"
+        )
+    return value
+
+
 def _parser():
     """The command's parser: the analysis options, and one subparser per entry of :data:`SUBCOMMANDS`."""
     parser = _Parser(
@@ -144,6 +163,26 @@ def _parser():
         "--coupling", action="store_true", help="include the longitudinal hitch coupling (Table 1 truck)"
     )
     parser.add_argument(
+        "--roll",
+        action="store_true",
+        help="the three-dimensional Table 1 truck (two wheel paths, roll; docs/model.md section 15)",
+    )
+    parser.add_argument(
+        "--coherence",
+        type=_coherence,
+        default=None,
+        metavar="VALUE|chrono",
+        help="two-track road for a three-dimensional vehicle: the coherence of the wheel paths, a number in [0, 1] "
+        "(1: identical paths) or 'chrono' (Project Chrono's form for the road's ISO class); default 1",
+    )
+    parser.add_argument(
+        "--path-spacing",
+        type=float,
+        default=None,
+        metavar="M",
+        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
+    )
+    parser.add_argument(
         "--hours",
         type=_hours,
         default=None,
@@ -171,6 +210,32 @@ def _road(args):
     return BandLimitedRoad(gd0, nc=args.nc, nh=10.0 if args.nh is None else args.nh)
 
 
+def _two_track(args, road, vehicle):
+    """The road a three-dimensional ``vehicle`` runs on: ``road`` in both paths with ``--coherence`` (default 1)."""
+    from .road import iso8608_class
+    from .twotrack import CHRONO_COHERENCE, TwoTrackRoad, chrono_coherence
+
+    if args.coherence is None:
+        if args.path_spacing is not None:
+            raise ValueError("--path-spacing is the distance between the wheel paths: it needs --coherence")
+        return road
+    spacing = args.path_spacing
+    if spacing is not None and not spacing > 0.0:
+        raise ValueError(f"--path-spacing must be positive, m, got {spacing:g}")
+    if args.coherence == "chrono":
+        road_class = iso8608_class(road.gd0)
+        if road_class not in CHRONO_COHERENCE:
+            raise ValueError(
+                f"--coherence chrono has parameters for ISO 8608 classes {', '.join(sorted(CHRONO_COHERENCE))}; "
+                f"this road is class {road_class}"
+            )
+        if spacing is None:
+            # Left wheels run in the left path: the paths lie a track apart.
+            spacing = float(np.mean([axle.track for axle in vehicle.axles]))
+        return TwoTrackRoad(road, chrono_coherence(road_class, spacing), path_spacing=spacing)
+    return TwoTrackRoad(road, args.coherence, path_spacing=spacing)
+
+
 def _cases(args):
     """``(label, vehicle)`` pairs to analyse."""
     if args.vehicle is not None:
@@ -178,9 +243,21 @@ def _cases(args):
             raise ValueError("--load chooses a Table 1 load case; it does not apply to --vehicle FILE")
         if args.coupling:
             raise ValueError("--coupling applies to the Table 1 truck; set longitudinal_coupling in the vehicle file")
+        if args.roll:
+            raise ValueError(
+                "--roll chooses the three-dimensional Table 1 truck; a vehicle file has roll fields of its own"
+            )
         vehicle = load_vehicle(args.vehicle)
         return [(vehicle.name, vehicle)]
     loads = LOAD_CASES if args.load in (None, "both") else (args.load,)
+    if args.roll:
+        return [
+            (
+                f"Tractor-semitrailer, {load}, roll",
+                tractor_semitrailer(load, roll=True, longitudinal_coupling=args.coupling),
+            )
+            for load in loads
+        ]
     return [
         (f"Tractor-semitrailer, {load}", tractor_semitrailer(load, longitudinal_coupling=args.coupling))
         for load in loads
@@ -192,22 +269,33 @@ def _analyse(args):
         raise ValueError("--pade-order sets the Pade states per delay: it needs --method pade")
     if args.save is not None and pathlib.Path(args.save).suffix.lower() not in (".json", ".csv"):
         raise ValueError(f"--save writes .json or .csv files, got {args.save!r}")
-    road = _road(args)
+    base = _road(args)
     results = []
     for label, vehicle in _cases(args):
+        if not vehicle.three_dimensional and (args.coherence is not None or args.path_spacing is not None):
+            raise ValueError(
+                f"--coherence and --path-spacing describe two wheel paths: {label!r} is a pitch-plane vehicle "
+                "(use --roll, or a vehicle file with roll fields)"
+            )
+        road = _two_track(args, base, vehicle) if vehicle.three_dimensional else base
         for given in args.speed:
             speed = kmh(given)
             # The report states each infinite variance and its cause; the
             # speed was checked in km/h when parsed.
             with plausibility.quiet():
-                response = quiet_response(
-                    vehicle,
-                    road,
-                    speed,
-                    method=args.method,
-                    pade_order=DEFAULT_PADE_ORDER if args.pade_order is None else args.pade_order,
-                    ride_weighting=vehicle.driver_seat is not None,
+                options = dict(
+                    method=args.method, pade_order=DEFAULT_PADE_ORDER if args.pade_order is None else args.pade_order
                 )
+                try:
+                    response = quiet_response(
+                        vehicle, road, speed, ride_weighting=vehicle.driver_seat is not None, **options
+                    )
+                except NotImplementedError:
+                    if not vehicle.three_dimensional or vehicle.driver_seat is None:
+                        raise
+                    # The ISO 2631-1 weighting of a three-dimensional vehicle may not be there yet:
+                    # the unweighted analysis, and the printout says what is missing.
+                    response = quiet_response(vehicle, road, speed, **options)
             results.append((label, vehicle, response, given))
     if args.hours is not None:
         return [(*entry, _exposure(entry, args.hours)) for entry in results]
@@ -233,6 +321,8 @@ def _records(results):
         entry = response.to_dict()
         if exposure:
             entry["daily_exposure"] = exposure_record(exposure[0])
+        if getattr(response, "wheel_road_holding", None) is not None:
+            entry["wheels"] = wheel_record(response)
         # The km/h typed, not its round trip through m/s (60 -> 60.00000000000001).
         entry["speed_kmh"] = given
         entry["case"] = label
@@ -531,7 +621,7 @@ def _main(argv):
                 else json.dumps(records, indent=2, allow_nan=False) + "\n"
             )
             path.write_text(text, encoding="utf-8")
-    except (_UsageError, ValueError, TypeError, OSError) as error:
+    except (_UsageError, ValueError, TypeError, OSError, NotImplementedError) as error:
         print(f"{prog}: error: {error}", file=sys.stderr)
         return 2
     try:
@@ -544,6 +634,10 @@ def _main(argv):
                     print(format_response(group[0][2], label, modes(vehicle)))
                 else:
                     print(format_speed_table([entry[2] for entry in group], label, modes(vehicle)))
+                if vehicle.three_dimensional:
+                    for entry in group:
+                        print()
+                        print(format_wheels(entry[2], f"{entry[3]:g} km/h" if len(group) > 1 else ""))
                 if args.hours is not None:
                     print()
                     print(

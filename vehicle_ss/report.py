@@ -17,13 +17,18 @@ __all__ = [
     "format_sensitivity",
     "format_response",
     "format_speed_table",
+    "format_wheels",
     "describe_road",
     "write_report",
 ]
 
 
 def describe_road(road):
-    """One line naming a road model, its roughness and ISO 8608 class."""
+    """One line naming a road model, its roughness and ISO 8608 class (a two-track road: its paths' coherence)."""
+    from .twotrack import TwoTrackRoad
+
+    if isinstance(road, TwoTrackRoad):
+        return f"TwoTrackRoad({describe_road(road.path_road)}; {describe_coherence(road)})"
     parts = [f"Gd(n0)={road.gd0:.3g} m^3", f"ISO 8608 class {iso8608_class(road.gd0)}"]
     if isinstance(road, (FirstOrderRoad, BandLimitedRoad)):
         parts.append(f"nc={road.nc:g} cycles/m")
@@ -1215,3 +1220,174 @@ def format_sensitivity(result, output=None, top=None):
         text = ", ".join(f"{p} {_signed(effect, '.3g')}" for p, effect, _ in triples)
         lines.append(_wrap(f"{name:<26} {statistic_unit(name):<8} {text}", indent="  ", hanging=" " * 38))
     return "\n".join(lines)
+
+
+def describe_coherence(road):
+    """The coherence of a :class:`~vehicle_ss.TwoTrackRoad` in words: its value or model, spacing, fit error.
+
+    Parameters
+    ----------
+    road : TwoTrackRoad
+
+    Returns
+    -------
+    str
+    """
+    gamma = road.coherence
+    if callable(gamma):
+        # A model's parameters as its repr states them (Chrono's form: omega_p, p, w, a, spacing).
+        text = f"coherence {type(gamma).__name__.lstrip('_')}"
+        fields = getattr(gamma, "__dataclass_fields__", None)
+        if fields:
+            text += "(" + ", ".join(f"{name}={getattr(gamma, name):g}" for name in fields) + ")"
+    else:
+        text = f"coherence {gamma:g}"
+    if road.path_spacing is not None:
+        text += f", path spacing {road.path_spacing:g} m"
+    if road.coherence_fit_error > 0.0:
+        text += f", fitted half-sum/half-difference PSDs within {100 * road.coherence_fit_error:.2g} % RMS"
+    return text
+
+
+def wheel_rows(response):
+    """Per-axle rows of a three-dimensional response's wheels: ``(header, rows)``, left | right in each cell.
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle (with ``wheel_dlc``).
+
+    Returns
+    -------
+    (list of str, list of list of str)
+    """
+    r = response
+    n = len(r.static_tyre_loads)
+
+    def pair(values, spec, scale=1.0):
+        return " | ".join("not finite" if not np.isfinite(v) else format(v * scale, spec) for v in values)
+
+    rows = []
+    for j in range(n):
+        forces = [r.rms.get(f"tyre_force_{j + 1}_{side}", np.nan) for side in ("left", "right")]
+        probability = " | ".join(
+            _probability(p, np.log(p) if p > 0 else -np.inf) for p in r.wheel_lift_off_probability[j]
+        )
+        transfer = r.rms.get(f"load_transfer_{j + 1}", np.nan)
+        rows.append(
+            [
+                f"axle {j + 1}",
+                f"{r.static_tyre_loads[j] / 2e3:.2f}",
+                pair(forces, ".3f", 1e-3),
+                pair(r.wheel_dlc[j], ".4f"),
+                probability,
+                "not finite" if not np.isfinite(transfer) else f"{transfer:.4f}",
+            ]
+        )
+    header = [
+        "axle",
+        "static wheel load [kN]",
+        "RMS tyre force L | R [kN]",
+        "DLC L | R",
+        "lift-off probability L | R",
+        "RMS load transfer [-]",
+    ]
+    return header, rows
+
+
+def roll_rows(response):
+    """RMS roll of every body and axle and the driver's lateral acceleration: ``[quantity, value, unit]`` rows.
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle.
+
+    Returns
+    -------
+    list of list of str
+    """
+    rows = []
+    for name, value in response.rms.items():
+        if name.endswith("_roll"):
+            rows.append(
+                [
+                    f"RMS {name.replace('_', ' ')}",
+                    "not finite" if not np.isfinite(value) else f"{value * 1e3:.3f}",
+                    "mrad",
+                ]
+            )
+    for name, words in (
+        ("driver_lat_acc", "RMS driver lateral acceleration (with gravity's g phi)"),
+        ("driver_lat_acc_kinematic", "RMS driver lateral acceleration, kinematic only"),
+    ):
+        if name in response.rms:
+            value = response.rms[name]
+            rows.append([words, "not finite" if not np.isfinite(value) else f"{value:.4f}", "m/s^2"])
+    return rows
+
+
+def format_wheels(response, where=""):
+    """The per-wheel table and the roll of a three-dimensional vehicle's random response, as text.
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle (``wheel_dlc`` of shape ``(n_axles, 2)``).
+    where : str
+        Added to the title (``"90 km/h"`` when several speeds are printed).
+
+    Returns
+    -------
+    str
+    """
+    title = f"Per wheel, left | right{f' ({where})' if where else ''}"
+    header, rows = wheel_rows(response)
+    widths = [max(len(h), *(len(row[k]) for row in rows)) for k, h in enumerate(header)]
+    out = [title, "  " + "  ".join(f"{h:>{w}s}" for h, w in zip(header, widths))]
+    out += ["  " + "  ".join(f"{c:>{w}s}" for c, w in zip(row, widths)) for row in rows]
+    out.append(
+        _wrap(
+            "load transfer (F_left - F_right) / P, P the axle's static load; each wheel's DLC against half the "
+            "axle's static load",
+        )
+    )
+    out += ["", "Roll"] + [f"  {q:<56s} {v:>10s} {u}" for q, v, u in roll_rows(response)]
+    if "driver_acc_wk" not in response.rms and response.vehicle is not None and response.vehicle.driver_seat:
+        out.append(
+            _wrap(
+                "note: the ISO 2631-1 weighted accelerations are not computed for this three-dimensional "
+                "vehicle (not supported yet)"
+            )
+        )
+    return "\n".join(out)
+
+
+def wheel_record(response):
+    """A three-dimensional response's per-wheel road holding as JSON-ready data (``None`` where not finite).
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle.
+
+    Returns
+    -------
+    dict
+        ``dlc``, ``lift_off_probability``, ``lift_off_rate_per_km``: lists of
+        ``[left, right]`` per axle; ``reasons`` for the None entries.
+    """
+    record = {
+        "sides": ["left", "right"],
+        "dlc": _plain(response.wheel_dlc),
+        "lift_off_probability": _plain(response.wheel_lift_off_probability),
+        "lift_off_rate_per_km": _plain(response.wheel_lift_off_rate_per_km),
+    }
+    reasons = {}
+    for quantity in ("dlc", "lift_off_probability", "lift_off_rate_per_km"):
+        for j, pair in enumerate(record[quantity]):
+            for side, value in zip(("left", "right"), pair):
+                if value is None:
+                    reasons[f"{quantity}[{j + 1}][{side}]"] = "not finite on this road (infinite variance)"
+    record["reasons"] = reasons
+    return record
