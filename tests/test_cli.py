@@ -349,8 +349,8 @@ def test_a_three_dimensional_truck_on_two_tracks_prints_each_wheel(capsys):
     assert record["case"] == "Tractor-semitrailer, loaded, roll"
     assert main(["--roll", "--load", "loaded", "--coherence", "0.5"]) == 0
     out = capsys.readouterr().out
-    assert "coherence 0.5" in out and "Per wheel, left | right" in out and "trailer roll" in out
-    row = next(line for line in out.splitlines() if line.strip().startswith("axle 3 ") and "|" in line)
+    assert "coherence 0.5" in out and "Per wheel, left / right" in out and "trailer roll" in out
+    row = next(line for line in out.splitlines() if line.strip().startswith("axle 3 ") and "/" in line)
     cells = row.split()
     assert float(cells[-5]) == pytest.approx(r.wheel_dlc[2, 1], abs=5e-5)  # printed to 4 decimals
     assert float(cells[-1]) == pytest.approx(r.rms["load_transfer_3"], abs=5e-5)

@@ -27,9 +27,9 @@ class Images(html.parser.HTMLParser):
             self.captions += 1
 
 
-def check_report(out):
+def check_report(out, figures=11):
     pngs = sorted(out.glob("*.png"))
-    assert len(pngs) >= 11
+    assert len(pngs) >= figures
     for png in pngs:
         data = png.read_bytes()
         assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 10_000, png.name
@@ -224,3 +224,30 @@ def test_report_hours_out_of_range_is_one_line(tmp_path, capsys):
     assert "above 0 and at most 24 h, got 30" in err and err.count("\n") == 1
     with pytest.raises(ValueError, match="at most 24 h"):
         vs.paper_study(None, None, 25.0, hours=0.0)
+
+
+@pytest.mark.slow
+def test_a_report_for_a_three_dimensional_vehicle_on_two_tracks(tmp_path):
+    path = VEHICLES / "tractor_semitrailer_roll.toml"
+    argv = ["report", "--vehicle", str(path), "--coherence", "chrono", "--path-spacing", "2", "--out", str(tmp_path)]
+    assert main([*argv, "--quiet"]) == 0
+    results = check_report(tmp_path, figures=10)
+    truck = vs.load_vehicle(path)
+    road = vs.TwoTrackRoad(vs.paper_road(), vs.chrono_coherence("C", 2.0), path_spacing=2.0)
+    r = vs.random_response(truck, road, vs.kmh(90))
+    wheels = results["sections"][0]["wheels"][truck.name]
+    np.testing.assert_allclose(wheels["dlc"], r.wheel_dlc, rtol=1e-12)
+    np.testing.assert_allclose(wheels["lift_off_probability"], r.wheel_lift_off_probability, rtol=1e-12)
+    np.testing.assert_allclose(results["coherence"]["coherence"][0], road.coherence_at(0.01), rtol=1e-12)
+    assert "coherence.png" in results["figures"]
+    markdown = (tmp_path / "report.md").read_text()
+    for words in ("### Roll modes", "### Per wheel, left / right", "### Roll (", "RMS load transfer", "trailer roll"):
+        assert words in markdown
+    # What a three-dimensional vehicle cannot give yet is said, not silently missing.
+    assert any("left out" in note for note in results["notes"])
+
+
+def test_report_coherence_needs_a_three_dimensional_vehicle(tmp_path, capsys):
+    assert main(["report", "--coherence", "0.5", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "they need a three-dimensional vehicle file" in err and err.count("\n") == 1

@@ -425,6 +425,21 @@ def _report_arguments(parser):
     )
     rough.add_argument("--roughness", type=float, metavar="GD0", help="roughness Gd(n0) in m^3 (band-limited road)")
     parser.add_argument(
+        "--coherence",
+        type=_coherence,
+        default=None,
+        metavar="VALUE|chrono",
+        help="two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
+        "or 'chrono' (Project Chrono's form for the road's ISO class)",
+    )
+    parser.add_argument(
+        "--path-spacing",
+        type=float,
+        default=None,
+        metavar="M",
+        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
+    )
+    parser.add_argument(
         "--out", default="vehicle-ss-report", metavar="DIR", help="output folder (default ./vehicle-ss-report)"
     )
     parser.add_argument(
@@ -462,6 +477,13 @@ def _report(args):
         road = BandLimitedRoad(args.roughness)
     else:
         road = paper_road()
+    if args.coherence is not None or args.path_spacing is not None:
+        if vehicle is None or not vehicle.three_dimensional:
+            raise ValueError(
+                "--coherence and --path-spacing describe two wheel paths: they need a three-dimensional vehicle file "
+                "(--vehicle FILE with roll fields, such as examples/vehicles/tractor_semitrailer_roll.toml)"
+            )
+        road = _two_track(args, road, vehicle)
     study = paper_study(vehicle, road, speeds, full=args.full, quiet=args.quiet, workers=args.workers, hours=args.hours)
     path = write_report(study, out)
     if not args.quiet:

@@ -524,17 +524,79 @@ def _figures(study):
         f"One-sided PSDs of each axle's vertical displacement ({speeds_text}){cite('fig. 11')}.",
         "axle_psd.png",
     )
-    figure = plotting.plot_mode_shapes(vehicle, study.modes[first])
-    figures.append(
-        (
-            "mode_shapes.png",
-            "Mode shapes",
-            f"Side view of the vehicle deformed in each mode ({first}{cite('fig. 12')}"
-            f"); the shapes are normalised (scale bar); the Modes table above lists the frequencies and damping ratios.",
-            figure,
+    try:
+        figure = plotting.plot_mode_shapes(vehicle, study.modes[first])
+    except (ValueError, NotImplementedError):
+        # The side view of a three-dimensional vehicle's modes may not be drawn yet: the Modes table stays.
+        figure = None
+    if figure is not None:
+        figures.append(
+            (
+                "mode_shapes.png",
+                "Mode shapes",
+                f"Side view of the vehicle deformed in each mode ({first}{cite('fig. 12')}"
+                f"); the shapes are normalised (scale bar); the Modes table above lists the frequencies and damping ratios.",
+                figure,
+            )
         )
-    )
+    figures += _two_track_figures(study)
+    if not all(label in section.friction for section in sections for label in labels):
+        # No friction study (a three-dimensional vehicle): the study's notes say so.
+        return figures + _late_figures(study)
+    return _friction_and_later_figures(study, figures)
 
+
+def _two_track_figures(study):
+    """The wheel paths' coherence and the half-sum and half-difference PSDs, for a two-track road."""
+    import matplotlib.pyplot as plt
+
+    from .twotrack import TwoTrackRoad
+
+    road = study.road
+    if not isinstance(road, TwoTrackRoad):
+        return []
+    n = np.geomspace(*road.n_range, 300)
+    figure, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    axes[0].semilogx(n, road.coherence_at(n), label="coherence gamma(n)")
+    axes[0].set(xlabel="spatial frequency n [cycles/m]", ylabel="coherence gamma = S_LR / S [-]", ylim=(-0.02, 1.02))
+    axes[0].set_title("Coherence of the wheel paths")
+    for model, words, style in (
+        (road.path_road, "each path S(n)", "k-"),
+        (road.half_sum, "half-sum S (1 + gamma) / 2", "C0--"),
+        (road.half_difference, "half-difference S (1 - gamma) / 2", "C3-."),
+    ):
+        axes[1].loglog(n, model.spatial_psd(n), style, label=words)
+    axes[1].set(xlabel="spatial frequency n [cycles/m]", ylabel="displacement PSD Gd(n) [m^3]")
+    axes[1].set_title("Road inputs of the pitch and roll systems")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    figure.tight_layout()
+    fitted = (
+        f" The half-sum and half-difference filters are fitted to their PSDs within "
+        f"{100 * road.coherence_fit_error:.2g} % RMS over {road.n_range[0]:g} to {road.n_range[1]:g} cycles/m."
+        if road.coherence_fit_error > 0
+        else " The coherence is constant: both filters are the road's, scaled, and exact."
+    )
+    caption = (
+        f"The two wheel paths ({describe_coherence(road)}): left, their coherence; right, the PSD of each path and "
+        "of the half-sum (which drives bounce and pitch) and half-difference (which drives roll) profiles "
+        "(docs/model.md section 15)." + fitted
+    )
+    return [("coherence.png", "Two wheel paths", caption, figure)]
+
+
+def _friction_and_later_figures(study, figures):
+    """The friction figure, then :func:`_late_figures`: appended to ``figures``."""
+    import matplotlib.pyplot as plt
+
+    from . import plotting
+
+    labels = list(study.cases)
+    sections = study.sections
+    several = len(sections) > 1
+    speeds_text = ", ".join(_kmh(s.speed) for s in sections) + " km/h"
+    dashes = ("-", "--", ":", "-.")
     with_ride = all(np.all(np.isfinite(section.friction[label][2])) for section in sections for label in labels)
     figure, axes = plt.subplots(1, 2 if with_ride else 1, figsize=(11 if with_ride else 6, 3.8), squeeze=False)
     axes = axes[0]
@@ -589,6 +651,19 @@ def _figures(study):
         )
     )
 
+    return figures + _late_figures(study)
+
+
+def _late_figures(study):
+    """The elasticity heat maps and, with ``full``, the active-suspension bound."""
+    import matplotlib.pyplot as plt
+
+    from . import plotting
+
+    labels = list(study.cases)
+    first = labels[0]
+    sections = study.sections
+    figures = []
     for label, result in sections[0].sensitivity.items():
         figure = plotting.plot_elasticities(result)
         figure.axes[0].set_title(f"Elasticities ({label}, {_kmh(sections[0].speed)} km/h)")
@@ -669,6 +744,14 @@ def _tables(study):
             [name, f"{fn:.3f}", f"{zeta:.3f}"] for name, fn, zeta in zip(m.names, m.natural_frequency, m.damping_ratio)
         ]
         modes_tables.append((f"Modes ({label})", ["mode", "natural frequency [Hz]", "damping ratio"], rows))
+    for label, m in study.modes.items():
+        rolls = [
+            [name, f"{fn:.3f}", f"{zeta:.3f}"]
+            for name, fn, zeta in zip(m.names, m.natural_frequency, m.damping_ratio)
+            if "roll" in name
+        ]
+        if rolls and study.cases[label].three_dimensional:
+            modes_tables.append((f"Roll modes ({label})", ["mode", "natural frequency [Hz]", "damping ratio"], rolls))
     out = [("Modes (state matrix, without friction)", modes_tables)]
     for section in study.sections:
         tables = []
@@ -709,6 +792,12 @@ def _tables(study):
 def _design_tables(study, section):
     """The daily exposure, road-friendliness and sensitivity tables of one section (empty where not computed)."""
     tables = []
+    for label, r in section.responses.items():
+        if getattr(r, "wheel_road_holding", None) is None:
+            continue
+        header, rows = wheel_rows(r)
+        tables.append((f"Per wheel, left / right ({label})", header, rows))
+        tables.append((f"Roll ({label})", ["quantity", "value", "unit"], roll_rows(r)))
     if section.exposure:
         labels = list(section.exposure)
         columns = [exposure_rows(section.exposure[label]) for label in labels]
@@ -830,12 +919,18 @@ def _results(study, figures):
                 for label, verdict in section.road_friendliness.items()
             },
             "sensitivity": {label: result.to_dict() for label, result in section.sensitivity.items()},
+            "wheels": {
+                label: wheel_record(r)
+                for label, r in section.responses.items()
+                if getattr(r, "wheel_road_holding", None) is not None
+            },
         }
 
     return {
         "speeds_kmh": [float(_kmh(v)) for v in study.speeds],
         "hours": study.hours,
         "road": describe_road(study.road),
+        "coherence": _coherence_record(study.road),
         "notes": study.notes,
         "sections": [section_results(section) for section in study.sections],
         "modes": {
@@ -879,6 +974,21 @@ def _results(study, figures):
             "passive": study.active.get("passive"),
         },
         "figures": [name for name, _, _, _ in figures],
+    }
+
+
+def _coherence_record(road):
+    """The coherence of a two-track road on its figure's grid (None for one track)."""
+    from .twotrack import TwoTrackRoad
+
+    if not isinstance(road, TwoTrackRoad):
+        return None
+    n = np.geomspace(*road.n_range, 300)
+    return {
+        "spatial_frequency_cycles_m": _plain(n),
+        "coherence": _plain(road.coherence_at(n)),
+        "path_spacing_m": road.path_spacing,
+        "fit_error": road.coherence_fit_error,
     }
 
 
@@ -1250,7 +1360,7 @@ def describe_coherence(road):
 
 
 def wheel_rows(response):
-    """Per-axle rows of a three-dimensional response's wheels: ``(header, rows)``, left | right in each cell.
+    """Per-axle rows of a three-dimensional response's wheels: ``(header, rows)``, left / right in each cell.
 
     Parameters
     ----------
@@ -1265,12 +1375,12 @@ def wheel_rows(response):
     n = len(r.static_tyre_loads)
 
     def pair(values, spec, scale=1.0):
-        return " | ".join("not finite" if not np.isfinite(v) else format(v * scale, spec) for v in values)
+        return " / ".join("not finite" if not np.isfinite(v) else format(v * scale, spec) for v in values)
 
     rows = []
     for j in range(n):
         forces = [r.rms.get(f"tyre_force_{j + 1}_{side}", np.nan) for side in ("left", "right")]
-        probability = " | ".join(
+        probability = " / ".join(
             _probability(p, np.log(p) if p > 0 else -np.inf) for p in r.wheel_lift_off_probability[j]
         )
         transfer = r.rms.get(f"load_transfer_{j + 1}", np.nan)
@@ -1287,9 +1397,9 @@ def wheel_rows(response):
     header = [
         "axle",
         "static wheel load [kN]",
-        "RMS tyre force L | R [kN]",
-        "DLC L | R",
-        "lift-off probability L | R",
+        "RMS tyre force L / R [kN]",
+        "DLC L / R",
+        "lift-off probability L / R",
         "RMS load transfer [-]",
     ]
     return header, rows
@@ -1328,7 +1438,7 @@ def roll_rows(response):
 
 
 def format_wheels(response, where=""):
-    """The per-wheel table and the roll of a three-dimensional vehicle's random response, as text.
+    """The per-wheel table (left / right) and the roll of a three-dimensional vehicle's random response, as text.
 
     Parameters
     ----------
@@ -1341,7 +1451,7 @@ def format_wheels(response, where=""):
     -------
     str
     """
-    title = f"Per wheel, left | right{f' ({where})' if where else ''}"
+    title = f"Per wheel, left / right{f' ({where})' if where else ''}"
     header, rows = wheel_rows(response)
     widths = [max(len(h), *(len(row[k]) for row in rows)) for k, h in enumerate(header)]
     out = [title, "  " + "  ".join(f"{h:>{w}s}" for h, w in zip(header, widths))]

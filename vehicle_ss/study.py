@@ -239,7 +239,7 @@ def _section(cases, road, speed, table1, friction_axles, seat, step, where):
     """The speed-dependent part of the study at one speed, m/s."""
     responses = step(
         f"random responses{where}",
-        lambda: {label: quiet_response(v, road, speed, ride_weighting=seat[label]) for label, v in cases.items()},
+        lambda: {label: _response(v, road, speed, seat[label]) for label, v in cases.items()},
     )
     comfort = {label: ride_comfort(v, road, speed) for label, v in cases.items() if seat[label]}
 
@@ -302,7 +302,11 @@ def _section(cases, road, speed, table1, friction_axles, seat, step, where):
             ride.append(r.rms.get("driver_acc_wk", np.nan))
         return forces, np.array(rows), np.array(ride)
 
-    friction = step(f"friction study{where}", lambda: {label: friction_study(v) for label, v in cases.items()})
+    # Friction per side of a three-dimensional vehicle may not be there yet: its study is left out.
+    friction = step(
+        f"friction study{where}",
+        lambda: {label: friction_study(v) for label, v in cases.items() if _friction_supported(v, road, speed)},
+    )
     return StudySection(
         speed=speed,
         responses=responses,
@@ -315,6 +319,28 @@ def _section(cases, road, speed, table1, friction_axles, seat, step, where):
         axle_psd=axles,
         friction=friction,
     )
+
+
+def _response(vehicle, road, speed, ride):
+    """The study's random response, ISO 2631-1 weighted with a seat where the vehicle supports it."""
+    try:
+        return quiet_response(vehicle, road, speed, ride_weighting=ride)
+    except NotImplementedError:
+        if not (ride and vehicle.three_dimensional):
+            raise
+        # The weighting of a three-dimensional vehicle may not be there yet: unweighted.
+        return quiet_response(vehicle, road, speed)
+
+
+def _friction_supported(vehicle, road, speed):
+    """Whether the random response takes suspension friction on this vehicle (a three-dimensional one may not)."""
+    if not vehicle.three_dimensional:
+        return True
+    try:
+        quiet_response(vehicle, road, speed, suspension_friction=[1.0] * vehicle.n_axles)
+    except NotImplementedError:
+        return False
+    return True
 
 
 def _daily_hours(hours):
@@ -337,13 +363,24 @@ def _add_design_sections(section, cases, road, table1, hours, step, where, notes
     from .sensitivity import sensitivity
 
     speed = section.speed
-    for label, response in section.responses.items():
-        if cases[label].driver_seat is not None and "driver_acc_wk" in response.rms:
-            section.exposure[label] = daily_exposure(response, hours=hours)
 
     def add_note(text):
         if text not in notes:
             notes.append(text)
+
+    for label, response in section.responses.items():
+        if cases[label].driver_seat is not None and "driver_acc_wk" in response.rms:
+            section.exposure[label] = daily_exposure(response, hours=hours)
+        elif cases[label].driver_seat is not None:
+            add_note(
+                f"daily exposure left out for {label}: the random response of a three-dimensional vehicle does not "
+                "take ride_weighting yet, and the daily exposure needs its weighted outputs"
+            )
+        if label not in section.friction:
+            add_note(
+                f"friction study left out for {label}: suspension friction on a three-dimensional vehicle is not "
+                "supported yet"
+            )
 
     def verdicts():
         # The regulation judges a vehicle at its maximum load (Annex II point 2.1): Table 1 loaded.
@@ -354,7 +391,7 @@ def _add_design_sections(section, cases, road, table1, hours, step, where, notes
             try:
                 out[label] = road_friendliness(v, road, speed)
             except (ValueError, NotImplementedError) as error:
-                add_note(f"road-friendliness verdict left out for {label}: {error}")
+                add_note(f"road-friendliness verdict left out for {label}: the bounce test failed on it ({error})")
         return out
 
     section.road_friendliness.update(step(f"road-friendliness verdict{where}", verdicts))
