@@ -230,3 +230,161 @@ def test_report_out_that_is_a_file_is_one_line(tmp_path, capsys):
     assert main(["report", "--out", str(target), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "is a file" in err and "Errno" not in err
+
+
+def test_hours_adds_the_daily_exposure_of_the_library(capsys):
+    assert main(["--load", "loaded", "--speed", "60,90", "--hours", "6"]) == 0
+    out = capsys.readouterr().out
+    assert "Daily exposure, 6 h a day" in out and "2002/44/EC" in out
+    truck = vs.tractor_semitrailer("loaded")
+    for column, kmh in enumerate((60, 90)):
+        e = vs.daily_exposure(quiet_response(truck, vs.paper_road(), kmh / 3.6, ride_weighting=True), hours=6.0)
+        row = next(line for line in out.splitlines() if line.strip().startswith("A(8) [m/s^2]"))
+        assert float(row.split()[2 + column]) == pytest.approx(e.a8, abs=5e-4)  # printed to 3 decimals
+        row = next(line for line in out.splitlines() if line.strip().startswith("hours to A(8) limit"))
+        assert float(row.split()[-2 + column]) == pytest.approx(e.hours_to_a8_limit, rel=5e-3)  # 3 figures
+    assert main(["--load", "loaded"]) == 0
+    assert "Daily exposure" not in capsys.readouterr().out  # without --hours, nothing said
+
+
+def test_hours_in_json_and_csv(tmp_path, capsys):
+    assert main(["--load", "unloaded", "--hours", "4", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)[0]["daily_exposure"]
+    r = quiet_response(vs.tractor_semitrailer("unloaded"), vs.paper_road(), 90 / 3.6, ride_weighting=True)
+    e = vs.daily_exposure(r, hours=4.0)
+    assert record["a8"] == pytest.approx(e.a8, rel=1e-12) and record["vdv"] == pytest.approx(e.vdv, rel=1e-12)
+    assert record["hours"] == 4.0 and record["governing_axis"] == e.governing_axis
+    assert record["hours_to_vdv_limit"] == pytest.approx(e.hours_to_vdv_limit, rel=1e-12)
+    assert main(["--load", "unloaded", "--hours", "4", "--save", str(tmp_path / "r.csv")]) == 0
+    import csv
+
+    row = next(row for row in csv.DictReader((tmp_path / "r.csv").open()) if row["quantity"] == "daily_exposure a8")
+    assert float(row["value"]) == pytest.approx(e.a8, rel=1e-12) and row["unit"] == "m/s^2"
+    assert main(["--load", "unloaded", "--save", str(tmp_path / "plain.csv")]) == 0
+    assert "daily_exposure" not in (tmp_path / "plain.csv").read_text()
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--hours", "0"], "--hours is the driving time a day: it must be above 0 and at most 24 h, got 0"),
+        (["--hours", "-3"], "above 0 and at most 24 h, got -3"),
+        (["--hours", "24.5"], "above 0 and at most 24 h, got 24.5"),
+        (["--hours", "nan"], "above 0 and at most 24 h, got nan"),
+        (["--hours", "eight"], "--hours takes the hours of driving a day, a number, got 'eight'"),
+    ],
+)
+def test_bad_hours_are_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_hours_without_a_driver_seat_says_so(tmp_path, capsys):
+    text = (VEHICLE_FILES / "truck_drawbar_trailer.toml").read_text()
+    path = tmp_path / "no_seat.toml"
+    path.write_text(text.split("[driver_seat]")[0])
+    assert vs.load_vehicle(path).driver_seat is None
+    assert main(["--vehicle", str(path), "--hours", "8"]) == 2
+    err = capsys.readouterr().err
+    assert "--hours needs a driver seat" in err and err.count("\n") == 1
+
+
+def test_sensitivity_prints_the_ranked_table_of_the_library(capsys):
+    assert main(["sensitivity", "--output", "dlc_3", "--top", "6", "--road-class", "B", "--speed", "80"]) == 0
+    out = capsys.readouterr().out
+    sens = vs.sensitivity(vs.tractor_semitrailer("loaded"), vs.BandLimitedRoad(vs.iso8608("B")), 80 / 3.6)
+    rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
+    assert [row[1] for row in rows] == [name for name, _ in sens.ranked("dlc_3")[:6]]
+    # The effect is printed to 4 significant figures.
+    np.testing.assert_allclose([float(row[-2]) for row in rows], [e for _, e in sens.ranked("dlc_3")[:6]], rtol=5e-4)
+    assert "Tractor-semitrailer, loaded" in out and "80 km/h" in out and "class B" in out
+
+
+def test_sensitivity_without_an_output_gives_each_output_its_five(capsys):
+    assert main(["sensitivity", "--load", "unloaded"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    sens = vs.sensitivity(vs.tractor_semitrailer("unloaded"), vs.paper_road(), 90 / 3.6)
+    for output in ("tyre_force_2", "dlc_1", "driver_acc_wk"):
+        names = [name for name, _ in sens.ranked(output)[:5]]
+        assert f"{output} " in out and ", ".join(f"{n} " for n in names[:1]) in out
+        start = out.index(f" {output} ")
+        assert all(name in out[start : start + 400] for name in names)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["sensitivity", "--output", "bogus"], "--output 'bogus' is not an output of 'Tractor-semitrailer, loaded'"),
+        (["sensitivity", "--top", "0"], "--top is how many parameters to show: at least 1"),
+        (["sensitivity", "--vehicle", "x.toml", "--load", "loaded"], "--load chooses a Table 1 load case"),
+    ],
+)
+def test_sensitivity_mistakes_are_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_sensitivity_of_what_it_cannot_differentiate_is_one_line(tmp_path, capsys):
+    path = tmp_path / "rubbing.toml"
+    path.write_text(
+        (VEHICLE_FILES / "truck_drawbar_trailer.toml")
+        .read_text()
+        .replace("suspension_friction = 0.0", "suspension_friction = 1500.0")
+    )
+    assert main(["sensitivity", "--vehicle", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "no sensitivities for 'truck with drawbar trailer'" in err and err.count("\n") == 1
+
+
+def test_a_three_dimensional_truck_on_two_tracks_prints_each_wheel(capsys):
+    assert main(["--roll", "--load", "loaded", "--coherence", "0.5", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)[0]
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5)
+    r = quiet_response(truck, road, 90 / 3.6)
+    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-12)
+    np.testing.assert_allclose(record["wheels"]["lift_off_probability"], r.wheel_lift_off_probability, rtol=1e-12)
+    assert record["case"] == "Tractor-semitrailer, loaded, roll"
+    assert main(["--roll", "--load", "loaded", "--coherence", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "coherence 0.5" in out and "Per wheel, left / right" in out and "trailer roll" in out
+    row = next(line for line in out.splitlines() if line.strip().startswith("axle 3 ") and "/" in line)
+    cells = row.split()
+    assert float(cells[-5]) == pytest.approx(r.wheel_dlc[2, 1], abs=5e-5)  # printed to 4 decimals
+    assert float(cells[-1]) == pytest.approx(r.rms["load_transfer_3"], abs=5e-5)
+    roll = next(line for line in out.splitlines() if "RMS trailer roll" in line)
+    assert float(roll.split()[-2]) == pytest.approx(1e3 * r.rms["trailer_roll"], abs=5e-4)  # mrad, 3 decimals
+    assert "driver lateral acceleration" in out
+
+
+def test_the_chrono_coherence_takes_the_road_class_and_the_mean_track(capsys):
+    assert main(["--roll", "--load", "unloaded", "--coherence", "chrono", "--road-class", "B", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)[0]
+    truck = vs.tractor_semitrailer("unloaded", roll=True)
+    spacing = float(np.mean([axle.track for axle in truck.axles]))
+    road = vs.TwoTrackRoad(vs.BandLimitedRoad(vs.iso8608("B")), vs.chrono_coherence("B", spacing), spacing)
+    r = quiet_response(truck, road, 90 / 3.6)
+    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-12)
+    assert main(["--roll", "--load", "unloaded", "--coherence", "chrono", "--path-spacing", "1.5"]) == 0
+    assert "ChronoCoherence(omega_p=3, p=1.3, w=2, a=1, spacing=1.5), path spacing 1.5 m" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--coherence", "0.5"], "'Tractor-semitrailer, loaded' is a pitch-plane vehicle (use --roll"),
+        (["--roll", "--coherence", "1.5"], "--coherence must lie in [0, 1]"),
+        (["--roll", "--coherence", "nan"], "--coherence must lie in [0, 1]"),
+        (["--roll", "--coherence", "high"], "--coherence takes a number in [0, 1] or 'chrono'"),
+        (["--roll", "--path-spacing", "2"], "--path-spacing is the distance between the wheel paths: it needs"),
+        (["--roll", "--coherence", "chrono", "--path-spacing", "0"], "--path-spacing must be positive, m, got 0"),
+        (["--roll", "--coherence", "chrono", "--road-class", "F"], "classes A, B, C, D, E; this road is class F"),
+        (["--roll", "--vehicle", "x.toml"], "--roll chooses the three-dimensional Table 1 truck"),
+    ],
+)
+def test_two_track_mistakes_are_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1

@@ -24,13 +24,25 @@ import pathlib
 import sys
 import warnings
 
+import numpy as np
+
 from . import __version__, plausibility
 from .covariance import DEFAULT_PADE_ORDER, METHODS, quiet_response
 from .files import load_vehicle
 from .modal import modes
 from .plausibility import PlausibilityWarning
 from .presets import LOAD_CASES, tractor_semitrailer
-from .report import format_response, format_road_friendliness, format_speed_table
+from .report import (
+    describe_road,
+    exposure_record,
+    format_daily_exposure,
+    format_response,
+    format_road_friendliness,
+    format_sensitivity,
+    format_speed_table,
+    format_wheels,
+    wheel_record,
+)
 from .road import ISO8608_CLASSES, BandLimitedRoad, FirstOrderRoad, iso8608, paper_road
 from .statespace import output_unit
 from .units import kmh
@@ -78,6 +90,34 @@ def _speeds(text):
     return values
 
 
+def _hours(text):
+    """``--hours``: the driving time a day, h, above 0 and at most 24 (a daily exposure)."""
+    try:
+        hours = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--hours takes the hours of driving a day, a number, got {text!r}") from None
+    if not (hours > 0.0 and hours <= 24.0):  # also refuses NaN
+        raise argparse.ArgumentTypeError(
+            f"--hours is the driving time a day: it must be above 0 and at most 24 h, got {text}"
+        )
+    return hours
+
+
+def _coherence(text):
+    """``--coherence``: ``chrono`` or a number in [0, 1]."""
+    if text.strip().lower() == "chrono":
+        return "chrono"
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--coherence takes a number in [0, 1] or 'chrono', got {text!r}") from None
+    if not 0.0 <= value <= 1.0:  # also refuses NaN
+        raise argparse.ArgumentTypeError(
+            f"--coherence must lie in [0, 1] (1: identical wheel paths, 0: independent), got {text}"
+        )
+    return value
+
+
 def _parser():
     """The command's parser: the analysis options, and one subparser per entry of :data:`SUBCOMMANDS`."""
     parser = _Parser(
@@ -122,6 +162,34 @@ def _parser():
     parser.add_argument(
         "--coupling", action="store_true", help="include the longitudinal hitch coupling (Table 1 truck)"
     )
+    parser.add_argument(
+        "--roll",
+        action="store_true",
+        help="the three-dimensional Table 1 truck (two wheel paths, roll; docs/model.md section 15)",
+    )
+    parser.add_argument(
+        "--coherence",
+        type=_coherence,
+        default=None,
+        metavar="VALUE|chrono",
+        help="two-track road for a three-dimensional vehicle: the coherence of the wheel paths, a number in [0, 1] "
+        "(1: identical paths) or 'chrono' (Project Chrono's form for the road's ISO class); default 1",
+    )
+    parser.add_argument(
+        "--path-spacing",
+        type=float,
+        default=None,
+        metavar="M",
+        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
+    )
+    parser.add_argument(
+        "--hours",
+        type=_hours,
+        default=None,
+        metavar="H",
+        help="hours of this driving a day: adds the daily exposure A(8) and VDV against Directive 2002/44/EC "
+        "(needs a driver seat)",
+    )
     parser.add_argument("--json", action="store_true", help="print machine-readable JSON")
     parser.add_argument("--save", metavar="FILE", help="write the results to FILE: .json or .csv")
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
@@ -142,6 +210,32 @@ def _road(args):
     return BandLimitedRoad(gd0, nc=args.nc, nh=10.0 if args.nh is None else args.nh)
 
 
+def _two_track(args, road, vehicle):
+    """The road a three-dimensional ``vehicle`` runs on: ``road`` in both paths with ``--coherence`` (default 1)."""
+    from .road import iso8608_class
+    from .twotrack import CHRONO_COHERENCE, TwoTrackRoad, chrono_coherence
+
+    if args.coherence is None:
+        if args.path_spacing is not None:
+            raise ValueError("--path-spacing is the distance between the wheel paths: it needs --coherence")
+        return road
+    spacing = args.path_spacing
+    if spacing is not None and not spacing > 0.0:
+        raise ValueError(f"--path-spacing must be positive, m, got {spacing:g}")
+    if args.coherence == "chrono":
+        road_class = iso8608_class(road.gd0)
+        if road_class not in CHRONO_COHERENCE:
+            raise ValueError(
+                f"--coherence chrono has parameters for ISO 8608 classes {', '.join(sorted(CHRONO_COHERENCE))}; "
+                f"this road is class {road_class}"
+            )
+        if spacing is None:
+            # Left wheels run in the left path: the paths lie a track apart.
+            spacing = float(np.mean([axle.track for axle in vehicle.axles]))
+        return TwoTrackRoad(road, chrono_coherence(road_class, spacing), path_spacing=spacing)
+    return TwoTrackRoad(road, args.coherence, path_spacing=spacing)
+
+
 def _cases(args):
     """``(label, vehicle)`` pairs to analyse."""
     if args.vehicle is not None:
@@ -149,9 +243,21 @@ def _cases(args):
             raise ValueError("--load chooses a Table 1 load case; it does not apply to --vehicle FILE")
         if args.coupling:
             raise ValueError("--coupling applies to the Table 1 truck; set longitudinal_coupling in the vehicle file")
+        if args.roll:
+            raise ValueError(
+                "--roll chooses the three-dimensional Table 1 truck; a vehicle file has roll fields of its own"
+            )
         vehicle = load_vehicle(args.vehicle)
         return [(vehicle.name, vehicle)]
     loads = LOAD_CASES if args.load in (None, "both") else (args.load,)
+    if args.roll:
+        return [
+            (
+                f"Tractor-semitrailer, {load}, roll",
+                tractor_semitrailer(load, roll=True, longitudinal_coupling=args.coupling),
+            )
+            for load in loads
+        ]
     return [
         (f"Tractor-semitrailer, {load}", tractor_semitrailer(load, longitudinal_coupling=args.coupling))
         for load in loads
@@ -163,30 +269,60 @@ def _analyse(args):
         raise ValueError("--pade-order sets the Pade states per delay: it needs --method pade")
     if args.save is not None and pathlib.Path(args.save).suffix.lower() not in (".json", ".csv"):
         raise ValueError(f"--save writes .json or .csv files, got {args.save!r}")
-    road = _road(args)
+    base = _road(args)
     results = []
     for label, vehicle in _cases(args):
+        if not vehicle.three_dimensional and (args.coherence is not None or args.path_spacing is not None):
+            raise ValueError(
+                f"--coherence and --path-spacing describe two wheel paths: {label!r} is a pitch-plane vehicle "
+                "(use --roll, or a vehicle file with roll fields)"
+            )
+        road = _two_track(args, base, vehicle) if vehicle.three_dimensional else base
         for given in args.speed:
             speed = kmh(given)
             # The report states each infinite variance and its cause; the
             # speed was checked in km/h when parsed.
             with plausibility.quiet():
-                response = quiet_response(
-                    vehicle,
-                    road,
-                    speed,
-                    method=args.method,
-                    pade_order=DEFAULT_PADE_ORDER if args.pade_order is None else args.pade_order,
-                    ride_weighting=vehicle.driver_seat is not None,
+                options = dict(
+                    method=args.method, pade_order=DEFAULT_PADE_ORDER if args.pade_order is None else args.pade_order
                 )
+                try:
+                    response = quiet_response(
+                        vehicle, road, speed, ride_weighting=vehicle.driver_seat is not None, **options
+                    )
+                except NotImplementedError:
+                    if not vehicle.three_dimensional or vehicle.driver_seat is None:
+                        raise
+                    # The ISO 2631-1 weighting of a three-dimensional vehicle may not be there yet:
+                    # the unweighted analysis, and the printout says what is missing.
+                    response = quiet_response(vehicle, road, speed, **options)
             results.append((label, vehicle, response, given))
+    if args.hours is not None:
+        return [(*entry, _exposure(entry, args.hours)) for entry in results]
     return results
+
+
+def _exposure(entry, hours):
+    """The daily exposure of one analysed case and speed, or a clear error naming ``--hours``."""
+    from .exposure import daily_exposure
+
+    label, vehicle, response, _ = entry
+    if vehicle.driver_seat is None:
+        raise ValueError(f"--hours needs a driver seat: {label!r} has none (add [driver_seat] to the vehicle file)")
+    try:
+        return daily_exposure(response, hours=hours)
+    except ValueError as error:
+        raise ValueError(f"--hours: no daily exposure for {label!r}: {error}") from None
 
 
 def _records(results):
     records = []
-    for label, vehicle, response, given in results:
+    for label, vehicle, response, given, *exposure in results:
         entry = response.to_dict()
+        if exposure:
+            entry["daily_exposure"] = exposure_record(exposure[0])
+        if getattr(response, "wheel_road_holding", None) is not None:
+            entry["wheels"] = wheel_record(response)
         # The km/h typed, not its round trip through m/s (60 -> 60.00000000000001).
         entry["speed_kmh"] = given
         entry["case"] = label
@@ -241,7 +377,35 @@ def _csv(records):
                         reason,
                     ]
                 )
+        exposure = record.get("daily_exposure")
+        for quantity, unit in () if exposure is None else _EXPOSURE_CSV.items():
+            value = exposure[quantity]
+            writer.writerow(
+                [
+                    case,
+                    speed,
+                    f"daily_exposure {quantity}",
+                    "",
+                    "" if value is None else (value if isinstance(value, str) else repr(value)),
+                    unit,
+                    exposure["reasons"].get(quantity, ""),
+                ]
+            )
     return out.getvalue()
+
+
+_EXPOSURE_CSV = {
+    "hours": "h",
+    "a8": "m/s^2",
+    "governing_axis": "",
+    "vdv": "m/s^1.75",
+    "vdv_governing_axis": "",
+    "hours_to_a8_action": "h",
+    "hours_to_a8_limit": "h",
+    "hours_to_vdv_action": "h",
+    "hours_to_vdv_limit": "h",
+}
+"""The daily-exposure rows of the CSV (with ``--hours``) and their units."""
 
 
 def _report_arguments(parser):
@@ -261,10 +425,32 @@ def _report_arguments(parser):
     )
     rough.add_argument("--roughness", type=float, metavar="GD0", help="roughness Gd(n0) in m^3 (band-limited road)")
     parser.add_argument(
+        "--coherence",
+        type=_coherence,
+        default=None,
+        metavar="VALUE|chrono",
+        help="two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
+        "or 'chrono' (Project Chrono's form for the road's ISO class)",
+    )
+    parser.add_argument(
+        "--path-spacing",
+        type=float,
+        default=None,
+        metavar="M",
+        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
+    )
+    parser.add_argument(
         "--out", default="vehicle-ss-report", metavar="DIR", help="output folder (default ./vehicle-ss-report)"
     )
     parser.add_argument(
         "--full", action="store_true", help="add ensemble lift-off points and the active-suspension bound (slower)"
+    )
+    parser.add_argument(
+        "--hours",
+        type=_hours,
+        default=None,
+        metavar="H",
+        help="hours of driving a day for the daily-exposure section (default 8, the reference period)",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     parser.add_argument(
@@ -291,7 +477,14 @@ def _report(args):
         road = BandLimitedRoad(args.roughness)
     else:
         road = paper_road()
-    study = paper_study(vehicle, road, speeds, full=args.full, quiet=args.quiet, workers=args.workers)
+    if args.coherence is not None or args.path_spacing is not None:
+        if vehicle is None or not vehicle.three_dimensional:
+            raise ValueError(
+                "--coherence and --path-spacing describe two wheel paths: they need a three-dimensional vehicle file "
+                "(--vehicle FILE with roll fields, such as examples/vehicles/tractor_semitrailer_roll.toml)"
+            )
+        road = _two_track(args, road, vehicle)
+    study = paper_study(vehicle, road, speeds, full=args.full, quiet=args.quiet, workers=args.workers, hours=args.hours)
     path = write_report(study, out)
     if not args.quiet:
         print(f"vehicle-ss report: written to {path.parent}", file=sys.stderr)
@@ -350,12 +543,64 @@ def _road_friendly(args):
     return 0
 
 
+def _sensitivity_arguments(parser):
+    parser.add_argument("--vehicle", metavar="FILE", help="a vehicle file (TOML) instead of the Table 1 truck")
+    parser.add_argument(
+        "--load", type=str.lower, choices=LOAD_CASES, default=None, help="Table 1 load case (default loaded)"
+    )
+    parser.add_argument(
+        "--output",
+        metavar="NAME",
+        help="one output (an RMS output such as tyre_force_2, dlc_J or lift_off_probability_J): every parameter "
+        "ranked by its effect; default: the five parameters that move each output most",
+    )
+    parser.add_argument(
+        "--top", type=int, default=None, metavar="N", help="parameters per output (default all with --output, else 5)"
+    )
+    _roughness_arguments(parser)
+    parser.add_argument("--speed", type=float, default=90.0, metavar="KMH", help="speed in km/h (default 90)")
+
+
+def _sensitivity(args):
+    from .sensitivity import sensitivity
+
+    if args.top is not None and args.top < 1:
+        raise ValueError(f"--top is how many parameters to show: at least 1, got {args.top}")
+    if args.vehicle is not None and args.load is not None:
+        raise ValueError("--load chooses a Table 1 load case; it does not apply to --vehicle FILE")
+    vehicle = load_vehicle(args.vehicle) if args.vehicle else tractor_semitrailer(args.load or "loaded")
+    label = vehicle.name if args.vehicle else f"Tractor-semitrailer, {args.load or 'loaded'}"
+    if args.road_class:
+        road = BandLimitedRoad(iso8608(args.road_class))
+    elif args.roughness is not None:
+        road = BandLimitedRoad(args.roughness)
+    else:
+        road = paper_road()
+    given = _speeds(str(args.speed))[0]
+    try:
+        with plausibility.quiet():
+            result = sensitivity(vehicle, road, kmh(given))
+    except NotImplementedError as error:
+        raise ValueError(f"no sensitivities for {label!r}: {error}") from None
+    if args.output is not None and args.output not in result.outputs:
+        raise ValueError(f"--output {args.output!r} is not an output of {label!r}; valid: {', '.join(result.outputs)}")
+    print(f"{label}: exact sensitivities at {given:g} km/h on {describe_road(road)}; method {result.method}")
+    print(format_sensitivity(result, args.output, args.top))
+    return 0
+
+
 SUBCOMMANDS = {
     "road-friendly": (
         "Is the suspension road friendly? The virtual bounce test of every axle against Directive 96/53/EC "
         "Annex II and VSB 11 (2004), with DLC, lift-off and road damage on a stated road and speed.",
         _road_friendly_arguments,
         _road_friendly,
+    ),
+    "sensitivity": (
+        "What moves it: every output's RMS, DLC and lift-off probability differentiated exactly with respect to "
+        "every parameter, ranked by effect.",
+        _sensitivity_arguments,
+        _sensitivity,
     ),
     "report": (
         "The paper's study as a report: PNG figures, a self-contained report.html, report.md and results.json "
@@ -398,7 +643,7 @@ def _main(argv):
                 else json.dumps(records, indent=2, allow_nan=False) + "\n"
             )
             path.write_text(text, encoding="utf-8")
-    except (_UsageError, ValueError, TypeError, OSError) as error:
+    except (_UsageError, ValueError, TypeError, OSError, NotImplementedError) as error:
         print(f"{prog}: error: {error}", file=sys.stderr)
         return 2
     try:
@@ -410,7 +655,16 @@ def _main(argv):
                 if len(group) == 1:
                     print(format_response(group[0][2], label, modes(vehicle)))
                 else:
-                    print(format_speed_table([response for _, _, response, _ in group], label, modes(vehicle)))
+                    print(format_speed_table([entry[2] for entry in group], label, modes(vehicle)))
+                if vehicle.three_dimensional:
+                    for entry in group:
+                        print()
+                        print(format_wheels(entry[2], f"{entry[3]:g} km/h" if len(group) > 1 else ""))
+                if args.hours is not None:
+                    print()
+                    print(
+                        format_daily_exposure([entry[4] for entry in group], [f"{entry[3]:g} km/h" for entry in group])
+                    )
                 print()
         sys.stdout.flush()
     except BrokenPipeError:

@@ -11,11 +11,24 @@ from .comfort import vibration_total_value
 from .metrics import DLC_VALIDITY_LIMIT
 from .road import BandLimitedRoad, FirstOrderRoad, RationalRoad, iso8608_class
 
-__all__ = ["format_modes", "format_response", "format_speed_table", "describe_road", "write_report"]
+__all__ = [
+    "format_daily_exposure",
+    "format_modes",
+    "format_sensitivity",
+    "format_response",
+    "format_speed_table",
+    "format_wheels",
+    "describe_road",
+    "write_report",
+]
 
 
 def describe_road(road):
-    """One line naming a road model, its roughness and ISO 8608 class."""
+    """One line naming a road model, its roughness and ISO 8608 class (a two-track road: its paths' coherence)."""
+    from .twotrack import TwoTrackRoad
+
+    if isinstance(road, TwoTrackRoad):
+        return f"TwoTrackRoad({describe_road(road.path_road)}; {describe_coherence(road)})"
     parts = [f"Gd(n0)={road.gd0:.3g} m^3", f"ISO 8608 class {iso8608_class(road.gd0)}"]
     if isinstance(road, (FirstOrderRoad, BandLimitedRoad)):
         parts.append(f"nc={road.nc:g} cycles/m")
@@ -511,17 +524,79 @@ def _figures(study):
         f"One-sided PSDs of each axle's vertical displacement ({speeds_text}){cite('fig. 11')}.",
         "axle_psd.png",
     )
-    figure = plotting.plot_mode_shapes(vehicle, study.modes[first])
-    figures.append(
-        (
-            "mode_shapes.png",
-            "Mode shapes",
-            f"Side view of the vehicle deformed in each mode ({first}{cite('fig. 12')}"
-            f"); the shapes are normalised (scale bar); the Modes table above lists the frequencies and damping ratios.",
-            figure,
+    try:
+        figure = plotting.plot_mode_shapes(vehicle, study.modes[first])
+    except (ValueError, NotImplementedError):
+        # The side view of a three-dimensional vehicle's modes may not be drawn yet: the Modes table stays.
+        figure = None
+    if figure is not None:
+        figures.append(
+            (
+                "mode_shapes.png",
+                "Mode shapes",
+                f"Side view of the vehicle deformed in each mode ({first}{cite('fig. 12')}"
+                f"); the shapes are normalised (scale bar); the Modes table above lists the frequencies and damping ratios.",
+                figure,
+            )
         )
-    )
+    figures += _two_track_figures(study)
+    if not all(label in section.friction for section in sections for label in labels):
+        # No friction study (a three-dimensional vehicle): the study's notes say so.
+        return figures + _late_figures(study)
+    return _friction_and_later_figures(study, figures)
 
+
+def _two_track_figures(study):
+    """The wheel paths' coherence and the half-sum and half-difference PSDs, for a two-track road."""
+    import matplotlib.pyplot as plt
+
+    from .twotrack import TwoTrackRoad
+
+    road = study.road
+    if not isinstance(road, TwoTrackRoad):
+        return []
+    n = np.geomspace(*road.n_range, 300)
+    figure, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    axes[0].semilogx(n, road.coherence_at(n), label="coherence gamma(n)")
+    axes[0].set(xlabel="spatial frequency n [cycles/m]", ylabel="coherence gamma = S_LR / S [-]", ylim=(-0.02, 1.02))
+    axes[0].set_title("Coherence of the wheel paths")
+    for model, words, style in (
+        (road.path_road, "each path S(n)", "k-"),
+        (road.half_sum, "half-sum S (1 + gamma) / 2", "C0--"),
+        (road.half_difference, "half-difference S (1 - gamma) / 2", "C3-."),
+    ):
+        axes[1].loglog(n, model.spatial_psd(n), style, label=words)
+    axes[1].set(xlabel="spatial frequency n [cycles/m]", ylabel="displacement PSD Gd(n) [m^3]")
+    axes[1].set_title("Road inputs of the pitch and roll systems")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    figure.tight_layout()
+    fitted = (
+        f" The half-sum and half-difference filters are fitted to their PSDs within "
+        f"{100 * road.coherence_fit_error:.2g} % RMS over {road.n_range[0]:g} to {road.n_range[1]:g} cycles/m."
+        if road.coherence_fit_error > 0
+        else " The coherence is constant: both filters are the road's, scaled, and exact."
+    )
+    caption = (
+        f"The two wheel paths ({describe_coherence(road)}): left, their coherence; right, the PSD of each path and "
+        "of the half-sum (which drives bounce and pitch) and half-difference (which drives roll) profiles "
+        "(docs/model.md section 15)." + fitted
+    )
+    return [("coherence.png", "Two wheel paths", caption, figure)]
+
+
+def _friction_and_later_figures(study, figures):
+    """The friction figure, then :func:`_late_figures`: appended to ``figures``."""
+    import matplotlib.pyplot as plt
+
+    from . import plotting
+
+    labels = list(study.cases)
+    sections = study.sections
+    several = len(sections) > 1
+    speeds_text = ", ".join(_kmh(s.speed) for s in sections) + " km/h"
+    dashes = ("-", "--", ":", "-.")
     with_ride = all(np.all(np.isfinite(section.friction[label][2])) for section in sections for label in labels)
     figure, axes = plt.subplots(1, 2 if with_ride else 1, figsize=(11 if with_ride else 6, 3.8), squeeze=False)
     axes = axes[0]
@@ -575,6 +650,36 @@ def _figures(study):
             figure,
         )
     )
+
+    return figures + _late_figures(study)
+
+
+def _late_figures(study):
+    """The elasticity heat maps and, with ``full``, the active-suspension bound."""
+    import matplotlib.pyplot as plt
+
+    from . import plotting
+
+    labels = list(study.cases)
+    first = labels[0]
+    sections = study.sections
+    figures = []
+    for label, result in sections[0].sensitivity.items():
+        figure = plotting.plot_elasticities(result)
+        figure.axes[0].set_title(f"Elasticities ({label}, {_kmh(sections[0].speed)} km/h)")
+        figure.tight_layout()
+        slug = label if study.table1 else ""
+        figures.append(
+            (
+                f"elasticities{'_' + slug if slug else ''}.png",
+                f"Elasticities{f' ({label})' if len(labels) > 1 else ''}",
+                f"Elasticity d ln(value) / d ln(parameter) of every RMS output, DLC and lift-off probability "
+                f"against every parameter ({label}, {_kmh(sections[0].speed)} km/h; exact derivatives, "
+                "docs/model.md section 18); blank where undefined (a parameter of value zero). The tables "
+                "'What moves each output' list each output's five largest effects.",
+                figure,
+            )
+        )
 
     if study.active:
         figure, axes = plt.subplots(1, 1, figsize=(6.5, 4.2), squeeze=False)
@@ -639,6 +744,14 @@ def _tables(study):
             [name, f"{fn:.3f}", f"{zeta:.3f}"] for name, fn, zeta in zip(m.names, m.natural_frequency, m.damping_ratio)
         ]
         modes_tables.append((f"Modes ({label})", ["mode", "natural frequency [Hz]", "damping ratio"], rows))
+    for label, m in study.modes.items():
+        rolls = [
+            [name, f"{fn:.3f}", f"{zeta:.3f}"]
+            for name, fn, zeta in zip(m.names, m.natural_frequency, m.damping_ratio)
+            if "roll" in name
+        ]
+        if rolls and study.cases[label].three_dimensional:
+            modes_tables.append((f"Roll modes ({label})", ["mode", "natural frequency [Hz]", "damping ratio"], rolls))
     out = [("Modes (state matrix, without friction)", modes_tables)]
     for section in study.sections:
         tables = []
@@ -671,8 +784,68 @@ def _tables(study):
                     rows,
                 )
             )
+        tables += _design_tables(study, section)
         out.append((f"At {_kmh(section.speed)} km/h", tables))
     return out
+
+
+def _design_tables(study, section):
+    """The daily exposure, road-friendliness and sensitivity tables of one section (empty where not computed)."""
+    tables = []
+    for label, r in section.responses.items():
+        if getattr(r, "wheel_road_holding", None) is None:
+            continue
+        header, rows = wheel_rows(r)
+        tables.append((f"Per wheel, left / right ({label})", header, rows))
+        tables.append((f"Roll ({label})", ["quantity", "value", "unit"], roll_rows(r)))
+    if section.exposure:
+        labels = list(section.exposure)
+        columns = [exposure_rows(section.exposure[label]) for label in labels]
+        rows = [[name] + [column[k][1] for column in columns] for k, (name, _) in enumerate(columns[0])]
+        tables.append(
+            (
+                f"Daily exposure, {study.hours:g} h a day (Directive 2002/44/EC)",
+                ["", *labels],
+                rows,
+            )
+        )
+    for label, verdict in section.road_friendliness.items():
+        rows = [
+            [
+                row.rule,
+                row.part,
+                row.quantity,
+                row.unit,
+                f"{row.relation} {row.limit:g}",
+                "-" if row.value is None else f"{row.value:.4g}",
+                "not applicable" if row.passed is None else ("passed" if row.passed else "FAILED"),
+                row.note,
+            ]
+            for row in verdict.criteria
+        ]
+        tables.append(
+            (
+                f"Road friendliness ({label}, bounce test '{verdict.procedure}'): "
+                + ("road friendly" if verdict.passed else "not road friendly"),
+                ["rule", "part", "quantity", "unit", "limit", "value", "verdict", "note"],
+                rows,
+            )
+        )
+    for label, result in section.sensitivity.items():
+        rows = []
+        for output in result.outputs:
+            value = result.values[result.outputs.index(output)]
+            cells = [f"{name} {_signed(effect, '.3g')}" for name, effect, _ in top_parameters(result, output, 5)]
+            shown = f"{value:.4g}" if np.isfinite(value) else "not finite"
+            rows.append([output, statistic_unit(output), shown, *cells])
+        tables.append(
+            (
+                f"What moves each output ({label}): the five largest effects, derivative x |parameter|",
+                ["output", "unit", "value", "1st", "2nd", "3rd", "4th", "5th"],
+                rows,
+            )
+        )
+    return tables
 
 
 def _results(study, figures):
@@ -723,11 +896,41 @@ def _results(study, figures):
                 }
                 for label, (F, rms, ride) in section.friction.items()
             },
+            "daily_exposure": {label: exposure_record(e) for label, e in section.exposure.items()},
+            "road_friendliness": {
+                label: {
+                    "procedure": verdict.procedure,
+                    "passed": verdict.passed,
+                    "criteria": [
+                        {
+                            "rule": row.rule,
+                            "part": row.part,
+                            "quantity": row.quantity,
+                            "unit": row.unit,
+                            "relation": row.relation,
+                            "limit": row.limit,
+                            "value": row.value,
+                            "passed": row.passed,
+                            "note": row.note,
+                        }
+                        for row in verdict.criteria
+                    ],
+                }
+                for label, verdict in section.road_friendliness.items()
+            },
+            "sensitivity": {label: result.to_dict() for label, result in section.sensitivity.items()},
+            "wheels": {
+                label: wheel_record(r)
+                for label, r in section.responses.items()
+                if getattr(r, "wheel_road_holding", None) is not None
+            },
         }
 
     return {
         "speeds_kmh": [float(_kmh(v)) for v in study.speeds],
+        "hours": study.hours,
         "road": describe_road(study.road),
+        "coherence": _coherence_record(study.road),
         "notes": study.notes,
         "sections": [section_results(section) for section in study.sections],
         "modes": {
@@ -771,6 +974,21 @@ def _results(study, figures):
             "passive": study.active.get("passive"),
         },
         "figures": [name for name, _, _, _ in figures],
+    }
+
+
+def _coherence_record(road):
+    """The coherence of a two-track road on its figure's grid (None for one track)."""
+    from .twotrack import TwoTrackRoad
+
+    if not isinstance(road, TwoTrackRoad):
+        return None
+    n = np.geomspace(*road.n_range, 300)
+    return {
+        "spatial_frequency_cycles_m": _plain(n),
+        "coherence": _plain(road.coherence_at(n)),
+        "path_spacing_m": road.path_spacing,
+        "fit_error": road.coherence_fit_error,
     }
 
 
@@ -883,3 +1101,403 @@ def format_road_friendliness(result):
         lines.append(f"road statistics at {result.speed * 3.6:g} km/h; damage^4 = E[max(P + F, 0)^4] / P^4")
     lines += ["", result.table()]
     return "\n".join(lines)
+
+
+def _hours_text(hours):
+    """Hours to reach a value: ``never`` for ``inf`` (no vibration), else h to three figures."""
+    return "never" if not np.isfinite(hours) else f"{hours:.3g}"
+
+
+def exposure_rows(exposure):
+    """``(label, text)`` rows of a :class:`~vehicle_ss.DailyExposure`, for the terminal and the report.
+
+    Parameters
+    ----------
+    exposure : DailyExposure
+
+    Returns
+    -------
+    list of (str, str)
+    """
+    from .exposure import EXPOSURE_LIMITS
+
+    e = exposure
+
+    def reached(quantity):
+        # The limit value lies above the action value: the higher one reached says both.
+        names = [name for name in (f"{quantity}_limit", f"{quantity}_action") if name in e.exceeds]
+        return names[0].split("_")[1] if names else "neither"
+
+    return [
+        ("A(8) [m/s^2]", f"{e.a8:.3f}"),
+        ("A(8) governing axis", e.governing_axis),
+        ("daily VDV [m/s^1.75]", f"{e.vdv:.2f}"),
+        ("VDV governing axis", e.vdv_governing_axis),
+        (f"hours to A(8) action {EXPOSURE_LIMITS['a8_action']:g} [h]", _hours_text(e.hours_to_a8_action)),
+        (f"hours to A(8) limit {EXPOSURE_LIMITS['a8_limit']:g} [h]", _hours_text(e.hours_to_a8_limit)),
+        (f"hours to VDV action {EXPOSURE_LIMITS['vdv_action']:g} [h]", _hours_text(e.hours_to_vdv_action)),
+        (f"hours to VDV limit {EXPOSURE_LIMITS['vdv_limit']:g} [h]", _hours_text(e.hours_to_vdv_limit)),
+        ("A(8) reaches (action, limit)", reached("a8")),
+        ("VDV reaches (action, limit)", reached("vdv")),
+    ]
+
+
+def exposure_record(exposure):
+    """A daily exposure as JSON-ready data: hours never reached (``inf``, no vibration) are None with their reason.
+
+    Parameters
+    ----------
+    exposure : DailyExposure
+
+    Returns
+    -------
+    dict
+        :meth:`~vehicle_ss.DailyExposure.to_dict` with ``reasons``.
+    """
+    record = exposure.to_dict()
+    reasons = {}
+    for name, value in record.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            record[name] = None
+            reasons[name] = "never reached: no weighted vibration"
+    record["reasons"] = reasons
+    return record
+
+
+def format_daily_exposure(exposures, labels):
+    """The daily exposure of one or more drives as a table: one column per drive (speed).
+
+    Parameters
+    ----------
+    exposures : sequence of DailyExposure
+        From :func:`~vehicle_ss.daily_exposure`, the same hours each.
+    labels : sequence of str
+        Column headings, one per exposure (``"90 km/h"``).
+
+    Returns
+    -------
+    str
+        The table under a title naming the hours, Directive 2002/44/EC and
+        its action and limit values; a note where the vehicle has no
+        lateral axis.
+    """
+    from .exposure import EXPOSURE_LIMITS
+
+    limits = EXPOSURE_LIMITS
+    title = (
+        f"Daily exposure, {exposures[0].hours:g} h a day of this driving (Directive 2002/44/EC: "
+        f"A(8) action {limits['a8_action']:g}, limit {limits['a8_limit']:g} m/s^2; VDV action "
+        f"{limits['vdv_action']:g}, limit {limits['vdv_limit']:g} m/s^1.75)"
+    )
+    width = max(12, 2 + max(len(label) for label in labels))
+    columns = [exposure_rows(e) for e in exposures]
+    out = [_wrap(title, indent="", hanging="  "), "  " + " " * 34 + "".join(f"{t:>{width}s}" for t in labels)]
+    for k, (label, _) in enumerate(columns[0]):
+        out.append(f"  {label:<34s}" + "".join(f"{rows[k][1]:>{width}s}" for rows in columns))
+    if not all(e.lateral_modelled for e in exposures):
+        out.append(
+            _wrap(
+                "note: a pitch-plane vehicle has no lateral axis: a_wy is taken as 0 (a governing y axis "
+                "would be missed)"
+            )
+        )
+    return "\n".join(out)
+
+
+_ROAD_PARAMETER_UNITS = {"gd0": "m^3", "nc": "cycles/m", "nh": "cycles/m"}
+
+
+def statistic_unit(name):
+    """SI unit of a row of a :class:`~vehicle_ss.Sensitivity`: an output's, ``""`` for DLC and probabilities.
+
+    Parameters
+    ----------
+    name : str
+        An output name, ``dlc_j`` or ``lift_off_probability_j``.
+
+    Returns
+    -------
+    str
+    """
+    from .statespace import output_unit
+
+    stem, _, number = name.rpartition("_")
+    if stem in ("dlc", "lift_off_probability") and number.isdigit():
+        return ""
+    try:
+        return output_unit(name)
+    except ValueError:
+        return ""
+
+
+def sensitivity_parameter_unit(name):
+    """SI unit of a column of a :class:`~vehicle_ss.Sensitivity` (``""`` where unknown).
+
+    Parameters
+    ----------
+    name : str
+        ``<part>.<field>``, ``gd0``, ``nc``, ``nh`` or ``speed``.
+
+    Returns
+    -------
+    str
+    """
+    from .plotting import parameter_unit
+
+    if name in _ROAD_PARAMETER_UNITS:
+        return _ROAD_PARAMETER_UNITS[name]
+    return parameter_unit(name) or ""
+
+
+def top_parameters(result, output, count=5):
+    """The ``count`` parameters that move ``output`` most: ``(parameter, effect, elasticity)`` triples.
+
+    The effect is :meth:`~vehicle_ss.Sensitivity.ranked`'s derivative times
+    the parameter's scale (its magnitude; 1 SI unit, 1 m for a position,
+    where it is zero), in the output's unit: to first order the change of
+    the output for a change of the parameter by its own size.
+
+    Parameters
+    ----------
+    result : Sensitivity
+    output : str
+        One of ``result.outputs``.
+    count : int or None
+        How many (None: every parameter).
+
+    Returns
+    -------
+    list of (str, float, float)
+        The elasticity is NaN where it is undefined (``result.reasons``).
+    """
+    row = result.outputs.index(output) if output in result.outputs else None
+    ranked = result.ranked(output)
+    ranked = ranked if count is None else ranked[:count]
+    return [(name, effect, float(result.elasticity[row, result.parameters.index(name)])) for name, effect in ranked]
+
+
+def _signed(value, spec):
+    return "undefined" if not np.isfinite(value) else format(value, "+" + spec)
+
+
+def format_sensitivity(result, output=None, top=None):
+    """The sensitivities as text: one output's ranked parameters, or every output's largest few.
+
+    Parameters
+    ----------
+    result : Sensitivity
+        From :func:`~vehicle_ss.sensitivity`.
+    output : str, optional
+        One of ``result.outputs``: every parameter ranked by its effect on
+        it (``top`` of them), with value, effect and elasticity. Default:
+        for every output the ``top`` (default 5) parameters that move it most.
+    top : int, optional
+        How many parameters per output (default all for one output, 5 for every output).
+
+    Returns
+    -------
+    str
+    """
+    lines = [
+        _wrap(
+            "effect: derivative x |parameter| (1 SI unit, 1 m for a position, where the parameter is 0), in the "
+            "output's unit: to first order the change for a 100 % change of the parameter; elasticity: "
+            "d ln(value) / d ln(parameter)",
+            indent="",
+            hanging="  ",
+        )
+    ]
+    if output is not None:
+        row = result.outputs.index(output) if output in result.outputs else None
+        triples = top_parameters(result, output, top)
+        unit = statistic_unit(output)
+        value = result.values[row] if row is not None else float("nan")
+        lines.append(f"{output} = {value:.4g} {unit}".rstrip())
+        lines.append(f"  {'rank':>4}  {'parameter':<30} {'value':>12} {'unit':<9} {'effect':>12} {'elasticity':>11}")
+        for k, (name, effect, elasticity) in enumerate(triples):
+            q = result.parameters.index(name)
+            lines.append(
+                f"  {k + 1:>4}  {name:<30} {result.parameter_values[q]:>12.4g} "
+                f"{sensitivity_parameter_unit(name):<9} {_signed(effect, '.4g'):>12} {_signed(elasticity, '.4f'):>11}"
+            )
+        reasons = sorted({why for (o, _), why in result.reasons.items() if o == output})
+        lines += [_wrap(f"note: {why}") for why in reasons]
+        return "\n".join(lines)
+    count = 5 if top is None else top
+    lines.append(f"  {'output':<26} {'unit':<8} the {count} parameters that move it most (effect)")
+    for name in result.outputs:
+        triples = top_parameters(result, name, count)
+        text = ", ".join(f"{p} {_signed(effect, '.3g')}" for p, effect, _ in triples)
+        lines.append(_wrap(f"{name:<26} {statistic_unit(name):<8} {text}", indent="  ", hanging=" " * 38))
+    return "\n".join(lines)
+
+
+def describe_coherence(road):
+    """The coherence of a :class:`~vehicle_ss.TwoTrackRoad` in words: its value or model, spacing, fit error.
+
+    Parameters
+    ----------
+    road : TwoTrackRoad
+
+    Returns
+    -------
+    str
+    """
+    gamma = road.coherence
+    if callable(gamma):
+        # A model's parameters as its repr states them (Chrono's form: omega_p, p, w, a, spacing).
+        text = f"coherence {type(gamma).__name__.lstrip('_')}"
+        fields = getattr(gamma, "__dataclass_fields__", None)
+        if fields:
+            text += "(" + ", ".join(f"{name}={getattr(gamma, name):g}" for name in fields) + ")"
+    else:
+        text = f"coherence {gamma:g}"
+    if road.path_spacing is not None:
+        text += f", path spacing {road.path_spacing:g} m"
+    if road.coherence_fit_error > 0.0:
+        text += f", fitted half-sum/half-difference PSDs within {100 * road.coherence_fit_error:.2g} % RMS"
+    return text
+
+
+def wheel_rows(response):
+    """Per-axle rows of a three-dimensional response's wheels: ``(header, rows)``, left / right in each cell.
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle (with ``wheel_dlc``).
+
+    Returns
+    -------
+    (list of str, list of list of str)
+    """
+    r = response
+    n = len(r.static_tyre_loads)
+
+    def pair(values, spec, scale=1.0):
+        return " / ".join("not finite" if not np.isfinite(v) else format(v * scale, spec) for v in values)
+
+    rows = []
+    for j in range(n):
+        forces = [r.rms.get(f"tyre_force_{j + 1}_{side}", np.nan) for side in ("left", "right")]
+        probability = " / ".join(
+            _probability(p, np.log(p) if p > 0 else -np.inf) for p in r.wheel_lift_off_probability[j]
+        )
+        transfer = r.rms.get(f"load_transfer_{j + 1}", np.nan)
+        rows.append(
+            [
+                f"axle {j + 1}",
+                f"{r.static_tyre_loads[j] / 2e3:.2f}",
+                pair(forces, ".3f", 1e-3),
+                pair(r.wheel_dlc[j], ".4f"),
+                probability,
+                "not finite" if not np.isfinite(transfer) else f"{transfer:.4f}",
+            ]
+        )
+    header = [
+        "axle",
+        "static wheel load [kN]",
+        "RMS tyre force L / R [kN]",
+        "DLC L / R",
+        "lift-off probability L / R",
+        "RMS load transfer [-]",
+    ]
+    return header, rows
+
+
+def roll_rows(response):
+    """RMS roll of every body and axle and the driver's lateral acceleration: ``[quantity, value, unit]`` rows.
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle.
+
+    Returns
+    -------
+    list of list of str
+    """
+    rows = []
+    for name, value in response.rms.items():
+        if name.endswith("_roll"):
+            rows.append(
+                [
+                    f"RMS {name.replace('_', ' ')}",
+                    "not finite" if not np.isfinite(value) else f"{value * 1e3:.3f}",
+                    "mrad",
+                ]
+            )
+    for name, words in (
+        ("driver_lat_acc", "RMS driver lateral acceleration (with gravity's g phi)"),
+        ("driver_lat_acc_kinematic", "RMS driver lateral acceleration, kinematic only"),
+    ):
+        if name in response.rms:
+            value = response.rms[name]
+            rows.append([words, "not finite" if not np.isfinite(value) else f"{value:.4f}", "m/s^2"])
+    return rows
+
+
+def format_wheels(response, where=""):
+    """The per-wheel table (left / right) and the roll of a three-dimensional vehicle's random response, as text.
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle (``wheel_dlc`` of shape ``(n_axles, 2)``).
+    where : str
+        Added to the title (``"90 km/h"`` when several speeds are printed).
+
+    Returns
+    -------
+    str
+    """
+    title = f"Per wheel, left / right{f' ({where})' if where else ''}"
+    header, rows = wheel_rows(response)
+    widths = [max(len(h), *(len(row[k]) for row in rows)) for k, h in enumerate(header)]
+    out = [title, "  " + "  ".join(f"{h:>{w}s}" for h, w in zip(header, widths))]
+    out += ["  " + "  ".join(f"{c:>{w}s}" for c, w in zip(row, widths)) for row in rows]
+    out.append(
+        _wrap(
+            "load transfer (F_left - F_right) / P, P the axle's static load; each wheel's DLC against half the "
+            "axle's static load",
+        )
+    )
+    out += ["", "Roll"] + [f"  {q:<56s} {v:>10s} {u}" for q, v, u in roll_rows(response)]
+    if "driver_acc_wk" not in response.rms and response.vehicle is not None and response.vehicle.driver_seat:
+        out.append(
+            _wrap(
+                "note: the ISO 2631-1 weighted accelerations are not computed for this three-dimensional "
+                "vehicle (not supported yet)"
+            )
+        )
+    return "\n".join(out)
+
+
+def wheel_record(response):
+    """A three-dimensional response's per-wheel road holding as JSON-ready data (``None`` where not finite).
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Of a three-dimensional vehicle.
+
+    Returns
+    -------
+    dict
+        ``dlc``, ``lift_off_probability``, ``lift_off_rate_per_km``: lists of
+        ``[left, right]`` per axle; ``reasons`` for the None entries.
+    """
+    record = {
+        "sides": ["left", "right"],
+        "dlc": _plain(response.wheel_dlc),
+        "lift_off_probability": _plain(response.wheel_lift_off_probability),
+        "lift_off_rate_per_km": _plain(response.wheel_lift_off_rate_per_km),
+    }
+    reasons = {}
+    for quantity in ("dlc", "lift_off_probability", "lift_off_rate_per_km"):
+        for j, pair in enumerate(record[quantity]):
+            for side, value in zip(("left", "right"), pair):
+                if value is None:
+                    reasons[f"{quantity}[{j + 1}][{side}]"] = "not finite on this road (infinite variance)"
+    record["reasons"] = reasons
+    return record
