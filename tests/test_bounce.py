@@ -122,3 +122,14 @@ def test_table1_drive_axle_and_bad_input():
         vs.bounce_test(truck, "group_1")
     with pytest.raises(TypeError, match="driven"):
         vs.Axle("tractor", 0.0, 500.0, 4e5, 1e4, 2e6, driven=1)
+
+
+def test_a_three_dimensional_vehicle_bounces_as_its_pitch_plane():
+    # The test pushes both sides of the axle alike: a symmetric vehicle's roll takes no part (docs/model.md
+    # section 15), so the decay and the linear bounce mode are the pitch plane's (the roll modes are appended
+    # after the pitch-plane ones and once failed the mode matching's shapes).
+    plane = vs.bounce_test(vs.tractor_semitrailer("loaded"), "axle_2", "pull_down")
+    three = vs.bounce_test(vs.tractor_semitrailer("loaded", roll=True), "axle_2", "pull_down")
+    assert three.frequency == plane.frequency and three.damping_ratio == plane.damping_ratio
+    assert three.linear_frequency == pytest.approx(plane.linear_frequency, rel=1e-12)
+    assert three.linear_damping_ratio == pytest.approx(plane.linear_damping_ratio, rel=1e-12)

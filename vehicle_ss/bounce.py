@@ -319,13 +319,18 @@ def bounce_mode(vehicle, axle):
     row = np.asarray(mech.point_rows[f"susp_defl_{axle + 1}"], dtype=float)
     point = row.copy()
     point[np.asarray(mech.axle_slots)[axle]] += 1.0
-    phi = np.asarray(m.undamped_shapes)  # rows, mass-normalised
+    # A three-dimensional vehicle's modes append the roll coordinates after the pitch plane's; the test pushes both
+    # sides of the axle alike, so only the pitch-plane coordinates take part (the roll modes get no share).
+    nq = row.size
+    phi = np.asarray(m.undamped_shapes)[:, :nq]  # rows, mass-normalised
     omega2 = (2.0 * np.pi * np.asarray(m.undamped_frequency)) ** 2
     contribution = np.abs((phi @ row) * (phi @ point) / omega2)
     mass = np.asarray(mech.mass, dtype=float)
-    shapes = np.asarray(m.shapes)
+    shapes = np.asarray(m.shapes)[:, :nq]
     norms = np.sqrt(np.real(np.einsum("ki,ij,kj->k", np.conj(shapes), mass, shapes)))
-    matched = np.argmax(np.abs(shapes @ mass @ phi.T) / norms[:, None], axis=0)  # damped mode of each phi_i
+    overlap = np.abs(shapes @ mass @ phi.T)
+    overlap = np.divide(overlap, norms[:, None], out=np.zeros_like(overlap), where=norms[:, None] > 0)
+    matched = np.argmax(overlap, axis=0)  # damped mode of each phi_i
     zeta = np.minimum(np.asarray(m.damping_ratio)[matched], 1.0 - 1e-12)
     recorded = contribution * np.exp(-2.0 * np.pi * zeta / np.sqrt(1.0 - zeta**2))
     return int(matched[int(np.argmax(recorded))])
