@@ -36,7 +36,9 @@ from .twotrack import (
     TwoTrackRoad,
     _ScaledRoad,
     coherence_remainder_covariance,
-    roll_matrices,
+    combination_matrices,
+    half_solution,
+    roll_model,
     side_friction_fixed_point,
     wheel_combinations,
 )
@@ -588,8 +590,6 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
     TwoTrackResponse
     """
 
-    from .systems import LinearModel
-
     if not isinstance(road, TwoTrackRoad):
         road = TwoTrackRoad(road, 1.0)
     if friction is None:
@@ -611,15 +611,8 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
             friction_iterations=iterations,
         )
         return replace(response, vehicle=vehicle, friction=state)
-    roll = LinearModel(
-        arrays=roll_matrices(vehicle),
-        axle_positions=np.asarray(vehicle.axle_positions),
-        static_tyre_loads=None,
-        name=f"{vehicle.name} (roll)",
-        vehicle=None,
-        source=vehicle,
-    )
-    total, difference = _half_responses(linear_model(vehicle), roll, road, speed, method, pade_order)
+    roll, roll_designs = roll_model(vehicle)
+    total, difference = _half_responses(linear_model(vehicle), roll, road, speed, method, pade_order, roll_designs)
     combos = wheel_combinations(total.names, difference.names, vehicle.n_axles)
     return _two_track_result(vehicle, road, method, total, difference, combos, vehicle.static_tyre_loads)
 
@@ -656,7 +649,7 @@ def two_track_system_response(model, road, speed, method="exact", pade_order=64)
     return _two_track_result(model.source, road, method, total, difference, combos, model.static_tyre_loads)
 
 
-def _half_responses(sum_model, difference_model, road, speed, method, pade_order):
+def _half_responses(sum_model, difference_model, road, speed, method, pade_order, difference_designs=None):
     """The responses of the half-sum's and the half-difference's models on their profiles.
 
     By their rational filters (exact for a constant coherence, fitted
@@ -666,9 +659,12 @@ def _half_responses(sum_model, difference_model, road, speed, method, pade_order
     cross-check of the fitted filters (docs/model.md, three dimensions).
     """
     if method != "frequency" or not callable(road.coherence):
+        if difference_designs is None:
+            difference_designs = _engine.single_design(difference_model, with_mechanics=False)
         return (
             response_of_model(sum_model, road.half_sum, speed, method, pade_order),
-            response_of_model(difference_model, road.half_difference, speed, method, pade_order),
+            # The combination reads the covariance alone: no response object to build.
+            half_solution(difference_designs, road.half_difference, speed, method, pade_order),
         )
     n_top = DIRECT_COHERENCE_LIMIT * road.n_range[1]
     out = []
@@ -699,25 +695,16 @@ def _half_responses(sum_model, difference_model, road, speed, method, pade_order
 def _two_track_result(source, road, method, total, difference, combos, static_tyre_loads):
     """The :class:`TwoTrackResponse` of the half-sum's and the half-difference's responses combined by ``combos``."""
     names = tuple(combos)
-    parts = []
+    how = combination_matrices(
+        names, tuple(total.covariance_names), tuple(difference.covariance_names), tuple(combos.items())
+    )
     causes = {}
-    for result, which in ((total, 0), (difference, 1)):
-        index = {name: k for k, name in enumerate(result.covariance_names)}
-        T = np.zeros((len(names), len(index)))
-        for i, name in enumerate(names):
-            term = combos[name][which]
-            if term is None:
-                continue
-            if term[0] in index:
-                T[i, index[term[0]]] = term[1]
-            elif term[1] != 0.0:
-                causes[name] = result.infinite_variance.get(term[0], "infinite on this road")
-        parts.append(T @ result.covariance @ T.T)
-    cov = parts[0] + parts[1]
-    finite = [i for i, name in enumerate(names) if name not in causes]
-    variance = np.where([name in causes for name in names], np.inf, np.diag(cov))
-    rms = dict(zip(names, np.sqrt(np.maximum(variance, 0.0)).tolist()))
-    cov = np.array(cov[np.ix_(finite, finite)])
+    for name, which, output in how.infinite:
+        causes[name] = (total, difference)[which].infinite_variance.get(output, "infinite on this road")
+    cov = how.T_sum @ total.covariance @ how.T_sum.T + how.T_difference @ difference.covariance @ how.T_difference.T
+    variance = np.full(len(names), np.inf)
+    variance[how.finite] = np.maximum(np.diag(cov), 0.0)
+    rms = dict(zip(names, np.sqrt(variance).tolist()))
     cov.setflags(write=False)
     n = total.friction.suspension_friction.size
     wheels = None
@@ -741,7 +728,7 @@ def _two_track_result(source, road, method, total, difference, combos, static_ty
         names=names,
         rms=FrozenMapping(rms),
         covariance=cov,
-        covariance_names=tuple(names[i] for i in finite),
+        covariance_names=how.finite_names,
         infinite_variance=FrozenMapping(causes),
         road_holding=holding,
         friction=total.friction,

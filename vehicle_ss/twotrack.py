@@ -128,13 +128,7 @@ def roll_matrices(vehicle):
     )
 
 
-def wheel_combinations(sum_names, diff_names, n_axles):
-    """``name -> ((sum name, weight), (difference name, weight))`` of every output of a 3-D vehicle.
-
-    An output is ``weight_s y_s + weight_d y_d`` of the pitch-plane system's
-    output ``y_s`` (driven by the half-sum) and the roll system's ``y_d``
-    (driven by the half-difference); None where a system has no part.
-    """
+def _wheel_combinations(sum_names, diff_names, n_axles):
     combos = {}
     for name in sum_names:
         combos[name] = ((name, 1.0), None)
@@ -157,6 +151,158 @@ def wheel_combinations(sum_names, diff_names, n_axles):
         if name not in combos and not name.startswith(("tyre_", "susp_")):
             combos[name] = (None, (name, 1.0))
     return combos
+
+
+@functools.lru_cache(maxsize=256)
+def roll_model(vehicle):
+    """The roll system of a three-dimensional vehicle as a linear model, and its engine designs (kept).
+
+    Vehicles are immutable and hash by identity, so the roll system (and
+    with it the engine's preparation of it on a road at a speed) is built
+    once per vehicle rather than once per call: the cost of a repeated
+    ``random_response`` is then the covariance solves alone (issue 23's
+    speed target). The roll system's tyres are point contacts, as the
+    half-difference profile's filter carries no contact window.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A three-dimensional vehicle.
+
+    Returns
+    -------
+    (LinearModel, Designs)
+    """
+    from ._engine import Designs, FixedName
+    from .systems import LinearModel
+
+    arrays = roll_matrices(vehicle)
+    positions = np.array(vehicle.axle_positions, dtype=float)
+    model = LinearModel(
+        arrays=arrays,
+        axle_positions=positions,
+        static_tyre_loads=None,
+        name=f"{vehicle.name} (roll)",
+        vehicle=None,
+        source=vehicle,
+    )
+    damping = np.array(vehicle.mechanics.suspension_damping, dtype=float)[None]
+    designs = Designs(
+        count=1,
+        mechanics=None,
+        body_names=(),
+        arrays=arrays,
+        axle_positions=positions[None],
+        static_tyre_loads=None,
+        name=model.name,
+        design_name=FixedName(model.name),
+        # Given (a vehicle's arrays, the same object each call): the engine keeps the preparation.
+        damping=damping,
+        undamped=None,
+        contact=None,
+    )
+    for array in (positions, damping):
+        array.setflags(write=False)
+    return model, designs
+
+
+def half_solution(designs, road, speed, method, pade_order):
+    """One half's output covariance on its profile, as much of a response as the combination reads.
+
+    Parameters
+    ----------
+    designs : Designs
+        One design (see :func:`roll_model`).
+    road : RoadModel
+        The half's profile.
+    speed : float
+        m/s.
+    method : {"exact", "pade", "frequency"}
+    pade_order : int
+
+    Returns
+    -------
+    SimpleNamespace
+        ``names``, ``covariance``, ``covariance_names``, ``infinite_variance``.
+    """
+    from types import SimpleNamespace
+
+    from ._engine import solve
+
+    solution = solve(designs, road, np.array([float(speed)]), method, pade_order, full_covariance=True)
+    return SimpleNamespace(
+        names=solution.names,
+        covariance=solution.covariance,
+        covariance_names=tuple(solution.names[i] for i in solution.finite_rows),
+        infinite_variance=solution.causes,
+    )
+
+
+@functools.lru_cache(maxsize=1024)
+def combination_matrices(names, sum_rows, difference_rows, combos):
+    """How the two halves' covariances make the combined one: ``cov = T_s cov_s T_s^T + T_d cov_d T_d^T``.
+
+    Kept per set of names, so a repeated call pays two small products only.
+
+    Parameters
+    ----------
+    names : tuple of str
+        The combined outputs.
+    sum_rows, difference_rows : tuple of str
+        The finite rows of each half's covariance.
+    combos : tuple
+        ``(name, (sum term, difference term))`` pairs (see :func:`wheel_combinations`).
+
+    Returns
+    -------
+    SimpleNamespace
+        ``T_sum``, ``T_difference`` (rows: the finite combined outputs),
+        ``finite`` (their indices in ``names``), ``finite_names``,
+        ``infinite`` (``(name, half, source output)`` of every output with
+        an infinite part; half 0 is the half-sum's), every array read-only.
+    """
+    from types import SimpleNamespace
+
+    matrices, infinite = [], []
+    for which, rows in ((0, sum_rows), (1, difference_rows)):
+        index = {name: k for k, name in enumerate(rows)}
+        T = np.zeros((len(names), len(index)))
+        for i, (name, terms) in enumerate(combos):
+            term = terms[which]
+            if term is None:
+                continue
+            if term[0] in index:
+                T[i, index[term[0]]] = term[1]
+            elif term[1] != 0.0:
+                infinite.append((name, which, term[0]))
+        matrices.append(T)
+    unbounded = {name for name, _, _ in infinite}
+    finite = np.array([i for i, name in enumerate(names) if name not in unbounded], dtype=int)
+    out = SimpleNamespace(
+        T_sum=np.ascontiguousarray(matrices[0][finite]),
+        T_difference=np.ascontiguousarray(matrices[1][finite]),
+        finite=finite,
+        finite_names=tuple(names[i] for i in finite),
+        infinite=tuple(infinite),
+    )
+    for array in (out.T_sum, out.T_difference, out.finite):
+        array.setflags(write=False)
+    return out
+
+
+@functools.lru_cache(maxsize=1024)
+def _combinations(sum_names, difference_names, n_axles):
+    return tuple(_wheel_combinations(sum_names, difference_names, n_axles).items())
+
+
+def wheel_combinations(sum_names, diff_names, n_axles):
+    """``name -> ((sum name, weight), (difference name, weight))`` of every output of a 3-D vehicle.
+
+    An output is ``weight_s y_s + weight_d y_d`` of the pitch-plane system's
+    output ``y_s`` (driven by the half-sum) and the roll system's ``y_d``
+    (driven by the half-difference); None where a system has no part.
+    """
+    return dict(_combinations(tuple(sum_names), tuple(diff_names), int(n_axles)))
 
 
 SIDES = ("left", "right")
