@@ -219,12 +219,40 @@ def test_sweep_of_a_three_dimensional_vehicle_is_the_loop_of_its_responses():
             design = truck.with_parameters({"axle_3.anti_roll_stiffness": kr3, "hs": hs})
             for m, speed in enumerate([20.0, 25.0]):
                 r = vs.random_response(design, road, speed)
-                # The same computation for each design: equal bitwise.
-                for name in ("tyre_force_3_left", "load_transfer_3", "driver_lat_acc", "tyre_force_2"):
-                    assert s.rms[name][i, k, m] == r.rms[name], name
-                assert np.array_equal(s.dlc[i, k, m], r.dlc)
+                assert s.names == r.names
+                # The batched solve and the single one differ in rounding only (4e-16 measured): 1e-12.
+                for name in r.names:
+                    assert s.rms[name][i, k, m] == pytest.approx(r.rms[name], rel=1e-12), name
+                assert s.dlc[i, k, m] == pytest.approx(r.dlc, rel=1e-12)
     # A stiffer trailer axle in roll takes more of the roll moment: more load transfer there.
     assert np.all(s.rms["load_transfer_3"][1] > s.rms["load_transfer_3"][0])
     assert pickle.loads(pickle.dumps(s)).rms["driver_lat_acc"].shape == (2, 2, 2)
     with pytest.raises(NotImplementedError, match="ride_weighting"):
         vs.sweep(truck, road, 25.0, hs=[1.0], ride_weighting=True)
+
+
+def test_batched_sweep_over_roll_fields_on_a_one_track_road_is_the_loop():
+    # Roll fields swept (track, roll inertia) and a one-track road (coherence 1: roll variances zero).
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    grid = {"axle_2.track": [1.8, 2.0], "tractor.roll_inertia": [3000.0, 6000.0]}
+    two = TwoTrackRoad(vs.paper_road(), 0.3)
+    s = vs.sweep(truck, two, 25.0, grid)
+    assert s.shape == (2, 2)
+    for i, track in enumerate(grid["axle_2.track"]):
+        for k, inertia in enumerate(grid["tractor.roll_inertia"]):
+            design = truck.with_parameters({"axle_2.track": track, "tractor.roll_inertia": inertia})
+            r = vs.random_response(design, two, 25.0)
+            for name in ("tyre_force_2_left", "load_transfer_2", "tractor_roll_acc", "driver_lat_acc"):
+                # Batched against single solves: rounding only, 1e-12.
+                assert s.rms[name][i, k] == pytest.approx(r.rms[name], rel=1e-12), name
+    # A wider tractor drive axle track resists the tractor's roll more: less roll acceleration at the driver.
+    assert np.all(s.rms["tractor_roll"][1] < s.rms["tractor_roll"][0])
+    one = vs.sweep(truck, vs.paper_road(), 25.0, grid)
+    assert np.all(one.rms["load_transfer_2"] == 0.0) and np.all(one.rms["driver_lat_acc"] == 0.0)
+
+
+def test_batched_sweep_names_the_design_whose_roll_stiffness_is_negative():
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    # 50 m (implausible, warned) is what it takes: the fifth wheel ties the tractor to the semitrailer in roll.
+    with pytest.warns(vs.PlausibilityWarning), pytest.raises(ValueError, match=r"at tractor.cg_above_roll_axis=50"):
+        vs.sweep(truck, vs.paper_road(), 25.0, {"tractor.cg_above_roll_axis": [0.5, 50.0]})

@@ -268,6 +268,24 @@ def sweep(
     twice = sorted(set(named) & set(preset_parameters))
     if twice:
         raise ValueError(f"parameter(s) {twice} given both in grids and as keywords")
+    if vehicle.three_dimensional and not ride_weighting and suspension_friction is None:
+        from .twotrack import three_dimensional_sweep
+
+        axes_given = {**named, **preset_parameters}
+        if not _has_friction(vehicle, axes_given):
+            # Batched: the half-sum through the engine, the roll systems of all designs at once.
+            result = three_dimensional_sweep(
+                vehicle,
+                road,
+                speeds,
+                np.ndim(speed) > 0,
+                axes_given,
+                progress=progress,
+                workers=workers,
+                executor=executor,
+            )
+            warn_infinite(result.infinite_variance)
+            return result
     if vehicle.three_dimensional:
         return _three_dimensional_sweep(
             vehicle,
@@ -325,6 +343,14 @@ def sweep(
         design_name=lambda k: f"{design_values(k // speeds.size)}, speed={speeds[k % speeds.size]:g} m/s",
     )
     return result
+
+
+def _has_friction(vehicle, grids):
+    """Whether any design of the grid has suspension friction (then the 3-D sweep loops, friction per side)."""
+    if np.any(np.asarray(vehicle.mechanics.suspension_friction) > 0.0):
+        return True
+    parts = _parameter_designs(vehicle, grids)[2]
+    return any(np.any(np.asarray(a.suspension_friction) > 0.0) for a in parts["axles"])
 
 
 def _three_dimensional_sweep(vehicle, road, speeds, speed_axis, grids, ride_weighting, suspension_friction, progress):

@@ -14,6 +14,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -225,7 +226,6 @@ def half_solution(designs, road, speed, method, pade_order):
     SimpleNamespace
         ``names``, ``covariance``, ``covariance_names``, ``infinite_variance``.
     """
-    from types import SimpleNamespace
 
     from ._engine import solve
 
@@ -261,7 +261,6 @@ def combination_matrices(names, sum_rows, difference_rows, combos):
         ``infinite`` (``(name, half, source output)`` of every output with
         an infinite part; half 0 is the half-sum's), every array read-only.
     """
-    from types import SimpleNamespace
 
     matrices, infinite = [], []
     for which, rows in ((0, sum_rows), (1, difference_rows)):
@@ -790,3 +789,332 @@ class TwoTrackRoad(RoadModel):
 
 def _is_rational(road):
     return isinstance(road, RationalRoad)
+
+
+# Sweeps of three-dimensional vehicles: the roll system of every design at once.
+def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
+    """The roll systems of a batch of designs as state-space arrays with a leading design axis.
+
+    The same equations as :func:`roll_matrices` (docs/model.md section 15),
+    assembled for ``D`` designs at once from the batched parts of
+    :func:`~vehicle_ss.parameters.design_parts`, whose numbers may be arrays
+    of one value per design.
+
+    Parameters
+    ----------
+    parts : dict
+        ``bodies``, ``axles``, ``hitches``, ``driver_seat`` as unchecked
+        named tuples.
+    static_tyre_loads : ndarray, (D, n_axles)
+        Each design's static axle loads, N.
+    design_name : callable, optional
+        ``design index -> str`` for the message of a design whose net roll
+        stiffness is at or below zero.
+
+    Returns
+    -------
+    SimpleNamespace
+        ``A`` (D, 2 nr, 2 nr), ``B_u``, ``B_du`` (D, 2 nr, n), ``C`` (D, ny,
+        2 nr), ``D_u``, ``D_du`` (D, ny, n), ``output_names`` (those of
+        :func:`roll_matrices`, in its order).
+
+    Raises
+    ------
+    ValueError
+        If a design's net roll stiffness is at or below zero (the body and
+        the design named).
+    """
+
+    bodies, axles, hitches, seat = parts["bodies"], parts["axles"], parts["hitches"], parts["driver_seat"]
+    loads = np.asarray(static_tyre_loads, dtype=float)
+    D, n = loads.shape
+    design_name = design_name or (lambda index: f"design {index}")
+
+    def value(x):
+        return np.broadcast_to(np.asarray(x, dtype=float), (D,))
+
+    def outer(scale, a, b):
+        return value(scale)[:, None, None] * np.outer(a, b)[None]
+
+    index = {b.name: i for i, b in enumerate(bodies)}
+    towing = {index[h.rear]: h for h in hitches}
+    group, names, spring_hitches = {}, [], []
+    for i, body in enumerate(bodies):
+        hitch = towing.get(i)
+        if hitch is not None and hitch.kind == "pin" and hitch.roll_stiffness is None:
+            group[i] = group[index[hitch.front]]
+            continue
+        group[i] = len(names)
+        names.append(f"{body.name}_roll")
+        if hitch is not None and hitch.kind == "pin":
+            spring_hitches.append((index[hitch.front], i, hitch.roll_stiffness))
+    n_groups = len(names)
+    nr = n_groups + n
+    eye = np.eye(nr)
+    body_row = [eye[group[i]] for i in range(len(bodies))]
+    axle_row = [eye[n_groups + j] for j in range(n)]
+    M, K, C = (np.zeros((D, nr, nr)) for _ in range(3))
+    Kf, Cf = np.zeros((D, nr, n)), np.zeros((D, nr, n))
+    gravity = np.zeros((D, n_groups))
+    net = np.zeros((D, n_groups))
+    for i, b in enumerate(bodies):
+        h = value(b.cg_above_roll_axis)
+        M += outer(value(b.roll_inertia) + value(b.mass) * h**2, body_row[i], body_row[i])
+        K += outer(-value(b.mass) * GRAVITY * h, body_row[i], body_row[i])
+        gravity[:, group[i]] += value(b.mass) * GRAVITY * h
+    for j, a in enumerate(axles):
+        e, d = axle_row[j], body_row[index[a.body]] - axle_row[j]
+        t = value(a.track)
+        s = t if a.spring_track is None else value(a.spring_track)
+        suspension = value(a.suspension_stiffness) * s**2 / 4 + value(a.anti_roll_stiffness)
+        tyre = value(a.tyre_stiffness) * t**2 / 4
+        M += outer(value(a.roll_inertia), e, e)
+        K += outer(suspension, d, d) + outer(tyre, e, e)
+        C += outer(value(a.suspension_damping) * s**2 / 4, d, d) + outer(value(a.tyre_damping) * t**2 / 4, e, e)
+        Kf[:, :, j] = (value(a.tyre_stiffness) * t / 2)[:, None] * e
+        Cf[:, :, j] = (value(a.tyre_damping) * t / 2)[:, None] * e
+        net[:, group[index[a.body]]] += suspension * tyre / (suspension + tyre)
+    for front, rear, k in spring_hitches:
+        d = body_row[front] - body_row[rear]
+        K += outer(k, d, d)
+        net[:, group[rear]] += value(k)
+        net[:, group[front]] += value(k)
+    bad = np.argwhere(~(net > gravity))
+    if bad.size:
+        k, g = bad[0]
+        members = " and ".join(repr(b.name) for i, b in enumerate(bodies) if group[i] == g)
+        raise ValueError(
+            f"body {members}: the net roll stiffness is at or below zero at {design_name(k)}: its suspensions, "
+            f"anti-roll bars and tyres give {net[k, g]:.6g} N m/rad, gravity takes m g h = {gravity[k, g]:.6g} N m/rad "
+            "(lower cg_above_roll_axis or stiffen the roll)"
+        )
+    acc = np.linalg.solve(M, np.concatenate([-K, -C, Kf, Cf], axis=-1))
+    acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n :]
+    A = np.zeros((D, 2 * nr, 2 * nr))
+    A[:, :nr, nr:] = np.eye(nr)
+    A[:, nr:] = acc_x
+    B_u = np.concatenate([np.zeros((D, nr, n)), acc_u], axis=1)
+    B_du = np.concatenate([np.zeros((D, nr, n)), acc_du], axis=1)
+    out_names, C_rows, Du_rows, Ddu_rows = [], [], [], []
+    zero = np.zeros((D, n))
+
+    def add(name, c, du=zero, ddu=zero):
+        out_names.append(name)
+        C_rows.append(np.broadcast_to(c, (D, 2 * nr)))
+        Du_rows.append(np.broadcast_to(du, (D, n)))
+        Ddu_rows.append(np.broadcast_to(ddu, (D, n)))
+
+    def position(row, scale=1.0):
+        return np.asarray(scale)[..., None] * np.concatenate([row, np.zeros(nr)])[None]
+
+    def rate(row, scale=1.0):
+        return np.asarray(scale)[..., None] * np.concatenate([np.zeros(nr), row])[None]
+
+    def acceleration(row, scale=1.0):
+        scale = np.asarray(scale)[..., None]
+        return scale * (row @ acc_x), scale * (row @ acc_u), scale * (row @ acc_du)
+
+    for j, a in enumerate(axles):
+        e = axle_row[j]
+        t = value(a.track)
+        s = t if a.spring_track is None else value(a.spring_track)
+        unit = np.zeros((D, n))
+        unit[:, j] = 1.0
+        kt, ct = value(a.tyre_stiffness), value(a.tyre_damping)
+        # F_jd = kt/2 (u_d - t/2 phi_j) + ct/2 (u_d' - t/2 phi_j'), as roll_matrices.
+        add(
+            f"tyre_force_{j + 1}",
+            position(e, -kt * t / 4) + rate(e, -ct * t / 4),
+            (kt / 2)[:, None] * unit,
+            (ct / 2)[:, None] * unit,
+        )
+        add(f"tyre_defl_{j + 1}", position(e, t / 2), -unit)
+        d = body_row[index[a.body]] - e
+        add(f"susp_defl_{j + 1}", position(d, s / 2))
+        add(f"susp_defl_rate_{j + 1}", rate(d, s / 2))
+    for i, b in enumerate(bodies):
+        row = body_row[i]
+        add(f"{b.name}_roll", position(row))
+        add(f"{b.name}_roll_rate", rate(row))
+        add(f"{b.name}_roll_acc", *acceleration(row))
+    for j in range(n):
+        row = axle_row[j]
+        add(f"axle_{j + 1}_roll", position(row))
+        add(f"axle_{j + 1}_roll_rate", rate(row))
+        add(f"axle_{j + 1}_roll_acc", *acceleration(row))
+    for j in range(n):
+        k = out_names.index(f"tyre_force_{j + 1}")
+        scale = (2.0 / loads[:, j])[:, None]
+        add(f"load_transfer_{j + 1}", *(scale * r[k] for r in (C_rows, Du_rows, Ddu_rows)))
+    if seat is not None:
+        b = index[seat.body]
+        row = body_row[b]
+        arm = value(bodies[b].cg_above_roll_axis) + value(seat.height)
+        c, du, ddu = acceleration(row, -arm)
+        add("driver_lat_acc", c + GRAVITY * position(row), du, ddu)
+        add("driver_lat_acc_kinematic", c, du, ddu)
+        add("driver_acc", *acceleration(row, value(seat.y)))
+    return SimpleNamespace(
+        A=A,
+        B_u=B_u,
+        B_du=B_du,
+        C=np.stack(C_rows, axis=1),
+        D_u=np.stack(Du_rows, axis=1),
+        D_du=np.stack(Ddu_rows, axis=1),
+        output_names=tuple(out_names),
+    )
+
+
+def _roll_variances(roll, road, speeds, positions, name, design_name):
+    """Variances ``(D, S, ny)`` of batched roll systems on the half-difference profile, exact, and their names."""
+    from . import _augmented, _engine
+    from .stability import check_stable, infinite_variance_causes
+
+    filters, filter_eig = _engine._stacked_filters(road, speeds)
+    vm = SimpleNamespace(**{k: (v[:, None] if isinstance(v, np.ndarray) else v) for k, v in vars(roll).items()})
+    tau = positions[:, None, :] / speeds[None, :, None]
+    aug, names = _engine.with_tyre_force_rates(
+        _augmented.augment(vm, filters, tau), roll.output_names, positions.shape[1]
+    )
+    eig = check_stable(vm.A, name, design_name=lambda index: design_name(index[0]))
+    infinite = _augmented.infinite_rows(aug)
+    values = np.maximum(
+        _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig, filter_eig=filter_eig), 0.0
+    )
+    values = np.broadcast_to(values, infinite.shape).copy()
+    values[infinite] = np.inf
+    causes = {}
+    if infinite.any():
+        white = [_engine.road_filter(road, float(v))[0] for v in speeds]
+        causes = infinite_variance_causes(
+            names,
+            infinite.any(axis=(0, 1)),
+            np.abs(roll.D_u).max(axis=0),
+            np.abs(roll.D_du).max(axis=0),
+            max(abs(f.d_u) for f in white),
+            max(abs(f.d_du) for f in white),
+        )
+    return names, values, causes
+
+
+def three_dimensional_sweep(
+    vehicle, road, speeds, speed_axis, grids, friction=None, progress=None, workers=None, executor=None
+):
+    """The exact sweep of a three-dimensional vehicle, batched over the designs (docs/model.md section 15).
+
+    The half-sum part of every design is the pitch-plane sweep's (the
+    batched engine on the half-sum profile); the roll systems of all
+    designs are assembled at once (:func:`batched_roll_matrices`) and solved
+    batched on the half-difference profile; every output's variance is
+    the sum of its two parts' (the halves are uncorrelated for a real
+    coherence). The same numbers as a loop of
+    :func:`~vehicle_ss.random_response` at each grid point.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A three-dimensional vehicle.
+    road : RoadModel or TwoTrackRoad
+        A one-track road is a two-track road of coherence 1.
+    speeds : ndarray
+        m/s.
+    speed_axis : bool
+        Whether the speeds form the last axis of the grid.
+    grids : Mapping[str, array_like]
+        Parameter name -> values, as :func:`~vehicle_ss.sweep`.
+    friction : None
+        Suspension friction is not batched here (the caller loops).
+    progress : bool, optional
+    workers : int, optional
+    executor : concurrent.futures.Executor, optional
+        For the half-sum part, as :func:`~vehicle_ss.sweep`.
+
+    Returns
+    -------
+    SweepResult
+    """
+    from . import _engine
+    from ._immutable import FrozenMapping
+    from ._progress import Progress
+    from ._results import FrictionState, read_only
+    from ._workers import check_workers, executor_for
+    from .covariance import road_holding_of
+    from .sweeps import GridDesignName, SweepResult, _parameter_designs, designs_of_parts
+
+    if not isinstance(road, TwoTrackRoad):
+        road = TwoTrackRoad(road, 1.0)
+    axes, shape, parts = _parameter_designs(vehicle, grids)
+    design_name = GridDesignName(tuple(axes), tuple(axes.values()), shape)
+    check_workers(workers, executor)
+    designs = designs_of_parts(vehicle, parts, design_name=design_name)
+    roll = batched_roll_matrices(parts, designs.static_tyre_loads, design_name)
+    D, S, n = designs.count, speeds.size, designs.n_axles
+    pieces = _engine.chunk_count(D, S)
+    with (
+        Progress(2 * D * S, "sweep: designs x speeds", progress) as meter,
+        executor_for(workers, executor, pieces) as runner,
+    ):
+        total = _engine.solve(designs, road.half_sum, speeds, meter=meter, executor=runner)
+        chunk = max(1, _engine.CHUNK // S)
+        pieces = []
+        for start in range(0, D, chunk):
+            stop = min(start + chunk, D)
+            part = SimpleNamespace(
+                **{k: (v[start:stop] if isinstance(v, np.ndarray) else v) for k, v in vars(roll).items()}
+            )
+            pieces.append(
+                _roll_variances(
+                    part,
+                    road.half_difference,
+                    speeds,
+                    designs.axle_positions[start:stop],
+                    f"{vehicle.name} (roll)",
+                    lambda k, start=start: design_name(start + k),
+                )
+            )
+            meter.advance((stop - start) * S)
+    roll_names = pieces[0][0]
+    roll_variance = np.concatenate([p[1] for p in pieces])
+    roll_causes = {}
+    for p in pieces:
+        roll_causes.update(p[2])
+    combos = wheel_combinations(total.names, roll_names, n)
+    full_shape = tuple(shape) + ((S,) if speed_axis else ())
+    if speed_axis:
+        axes = {**axes, "speed": speeds}
+    rms, causes = {}, {}
+    for name, terms in combos.items():
+        variance = np.zeros((D, S))
+        for (source_names, values, source_causes), term in zip(
+            ((total.names, total.variance, total.causes), (roll_names, roll_variance, roll_causes)), terms
+        ):
+            if term is None:
+                continue
+            k = source_names.index(term[0])
+            variance = variance + term[1] ** 2 * values[:, :, k]
+            if source_names[k] in source_causes:
+                causes[name] = source_causes[source_names[k]]
+        rms[name] = read_only(np.sqrt(variance).reshape(full_shape))
+    speed_grid = np.broadcast_to(speeds[None, :], (D, S)).reshape(full_shape)
+    loads = np.broadcast_to(designs.static_tyre_loads[:, None, :], (D, S, n)).reshape(full_shape + (n,))
+    holding, _ = road_holding_of(loads, rms, n, speed_grid)
+
+    def grid(array):
+        return array.reshape(full_shape + array.shape[2:])
+
+    state = FrictionState(
+        suspension_friction=grid(total.suspension_friction),
+        friction_velocity=None,
+        equivalent_damping=grid(total.equivalent_damping),
+        locked=grid(total.locked),
+        friction_iterations=grid(total.friction_iterations),
+    )
+    return SweepResult(
+        axes=FrozenMapping({name: read_only(axis) for name, axis in axes.items()}),
+        shape=full_shape,
+        names=tuple(combos),
+        rms=FrozenMapping(rms),
+        infinite_variance=FrozenMapping(causes),
+        road_holding=holding,
+        friction=state,
+    )
