@@ -227,8 +227,6 @@ def test_sweep_of_a_three_dimensional_vehicle_is_the_loop_of_its_responses():
     # A stiffer trailer axle in roll takes more of the roll moment: more load transfer there.
     assert np.all(s.rms["load_transfer_3"][1] > s.rms["load_transfer_3"][0])
     assert pickle.loads(pickle.dumps(s)).rms["driver_lat_acc"].shape == (2, 2, 2)
-    with pytest.raises(NotImplementedError, match="ride_weighting"):
-        vs.sweep(truck, road, 25.0, hs=[1.0], ride_weighting=True)
 
 
 def test_batched_sweep_over_roll_fields_on_a_one_track_road_is_the_loop():

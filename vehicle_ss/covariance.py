@@ -320,10 +320,10 @@ def quiet_response(
         _friction_argument(model, suspension_friction, friction_velocity)  # a system has no friction to give
         return two_track_system_response(model, road, speed, method, pade_order)
     if model.vehicle is not None and model.vehicle.three_dimensional:
-        if ride_weighting:
-            raise NotImplementedError("ride_weighting is not supported on a three-dimensional vehicle yet")
         friction, friction_velocity = _friction_argument(model, suspension_friction, friction_velocity)
-        return two_track_response(model.vehicle, road, speed, method, pade_order, friction, friction_velocity)
+        return two_track_response(
+            model.vehicle, road, speed, method, pade_order, friction, friction_velocity, bool(ride_weighting)
+        )
     friction, friction_velocity = _friction_argument(model, suspension_friction, friction_velocity)
     response = response_of_model(
         model, road, speed, method, pade_order, bool(ride_weighting), friction, friction_velocity
@@ -562,7 +562,9 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
 
 
 # Section 15: three-dimensional vehicles, the pitch-plane system plus the roll system.
-def two_track_response(vehicle, road, speed, method="exact", pade_order=64, friction=None, friction_velocity=None):
+def two_track_response(
+    vehicle, road, speed, method="exact", pade_order=64, friction=None, friction_velocity=None, ride_weighting=False
+):
     """The random response of a three-dimensional vehicle on a (two-track) road, without warnings.
 
     The pitch-plane system runs on the half-sum profile, the roll system on
@@ -584,6 +586,11 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
         linearised per side (:func:`~vehicle_ss.twotrack.side_friction_fixed_point`).
     friction_velocity : float, optional
         ``eps`` of the smoothed law, m/s; None for ideal Coulomb.
+    ride_weighting : bool
+        Add the ISO 2631-1 weighted driver outputs inside the covariance
+        solve: ``driver_acc_wk`` (Wk, both halves), ``driver_fore_aft_acc_wd``
+        (Wd, the half-sum's), ``driver_lat_acc_wd`` (Wd, lateral) and
+        ``<body>_roll_acc_we`` (We, the seat's body; the half-difference's).
 
     Returns
     -------
@@ -600,7 +607,9 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
             vehicle,
             friction,
             friction_velocity,
-            lambda design: two_track_response(design, road, speed, method, pade_order, np.zeros_like(friction)),
+            lambda design: two_track_response(
+                design, road, speed, method, pade_order, np.zeros_like(friction), ride_weighting=ride_weighting
+            ),
         )
         damping = np.array([a.suspension_damping for a in vehicle.axles], dtype=float)
         state = FrictionState(
@@ -611,8 +620,10 @@ def two_track_response(vehicle, road, speed, method="exact", pade_order=64, fric
             friction_iterations=iterations,
         )
         return replace(response, vehicle=vehicle, friction=state)
-    roll, roll_designs = roll_model(vehicle)
-    total, difference = _half_responses(linear_model(vehicle), roll, road, speed, method, pade_order, roll_designs)
+    roll, roll_designs = roll_model(vehicle, bool(ride_weighting))
+    total, difference = _half_responses(
+        linear_model(vehicle), roll, road, speed, method, pade_order, roll_designs, bool(ride_weighting)
+    )
     combos = wheel_combinations(total.names, difference.names, vehicle.n_axles)
     return _two_track_result(vehicle, road, method, total, difference, combos, vehicle.static_tyre_loads)
 
@@ -649,7 +660,9 @@ def two_track_system_response(model, road, speed, method="exact", pade_order=64)
     return _two_track_result(model.source, road, method, total, difference, combos, model.static_tyre_loads)
 
 
-def _half_responses(sum_model, difference_model, road, speed, method, pade_order, difference_designs=None):
+def _half_responses(
+    sum_model, difference_model, road, speed, method, pade_order, difference_designs=None, ride_weighting=False
+):
     """The responses of the half-sum's and the half-difference's models on their profiles.
 
     By their rational filters (exact for a constant coherence, fitted
@@ -662,7 +675,7 @@ def _half_responses(sum_model, difference_model, road, speed, method, pade_order
         if difference_designs is None:
             difference_designs = _engine.single_design(difference_model, with_mechanics=False)
         return (
-            response_of_model(sum_model, road.half_sum, speed, method, pade_order),
+            response_of_model(sum_model, road.half_sum, speed, method, pade_order, ride_weighting),
             # The combination reads the covariance alone: no response object to build.
             half_solution(difference_designs, road.half_difference, speed, method, pade_order),
         )
@@ -674,9 +687,12 @@ def _half_responses(sum_model, difference_model, road, speed, method, pade_order
             return (1.0 + sign * road.coherence_at(n)) / 2.0
 
         top = float(weight(np.array([n_top]))[0])
-        base = response_of_model(model, _ScaledRoad(road.path_road, np.sqrt(top)), speed, "frequency")
+        # The roll model's arrays carry its weightings already; the half-sum's are added by the engine.
+        weighted = ride_weighting and sign > 0.0
+        base = response_of_model(model, _ScaledRoad(road.path_road, np.sqrt(top)), speed, "frequency", 64, weighted)
+        arrays = _engine._weighted(model.arrays) if weighted else model.arrays
         aug, names = _engine.augmented_system(
-            model.arrays, road.path_road, speed, model.axle_positions, _engine.contact_lengths(model)
+            arrays, road.path_road, speed, model.axle_positions, _engine.contact_lengths(model)
         )
         rows = [names.index(name) for name in base.covariance_names]
         cov = base.covariance + coherence_remainder_covariance(aug.select(rows), speed, weight, n_top)

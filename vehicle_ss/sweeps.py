@@ -365,12 +365,9 @@ def _three_dimensional_sweep(vehicle, road, speeds, speed_axis, grids, ride_weig
     """
     from .covariance import two_track_response
 
-    if ride_weighting:
-        raise NotImplementedError("ride_weighting is not supported yet in the sweep of a three-dimensional vehicle")
+    friction = None
     if suspension_friction is not None:
-        raise NotImplementedError(
-            "suspension friction on a three-dimensional vehicle is not supported yet (friction per side)"
-        )
+        friction = check.per_axle("suspension_friction", suspension_friction, vehicle.n_axles, "N")
     axes = {name: _grid_axis(name, values) for name, values in grids.items()}
     shape = tuple(axis.size for axis in axes.values())
     points = list(np.ndindex(*shape))
@@ -380,7 +377,9 @@ def _three_dimensional_sweep(vehicle, road, speeds, speed_axis, grids, ride_weig
             changes = {name: float(axis[i]) for (name, axis), i in zip(axes.items(), point, strict=True)}
             design = vehicle.with_parameters(changes) if changes else vehicle
             for v in speeds:
-                results.append(two_track_response(design, road, float(v)))
+                results.append(
+                    two_track_response(design, road, float(v), friction=friction, ride_weighting=ride_weighting)
+                )
                 meter.advance(1)
     full_shape = shape + ((speeds.size,) if speed_axis else ())
     if speed_axis:
@@ -391,13 +390,12 @@ def _three_dimensional_sweep(vehicle, road, speeds, speed_axis, grids, ride_weig
     loads = np.array([r.static_tyre_loads for r in results]).reshape(full_shape + (n,))
     speed_grid = np.array([r.speed for r in results]).reshape(full_shape)
     holding, _ = road_holding_of(loads, rms, n, speed_grid)
-    zeros = np.zeros(full_shape + (n,))
     friction = FrictionState(
-        suspension_friction=zeros,
+        suspension_friction=np.array([r.friction.suspension_friction for r in results]).reshape(full_shape + (n,)),
         friction_velocity=None,
         equivalent_damping=np.array([r.friction.equivalent_damping for r in results]).reshape(full_shape + (n,)),
         locked=np.zeros(full_shape + (n,), dtype=bool),
-        friction_iterations=np.zeros(full_shape, dtype=int),
+        friction_iterations=np.array([r.friction.friction_iterations for r in results]).reshape(full_shape),
     )
     causes = {}
     for r in results:

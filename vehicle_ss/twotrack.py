@@ -133,8 +133,9 @@ def _wheel_combinations(sum_names, diff_names, n_axles):
     combos = {}
     for name in sum_names:
         combos[name] = ((name, 1.0), None)
-    if "driver_acc" in combos and "driver_acc" in diff_names:
-        combos["driver_acc"] = (("driver_acc", 1.0), ("driver_acc", 1.0))
+    for both in ("driver_acc", "driver_acc_wk"):
+        if both in combos and both in diff_names:
+            combos[both] = ((both, 1.0), (both, 1.0))
     for j in range(1, n_axles + 1):
         for base, half in (
             (f"tyre_force_{j}", 0.5),
@@ -155,7 +156,39 @@ def _wheel_combinations(sum_names, diff_names, n_axles):
 
 
 @functools.lru_cache(maxsize=256)
-def roll_model(vehicle):
+def weighted_roll_matrices(vehicle):
+    """The roll system with the ISO 2631-1 weightings of its driver outputs (docs/model.md, three dimensions).
+
+    Appended as state-space filters (as the pitch plane's
+    :func:`~vehicle_ss._lti.with_ride_weighting`), in this order:
+    ``driver_acc_wk`` (Wk on the roll part of ``driver_acc``, ``y phi''``;
+    the weighting is linear, so the half-sum's and this part add as the
+    unweighted ones do), ``driver_lat_acc_wd`` (Wd on ``driver_lat_acc``,
+    the lateral axis y) and ``<body>_roll_acc_we`` (We on the roll
+    acceleration of the body carrying the driver seat, rad/s^2).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A three-dimensional vehicle with a driver seat.
+
+    Returns
+    -------
+    VehicleMatrices
+    """
+    from ._lti import WD_PARAMETERS, WE_PARAMETERS, WK_PARAMETERS, append_weighting, weighting_arrays
+
+    if vehicle.driver_seat is None:
+        raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
+    vm = roll_matrices(vehicle)
+    vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
+    vm = append_weighting(vm, "driver_lat_acc", weighting_arrays(WD_PARAMETERS), "driver_lat_acc_wd")
+    roll = f"{vehicle.driver_seat.body}_roll_acc"
+    return append_weighting(vm, roll, weighting_arrays(WE_PARAMETERS), f"{roll}_we")
+
+
+@functools.lru_cache(maxsize=256)
+def roll_model(vehicle, ride_weighting=False):
     """The roll system of a three-dimensional vehicle as a linear model, and its engine designs (kept).
 
     Vehicles are immutable and hash by identity, so the roll system (and
@@ -169,6 +202,8 @@ def roll_model(vehicle):
     ----------
     vehicle : Vehicle
         A three-dimensional vehicle.
+    ride_weighting : bool
+        With the ISO 2631-1 weightings (:func:`weighted_roll_matrices`).
 
     Returns
     -------
@@ -177,7 +212,7 @@ def roll_model(vehicle):
     from ._engine import Designs, FixedName
     from .systems import LinearModel
 
-    arrays = roll_matrices(vehicle)
+    arrays = weighted_roll_matrices(vehicle) if ride_weighting else roll_matrices(vehicle)
     positions = np.array(vehicle.axle_positions, dtype=float)
     model = LinearModel(
         arrays=arrays,
