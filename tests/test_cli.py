@@ -344,8 +344,11 @@ def test_a_three_dimensional_truck_on_two_tracks_prints_each_wheel(capsys):
     truck = vs.tractor_semitrailer("loaded", roll=True)
     road = vs.TwoTrackRoad(vs.paper_road(), 0.5)
     r = quiet_response(truck, road, 90 / 3.6)
-    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-12)
-    np.testing.assert_allclose(record["wheels"]["lift_off_probability"], r.wheel_lift_off_probability, rtol=1e-12)
+    # The command line and this call reach the same covariance by different orders of the same sums (the
+    # roll half's cached model, the study's batch): 1e-11 in a DLC, which the lift-off probability's far tail
+    # Phi(-1/DLC) amplifies by 1/DLC^2 (about 160 at DLC 0.078).
+    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-10)
+    np.testing.assert_allclose(record["wheels"]["lift_off_probability"], r.wheel_lift_off_probability, rtol=1e-8)
     assert record["case"] == "Tractor-semitrailer, loaded, roll"
     assert main(["--roll", "--load", "loaded", "--coherence", "0.5"]) == 0
     out = capsys.readouterr().out
@@ -366,7 +369,7 @@ def test_the_chrono_coherence_takes_the_road_class_and_the_mean_track(capsys):
     spacing = float(np.mean([axle.track for axle in truck.axles]))
     road = vs.TwoTrackRoad(vs.BandLimitedRoad(vs.iso8608("B")), vs.chrono_coherence("B", spacing), spacing)
     r = quiet_response(truck, road, 90 / 3.6)
-    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-12)
+    np.testing.assert_allclose(record["wheels"]["dlc"], r.wheel_dlc, rtol=1e-10)  # rounding, as above
     assert main(["--roll", "--load", "unloaded", "--coherence", "chrono", "--path-spacing", "1.5"]) == 0
     assert "ChronoCoherence(omega_p=3, p=1.3, w=2, a=1, spacing=1.5), path spacing 1.5 m" in capsys.readouterr().out
 
