@@ -35,13 +35,14 @@ vehicle_system VehicleFileError vibration_total_value TwoTrackRoad TwoTrackRespo
 COMFORT_FACTORS COMFORT_REACTIONS HEALTH_FACTORS WE_PARAMETERS HistoryComfort comfort_reactions gaussian_vdv
 health_axis history_comfort iso2631_we simulated_comfort weighted_history weighting_transient
 EXPOSURE_LIMITS DailyExposure Leg Mission daily_exposure
+CoherenceEstimate CoherenceFit TwoTrackIRI TwoTrackProfile fit_coherence profile_coherence
 """.split()
 )
 
 
 def test_the_public_names_are_the_pinned_list():
     assert sorted(vs.__all__) == PUBLIC, "the public surface changed: update PUBLIC (and the README) on purpose"
-    assert len(PUBLIC) == 150
+    assert len(PUBLIC) == 156
     public = {name for name in dir(vs) if not name.startswith("_")}
     modules = {name for name in public if inspect.ismodule(getattr(vs, name))}
     assert public - modules == set(PUBLIC), "names reachable as vs.<name> that are not in __all__"

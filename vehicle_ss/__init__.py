@@ -86,6 +86,8 @@ from .presets import (
 )
 from .profiles import (
     GOLDEN_CAR,
+    CoherenceEstimate,
+    CoherenceFit,
     ImplausibleIRIWarning,
     IRIResult,
     ProfileBandwidthWarning,
@@ -94,7 +96,11 @@ from .profiles import (
     RoadClassification,
     RoadProfile,
     RoadProfileStream,
+    TwoTrackIRI,
+    TwoTrackProfile,
     classify_road,
+    fit_coherence,
+    profile_coherence,
     profile_psd,
     read_profile,
     road_profile,
@@ -280,4 +286,10 @@ __all__ = [
     "Leg",
     "Mission",
     "daily_exposure",
+    "CoherenceEstimate",
+    "CoherenceFit",
+    "TwoTrackIRI",
+    "TwoTrackProfile",
+    "fit_coherence",
+    "profile_coherence",
 ]

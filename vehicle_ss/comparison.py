@@ -18,7 +18,7 @@ from ._arguments import check_vehicle_and_road
 from ._immutable import FrozenMapping, ReadOnlyArrays
 from .covariance import quiet_response
 from .frequency import frequency_response
-from .profiles import IRI_BASE, IRI_SPEED, IRIResult, RoadProfile, _golden_car_arrays, profile_iri
+from .profiles import IRI_BASE, IRI_SPEED, IRIResult, RoadProfile, TwoTrackProfile, _golden_car_arrays, profile_iri
 from .road import RoadModel
 from .spectrum import detrend, spatial_psd_estimate
 from .statespace import output_unit
@@ -32,8 +32,9 @@ def iri(source, segment_length=None):
 
     Parameters
     ----------
-    source : RoadProfile or road model
-        A profile: the golden quarter car at 80 km/h, the profile smoothed by a
+    source : RoadProfile, TwoTrackProfile or road model
+        A profile (two tracks: each path's IRI and their mean, a
+        :class:`~vehicle_ss.TwoTrackIRI`): the golden quarter car at 80 km/h, the profile smoothed by a
         250 mm moving average where its spacing is below 0.25 m, the initial
         state from the slope over the first 11 m, and an exact state
         transition for the slope held over each step; mean and linear trend
@@ -47,8 +48,9 @@ def iri(source, segment_length=None):
 
     Returns
     -------
-    IRIResult
-        In m/km.
+    IRIResult or TwoTrackIRI
+        In m/km. A :class:`~vehicle_ss.TwoTrackRoad` model: one path's IRI
+        (both paths have the same PSD).
 
     Raises
     ------
@@ -74,9 +76,12 @@ def iri(source, segment_length=None):
     if isinstance(source, RoadModel):
         if segment_length is not None:
             raise ValueError("segment_length applies to a profile; a road model's IRI is one number")
-        return _road_iri(source)
+        # A TwoTrackRoad: both paths have its road's PSD, so each path's IRI (and their mean) is that road's.
+        return _road_iri(getattr(source, "path_road", source))
+    if isinstance(source, TwoTrackProfile):
+        return profile_iri(source, segment_length)
     if not isinstance(source, RoadProfile):
-        raise TypeError(f"iri takes a RoadProfile or a road model, got {type(source).__name__}")
+        raise TypeError(f"iri takes a RoadProfile, a TwoTrackProfile or a road model, got {type(source).__name__}")
     return profile_iri(source, segment_length)
 
 

@@ -16,6 +16,7 @@ analysis here removes the mean and the linear trend first (and says so).
 
 from __future__ import annotations
 
+import math
 import pathlib
 import re
 import warnings
@@ -47,6 +48,12 @@ __all__ = [
     "classify_road",
     "GOLDEN_CAR",
     "profile_iri",
+    "TwoTrackProfile",
+    "CoherenceEstimate",
+    "profile_coherence",
+    "CoherenceFit",
+    "fit_coherence",
+    "TwoTrackIRI",
 ]
 
 
@@ -113,9 +120,100 @@ class RoadProfile:
         return float(self.position[1] - self.position[0])
 
 
+@dataclass(frozen=True, eq=False)
+class TwoTrackProfile:
+    """Sampled road profiles of the left and right wheel paths (docs/model.md section 19).
+
+    Left and right as seen in the direction of travel; both paths are
+    sampled at the same positions.
+
+    Attributes
+    ----------
+    left, right : RoadProfile
+        The two wheel paths' profiles (elevations in m).
+    """
+
+    left: RoadProfile
+    right: RoadProfile
+
+    def __post_init__(self):
+        for side in ("left", "right"):
+            if not isinstance(getattr(self, side), RoadProfile):
+                raise TypeError(
+                    f"TwoTrackProfile.{side} must be a RoadProfile, got {type(getattr(self, side)).__name__}"
+                )
+        if self.left.position.shape != self.right.position.shape or not np.array_equal(
+            self.left.position, self.right.position
+        ):
+            raise ValueError(
+                "TwoTrackProfile.left and .right must be sampled at the same positions: got "
+                f"{self.left.position.size} and {self.right.position.size} samples"
+                + (
+                    f" from {self.left.position[0]:g} and {self.right.position[0]:g} m"
+                    if self.left.position.size and self.right.position.size
+                    else ""
+                )
+            )
+
+    @property
+    def position(self):
+        """Distance along the road, m (both paths)."""
+        return self.left.position
+
+    @property
+    def spacing(self):
+        """Sample spacing, m."""
+        return self.left.spacing
+
+    @property
+    def half_sum(self):
+        """The half-sum profile ``(u_L + u_R)/2`` (what a pitch-plane vehicle runs on)."""
+        return RoadProfile(
+            position=self.position,
+            elevation=0.5 * (self.left.elevation + self.right.elevation),
+            slope=0.5 * (self.left.slope + self.right.slope),
+        )
+
+    @property
+    def half_difference(self):
+        """The half-difference profile ``(u_L - u_R)/2`` (what rolls a three-dimensional vehicle)."""
+        return RoadProfile(
+            position=self.position,
+            elevation=0.5 * (self.left.elevation - self.right.elevation),
+            slope=0.5 * (self.left.slope - self.right.slope),
+        )
+
+
 def _matrix_root(S):
     values, vectors = np.linalg.eigh(0.5 * (S + S.T))
     return vectors * np.sqrt(np.clip(values, 0.0, None))
+
+
+class _PathFilter:
+    """One shaping filter in distance, discretised exactly over ``spacing`` (see :class:`RoadProfileStream`)."""
+
+    def __init__(self, f, spacing):
+        P = scipy.linalg.solve_continuous_lyapunov(f.A, -np.outer(f.b, f.b))
+        P = 0.5 * (P + P.T)
+        self.order = f.order
+        self.stationary_root = _matrix_root(P)
+        self.transition = np.ascontiguousarray(scipy.linalg.expm(f.A * spacing))
+        self.noise_root = _matrix_root(P - self.transition @ P @ self.transition.T)
+        self.c_u = np.ascontiguousarray(f.c_u, dtype=float)
+        # The slope is exact where it has finite variance (no white term).
+        self.exact_slope = f.d_du == 0.0
+        self.c_du = np.ascontiguousarray(f.c_du if self.exact_slope else np.zeros(f.order), dtype=float)
+        self.state = None
+
+    def start(self, normals):
+        """Draw the state of the first sample from the stationary law (``normals``: standard normal draws)."""
+        self.state = self.stationary_root @ normals
+        return float(self.c_u @ self.state), float(self.c_du @ self.state)
+
+    def advance(self, normals, elevation, slope):
+        """Write ``count`` more samples (``normals`` is ``(count, order)``) into ``elevation``, ``slope``."""
+        noise = np.ascontiguousarray(normals @ self.noise_root.T)
+        self.state = _kernels.profile_steps(self.state, self.transition, noise, self.c_u, self.c_du, elevation, slope)
 
 
 class RoadProfileStream:
@@ -129,9 +227,18 @@ class RoadProfileStream:
     the next: consecutive :meth:`take` calls give the same samples as one
     call for them all.
 
+    On a :class:`~vehicle_ss.TwoTrackRoad` the stream draws the half-sum
+    and the half-difference profiles, each from its own filter (the road's
+    own, scaled, for a constant coherence; the fitted ones otherwise:
+    docs/model.md section 19), from independent normal draws (they are
+    uncorrelated for a real coherence), and :meth:`take` returns
+    ``left = sum + difference`` and ``right = sum - difference`` as a
+    :class:`TwoTrackProfile`.
+
     Parameters
     ----------
     road : road model
+        One wheel path's road, or a :class:`~vehicle_ss.TwoTrackRoad` for two.
     spacing : float
         Sample spacing, m.
     seed : int or numpy.random.Generator, optional
@@ -139,23 +246,28 @@ class RoadProfileStream:
     """
 
     def __init__(self, road, spacing=0.01, seed=None):
+        from .twotrack import TwoTrackRoad  # a call-time import: twotrack imports the road models only
+
         check_vehicle_and_road(road=road)
         self.spacing = check.positive("spacing", spacing, "m")
         self._rng = np.random.default_rng(seed)
-        f = road.filter_arrays(1.0)  # time at 1 m/s is distance
-        P = scipy.linalg.solve_continuous_lyapunov(f.A, -np.outer(f.b, f.b))
-        P = 0.5 * (P + P.T)
-        self._transition = np.ascontiguousarray(scipy.linalg.expm(f.A * self.spacing))
-        self._noise_root = _matrix_root(P - self._transition @ P @ self._transition.T)
-        self._c_u = np.ascontiguousarray(f.c_u, dtype=float)
-        # The slope is exact where it has finite variance (no white term).
-        self._exact_slope = f.d_du == 0.0
-        self._c_du = np.ascontiguousarray(f.c_du if self._exact_slope else np.zeros(f.order), dtype=float)
-        # The state of the next sample, drawn from the stationary law.
-        self._state = _matrix_root(P) @ self._rng.standard_normal(f.order)
-        self._next_elevation = float(self._c_u @ self._state)
-        self._previous_elevation = None
+        self.two_track = isinstance(road, TwoTrackRoad)
+        roads = (road.half_sum, road.half_difference) if self.two_track else (road,)
+        self._paths = [_PathFilter(r.filter_arrays(1.0), self.spacing) for r in roads]  # time at 1 m/s is distance
+        self._exact_slope = all(p.exact_slope for p in self._paths)
+        # The state of the next sample, drawn from the stationary law (one
+        # draw for all filters, so that a one-track stream draws as before).
+        normals = self._rng.standard_normal(sum(p.order for p in self._paths))
+        self._next = []
+        for path, part in zip(self._paths, self._split(normals)):
+            self._next.append(path.start(part))
+        self._previous_elevation = [None] * len(self._paths)
         self._count = 0
+
+    def _split(self, normals):
+        """The columns of ``normals`` (last axis) belonging to each filter."""
+        edges = np.cumsum([0] + [p.order for p in self._paths])
+        return [normals[..., a:b] for a, b in zip(edges[:-1], edges[1:])]
 
     @property
     def position(self):
@@ -163,32 +275,50 @@ class RoadProfileStream:
         return self._count * self.spacing
 
     def take(self, count):
-        """The next ``count`` samples as a :class:`RoadProfile`."""
+        """The next ``count`` samples as a :class:`RoadProfile` (a :class:`TwoTrackProfile` on two tracks).
+
+        Parameters
+        ----------
+        count : int
+            Samples to draw.
+
+        Returns
+        -------
+        RoadProfile or TwoTrackProfile
+        """
         count = check.whole("count", count, what="samples")
-        noise = np.ascontiguousarray(self._rng.standard_normal((count, self._state.size)) @ self._noise_root.T)
-        elevation = np.empty(count + 1)
-        slope = np.empty(count + 1)
-        elevation[0] = self._next_elevation
-        slope[0] = float(self._c_du @ self._state)
-        # Samples 1..count: count more states; the last one is kept for the
-        # next call (and the central difference).
-        self._state = _kernels.profile_steps(
-            self._state, self._transition, noise, self._c_u, self._c_du, elevation[1:], slope[1:]
-        )
-        if not self._exact_slope:
-            # Central differences (e_{i+1} - e_{i-1}) / 2h; a forward one at
-            # the very first sample.
-            start = elevation[0] if self._previous_elevation is None else self._previous_elevation
-            before = np.concatenate([[start], elevation[: count - 1]])
-            width = np.full(count, 2.0 * self.spacing)
-            if self._previous_elevation is None:
-                width[0] = self.spacing
-            slope = np.concatenate([(elevation[1:] - before) / width, [0.0]])
-        self._previous_elevation = float(elevation[count - 1])
-        self._next_elevation = float(elevation[count])
+        normals = self._rng.standard_normal((count, sum(p.order for p in self._paths)))
+        channels = []
+        for k, (path, part) in enumerate(zip(self._paths, self._split(normals))):
+            elevation = np.empty(count + 1)
+            slope = np.empty(count + 1)
+            elevation[0], slope[0] = self._next[k]
+            # Samples 1..count: count more states; the last one is kept for
+            # the next call (and the central difference).
+            path.advance(part, elevation[1:], slope[1:])
+            self._next[k] = (float(elevation[count]), float(path.c_du @ path.state))
+            if not self._exact_slope:
+                slope = self._central_slope(elevation, count, self._previous_elevation[k])
+            self._previous_elevation[k] = float(elevation[count - 1])
+            channels.append((elevation[:count], slope[:count]))
         position = self.spacing * (self._count + np.arange(count))
         self._count += count
-        return RoadProfile(position=position, elevation=elevation[:count], slope=slope[:count])
+        if not self.two_track:
+            return RoadProfile(position=position, elevation=channels[0][0], slope=channels[0][1])
+        (sum_e, sum_s), (diff_e, diff_s) = channels
+        return TwoTrackProfile(
+            left=RoadProfile(position=position, elevation=sum_e + diff_e, slope=sum_s + diff_s),
+            right=RoadProfile(position=position, elevation=sum_e - diff_e, slope=sum_s - diff_s),
+        )
+
+    def _central_slope(self, elevation, count, previous):
+        """Central differences ``(e_{i+1} - e_{i-1}) / 2h``; a forward one at the very first sample."""
+        start = elevation[0] if previous is None else previous
+        before = np.concatenate([[start], elevation[: count - 1]])
+        width = np.full(count, 2.0 * self.spacing)
+        if previous is None:
+            width[0] = self.spacing
+        return np.concatenate([(elevation[1 : count + 1] - before) / width, [0.0]])
 
 
 def road_profile(road, length, spacing=0.01, seed=None):
@@ -197,6 +327,8 @@ def road_profile(road, length, spacing=0.01, seed=None):
     Parameters
     ----------
     road : road model
+        One wheel path's road, or a :class:`~vehicle_ss.TwoTrackRoad` for
+        both paths with their coherence.
     length : float
         Profile length, m.
     spacing : float
@@ -208,8 +340,9 @@ def road_profile(road, length, spacing=0.01, seed=None):
 
     Returns
     -------
-    RoadProfile
-        Exact samples (see :class:`RoadProfileStream`).
+    RoadProfile or TwoTrackProfile
+        Exact samples (see :class:`RoadProfileStream`); a
+        :class:`TwoTrackProfile` on a ``TwoTrackRoad``.
     """
     check_vehicle_and_road(road=road)
     length = check.positive("length", length, "m")
@@ -223,6 +356,7 @@ def road_profile(road, length, spacing=0.01, seed=None):
 
 def warn_if_coarse_for_road(road, spacing):
     """Warn where the samples' Nyquist wavenumber cuts off the road's content."""
+    road = getattr(road, "path_road", road)  # a TwoTrackRoad: its paths' road model
     highest = getattr(road, "nh", None) or getattr(road, "highest_corner", None)
     if highest is not None and 1.0 / (2.0 * spacing) < highest:
         warnings.warn(
@@ -368,7 +502,15 @@ def _uniform(x, z, where):
 
 
 def read_profile(
-    source, elevation_unit=None, position_unit="m", channel=1, spacing=None, decimal=".", gaps="error", max_gap=None
+    source,
+    elevation_unit=None,
+    position_unit="m",
+    channel=1,
+    spacing=None,
+    decimal=".",
+    gaps="error",
+    max_gap=None,
+    channels=None,
 ):
     """Read a longitudinal road profile.
 
@@ -406,15 +548,26 @@ def read_profile(
     max_gap : float, optional
         With ``gaps="interpolate"`` (and only then; required): the longest
         distance between the valid samples either side of a gap to bridge, m.
+    channels : (int, int), optional
+        Two wheel paths, ``(left, right)``, read as a
+        :class:`TwoTrackProfile` (instead of ``channel``): the ERD channels
+        (1-based), or in column text the elevation columns counted after the
+        position column (``(1, 2)`` for ``x, z_left, z_right``; with
+        ``spacing=``, the columns themselves), or with arrays ``(x, z_1,
+        z_2, ...)`` the elevation arrays. ``gaps`` applies to each path; with
+        ``"split"`` a drop-out in either path splits both, so that the
+        stretches pair up.
 
     Returns
     -------
-    RoadProfile or list of RoadProfile
+    RoadProfile, TwoTrackProfile or list of them
         Positions in m from the first sample, elevations in m, the slope by
         central differences. Unevenly spaced positions are resampled to
         their median spacing, with a :class:`ProfileResampledWarning`. With
         ``gaps="split"``, a list of the stretches, each with its positions
-        from the profile's first sample (so each keeps its place).
+        from the profile's first sample (so each keeps its place). With
+        ``channels``, the two paths as a :class:`TwoTrackProfile` (a list of
+        them with ``gaps="split"``).
 
     Raises
     ------
@@ -438,6 +591,10 @@ def read_profile(
         max_gap = check.positive("max_gap", max_gap, "m")
     elif max_gap is not None:
         raise ValueError(f"max_gap applies with gaps='interpolate' only (gaps is {gaps!r})")
+    if channels is not None:
+        return _read_two_tracks(
+            source, elevation_unit, position_unit, channel, spacing, decimal, gaps, max_gap, channels
+        )
     if isinstance(source, tuple) and len(source) == 2:
         if decimal != ".":
             raise ValueError("decimal applies to a text file; arrays hold numbers already")
@@ -489,7 +646,9 @@ def _has_decimal_commas(line, one_column):
     return (len(fields) >= 2 or one_column) and all(_DECIMAL_COMMA_NUMBER.match(f) for f in fields)
 
 
-def _read_columns(path, lines, elevation_unit, position_unit, spacing, decimal=".", gaps="error", max_gap=None):
+def _read_columns(
+    path, lines, elevation_unit, position_unit, spacing, decimal=".", gaps="error", max_gap=None, column=None
+):
     rows, numbers, first = [], [], None
     for number, line in enumerate(lines, start=1):
         if not line.strip() or line.lstrip().startswith("#"):
@@ -517,6 +676,16 @@ def _read_columns(path, lines, elevation_unit, position_unit, spacing, decimal="
         raise ValueError(f"{path}: no numeric data found")
     data = np.array(rows)
     scale_z = _unit_scale(elevation_unit or "m", "elevation")
+    if column is not None:
+        # Two tracks: the chosen elevation column (1-based after the position column, or of the columns with spacing=).
+        first_z = 0 if spacing is not None else 1
+        check.whole("channels", column, 1, width - first_z, what=f"an elevation column of {path} ({width} columns)")
+        x = (
+            check.positive("spacing", spacing, "m") * np.arange(len(data))
+            if spacing is not None
+            else data[:, 0] * _unit_scale(position_unit, "position")
+        )
+        return x, data[:, first_z + column - 1] * scale_z, numbers
     if width == 1:
         x = check.positive("spacing", spacing, "m") * np.arange(len(data))
         z = data[:, 0]
@@ -526,7 +695,7 @@ def _read_columns(path, lines, elevation_unit, position_unit, spacing, decimal="
     return _profile(x, z * scale_z, str(path), lines=numbers, gaps=gaps, max_gap=max_gap)
 
 
-def _read_erd(path, lines, elevation_unit, channel, gaps="error", max_gap=None):
+def _read_erd(path, lines, elevation_unit, channel, gaps="error", max_gap=None, raw=False):
     if len(lines) < 3:
         raise ValueError(f"{path}: an ERD file needs a counts line and a header after its first line")
     counts = [part.strip() for part in lines[1].split(",")]
@@ -577,7 +746,71 @@ def _read_erd(path, lines, elevation_unit, channel, gaps="error", max_gap=None):
     x_unit = keywords.get("XUNITS", "m").split()[0] if keywords.get("XUNITS") else "m"
     spacing = dx * _unit_scale(x_unit, "ERD XUNITS position")
     elevation = data[:, channel - 1] * _unit_scale(unit, "ERD UNITSNAM elevation")
+    if raw:
+        return spacing * np.arange(samples), elevation, None
     return _profile(spacing * np.arange(samples), elevation, str(path), gaps=gaps, max_gap=max_gap)
+
+
+def _read_two_tracks(source, elevation_unit, position_unit, channel, spacing, decimal, gaps, max_gap, channels):
+    """Two channels of a profile as a :class:`TwoTrackProfile` (see :func:`read_profile`'s ``channels``)."""
+    if isinstance(channels, (str, bytes)) or not hasattr(channels, "__len__") or len(channels) != 2:
+        raise ValueError(f"channels must be a pair (left, right) of channel numbers, got {channels!r}")
+    if channel != 1:
+        raise ValueError("give channel (one path) or channels (two paths), not both")
+    picked = [check.whole("channels", c, 1, what="a channel number (1-based)") for c in channels]
+    if picked[0] == picked[1]:
+        raise ValueError(f"channels must name two different channels (left, right), got {channels!r}")
+    if isinstance(source, tuple):
+        if decimal != ".":
+            raise ValueError("decimal applies to a text file; arrays hold numbers already")
+        if len(source) < 3:
+            raise ValueError(f"two tracks from arrays need (x, z_1, z_2, ...), got {len(source)} arrays")
+        for c in picked:
+            check.whole("channels", c, 1, len(source) - 1, what=f"an elevation array of the {len(source) - 1} given")
+        x = np.asarray(source[0], dtype=float) * _unit_scale(position_unit, "position")
+        scale_z = _unit_scale(elevation_unit or "m", "elevation")
+        paths = [(x, np.asarray(source[c], dtype=float) * scale_z, None) for c in picked]
+        where = "profile arrays"
+    else:
+        path = pathlib.Path(source)
+        try:
+            text = path.read_text(encoding="utf-8", errors="strict")
+        except UnicodeDecodeError:
+            raise ValueError(
+                f"{path}: not a text file (a binary profile format is not read; export it as text or ERD text)"
+            ) from None
+        except OSError as error:
+            raise ValueError(f"{path}: cannot read the profile ({error.strerror or error})") from None
+        lines = text.splitlines()
+        if lines and lines[0].strip().upper().startswith("ERDFILE"):
+            if decimal != ".":
+                raise ValueError(f"{path}: decimal=',' applies to column text; the ERD format writes decimal points")
+            paths = [_read_erd(path, lines, elevation_unit, c, raw=True) for c in picked]
+        else:
+            paths = [
+                _read_columns(path, lines, elevation_unit, position_unit, spacing, decimal, column=c) for c in picked
+            ]
+        where = str(path)
+    (x, left, numbers), (_, right, _) = paths
+    if gaps == "split":
+        # A drop-out in either path splits both, so that the stretches pair up.
+        missing = np.isnan(left) | np.isnan(right)
+        left, right = np.where(missing, np.nan, left), np.where(missing, np.nan, right)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        pieces = [
+            _profile(x, z, f"{where}, channel {c}", lines=numbers, gaps=gaps, max_gap=max_gap)
+            for z, c in zip((left, right), picked)
+        ]
+    seen = set()
+    for w in caught:  # each warning once, though both paths raised it
+        text = str(w.message).replace(f"channel {picked[1]}", f"channel {picked[0]}")
+        if (w.category, text) not in seen:
+            seen.add((w.category, text))
+            warnings.warn(str(w.message), w.category, stacklevel=3)
+    if isinstance(pieces[0], list):
+        return [TwoTrackProfile(left=a, right=b) for a, b in zip(*pieces)]
+    return TwoTrackProfile(left=pieces[0], right=pieces[1])
 
 
 # ------------------------------------------------------------------------ IRI
@@ -656,14 +889,19 @@ def profile_iri(source, segment_length=None):
 
     Parameters
     ----------
-    source : RoadProfile
+    source : RoadProfile or TwoTrackProfile
+        One wheel path, or two: then each path's IRI and their mean.
     segment_length : float, optional
         IRI per complete segment of this length (m).
 
     Returns
     -------
-    IRIResult
+    IRIResult or TwoTrackIRI
     """
+    if isinstance(source, TwoTrackProfile):
+        return TwoTrackIRI(
+            left=profile_iri(source.left, segment_length), right=profile_iri(source.right, segment_length)
+        )
     if not isinstance(source, RoadProfile):
         raise TypeError(f"profile_iri takes a RoadProfile, got {type(source).__name__}")
     _check_iri_profile(source)
@@ -774,7 +1012,8 @@ def profile_psd(profile, bands=None, segment_length=None):
 
     Parameters
     ----------
-    profile : RoadProfile
+    profile : RoadProfile or TwoTrackProfile
+        One wheel path, or two (each path's PSD).
     bands : {None, "octave", "third-octave"}
         ISO 8608's band averaging (band centres 0.011 to 2.83 cycles/m,
         those the profile resolves without bias, each from its own Welch
@@ -786,11 +1025,18 @@ def profile_psd(profile, bands=None, segment_length=None):
     Returns
     -------
     Spectrum
-        Over cycles/m, the signal ``"elevation"``; mean and linear trend
-        removed first.
+        Over cycles/m, the signal ``"elevation"`` (two tracks: ``"left"``
+        and ``"right"``); mean and linear trend removed first.
     """
+    if isinstance(profile, TwoTrackProfile):
+        psd = {}
+        for side in ("left", "right"):
+            path = getattr(profile, side)
+            n, psd[side] = spatial_psd_estimate(path.position, path.elevation, bands, segment_length)
+        unit = psd_unit("m", "cycles/m")
+        return Spectrum(frequency=n, psd=psd, units={"left": unit, "right": unit}, frequency_unit="cycles/m")
     if not isinstance(profile, RoadProfile):
-        raise TypeError(f"profile must be a RoadProfile, got {type(profile).__name__}")
+        raise TypeError(f"profile must be a RoadProfile or a TwoTrackProfile, got {type(profile).__name__}")
     n, G = spatial_psd_estimate(profile.position, profile.elevation, bands, segment_length)
     return Spectrum(
         frequency=n, psd={"elevation": G}, units={"elevation": psd_unit("m", "cycles/m")}, frequency_unit="cycles/m"
@@ -933,3 +1179,248 @@ def classify_road(profile):
 
 
 # -------------------------------------------------------- road models compared
+
+
+# ------------------------------------------------------- two wheel paths
+
+
+@dataclass(frozen=True)
+class CoherenceEstimate(ReadOnlyArrays):
+    """The coherence of two wheel paths estimated from their profiles.
+
+    Attributes
+    ----------
+    frequency : ndarray
+        Spatial frequency, cycles/m (without the zero wavenumber).
+    coherence : ndarray
+        ``Re(P_LR) / sqrt(P_LL P_RR)``, dimensionless, in [-1, 1]: the
+        estimate of the real coherence ``gamma(n)`` (not ``gamma^2``).
+    standard_error : ndarray
+        Its standard error per bin, ``(1 - gamma^2) / sqrt(2 n_d)`` at the
+        estimated ``gamma`` (see :func:`profile_coherence`).
+    segments : float
+        ``n_d``, the equivalent number of independent Welch segments.
+    segment_length : float
+        Welch segment length, m.
+    """
+
+    frequency: np.ndarray
+    coherence: np.ndarray
+    standard_error: np.ndarray
+    segments: float
+    segment_length: float
+
+
+def _check_two_track(profile, what="profile"):
+    if not isinstance(profile, TwoTrackProfile):
+        raise TypeError(
+            f"{what} must be a TwoTrackProfile (road_profile of a TwoTrackRoad, or read_profile with channels=), "
+            f"got {type(profile).__name__}"
+        )
+
+
+def _segment_samples(count, spacing, segment_length):
+    """Welch segment length in samples: as :func:`~vehicle_ss.spectrum.spatial_psd_estimate` takes it."""
+    if segment_length is None:
+        return int(min(2**16, max(64, count // 8)))
+    segment_length = check.positive("segment_length", segment_length, "m")
+    return int(min(count, max(8, round(segment_length / spacing))))
+
+
+def profile_coherence(profile, segment_length=None):
+    """Estimate the coherence of a two-track profile, ``Re(P_LR) / sqrt(P_LL P_RR)``.
+
+    Welch estimates (``scipy.signal.welch`` and ``scipy.signal.csd``, Hann
+    windows half overlapping, each path's mean and linear trend removed
+    first) of the two auto-spectra and the cross-spectrum. The real part of
+    the normalised cross-spectrum estimates the package's coherence
+    ``gamma = S_LR / S`` (docs/model.md section 15), which is real for the
+    isotropic roads assumed. ``scipy.signal.coherence`` returns the
+    magnitude-squared coherence ``|P_LR|^2 / (P_LL P_RR)``, that is
+    ``gamma^2``, and loses the sign: it is not used.
+
+    The standard error per bin is ``(1 - gamma^2) / sqrt(2 n_d)``: the
+    random error of the magnitude-squared coherence estimate,
+    ``eps[gamma^2] = sqrt(2) (1 - gamma^2) / (|gamma| sqrt(n_d))``
+    (Bendat and Piersol, *Random Data*, chapter 9, for ``n_d`` independent
+    averages), carried to ``gamma`` by the delta method
+    (``sd(gamma) = sd(gamma^2) / (2 |gamma|)``); with a real coherence the
+    real part carries all of it to first order. ``n_d`` is the equivalent
+    number of independent segments of ``K`` Hann windows half overlapping,
+    ``18 K^2 / (19 K - 1)`` (the equivalent degrees of freedom ``36 K^2 /
+    (19 K - 1)`` of Percival and Walden, *Spectral Analysis for Physical
+    Applications*, 1993, section 6.17, halved). Adjacent bins are
+    correlated by the window (about two bins wide).
+
+    Parameters
+    ----------
+    profile : TwoTrackProfile
+    segment_length : float, optional
+        Welch segment length, m (default an eighth of the profile, at most
+        2^16 samples, as :func:`profile_psd`).
+
+    Returns
+    -------
+    CoherenceEstimate
+    """
+    import scipy.signal
+
+    _check_two_track(profile)
+    spacing = profile.spacing
+    count = profile.position.size
+    per = _segment_samples(count, spacing, segment_length)
+    left = detrend(profile.position, profile.left.elevation)
+    right = detrend(profile.position, profile.right.elevation)
+    options = dict(fs=1.0 / spacing, window="hann", nperseg=per, noverlap=per // 2, detrend=False)
+    n, p_ll = scipy.signal.welch(left, **options)
+    _, p_rr = scipy.signal.welch(right, **options)
+    _, p_lr = scipy.signal.csd(left, right, **options)
+    n, p_ll, p_rr, p_lr = n[1:], p_ll[1:], p_rr[1:], p_lr[1:]  # the zero wavenumber carries the removed mean
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gamma = np.real(p_lr) / np.sqrt(p_ll * p_rr)
+    if not np.all(np.isfinite(gamma)):
+        k = int(np.flatnonzero(~np.isfinite(gamma))[0])
+        raise ValueError(
+            f"the coherence is undefined at {n[k]:g} cycles/m: a path's PSD estimate is zero there (a flat profile?)"
+        )
+    segments_used = 1 + (count - per) // (per - per // 2)
+    n_d = 18.0 * segments_used**2 / (19.0 * segments_used - 1.0)
+    return CoherenceEstimate(
+        frequency=n,
+        coherence=gamma,
+        standard_error=(1.0 - np.clip(gamma, -1.0, 1.0) ** 2) / math.sqrt(2.0 * n_d),
+        segments=float(n_d),
+        segment_length=per * spacing,
+    )
+
+
+@dataclass(frozen=True)
+class CoherenceFit(ReadOnlyArrays):
+    """The coherence form ``gamma(Omega) = (1 + (Omega B^a / Omega_p)^w)^(-p)`` fitted to an estimate.
+
+    Attributes
+    ----------
+    omega_p : float
+        ``Omega_p``, rad/m (for ``a = 1`` and ``B`` in m: the form's
+        ``Omega B^a`` is in rad/m times m^a).
+    p : float
+        The exponent ``p`` (dimensionless).
+    waviness : float
+        ``w``, held fixed.
+    a : float
+        The exponent of ``B``, held fixed.
+    path_spacing : float
+        ``B``, m.
+    rms_residual : float
+        RMS of ``estimate - fit`` over the bins used (dimensionless).
+    band : (float, float)
+        The spatial frequencies fitted, cycles/m.
+    coherence : callable
+        The fitted ``gamma(n)`` of the spatial frequency ``n`` (cycles/m),
+        ready for :class:`~vehicle_ss.TwoTrackRoad`.
+    """
+
+    omega_p: float
+    p: float
+    waviness: float
+    a: float
+    path_spacing: float
+    rms_residual: float
+    band: tuple
+    coherence: object
+
+
+def fit_coherence(estimate, path_spacing, n_range=None, waviness=2.0, a=1.0):
+    """Fit Project Chrono's coherence form (``Omega_p`` and ``p``) to an estimated coherence by least squares.
+
+    The form is that of :func:`~vehicle_ss.chrono_coherence` (docs/model.md
+    section 15), ``gamma(Omega) = (1 + (Omega B^a / Omega_p)^w)^(-p)`` with
+    ``Omega = 2 pi n``; ``w`` and ``a`` are held at the given values and
+    ``Omega_p``, ``p`` minimise the sum of squared differences to the
+    estimate over the bins in ``n_range`` (unweighted: the estimate's
+    standard error depends on the unknown ``gamma``). The search starts
+    from Chrono's class C values, ``(3.0, 1.3)``.
+
+    Parameters
+    ----------
+    estimate : CoherenceEstimate
+        From :func:`profile_coherence`.
+    path_spacing : float
+        ``B``, the lateral distance between the wheel paths, m.
+    n_range : (float, float), optional
+        Spatial frequencies to fit, cycles/m (default every bin of the
+        estimate).
+    waviness : float
+        ``w`` (Chrono passes the road's waviness, 2 in its presets).
+    a : float
+        The exponent of ``B`` (1 in Chrono's presets).
+
+    Returns
+    -------
+    CoherenceFit
+    """
+    import scipy.optimize
+
+    from .twotrack import _ChronoCoherence
+
+    if not isinstance(estimate, CoherenceEstimate):
+        raise TypeError(f"estimate must be a CoherenceEstimate (see profile_coherence), got {type(estimate).__name__}")
+    spacing = check.positive("path_spacing", path_spacing, "m")
+    waviness = check.positive("waviness", waviness)
+    a = check.positive("a", a)
+    n = estimate.frequency
+    if n_range is None:
+        n_range = (float(n[0]), float(n[-1]))
+    low, high = (float(v) for v in n_range)
+    if not 0.0 < low < high:
+        raise ValueError(f"n_range must be (low, high) with 0 < low < high cycles/m, got {n_range!r}")
+    keep = (n >= low) & (n <= high)
+    if np.count_nonzero(keep) < 3:
+        raise ValueError(f"n_range {n_range!r} holds {np.count_nonzero(keep)} bins of the estimate; the fit needs 3")
+    n, target = n[keep], estimate.coherence[keep]
+
+    def residual(log_parameters):
+        omega_p, p = np.exp(log_parameters)
+        return _ChronoCoherence(omega_p, p, waviness, a, spacing)(n) - target
+
+    solution = scipy.optimize.least_squares(residual, np.log([3.0, 1.3]), method="lm")
+    omega_p, p = (float(v) for v in np.exp(solution.x))
+    return CoherenceFit(
+        omega_p=omega_p,
+        p=p,
+        waviness=float(waviness),
+        a=float(a),
+        path_spacing=spacing,
+        rms_residual=float(np.sqrt(np.mean(solution.fun**2))),
+        band=(float(n[0]), float(n[-1])),
+        coherence=_ChronoCoherence(omega_p, p, float(waviness), float(a), spacing),
+    )
+
+
+@dataclass(frozen=True)
+class TwoTrackIRI:
+    """International Roughness Index of both wheel paths and their mean.
+
+    Attributes
+    ----------
+    left, right : IRIResult
+        Each path's IRI (ASTM E1926), m/km.
+    mean : float or ndarray
+        ``(IRI_left + IRI_right) / 2``, m/km, per segment where the paths
+        are segmented: the Mean Roughness Index (MRI) that road agencies
+        report for a lane (the average of the two wheel paths' IRI).
+    """
+
+    left: IRIResult
+    right: IRIResult
+
+    @property
+    def mean(self):
+        """``(IRI_left + IRI_right) / 2``, m/km (per segment where segmented)."""
+        value = 0.5 * (np.asarray(self.left.iri) + np.asarray(self.right.iri))
+        return float(value) if value.ndim == 0 else read_only(value)
+
+    @property
+    def iri(self):
+        """``(left, right)`` IRI, m/km."""
+        return (self.left.iri, self.right.iri)
