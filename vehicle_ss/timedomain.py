@@ -37,11 +37,13 @@ from ._arguments import check_vehicle_and_road
 from ._engine import run_chunks
 from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
 from ._progress import Progress
+from ._wheels import wheel_system
 from ._workers import check_workers, executor_for
 from .covariance import response_of_model
-from .profiles import ProfileBandwidthWarning, RoadProfile, RoadProfileStream, warn_if_coarse_for_road
+from .profiles import ProfileBandwidthWarning, RoadProfile, RoadProfileStream, TwoTrackProfile, warn_if_coarse_for_road
 from .statespace import kinematic_rows, vehicle_matrices
 from .systems import linear_model
+from .twotrack import TwoTrackRoad
 
 __all__ = [
     "SimulationResult",
@@ -147,6 +149,17 @@ class SimulationResult:
     lift_off_fraction : ndarray
         Fraction of the time after the default skip each wheel is off the
         road, one value per axle.
+    wheel_road : ndarray or None, (n_axles, 2, n_times)
+        A three-dimensional vehicle's road height under each wheel (left,
+        right), m; then ``road`` is their mean (the half-sum) under each
+        axle. None for a pitch-plane vehicle.
+    wheel_in_contact : ndarray of bool or None, (n_axles, 2, n_times)
+        A three-dimensional vehicle's contact per wheel (left, right); then
+        ``in_contact`` is True while either wheel of the axle touches the
+        road. None for a pitch-plane vehicle.
+    wheel_lift_off_fraction : ndarray or None, (n_axles, 2)
+        Fraction of the time after the default skip each wheel (left,
+        right) of a three-dimensional vehicle is off the road.
     """
 
     time: np.ndarray
@@ -154,9 +167,14 @@ class SimulationResult:
     road: np.ndarray
     in_contact: np.ndarray
     transient: float = 0.0
+    wheel_road: np.ndarray | None = None
+    wheel_in_contact: np.ndarray | None = None
 
     def __post_init__(self):
-        for array in (self.time, self.road, self.in_contact, *self.outputs.values()):
+        for array in (self.time, self.road, self.in_contact, self.wheel_road, self.wheel_in_contact):
+            if array is not None:
+                array.setflags(write=False)
+        for array in self.outputs.values():
             array.setflags(write=False)
 
     @property
@@ -222,6 +240,31 @@ class SimulationResult:
         fraction.setflags(write=False)
         return fraction
 
+    @functools.cached_property
+    def wheel_lift_off_fraction(self):
+        """Fraction of the time each wheel (left, right) is off the road after the default skip (3-D vehicles)."""
+        return None if self.wheel_in_contact is None else self.wheel_lift_off_fraction_after(self.transient)
+
+    def wheel_lift_off_fraction_after(self, skip):
+        """Fraction of the time each wheel of a three-dimensional vehicle is off the road after ``skip`` seconds.
+
+        Parameters
+        ----------
+        skip : float
+            s, at least 0 and shorter than the run.
+
+        Returns
+        -------
+        ndarray, (n_axles, 2)
+            Left, right.
+        """
+        if self.wheel_in_contact is None:
+            raise ValueError("a pitch-plane vehicle's run has no wheels per side: use lift_off_fraction_after")
+        keep = self._kept(skip)
+        fraction = 1.0 - self.wheel_in_contact[:, :, keep].mean(axis=2)
+        fraction.setflags(write=False)
+        return fraction
+
 
 @dataclass(frozen=True, eq=False)
 class _Dynamics:
@@ -238,6 +281,8 @@ class _Dynamics:
     nq: int
     loads: np.ndarray
     tyre_rows: tuple
+    wheel_rows: tuple = ()  # a three-dimensional vehicle: tyre_force_j_left, _right, ... (wheel 2j, 2j + 1)
+    wheel_loads: np.ndarray | None = None  # and each wheel's static load, N
 
     def run(self, state, u, du, outputs):
         """Advance ``state`` over the samples of ``u``, ``du``; write ``outputs``."""
@@ -268,6 +313,8 @@ def _bump_travel(vehicle, bump_stop):
 
 
 def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
+    if vehicle.three_dimensional:
+        return _wheel_dynamics(vehicle, step, lift_off, substeps)
     vm = vehicle_matrices(vehicle)
     mech = vehicle.mechanics
     nq, n = vehicle.n_coordinates, vehicle.n_axles
@@ -338,6 +385,72 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
     )
 
 
+def _wheel_dynamics(vehicle, step, lift_off, substeps):
+    """A three-dimensional vehicle wheel by wheel, lift-off per wheel (docs/model.md, two paths in the time domain)."""
+    system = wheel_system(vehicle)
+    names = system.linear.output_names
+    n = vehicle.n_axles
+    tyre_rows = tuple(names.index(f"tyre_force_{j + 1}") for j in range(n))
+    wheel_rows = tuple(names.index(f"tyre_force_{j + 1}_{side}") for j in range(n) for side in ("left", "right"))
+    nonlinear = bool(lift_off)
+    linear, nonlinear_arrays = None, ()
+    if nonlinear:
+        N = system.mass.shape[0]
+        W = system.slots.size
+        M_inv = np.linalg.inv(system.mass)
+        # No friction and no bump stops on a three-dimensional vehicle yet:
+        # zero suspension rows, which the loop's nonlinear suspension forces skip.
+        arrays = (
+            M_inv @ system.suspension_stiffness,
+            M_inv @ system.suspension_damping,
+            M_inv[:, system.slots],
+            np.zeros((N, W)),
+            system.slots,
+            system.tyre_stiffness,
+            system.tyre_damping,
+            system.loads,
+            True,
+            np.zeros((W, N)),
+            np.zeros(W),
+            1.0,
+            np.full(W, np.inf),
+            np.zeros(W),
+            *system.output_rows,
+        )
+        nonlinear_arrays = tuple(np.ascontiguousarray(a) if isinstance(a, np.ndarray) else a for a in arrays)
+    else:
+        linear = _first_order_hold(system.linear, step)
+    return _Dynamics(
+        names=names,
+        nonlinear=nonlinear,
+        lift_off=bool(lift_off),
+        substeps=int(substeps),
+        linear=linear,
+        nonlinear_arrays=nonlinear_arrays,
+        step=step,
+        static_shape=system.static_shape,
+        nq=system.mass.shape[0],
+        loads=np.array(vehicle.static_tyre_loads, dtype=float),
+        tyre_rows=tyre_rows,
+        wheel_rows=wheel_rows,
+        wheel_loads=system.loads,
+    )
+
+
+def _state_matrix(vehicle):
+    """The vehicle's state matrix: the pitch-plane one, or a three-dimensional vehicle's joined one (roll too)."""
+    return wheel_system(vehicle).linear.A if vehicle.three_dimensional else vehicle_matrices(vehicle).A
+
+
+def _refuse_three_dimensional_nonlinear(vehicle, friction, travel):
+    """Friction and bump stops per side are not in the three-dimensional time domain yet: say so."""
+    if vehicle.three_dimensional and (np.any(friction > 0.0) or np.any(np.isfinite(travel))):
+        raise NotImplementedError(
+            "suspension friction and bump stops on a three-dimensional vehicle are not supported in the time domain "
+            "yet (per side); set suspension_friction to 0 and bump_stop to None (lift_off works per wheel)"
+        )
+
+
 def _first_order_hold(vm, step):
     """Exact discretisation for input linear between samples (as ``scipy.signal.lsim``)."""
     B = np.hstack([vm.B_u, vm.B_du])
@@ -363,7 +476,7 @@ def _warn_if_coarse_for_vehicle(vehicle, spacing, speed):
     leaves the RMS tyre force of axle 2 28 % low. The road's own roll-off is
     checked by :func:`road_profile` (at 0.2 m it already costs 8 %).
     """
-    highest = float(np.max(np.abs(np.linalg.eigvals(vehicle_matrices(vehicle).A)))) / (2.0 * np.pi)
+    highest = float(np.max(np.abs(np.linalg.eigvals(_state_matrix(vehicle))))) / (2.0 * np.pi)
     band = speed / (2.0 * spacing)
     if band < 5.0 * highest:
         warnings.warn(
@@ -480,6 +593,10 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     -------
     int
     """
+    if vehicle.three_dimensional:
+        # No friction or bump stops here (refused): the joined linear system's fastest rate.
+        fastest = float(np.max(np.abs(np.linalg.eigvals(_state_matrix(vehicle)))))
+        return max(2, int(math.ceil(step * fastest / 0.25)))
     mech = vehicle.mechanics
     n = vehicle.n_axles
     rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)])
@@ -587,10 +704,19 @@ def simulate(
     start-up transient (``SimulationResult.transient``; another skip with
     ``rms_after(name, skip)``).
 
+    A three-dimensional vehicle runs wheel by wheel (docs/model.md section
+    "Two wheel paths in the time domain"): its left wheels on the left path, its right wheels on the right
+    one (both on the one path of a :class:`RoadProfile`: coherence 1), each
+    wheel's tyre half its axle's stiffness and damping; with ``lift_off``
+    each wheel leaves the road by itself, when its contact force ``P_j/2 +
+    F_w`` would go negative. A pitch-plane vehicle on a
+    :class:`TwoTrackProfile` runs on the half-sum of the paths (as the
+    random response takes a ``TwoTrackRoad``).
+
     Parameters
     ----------
     vehicle : Vehicle
-    profile : RoadProfile
+    profile : RoadProfile or TwoTrackProfile
     speed : float
         m/s; the time step is ``profile.spacing / speed``.
     lift_off : bool
@@ -621,8 +747,14 @@ def simulate(
     """
     check_vehicle_and_road(vehicle)
     wanted = _wanted_outputs(vehicle, outputs)
-    if not isinstance(profile, RoadProfile):
-        raise TypeError(f"profile must be a RoadProfile (see road_profile), got {type(profile).__name__}")
+    if not isinstance(profile, (RoadProfile, TwoTrackProfile)):
+        raise TypeError(
+            f"profile must be a RoadProfile or a TwoTrackProfile (see road_profile), got {type(profile).__name__}"
+        )
+    if vehicle.three_dimensional:
+        return _simulate_wheels(vehicle, profile, speed, lift_off, suspension_friction, bump_stop, substeps, wanted)
+    if isinstance(profile, TwoTrackProfile):
+        profile = profile.half_sum  # a pitch-plane vehicle runs on the half-sum (docs/model.md section 15)
     speed = check.speed(speed)
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
@@ -672,13 +804,85 @@ def simulate(
     return SimulationResult(time, FrozenMapping(kept), u, in_contact, transient=_transient(vehicle))
 
 
+def _simulate_wheels(vehicle, profile, speed, lift_off, suspension_friction, bump_stop, substeps, wanted):
+    """:func:`simulate` of a three-dimensional vehicle, wheel by wheel (docs/model.md, two paths in time)."""
+    speed = check.speed(speed)
+    friction = _friction_values(vehicle, suspension_friction)
+    travel = _bump_travel(vehicle, bump_stop)
+    _refuse_three_dimensional_nonlinear(vehicle, friction, travel)
+    paths = (profile.left, profile.right) if isinstance(profile, TwoTrackProfile) else (profile, profile)
+    spacing = paths[0].spacing
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, 0.01, travel)
+    offsets = _axle_offsets(vehicle, spacing)
+    length = paths[0].position[-1] - paths[0].position[0]
+    count = int(np.floor((length - np.max(vehicle.axle_positions)) / spacing + 1e-9)) + 1
+    if count < 2:
+        raise ValueError(
+            f"the profile ({length:.3g} m) is shorter than the vehicle's "
+            f"wheelbase ({np.max(vehicle.axle_positions):.3g} m) plus one step"
+        )
+    dt = spacing / speed
+    _warn_if_coarse_for_vehicle(vehicle, spacing, speed)
+    time = dt * np.arange(count)
+    index = np.arange(count)[None, :] + (np.max(offsets) - offsets)[:, None]
+    u, du = _wheel_inputs([p.elevation for p in paths], [p.slope for p in paths], index, speed)
+    dynamics = _dynamics(vehicle, dt, lift_off, friction, 0.01, travel, substeps)
+    if wanted is not None:
+        # Lift-off needs the wheel forces for the contact record, asked for or not.
+        wheels = [dynamics.names[i] for i in dynamics.wheel_rows] if lift_off else []
+        dynamics = _only(dynamics, list(wanted) + [name for name in wheels if name not in wanted])
+    values = np.empty((len(dynamics.names), count))
+    dynamics.run(dynamics.start(u[:, 0]), u, du, values)
+    n = vehicle.n_axles
+    wheel_in_contact = np.ones((n, 2, count), dtype=bool)
+    if lift_off:
+        wheel_in_contact = (values[list(dynamics.wheel_rows)] > -dynamics.wheel_loads[:, None]).reshape(n, 2, count)
+    kept = dict(zip(dynamics.names, values))
+    if wanted is not None:
+        kept = {name: kept[name] for name in wanted}
+    wheel_road = u.reshape(n, 2, count)
+    return SimulationResult(
+        time,
+        FrozenMapping(kept),
+        wheel_road.mean(axis=1),
+        wheel_in_contact.any(axis=1),
+        transient=_transient(vehicle),
+        wheel_road=wheel_road,
+        wheel_in_contact=wheel_in_contact,
+    )
+
+
+def _wheel_inputs(elevations, slopes, index, speed):
+    """Road heights (m) and rates (m/s) under every wheel, ``(2 n_axles, K)``: rows left, right of each axle.
+
+    ``elevations`` and ``slopes`` are the (left, right) paths' samples;
+    ``index`` the fractional sample under each axle, ``(n_axles, K)``.
+    """
+    n, count = index.shape
+    u, du = np.empty((2 * n, count)), np.empty((2 * n, count))
+    for side, (elevation, slope) in enumerate(zip(elevations, slopes)):
+        grid = np.arange(len(elevation))
+        u[side::2] = np.interp(index, grid, elevation)
+        du[side::2] = speed * np.interp(index, grid, slope)
+    return np.ascontiguousarray(u), np.ascontiguousarray(du)
+
+
+def _output_names(vehicle):
+    """What :func:`simulate` returns: a three-dimensional vehicle's per-wheel and roll outputs too."""
+    return (
+        wheel_system(vehicle).linear.output_names
+        if vehicle.three_dimensional
+        else vehicle_matrices(vehicle).output_names
+    )
+
+
 def _wanted_outputs(vehicle, outputs):
     """The output names asked of :func:`simulate` (a tuple without repeats), or None for all."""
     if outputs is None:
         return None
     if isinstance(outputs, str):
         outputs = [outputs]
-    known = vehicle_matrices(vehicle).output_names
+    known = _output_names(vehicle)
     wanted = []
     for name in outputs:
         if name not in known:
@@ -694,6 +898,7 @@ def _only(dynamics, names):
     """``dynamics`` computing only the outputs ``names`` (the rows of its output arrays picked)."""
     rows = [dynamics.names.index(name) for name in names]
     tyre_rows = tuple(names.index(dynamics.names[i]) for i in dynamics.tyre_rows if dynamics.names[i] in names)
+    wheel_rows = tuple(names.index(dynamics.names[i]) for i in dynamics.wheel_rows if dynamics.names[i] in names)
     linear, nonlinear_arrays = dynamics.linear, dynamics.nonlinear_arrays
     if linear is not None:
         Ad, B0, B1, C, D = linear
@@ -703,7 +908,12 @@ def _only(dynamics, names):
         head, tail = nonlinear_arrays[:-5], nonlinear_arrays[-5:]
         nonlinear_arrays = head + tuple(np.ascontiguousarray(a[rows]) for a in tail)
     return dataclasses.replace(
-        dynamics, names=tuple(names), tyre_rows=tyre_rows, linear=linear, nonlinear_arrays=nonlinear_arrays
+        dynamics,
+        names=tuple(names),
+        tyre_rows=tyre_rows,
+        wheel_rows=wheel_rows,
+        linear=linear,
+        nonlinear_arrays=nonlinear_arrays,
     )
 
 
@@ -752,6 +962,15 @@ class EnsembleResult(ReadOnlyArrays):
         s of statistics per realisation, and s discarded before them.
     spacing, speed : float
         m and m/s.
+    wheel_lift_off_fraction, wheel_lift_off_fraction_standard_error : ndarray or None
+        A three-dimensional vehicle's fraction of the time each wheel (left,
+        right) is off the road, ``(n_axles, 2)``, and its standard error;
+        then the per-axle ``lift_off_fraction`` counts the time the whole
+        axle is off (both wheels) and the histograms are of the axle's total
+        ``F_j / Ps_j``. None for a pitch-plane vehicle.
+    wheel_lift_off_rate_per_km, wheel_lift_off_rate_standard_error : ndarray or None
+        Lift-off events per km of each wheel, ``(n_axles, 2)``, and standard
+        error (three-dimensional vehicles).
     """
 
     names: tuple
@@ -772,6 +991,10 @@ class EnsembleResult(ReadOnlyArrays):
     transient: float
     spacing: float
     speed: float
+    wheel_lift_off_fraction: np.ndarray | None = None
+    wheel_lift_off_fraction_standard_error: np.ndarray | None = None
+    wheel_lift_off_rate_per_km: np.ndarray | None = None
+    wheel_lift_off_rate_standard_error: np.ndarray | None = None
 
 
 def _transient(vehicle):
@@ -782,7 +1005,7 @@ def _transient(vehicle):
     rate of the vehicle's modes; after 7 time constants its amplitude is
     below 1e-3 of where it began, and its share of a mean square below 1e-6.
     """
-    rates = -np.linalg.eigvals(vehicle_matrices(vehicle).A).real
+    rates = -np.linalg.eigvals(_state_matrix(vehicle)).real
     return 7.0 / float(np.min(rates))
 
 
@@ -803,7 +1026,11 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
     pad = 0 if reach == 0 else int(np.max(windows))
     n, ny = offsets.size, len(dynamics.names)
     tyre_rows, record_rows = list(dynamics.tyre_rows), list(record_rows)
-    elevation, slope, base = np.empty(0), np.empty(0), 0  # profile samples base, base+1, ...
+    # A three-dimensional vehicle: two paths (rows left, right), a wheel each side.
+    two, wheel_rows = bool(dynamics.wheel_rows), list(dynamics.wheel_rows)
+    empty = np.empty((2, 0)) if two else np.empty(0)
+    elevation, slope, base = empty, empty, 0  # profile samples base, base+1, ...
+    wheel_off, wheel_events, wheel_was_off = np.zeros(len(wheel_rows)), np.zeros(len(wheel_rows)), None
     mean_square = np.zeros(ny)
     off_steps, events = np.zeros(n), np.zeros(n)
     counts = np.zeros((n, edges.size - 1))
@@ -814,9 +1041,12 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
     while True:
         stop = min(start + _CHUNK, total)
         needed = int(math.ceil(stop + lag.max() + reach)) + 2 - base
-        if needed > elevation.size:
-            piece = stream.take(needed - elevation.size)
-            if pad and base == 0 and elevation.size == 0:
+        if needed > elevation.shape[-1]:
+            piece = stream.take(needed - elevation.shape[-1])
+            if two:
+                piece_e = np.stack([piece.left.elevation, piece.right.elevation])
+                piece_s = np.stack([piece.left.slope, piece.right.slope])
+            elif pad and base == 0 and elevation.size == 0:
                 # Before the road's first sample a window sees that sample
                 # (a start-up effect, inside the transient).
                 piece_e = np.concatenate([np.full(pad, piece.elevation[0]), piece.elevation])
@@ -824,9 +1054,11 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
                 base = -pad
             else:
                 piece_e, piece_s = piece.elevation, piece.slope
-            elevation, slope = np.concatenate([elevation, piece_e]), np.concatenate([slope, piece_s])
+            elevation, slope = np.concatenate([elevation, piece_e], axis=-1), np.concatenate([slope, piece_s], axis=-1)
         index = np.arange(start, stop + 1)[None, :] + lag[:, None] - base
-        if pad:
+        if two:
+            u, du = _wheel_inputs(elevation, slope, index, speed)
+        elif pad:
             u, du = _road_under_axles(elevation, slope, index, windows, speed)
             u, du = np.ascontiguousarray(u), np.ascontiguousarray(du)
         else:
@@ -853,12 +1085,22 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
                 counts[j] += np.histogram(relative[j], bins=edges)[0]
             at = start + first - (skip + 1)
             records[:, at : at + kept.shape[1]] = kept[record_rows]
+            if two:
+                # Each wheel by itself: off where its force reaches -P_j/2.
+                wheel = kept[wheel_rows] / dynamics.wheel_loads[:, None]
+                off = wheel <= -1.0 if dynamics.lift_off else np.zeros(wheel.shape, dtype=bool)
+                wheel_off += off.sum(axis=1)
+                before = off[:, :1] if wheel_was_off is None else wheel_was_off
+                wheel_events += np.sum(off & ~np.concatenate([before, off[:, :-1]], axis=1), axis=1)
+                wheel_was_off = off[:, -1:]
         if stop == total:
+            if two:
+                return mean_square / steps, off_steps / steps, events, counts, records, wheel_off / steps, wheel_events
             return mean_square / steps, off_steps / steps, events, counts, records
         # The next chunk starts at sample `stop`: no axle needs earlier
         # samples than its window's reach.
         keep = 0 if pad == 0 else pad + 2
-        elevation, slope, base = elevation[stop - keep - base :], slope[stop - keep - base :], stop - keep
+        elevation, slope, base = elevation[..., stop - keep - base :], slope[..., stop - keep - base :], stop - keep
         start = stop
 
 
@@ -956,6 +1198,7 @@ def simulate_ensemble(
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
+    _refuse_three_dimensional_nonlinear(vehicle, friction, travel)
     substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
     if isinstance(record, str):
         record = (record,)
@@ -984,10 +1227,16 @@ def simulate_ensemble(
     # One task per realisation (fixed by the input, never by the workers),
     # a partial of a module-level function so that processes and clusters
     # can run it; the results come back in the order of the realisations.
+    if vehicle.three_dimensional:
+        # Two paths (a one-track road is two identical ones: coherence 1).
+        stream_road = road if isinstance(road, TwoTrackRoad) else TwoTrackRoad(road, 1.0)
+    else:
+        # A pitch-plane vehicle on two tracks runs on the half-sum (the filter it always drew).
+        stream_road = road.half_sum if isinstance(road, TwoTrackRoad) else road
     task = functools.partial(
         _one_realisation,
         dynamics,
-        road,
+        stream_road,
         speed,
         spacing,
         offsets,
@@ -1017,6 +1266,17 @@ def simulate_ensemble(
     density = counts / (realisations * steps * widths)
     linear = _linear_reference(vehicle, road, speed, friction, friction_velocity)
     records = {name: np.array([r[4][i] for r in results]) for i, name in enumerate(record)}
+    wheels = {}
+    if vehicle.three_dimensional:
+        shape = (vehicle.n_axles, 2)
+        wheel_off = np.array([r[5] for r in results])  # (R, 2 n)
+        wheel_rates = np.array([r[6] for r in results]) / km
+        wheels = dict(
+            wheel_lift_off_fraction=wheel_off.mean(axis=0).reshape(shape),
+            wheel_lift_off_fraction_standard_error=(wheel_off.std(axis=0, ddof=1) / root).reshape(shape),
+            wheel_lift_off_rate_per_km=wheel_rates.mean(axis=0).reshape(shape),
+            wheel_lift_off_rate_standard_error=(wheel_rates.std(axis=0, ddof=1) / root).reshape(shape),
+        )
     return EnsembleResult(
         names=dynamics.names,
         rms=FrozenMapping(dict(zip(dynamics.names, rms.tolist()))),
@@ -1036,11 +1296,16 @@ def simulate_ensemble(
         transient=(skip + 1) * step,
         spacing=spacing,
         speed=speed,
+        **wheels,
     )
 
 
 def _linear_reference(vehicle, road, speed, friction, friction_velocity):
     """The linear-theory response with the friction linearised by the same law."""
+    if vehicle.three_dimensional:
+        from .covariance import two_track_response  # no friction here (refused before)
+
+        return two_track_response(vehicle, road, speed)
     # Infinite variances are stated in the result (its infinite_variance).
     with_friction = bool(np.any(friction > 0.0))
     return response_of_model(

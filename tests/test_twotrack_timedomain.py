@@ -1,0 +1,197 @@
+"""The time domain of three-dimensional vehicles on two wheel paths: per-wheel lift-off, ensembles against Lyapunov."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import vehicle_ss as vs
+from vehicle_ss._wheels import wheel_system
+
+SPEED = 25.0
+
+
+@pytest.fixture(scope="module")
+def truck3d():
+    # Unloaded: its body roll (2.9 Hz, damping 0.04) decays in a 9.5 s
+    # transient; the loaded one's (0.99 Hz, 0.02) needs 74 s.
+    return vs.tractor_semitrailer("unloaded", roll=True)
+
+
+@pytest.fixture(scope="module")
+def two_track():
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5, path_spacing=1.8)
+    return road, vs.road_profile(road, 300.0, 0.01, seed=4)
+
+
+def test_the_wheel_system_is_the_joined_equations_of_motion(truck3d):
+    system = wheel_system(truck3d)
+    N = system.mass.shape[0]
+    K, C = system.suspension_stiffness.copy(), system.suspension_damping.copy()
+    K[system.slots, system.slots] += system.tyre_stiffness
+    C[system.slots, system.slots] += system.tyre_damping
+    A = np.block([[np.zeros((N, N)), np.eye(N)], [-np.linalg.solve(system.mass, K), -np.linalg.solve(system.mass, C)]])
+    # The same matrix from the pitch-plane and roll state spaces, transformed
+    # (measured 1e-16 relative: rounding).
+    np.testing.assert_allclose(system.linear.A, A, atol=1e-12 * np.max(np.abs(A)))
+    assert np.all(system.loads == np.repeat(np.array(truck3d.static_tyre_loads) / 2, 2))
+
+
+def test_on_one_path_a_three_dimensional_vehicle_runs_as_the_pitch_plane_one(truck3d):
+    profile = vs.road_profile(vs.paper_road(), 60.0, 0.01, seed=3)
+    flat = vs.simulate(vs.tractor_semitrailer("unloaded"), profile, SPEED)
+    rolling = vs.simulate(truck3d, profile, SPEED)
+    for name, values in flat.outputs.items():
+        # One similarity transform of the same system: measured 2e-14 of the peak.
+        np.testing.assert_allclose(rolling.outputs[name], values, atol=1e-12 * np.max(np.abs(values)), err_msg=name)
+    for j in (1, 2, 3):
+        half = 0.5 * rolling.outputs[f"tyre_force_{j}"]
+        np.testing.assert_allclose(rolling.outputs[f"tyre_force_{j}_left"], half, atol=1e-9 * np.max(np.abs(half)))
+    assert np.max(np.abs(rolling.outputs["trailer_roll"])) < 1e-15  # rad: no roll excitation
+    np.testing.assert_array_equal(rolling.wheel_road[:, 0], rolling.wheel_road[:, 1])
+
+
+def test_on_two_paths_the_wheels_add_to_the_axle(truck3d, two_track):
+    _, profile = two_track
+    sim = vs.simulate(truck3d, profile, SPEED)
+    loads = truck3d.static_tyre_loads
+    for j in (1, 2, 3):
+        left, right = sim.outputs[f"tyre_force_{j}_left"], sim.outputs[f"tyre_force_{j}_right"]
+        scale = np.max(np.abs(left))
+        np.testing.assert_allclose(left + right, sim.outputs[f"tyre_force_{j}"], atol=1e-9 * scale)
+        np.testing.assert_allclose((left - right) / loads[j - 1], sim.outputs[f"load_transfer_{j}"], atol=1e-12)
+    assert np.max(np.abs(sim.outputs["trailer_roll"])) > 1e-3  # rad: the paths differ, the vehicle rolls
+    assert sim.wheel_road.shape == (3, 2, sim.time.size)
+    np.testing.assert_allclose(sim.road, sim.wheel_road.mean(axis=1))
+    # The leading axle's left wheel starts where the left path does, the wheelbase in.
+    start = int(round(np.max(truck3d.axle_positions) / profile.spacing))
+    # (The offsets are wheelbases over the spacing, whole to rounding: 1e-9 relative.)
+    assert sim.wheel_road[0, 0, 0] == pytest.approx(profile.left.elevation[start], rel=1e-9)
+    assert sim.wheel_road[2, 1, 0] == pytest.approx(profile.right.elevation[0], rel=1e-9)
+
+
+def test_pitch_plane_vehicle_on_two_paths_runs_on_the_half_sum(two_track):
+    road, profile = two_track
+    flat = vs.tractor_semitrailer("unloaded")
+    a = vs.simulate(flat, profile, SPEED)
+    b = vs.simulate(flat, profile.half_sum, SPEED)
+    for name in a.outputs:
+        np.testing.assert_array_equal(a.outputs[name], b.outputs[name])
+
+
+def test_each_wheel_leaves_the_road_by_itself_and_never_pulls_it(truck3d, two_track):
+    _, profile = two_track
+    sim = vs.simulate(truck3d, profile, SPEED, lift_off=True)
+    loads = truck3d.static_tyre_loads
+    off_alone = 0
+    for j in range(3):
+        for side, name in enumerate(("left", "right")):
+            contact = sim.outputs[f"tyre_force_{j + 1}_{name}"] + loads[j] / 2.0
+            assert contact.min() >= 0.0
+            np.testing.assert_array_equal(sim.wheel_in_contact[j, side], contact > 0.0)
+        off_alone += np.sum(sim.wheel_in_contact[j, 0] != sim.wheel_in_contact[j, 1])
+        np.testing.assert_array_equal(sim.in_contact[j], sim.wheel_in_contact[j].any(axis=0))
+    assert off_alone > 0  # one wheel of an axle off while the other is on
+    fraction = sim.wheel_lift_off_fraction_after(2.0)
+    assert fraction.shape == (3, 2) and fraction[2].min() > 0.02
+
+
+def test_lift_off_that_never_happens_is_the_linear_run(truck3d):
+    profile = vs.road_profile(vs.TwoTrackRoad(vs.BandLimitedRoad(vs.iso8608("A")), 0.5), 60.0, 0.01, seed=3)
+    linear = vs.simulate(truck3d, profile, SPEED)
+    stepped = vs.simulate(truck3d, profile, SPEED, lift_off=True)
+    assert np.all(stepped.wheel_in_contact)
+    for name, values in linear.outputs.items():
+        scale = np.max(np.abs(values))
+        # RK4 (required_substeps) against the exact first-order hold: as the
+        # pitch-plane test measures (2e-8 there), 1e-6 of the peak.
+        assert np.max(np.abs(stepped.outputs[name] - values)) < 1e-6 * scale, name
+
+
+def test_outputs_subset_keeps_the_wheel_contact(truck3d, two_track):
+    _, profile = two_track
+    full = vs.simulate(truck3d, profile, SPEED, lift_off=True)
+    some = vs.simulate(truck3d, profile, SPEED, lift_off=True, outputs=["trailer_roll", "tyre_force_2_left"])
+    assert set(some.outputs) == {"trailer_roll", "tyre_force_2_left"}
+    np.testing.assert_array_equal(some.wheel_in_contact, full.wheel_in_contact)
+    np.testing.assert_array_equal(some.outputs["trailer_roll"], full.outputs["trailer_roll"])
+
+
+def test_the_ensemble_of_a_three_dimensional_vehicle_agrees_with_lyapunov(truck3d):
+    road = vs.TwoTrackRoad(vs.BandLimitedRoad(vs.iso8608("B")), 0.5, path_spacing=1.8)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.ProfileBandwidthWarning)  # 0.05 m resolves the 10 cycles/m roll-off
+        e = vs.simulate_ensemble(truck3d, road, SPEED, duration=20.0, realisations=12, seed=2, spacing=0.05, workers=1)
+    exact = vs.random_response(truck3d, road, SPEED)
+    for name in (
+        "tyre_force_1_left",
+        "tyre_force_2_right",
+        "tyre_force_3_left",
+        "trailer_roll",
+        "axle_2_roll",
+        "load_transfer_3",
+        "driver_lat_acc",
+        "driver_acc",
+        "susp_defl_3_right",
+    ):
+        # 12 realisations: the studentised error is t with 11 degrees of
+        # freedom, beyond 4.44 with probability 1e-3 (a fixed seed: the test is
+        # deterministic); the road's linear interpolation at 0.05 m biases the
+        # RMS far less than the standard errors of 1-3 %.
+        z = (e.rms[name] - exact.rms[name]) / e.rms_standard_error[name]
+        assert abs(z) < 4.44, (name, z)
+        assert e.rms_standard_error[name] < 0.05 * e.rms[name], name
+    assert e.wheel_lift_off_fraction.shape == (3, 2) and np.all(e.wheel_lift_off_fraction == 0.0)
+
+
+def test_the_ensemble_counts_lift_off_per_wheel(truck3d):
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.ProfileBandwidthWarning)
+        e = vs.simulate_ensemble(
+            truck3d, road, SPEED, duration=10.0, realisations=4, seed=1, spacing=0.05, lift_off=True, workers=1
+        )
+    # The trailer axle's wheels leave the road ~24 % of the time each, the
+    # whole axle (both at once) less often; the steer axle never.
+    assert np.all(e.wheel_lift_off_fraction[2] > 0.1) and np.all(e.wheel_lift_off_fraction[0] == 0.0)
+    assert e.lift_off_fraction[2] < e.wheel_lift_off_fraction[2].min()
+    assert np.all(e.wheel_lift_off_rate_per_km[2] > 50.0)
+    assert np.all(e.wheel_lift_off_fraction_standard_error[2] > 0.0)
+
+
+def test_pitch_plane_time_domain_is_bitwise_what_it_was():
+    # Numbers of the version before two tracks (same calls, same seeds).
+    truck = vs.tractor_semitrailer("unloaded")
+    profile = vs.road_profile(vs.paper_road(), 60.0, 0.01, seed=3)
+    assert vs.simulate(truck, profile, SPEED).outputs["tyre_force_2"][2000] == 69836.69280949708
+    nonlinear = vs.simulate(truck, profile, SPEED, lift_off=True)
+    assert nonlinear.outputs["tyre_force_3"][2000] == 34569.145780558676
+    assert nonlinear.outputs["driver_acc"][1500] == -0.8487062521835169
+    assert nonlinear.wheel_road is None and nonlinear.wheel_lift_off_fraction is None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        e = vs.simulate_ensemble(
+            truck, vs.paper_road(), SPEED, duration=2.0, realisations=2, seed=5, spacing=0.05, lift_off=True, workers=1
+        )
+        assert e.rms["tyre_force_3"] == 26995.12361705629 and e.lift_off_fraction[2] == 0.1935
+        assert e.wheel_lift_off_fraction is None
+        # On a TwoTrackRoad a pitch-plane vehicle runs on the half-sum, as before.
+        on_two = vs.simulate_ensemble(
+            truck, vs.TwoTrackRoad(vs.paper_road(), 0.5), SPEED, duration=2.0, realisations=2, seed=5, spacing=0.05
+        )
+        assert on_two.rms["tyre_force_3"] == 33009.832745111926
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(suspension_friction=1000.0), "suspension friction and bump stops on a three-dimensional vehicle"),
+        (dict(bump_stop=0.05), "bump stops"),
+    ],
+)
+def test_friction_and_bump_stops_per_side_are_refused_clearly(truck3d, two_track, kwargs, message):
+    _, profile = two_track
+    with pytest.raises(NotImplementedError, match=message):
+        vs.simulate(truck3d, profile, SPEED, **kwargs)
+    with pytest.raises(NotImplementedError, match=message):
+        vs.simulate_ensemble(truck3d, vs.paper_road(), SPEED, duration=1.0, realisations=2, **kwargs)
