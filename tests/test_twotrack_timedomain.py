@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import vehicle_ss as vs
-from vehicle_ss._wheels import wheel_system
+from vehicle_ss.timedomain import wheel_system
 
 SPEED = 25.0
 
