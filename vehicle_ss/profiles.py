@@ -124,7 +124,7 @@ class RoadProfile:
 class TwoTrackProfile:
     """Sampled road profiles of the left and right wheel paths.
 
-    docs/model.md, "Two wheel paths in the time domain", states the design.
+    docs/model.md section 19 states the design.
 
     Left and right as seen in the direction of travel; both paths are
     sampled at the same positions.
@@ -232,7 +232,7 @@ class RoadProfileStream:
     On a :class:`~vehicle_ss.TwoTrackRoad` the stream draws the half-sum
     and the half-difference profiles, each from its own filter (the road's
     own, scaled, for a constant coherence; the fitted ones otherwise:
-    docs/model.md, "Two wheel paths in the time domain"), from independent
+    docs/model.md section 19), from independent
     normal draws (they are uncorrelated for a real coherence), and :meth:`take` returns
     ``left = sum + difference`` and ``right = sum - difference`` as a
     :class:`TwoTrackProfile`.

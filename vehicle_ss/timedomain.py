@@ -306,7 +306,7 @@ class _Dynamics:
 # coordinate (the axle's z_j and phi_j become z_jL = z_j + t_j/2 phi_j and
 # z_jR = z_j - t_j/2 phi_j), so the compiled loops of _kernels run it
 # unchanged, one tyre per wheel of half the axle's tyre stiffness, damping and
-# static load (docs/model.md, "Two wheel paths in the time domain"). Wheels are
+# static load (docs/model.md section 19). Wheels are
 # numbered 2j (left) and 2j + 1 (right) for axle j (0-based); inputs are
 # [u_w, du_w] over the wheels in that order.
 
@@ -574,7 +574,7 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
 
 
 def _wheel_dynamics(vehicle, step, lift_off, substeps):
-    """A three-dimensional vehicle wheel by wheel, lift-off per wheel (docs/model.md, two paths in the time domain)."""
+    """A three-dimensional vehicle wheel by wheel, lift-off per wheel (docs/model.md section 19)."""
     system = wheel_system(vehicle)
     names = system.linear.output_names
     n = vehicle.n_axles
@@ -893,7 +893,7 @@ def simulate(
     ``rms_after(name, skip)``).
 
     A three-dimensional vehicle runs wheel by wheel (docs/model.md section
-    "Two wheel paths in the time domain"): its left wheels on the left path, its right wheels on the right
+    19): its left wheels on the left path, its right wheels on the right
     one (both on the one path of a :class:`RoadProfile`: coherence 1), each
     wheel's tyre half its axle's stiffness and damping; with ``lift_off``
     each wheel leaves the road by itself, when its contact force ``P_j/2 +
@@ -993,7 +993,7 @@ def simulate(
 
 
 def _simulate_wheels(vehicle, profile, speed, lift_off, suspension_friction, bump_stop, substeps, wanted):
-    """:func:`simulate` of a three-dimensional vehicle, wheel by wheel (docs/model.md, two paths in time)."""
+    """:func:`simulate` of a three-dimensional vehicle, wheel by wheel (docs/model.md section 19)."""
     speed = check.speed(speed)
     friction = _friction_values(vehicle, suspension_friction)
     travel = _bump_travel(vehicle, bump_stop)

@@ -1,0 +1,199 @@
+"""Validate the two-track time domain against the exact two-track covariance, and the coherence estimator.
+
+(a) Linear ensembles of the three-dimensional tractor-semitrailer
+    (``tractor_semitrailer(load, roll=True)``) on the paper's road in two
+    wheel paths, coherence 0.5 (exact filters) and Chrono's class C form at
+    the path spacing of the drive axle's tyres (fitted filters), 90 km/h:
+    per-wheel, roll and lateral outputs against ``random_response``.
+(b) Lift-off per wheel: the unloaded vehicle, wheels free to leave the road,
+    the time each wheel is off against the Gaussian ``Phi(-1/DLC_wheel)``.
+(c) Generated profiles: the coherence estimated back from 5 km of each
+    two-track road, its scatter against the estimator's standard error.
+
+Prints the tables in Markdown (``--write`` puts them into
+docs/two-track-time-domain.md). About a minute and a half of one core.
+
+Run: python benchmarks/validate_two_track_time_domain.py [--write] [--realisations R] [--duration S]
+"""
+
+import _common  # noqa: F401  (pins BLAS threads)
+
+import argparse
+import pathlib
+import time
+import warnings
+
+import numpy as np
+
+import vehicle_ss as vs
+
+SPEED = vs.kmh(90)
+SPACING = 0.02  # m: a band of 625 Hz at 25 m/s, 20 times the highest mode (axle roll, 15.7 Hz)
+OUTPUTS = (
+    "tyre_force_1_left",
+    "tyre_force_2_left",
+    "tyre_force_3_right",
+    "load_transfer_2",
+    "load_transfer_3",
+    "trailer_roll",
+    "axle_3_roll",
+    "driver_lat_acc",
+    "driver_acc",
+    "susp_defl_3_left",
+)
+
+
+def unit(name):
+    """The output's unit (vs.output_unit knows the pitch-plane names; the per-wheel and roll ones are here)."""
+    if name.startswith("load_transfer_"):
+        return "1"
+    if name.endswith("_roll"):
+        return "rad"
+    return vs.output_unit(name.removesuffix("_left").removesuffix("_right"))
+
+
+def roads():
+    base = vs.paper_road()
+    spacing = vs.tractor_semitrailer("loaded", roll=True).axles[1].track  # m: the drive axle's dual pairs (t2)
+    return {
+        "gamma = 0.5": vs.TwoTrackRoad(base, 0.5, path_spacing=spacing),
+        f"Chrono class C, B = {spacing:g} m": vs.TwoTrackRoad(
+            base, vs.chrono_coherence("C", spacing), path_spacing=spacing
+        ),
+    }
+
+
+def linear_table(realisations, duration, seed):
+    lines = [
+        "| load | coherence | output | ensemble | Lyapunov | (ens - exact) / se |",
+        "|---|---|---|---|---|---|",
+    ]
+    worst = 0.0
+    for k, load in enumerate(vs.LOAD_CASES):
+        truck = vs.tractor_semitrailer(load, roll=True)
+        for i, (label, road) in enumerate(roads().items()):
+            e = vs.simulate_ensemble(
+                truck, road, SPEED, duration, realisations, seed=seed + 10 * k + i, spacing=SPACING, workers=1
+            )
+            exact = vs.random_response(truck, road, SPEED)
+            for name in OUTPUTS:
+                z = (e.rms[name] - exact.rms[name]) / e.rms_standard_error[name]
+                worst = max(worst, abs(z))
+                lines.append(
+                    f"| {load} | {label} | `{name}` [{unit(name)}] | {e.rms[name]:.4g} +- {e.rms_standard_error[name]:.2g} | "
+                    f"{exact.rms[name]:.4g} ({100 * (e.rms[name] / exact.rms[name] - 1):+.1f} %) | {z:+.1f} |"
+                )
+    return lines, worst
+
+
+def lift_off_table(realisations, duration, seed):
+    truck = vs.tractor_semitrailer("unloaded", roll=True)
+    road = roads()["gamma = 0.5"]
+    e = vs.simulate_ensemble(truck, road, SPEED, duration, realisations, seed=seed, spacing=SPACING, lift_off=True)
+    linear = e.linear
+    lines = [
+        "| axle | wheel | linear DLC | Gaussian Phi(-1/DLC) | ensemble time off the road | lift-offs per km |",
+        "|---|---|---|---|---|---|",
+    ]
+    for j in range(3):
+        for s, side in enumerate(("left", "right")):
+            lines.append(
+                f"| {j + 1} | {side} | {linear.wheel_dlc[j, s]:.3f} | {linear.wheel_lift_off_probability[j, s]:.4g} | "
+                f"{e.wheel_lift_off_fraction[j, s]:.4g} +- {e.wheel_lift_off_fraction_standard_error[j, s]:.2g} | "
+                f"{e.wheel_lift_off_rate_per_km[j, s]:.4g} +- {e.wheel_lift_off_rate_standard_error[j, s]:.2g} |"
+            )
+    lines.append("")
+    lines.append(
+        "The whole axle off the road (both wheels at once): "
+        + ", ".join(
+            f"axle {j + 1} {e.lift_off_fraction[j]:.4g} +- {e.lift_off_fraction_standard_error[j]:.2g}"
+            for j in range(3)
+        )
+        + "."
+    )
+    return lines
+
+
+def coherence_table(seed):
+    lines = [
+        "| coherence | bins (0.05-8 cycles/m) | n_d | mean of (est - gamma) | sd of (est - gamma) / se | "
+        "fitted Omega_p, p | RMS fit - model |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for i, (label, road) in enumerate(roads().items()):
+        profile = vs.road_profile(road, 5000.0, SPACING, seed=seed + i)
+        estimate = vs.profile_coherence(profile, segment_length=50.0)
+        n = estimate.frequency
+        band = (n > 0.05) & (n < 8.0)
+        gamma = road.coherence_at(n[band])
+        se = (1.0 - gamma**2) / np.sqrt(2.0 * estimate.segments)
+        error = estimate.coherence[band] - gamma
+        fit = vs.fit_coherence(estimate, road.path_spacing, n_range=(0.02, 5.0))
+        keep = (n >= 0.02) & (n <= 5.0)
+        curve = np.sqrt(np.mean((fit.coherence(n[keep]) - road.coherence_at(n[keep])) ** 2))
+        lines.append(
+            f"| {label} | {band.sum()} | {estimate.segments:.0f} | {np.mean(error):+.4f} | {np.std(error / se):.3f} | "
+            f"{fit.omega_p:.3g}, {fit.p:.3g} | {curve:.4f} |"
+        )
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--write", action="store_true", help="write docs/two-track-time-domain.md")
+    parser.add_argument("--realisations", type=int, default=16)
+    parser.add_argument("--duration", type=float, default=40.0, help="seconds of statistics per realisation")
+    parser.add_argument("--seed", type=int, default=2026)
+    args = parser.parse_args()
+    warnings.simplefilter("ignore", vs.ProfileBandwidthWarning)  # the lift-off rate's content: stated in the doc
+    start = time.perf_counter()
+    linear_lines, worst = linear_table(args.realisations, args.duration, args.seed)
+    lift_lines = lift_off_table(args.realisations, args.duration, args.seed + 999)
+    coherence_lines = coherence_table(args.seed + 555)
+    seconds = time.perf_counter() - start
+    text = "\n".join(
+        [
+            "# Two wheel paths in the time domain: validation",
+            "",
+            "Produced by `python benchmarks/validate_two_track_time_domain.py --write` "
+            f"({args.realisations} realisations of {args.duration:g} s each per case after the start-up transient, "
+            f"road samples every {SPACING} m, 90 km/h, {seconds:.0f} s on one core of the shared 2-core machine). "
+            "Standard errors (se) are realisation to realisation (the delta method for RMS values). The model: "
+            "docs/model.md section 19.",
+            "",
+            "## (a) Linear ensembles against the exact two-track covariance",
+            "",
+            "The three-dimensional tractor-semitrailer on the paper's road in two paths; the exact answer is "
+            "`random_response` (pitch-plane system on the half-sum, roll system on the half-difference). For "
+            "Chrono's coherence both use the same fitted half-sum and half-difference filters.",
+            "",
+            *linear_lines,
+            "",
+            f"Largest |z| of the {len(linear_lines) - 2} comparisons: {worst:.1f}.",
+            "",
+            "## (b) Lift-off per wheel: the unloaded vehicle, coherence 0.5",
+            "",
+            "Each wheel's contact force is `max(0, P_j/2 + F_w)`; no friction.",
+            "",
+            *lift_lines,
+            "",
+            "## (c) The coherence estimated back from generated profiles",
+            "",
+            "5 km of each two-track road at 0.02 m, Welch segments of 50 m (Hann, half overlapping). `se` is "
+            "`profile_coherence`'s standard error `(1 - gamma^2) / sqrt(2 n_d)` at the true `gamma`; a unit "
+            "scatter of the standardised errors confirms it. The fit is `fit_coherence` (Chrono's form, "
+            "`w = 2`, `a = 1`) over 0.02-5 cycles/m; `Omega_p` and `p` trade off, the curve is what is pinned.",
+            "",
+            *coherence_lines,
+            "",
+        ]
+    )
+    print(text)
+    if args.write:
+        path = pathlib.Path(__file__).resolve().parents[1] / "docs" / "two-track-time-domain.md"
+        path.write_text(text)
+        print(f"written to {path}")
+
+
+if __name__ == "__main__":
+    main()
