@@ -128,12 +128,15 @@ def coherence_table(seed):
         gamma = road.coherence_at(n[band])
         se = (1.0 - gamma**2) / np.sqrt(2.0 * estimate.segments)
         error = estimate.coherence[band] - gamma
-        fit = vs.fit_coherence(estimate, road.path_spacing, n_range=(0.02, 5.0))
-        keep = (n >= 0.02) & (n <= 5.0)
-        curve = np.sqrt(np.mean((fit.coherence(n[keep]) - road.coherence_at(n[keep])) ** 2))
+        fitted = "- | -"  # Chrono's form has no constant: fitted to one it degenerates (p -> 0)
+        if callable(road.coherence):
+            fit = vs.fit_coherence(estimate, road.path_spacing, n_range=(0.02, 5.0))
+            keep = (n >= 0.02) & (n <= 5.0)
+            curve = np.sqrt(np.mean((fit.coherence(n[keep]) - road.coherence_at(n[keep])) ** 2))
+            fitted = f"{fit.omega_p:.3g}, {fit.p:.3g} (model 3.0, 1.3) | {curve:.4f}"
         lines.append(
             f"| {label} | {band.sum()} | {estimate.segments:.0f} | {np.mean(error):+.4f} | {np.std(error / se):.3f} | "
-            f"{fit.omega_p:.3g}, {fit.p:.3g} | {curve:.4f} |"
+            f"{fitted} |"
         )
     return lines
 
@@ -157,7 +160,7 @@ def main():
             "",
             "Produced by `python benchmarks/validate_two_track_time_domain.py --write` "
             f"({args.realisations} realisations of {args.duration:g} s each per case after the start-up transient, "
-            f"road samples every {SPACING} m, 90 km/h, {seconds:.0f} s on one core of the shared 2-core machine). "
+            f"road samples every {SPACING} m, 90 km/h, {seconds:.0f} s of wall time on the shared 2-core machine). "
             "Standard errors (se) are realisation to realisation (the delta method for RMS values). The model: "
             "docs/model.md section 19.",
             "",
