@@ -157,6 +157,22 @@ def test_the_ensemble_counts_lift_off_per_wheel(truck3d):
     assert e.lift_off_fraction[2] < e.wheel_lift_off_fraction[2].min()
     assert np.all(e.wheel_lift_off_rate_per_km[2] > 50.0)
     assert np.all(e.wheel_lift_off_fraction_standard_error[2] > 0.0)
+    # Bitwise the same in threads (each realisation its own spawned stream).
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.ProfileBandwidthWarning)
+        again = vs.simulate_ensemble(
+            truck3d, road, SPEED, duration=10.0, realisations=4, seed=1, spacing=0.05, lift_off=True, workers=2
+        )
+    assert dict(again.rms) == dict(e.rms)
+    np.testing.assert_array_equal(again.wheel_lift_off_rate_per_km, e.wheel_lift_off_rate_per_km)
+
+
+def test_on_a_one_track_road_the_ensemble_does_not_roll(truck3d):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.ProfileBandwidthWarning)
+        e = vs.simulate_ensemble(truck3d, vs.paper_road(), SPEED, duration=2.0, realisations=2, seed=3, spacing=0.05)
+    assert e.rms["trailer_roll"] < 1e-15 and e.rms["load_transfer_3"] < 1e-12  # coherence 1: no roll input
+    assert e.rms["tyre_force_3_left"] == pytest.approx(0.5 * e.rms["tyre_force_3"], rel=1e-9)
 
 
 def test_pitch_plane_time_domain_is_bitwise_what_it_was():
