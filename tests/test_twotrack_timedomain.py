@@ -198,16 +198,30 @@ def test_pitch_plane_time_domain_is_bitwise_what_it_was():
         assert on_two.rms["tyre_force_3"] == 33009.832745111926
 
 
-@pytest.mark.parametrize(
-    "kwargs, message",
-    [
-        (dict(suspension_friction=1000.0), "suspension friction and bump stops on a three-dimensional vehicle"),
-        (dict(bump_stop=0.05), "bump stops"),
-    ],
-)
-def test_friction_and_bump_stops_per_side_are_refused_clearly(truck3d, two_track, kwargs, message):
+def test_friction_and_bump_stops_per_side_on_one_path_are_the_axles(truck3d):
+    """Half the axle's friction and stop on each side: on one path both sides move alike, as the axle."""
+    profile = vs.road_profile(vs.paper_road(), 40.0, 0.01, seed=6)
+    flat = vs.tractor_semitrailer("unloaded")
+    options = dict(suspension_friction=2000.0, bump_stop=0.01, lift_off=True, substeps=4)
+    a = vs.simulate(flat, profile, SPEED, **options)
+    b = vs.simulate(truck3d, profile, SPEED, **options)
+    for name in ("tyre_force_1", "tyre_force_3", "susp_defl_2", "driver_acc", "trailer_pitch_acc"):
+        scale = np.max(np.abs(a.outputs[name]))
+        # The same equations in other coordinates (RK4, same steps): measured 1e-12 of the peak.
+        np.testing.assert_allclose(b.outputs[name], a.outputs[name], atol=1e-9 * scale, err_msg=name)
+    assert np.max(np.abs(b.outputs["trailer_roll"])) < 1e-12
+    assert np.max(np.abs(a.outputs["susp_defl_2"])) > 0.01  # the stops were reached
+
+
+def test_friction_on_two_paths_lowers_the_roll(truck3d, two_track):
     _, profile = two_track
-    with pytest.raises(NotImplementedError, match=message):
-        vs.simulate(truck3d, profile, SPEED, **kwargs)
-    with pytest.raises(NotImplementedError, match=message):
+    free = vs.simulate(truck3d, profile, SPEED)
+    rubbing = vs.simulate(truck3d, profile, SPEED, suspension_friction=2000.0)
+    # Friction damps the lightly damped body roll (paired: the same profile).
+    assert rubbing.rms_after("trailer_roll", 2.0) < 0.95 * free.rms_after("trailer_roll", 2.0)
+
+
+@pytest.mark.parametrize("kwargs", [dict(suspension_friction=1000.0), dict(bump_stop=0.05)])
+def test_ensembles_refuse_friction_and_bump_stops_per_side_clearly(truck3d, kwargs):
+    with pytest.raises(NotImplementedError, match="no friction per side"):
         vs.simulate_ensemble(truck3d, vs.paper_road(), SPEED, duration=1.0, realisations=2, **kwargs)

@@ -328,6 +328,9 @@ class WheelSystem:
         Per wheel: half the axle's (N/m, N s/m, N).
     static_shape : ndarray, (N, 2 n)
         ``Q0 = static_shape @ u(0)`` at rest on the road heights ``u(0)``.
+    suspension_rows : ndarray, (2 n, N)
+        Each side's suspension deflection (extension positive) over the
+        wheel coordinates: ``susp_defl_j +- s_j/2 (phi_b - phi_j)``.
     output_rows : tuple of ndarray
         ``(Cx, Cacc, Cf, Du, Ddu)``: every output as ``Cx x + Cacc Q'' + Cf F
         + Du u + Ddu du`` with ``F`` the wheels' dynamic contact forces (the
@@ -344,6 +347,7 @@ class WheelSystem:
     loads: np.ndarray
     static_shape: np.ndarray
     output_rows: tuple
+    suspension_rows: np.ndarray
 
 
 @functools.lru_cache(maxsize=64)
@@ -453,6 +457,13 @@ def wheel_system(vehicle):
     C_s[slots, slots] -= ct
     road_stiffness = np.zeros((N, W))
     road_stiffness[slots, np.arange(W)] = kt
+    # Each side's suspension deflection, for friction and bump stops per side.
+    sides = np.zeros((W, N))
+    for j, axle in enumerate(vehicle.axles):
+        twist = roll["body_row"][index[axle.body]] - roll["axle_row"][j]
+        for side, sign in enumerate((1.0, -1.0)):
+            sides[2 * j + side, :nq] = mech.point_rows[f"susp_defl_{j + 1}"]
+            sides[2 * j + side, nq:] = sign * axle.effective_spring_track / 2.0 * twist
 
     # Every output as Cx x + Cacc Q'' + Cf F + Du u + Ddu du: what the linear
     # form owes to the (linear) accelerations and tyre forces is taken out,
@@ -481,6 +492,7 @@ def wheel_system(vehicle):
         loads=np.repeat(np.asarray(vehicle.static_tyre_loads, dtype=float) / 2.0, 2),
         static_shape=np.linalg.solve(K, road_stiffness),
         output_rows=tuple(np.ascontiguousarray(a) for a in (Cx, Cacc_w, Cf, Din[:, :W], Din[:, W:])),
+        suspension_rows=sides @ T,
     )
 
 
@@ -502,7 +514,7 @@ def _bump_travel(vehicle, bump_stop):
 
 def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
     if vehicle.three_dimensional:
-        return _wheel_dynamics(vehicle, step, lift_off, substeps)
+        return _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
     vm = vehicle_matrices(vehicle)
     mech = vehicle.mechanics
     nq, n = vehicle.n_coordinates, vehicle.n_axles
@@ -573,36 +585,36 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
     )
 
 
-def _wheel_dynamics(vehicle, step, lift_off, substeps):
+def _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
     """A three-dimensional vehicle wheel by wheel, lift-off per wheel (docs/model.md section 19)."""
     system = wheel_system(vehicle)
     names = system.linear.output_names
     n = vehicle.n_axles
     tyre_rows = tuple(names.index(f"tyre_force_{j + 1}") for j in range(n))
     wheel_rows = tuple(names.index(f"tyre_force_{j + 1}_{side}") for j in range(n) for side in ("left", "right"))
-    nonlinear = bool(lift_off)
+    nonlinear = bool(lift_off or np.any(friction > 0.0) or np.any(np.isfinite(travel)))
     linear, nonlinear_arrays = None, ()
     if nonlinear:
-        N = system.mass.shape[0]
-        W = system.slots.size
         M_inv = np.linalg.inv(system.mass)
-        # No friction and no bump stops on a three-dimensional vehicle yet:
-        # zero suspension rows, which the loop's nonlinear suspension forces skip.
+        # Per side: half the axle's friction and bump-stop stiffness, the
+        # axle's travel at each side's spring (both sides alike: the axle's).
+        spring = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+        bump = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * spring / 2.0, 0.0)
         arrays = (
             M_inv @ system.suspension_stiffness,
             M_inv @ system.suspension_damping,
             M_inv[:, system.slots],
-            np.zeros((N, W)),
+            M_inv @ system.suspension_rows.T,
             system.slots,
             system.tyre_stiffness,
             system.tyre_damping,
             system.loads,
-            True,
-            np.zeros((W, N)),
-            np.zeros(W),
-            1.0,
-            np.full(W, np.inf),
-            np.zeros(W),
+            bool(lift_off),
+            system.suspension_rows,
+            np.repeat(np.asarray(friction, dtype=float) / 2.0, 2),
+            float(friction_velocity),
+            np.repeat(np.where(np.isfinite(travel), travel, np.inf), 2),
+            np.repeat(bump, 2),
             *system.output_rows,
         )
         nonlinear_arrays = tuple(np.ascontiguousarray(a) if isinstance(a, np.ndarray) else a for a in arrays)
@@ -631,11 +643,13 @@ def _state_matrix(vehicle):
 
 
 def _refuse_three_dimensional_nonlinear(vehicle, friction, travel):
-    """Friction and bump stops per side are not in the three-dimensional time domain yet: say so."""
+    """An ensemble's linear reference has no friction per side yet: refuse friction and bump stops, saying so."""
     if vehicle.three_dimensional and (np.any(friction > 0.0) or np.any(np.isfinite(travel))):
         raise NotImplementedError(
-            "suspension friction and bump stops on a three-dimensional vehicle are not supported in the time domain "
-            "yet (per side); set suspension_friction to 0 and bump_stop to None (lift_off works per wheel)"
+            "simulate_ensemble: suspension friction and bump stops on a three-dimensional vehicle are not supported "
+            "yet (its linear reference, the two-track random response, has no friction per side); set "
+            "suspension_friction to 0 and bump_stop to None (lift_off works per wheel), or run simulate, which "
+            "takes them per side"
         )
 
 
@@ -782,8 +796,21 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     int
     """
     if vehicle.three_dimensional:
-        # No friction or bump stops here (refused): the joined linear system's fastest rate.
-        fastest = float(np.max(np.abs(np.linalg.eigvals(_state_matrix(vehicle)))))
+        # The joined system wheel by wheel, each side with half the axle's friction slope and stop.
+        system = wheel_system(vehicle)
+        rows = system.suspension_rows
+        extra_c = np.repeat(np.asarray(friction, dtype=float) / 2.0, 2) / friction_velocity
+        spring = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+        extra_k = np.repeat(np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * spring / 2.0, 0.0), 2)
+        K = system.suspension_stiffness + rows.T @ (extra_k[:, None] * rows)
+        C = system.suspension_damping + rows.T @ (extra_c[:, None] * rows)
+        K[system.slots, system.slots] += system.tyre_stiffness
+        C[system.slots, system.slots] += system.tyre_damping
+        N = K.shape[0]
+        A = np.block(
+            [[np.zeros((N, N)), np.eye(N)], [-np.linalg.solve(system.mass, K), -np.linalg.solve(system.mass, C)]]
+        )
+        fastest = float(np.max(np.abs(np.linalg.eigvals(A))))
         return max(2, int(math.ceil(step * fastest / 0.25)))
     mech = vehicle.mechanics
     n = vehicle.n_axles
@@ -897,7 +924,8 @@ def simulate(
     one (both on the one path of a :class:`RoadProfile`: coherence 1), each
     wheel's tyre half its axle's stiffness and damping; with ``lift_off``
     each wheel leaves the road by itself, when its contact force ``P_j/2 +
-    F_w`` would go negative. A pitch-plane vehicle on a
+    F_w`` would go negative; friction and bump stops act per side, half the
+    axle's on each. A pitch-plane vehicle on a
     :class:`TwoTrackProfile` runs on the half-sum of the paths (as the
     random response takes a ``TwoTrackRoad``).
 
@@ -940,7 +968,9 @@ def simulate(
             f"profile must be a RoadProfile or a TwoTrackProfile (see road_profile), got {type(profile).__name__}"
         )
     if vehicle.three_dimensional:
-        return _simulate_wheels(vehicle, profile, speed, lift_off, suspension_friction, bump_stop, substeps, wanted)
+        return _simulate_wheels(
+            vehicle, profile, speed, lift_off, suspension_friction, friction_velocity, bump_stop, substeps, wanted
+        )
     if isinstance(profile, TwoTrackProfile):
         profile = profile.half_sum  # a pitch-plane vehicle runs on the half-sum (docs/model.md section 15)
     speed = check.speed(speed)
@@ -992,15 +1022,17 @@ def simulate(
     return SimulationResult(time, FrozenMapping(kept), u, in_contact, transient=_transient(vehicle))
 
 
-def _simulate_wheels(vehicle, profile, speed, lift_off, suspension_friction, bump_stop, substeps, wanted):
+def _simulate_wheels(
+    vehicle, profile, speed, lift_off, suspension_friction, friction_velocity, bump_stop, substeps, wanted
+):
     """:func:`simulate` of a three-dimensional vehicle, wheel by wheel (docs/model.md section 19)."""
     speed = check.speed(speed)
     friction = _friction_values(vehicle, suspension_friction)
+    friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
-    _refuse_three_dimensional_nonlinear(vehicle, friction, travel)
     paths = (profile.left, profile.right) if isinstance(profile, TwoTrackProfile) else (profile, profile)
     spacing = paths[0].spacing
-    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, 0.01, travel)
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
     offsets = _axle_offsets(vehicle, spacing)
     length = paths[0].position[-1] - paths[0].position[0]
     count = int(np.floor((length - np.max(vehicle.axle_positions)) / spacing + 1e-9)) + 1
@@ -1014,7 +1046,7 @@ def _simulate_wheels(vehicle, profile, speed, lift_off, suspension_friction, bum
     time = dt * np.arange(count)
     index = np.arange(count)[None, :] + (np.max(offsets) - offsets)[:, None]
     u, du = _wheel_inputs([p.elevation for p in paths], [p.slope for p in paths], index, speed)
-    dynamics = _dynamics(vehicle, dt, lift_off, friction, 0.01, travel, substeps)
+    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps)
     if wanted is not None:
         # Lift-off needs the wheel forces for the contact record, asked for or not.
         wheels = [dynamics.names[i] for i in dynamics.wheel_rows] if lift_off else []
@@ -1342,9 +1374,12 @@ def simulate_ensemble(
     spacing : float
         Road sample spacing, m.
     lift_off : bool
-        Let wheels leave the road.
+        Let wheels leave the road (a three-dimensional vehicle's each by
+        itself; then ``road`` may be a :class:`~vehicle_ss.TwoTrackRoad`,
+        whose two paths each realisation draws, docs/model.md section 19).
     suspension_friction : float or sequence of float, optional
-        Coulomb friction force per suspension, N (default: the axles').
+        Coulomb friction force per suspension, N (default: the axles'; not
+        on a three-dimensional vehicle yet).
     friction_velocity : float
         ``eps`` of the friction law ``F tanh(v / eps)``, m/s.
     bump_stop : float or sequence of float, optional
