@@ -1362,6 +1362,9 @@ def simulate_ensemble(
     ----------
     vehicle : Vehicle
     road : road model
+        One wheel path, or a :class:`~vehicle_ss.TwoTrackRoad` (a
+        three-dimensional vehicle's left and right wheels on its two paths; a
+        pitch-plane vehicle on their half-sum).
     speed : float
         m/s; the time step is ``spacing / speed``.
     duration : float
@@ -1375,8 +1378,7 @@ def simulate_ensemble(
         Road sample spacing, m.
     lift_off : bool
         Let wheels leave the road (a three-dimensional vehicle's each by
-        itself; then ``road`` may be a :class:`~vehicle_ss.TwoTrackRoad`,
-        whose two paths each realisation draws, docs/model.md section 19).
+        itself, docs/model.md section 19).
     suspension_friction : float or sequence of float, optional
         Coulomb friction force per suspension, N (default: the axles'; not
         on a three-dimensional vehicle yet).
