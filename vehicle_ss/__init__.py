@@ -88,6 +88,8 @@ from .presets import (
 )
 from .profiles import (
     GOLDEN_CAR,
+    CoherenceEstimate,
+    CoherenceFit,
     ImplausibleIRIWarning,
     IRIResult,
     ProfileBandwidthWarning,
@@ -96,7 +98,11 @@ from .profiles import (
     RoadClassification,
     RoadProfile,
     RoadProfileStream,
+    TwoTrackIRI,
+    TwoTrackProfile,
     classify_road,
+    fit_coherence,
+    profile_coherence,
     profile_psd,
     read_profile,
     road_profile,
@@ -287,4 +293,10 @@ __all__ = [
     "Leg",
     "Mission",
     "daily_exposure",
+    "CoherenceEstimate",
+    "CoherenceFit",
+    "TwoTrackIRI",
+    "TwoTrackProfile",
+    "fit_coherence",
+    "profile_coherence",
 ]

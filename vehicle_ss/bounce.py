@@ -28,6 +28,7 @@ choice the wording leaves open.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
@@ -41,8 +42,10 @@ from ._arguments import check_vehicle_and_road
 from ._immutable import ReadOnlyArrays, read_only
 from .groups import damper_parameters
 from .modal import modes
+from .parts import ROLL_FIELDS, Axle, Body, DriverSeat
 from .profiles import ProfileBandwidthWarning, RoadProfile
 from .timedomain import _bump_travel, _dynamics, _friction_values, required_substeps, simulate
+from .vehicle import build_vehicle
 
 __all__ = [
     "PROCEDURES",
@@ -279,6 +282,34 @@ class BounceTest(ReadOnlyArrays):
     equilibrium: float
 
 
+def _pitch_plane(vehicle):
+    """The pitch-plane twin of a three-dimensional vehicle (the vehicle itself otherwise).
+
+    The test moves both sides of an axle alike; a symmetric vehicle's roll
+    then takes no part (docs/model.md section 15), so its pitch-plane system
+    alone is tested, in the time domain as in the modes.
+    """
+    if not vehicle.three_dimensional:
+        return vehicle
+    plain = {kind: dict.fromkeys(fields) for kind, fields in ROLL_FIELDS.items()}
+    plain[Body]["cg_above_roll_axis"] = 0.0
+    plain[Axle]["anti_roll_stiffness"] = 0.0
+    plain[DriverSeat]["y"] = 0.0
+
+    def flat(part):
+        return None if part is None else dataclasses.replace(part, **plain[type(part)])
+
+    with plausibility.quiet():  # the parts as given have had their say
+        return build_vehicle(
+            [flat(b) for b in vehicle.bodies],
+            [flat(a) for a in vehicle.axles],
+            [flat(h) for h in vehicle.hitches],
+            flat(vehicle.driver_seat),
+            vehicle.longitudinal_coupling,
+            name=vehicle.name,
+        )
+
+
 def _axle_index(vehicle, part):
     if not isinstance(part, str):
         raise TypeError(f"part must be a part name such as 'axle_2', got {part!r}")
@@ -473,6 +504,7 @@ def bounce_test(
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
+    vehicle = _pitch_plane(vehicle)
     m = modes(vehicle)
     k = bounce_mode(vehicle, axle)
     linear_frequency = float(m.natural_frequency[k])

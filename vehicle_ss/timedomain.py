@@ -38,11 +38,14 @@ from ._engine import run_chunks
 from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
 from ._progress import Progress
 from ._workers import check_workers, executor_for
+from .assembly import _roll_mechanics
 from .covariance import response_of_model
 from .groups import bump_stop_reference_stiffness
-from .profiles import ProfileBandwidthWarning, RoadProfile, RoadProfileStream, warn_if_coarse_for_road
-from .statespace import kinematic_rows, vehicle_matrices
+from .profiles import ProfileBandwidthWarning, RoadProfile, RoadProfileStream, TwoTrackProfile, warn_if_coarse_for_road
+from .statespace import VehicleMatrices, kinematic_rows, vehicle_matrices
 from .systems import linear_model
+from .twotrack import TwoTrackRoad, roll_matrices
+from .twotrack import wheel_combinations as _wheel_combinations
 
 __all__ = [
     "SimulationResult",
@@ -148,6 +151,17 @@ class SimulationResult:
     lift_off_fraction : ndarray
         Fraction of the time after the default skip each wheel is off the
         road, one value per axle.
+    wheel_road : ndarray or None, (n_axles, 2, n_times)
+        A three-dimensional vehicle's road height under each wheel (left,
+        right), m; then ``road`` is their mean (the half-sum) under each
+        axle. None for a pitch-plane vehicle.
+    wheel_in_contact : ndarray of bool or None, (n_axles, 2, n_times)
+        A three-dimensional vehicle's contact per wheel (left, right); then
+        ``in_contact`` is True while either wheel of the axle touches the
+        road. None for a pitch-plane vehicle.
+    wheel_lift_off_fraction : ndarray or None, (n_axles, 2)
+        Fraction of the time after the default skip each wheel (left,
+        right) of a three-dimensional vehicle is off the road.
     """
 
     time: np.ndarray
@@ -155,9 +169,14 @@ class SimulationResult:
     road: np.ndarray
     in_contact: np.ndarray
     transient: float = 0.0
+    wheel_road: np.ndarray | None = None
+    wheel_in_contact: np.ndarray | None = None
 
     def __post_init__(self):
-        for array in (self.time, self.road, self.in_contact, *self.outputs.values()):
+        for array in (self.time, self.road, self.in_contact, self.wheel_road, self.wheel_in_contact):
+            if array is not None:
+                array.setflags(write=False)
+        for array in self.outputs.values():
             array.setflags(write=False)
 
     @property
@@ -223,6 +242,31 @@ class SimulationResult:
         fraction.setflags(write=False)
         return fraction
 
+    @functools.cached_property
+    def wheel_lift_off_fraction(self):
+        """Fraction of the time each wheel (left, right) is off the road after the default skip (3-D vehicles)."""
+        return None if self.wheel_in_contact is None else self.wheel_lift_off_fraction_after(self.transient)
+
+    def wheel_lift_off_fraction_after(self, skip):
+        """Fraction of the time each wheel of a three-dimensional vehicle is off the road after ``skip`` seconds.
+
+        Parameters
+        ----------
+        skip : float
+            s, at least 0 and shorter than the run.
+
+        Returns
+        -------
+        ndarray, (n_axles, 2)
+            Left, right.
+        """
+        if self.wheel_in_contact is None:
+            raise ValueError("a pitch-plane vehicle's run has no wheels per side: use lift_off_fraction_after")
+        keep = self._kept(skip)
+        fraction = 1.0 - self.wheel_in_contact[:, :, keep].mean(axis=2)
+        fraction.setflags(write=False)
+        return fraction
+
 
 @dataclass(frozen=True, eq=False)
 class _Dynamics:
@@ -239,6 +283,8 @@ class _Dynamics:
     nq: int
     loads: np.ndarray
     tyre_rows: tuple
+    wheel_rows: tuple = ()  # a three-dimensional vehicle: tyre_force_j_left, _right, ... (wheel 2j, 2j + 1)
+    wheel_loads: np.ndarray | None = None  # and each wheel's static load, N
 
     def run(self, state, u, du, outputs):
         """Advance ``state`` over the samples of ``u``, ``du``; write ``outputs``."""
@@ -250,6 +296,206 @@ class _Dynamics:
     def start(self, u0):
         """At rest in the static shape on the road heights ``u0``: ``K q0 = Kf u0``."""
         return np.concatenate([self.static_shape @ u0, np.zeros(self.nq)])
+
+
+# ------------------------------------------- three-dimensional vehicles, wheel by wheel
+#
+# The random response splits a symmetric vehicle into the pitch-plane system
+# (driven by the half-sum of the paths) and the roll system (driven by the
+# half-difference). Lift-off couples them: each wheel's contact force is
+# max(0, P_j/2 + F_w) of its own deflection. wheel_system joins the two
+# systems into one, in coordinates where every wheel's vertical motion is one
+# coordinate (the axle's z_j and phi_j become z_jL = z_j + t_j/2 phi_j and
+# z_jR = z_j - t_j/2 phi_j), so the compiled loops of _kernels run it
+# unchanged, one tyre per wheel of half the axle's tyre stiffness, damping and
+# static load (docs/model.md section 24). Wheels are
+# numbered 2j (left) and 2j + 1 (right) for axle j (0-based); inputs are
+# [u_w, du_w] over the wheels in that order.
+
+
+@dataclass(frozen=True, eq=False)
+class WheelSystem:
+    """The joined pitch-plane and roll systems of a three-dimensional vehicle, in wheel coordinates.
+
+    Attributes
+    ----------
+    linear : VehicleMatrices
+        ``x' = A x + B_u u + B_du du``, ``y = C x + D_u u + D_du du`` with
+        ``x = [Q, Q']`` over the wheel coordinates and ``u`` per wheel.
+    mass, suspension_stiffness, suspension_damping : ndarray, (N, N)
+        The equations of motion without the tyres, over the wheel coordinates.
+    slots : ndarray of int, (2 n,)
+        The coordinate of each wheel's vertical motion.
+    tyre_stiffness, tyre_damping, loads : ndarray, (2 n,)
+        Per wheel: half the axle's (N/m, N s/m, N).
+    static_shape : ndarray, (N, 2 n)
+        ``Q0 = static_shape @ u(0)`` at rest on the road heights ``u(0)``.
+    suspension_rows : ndarray, (2 n, N)
+        Each side's suspension deflection (extension positive) over the
+        wheel coordinates: ``susp_defl_j +- s_j/2 (phi_b - phi_j)``.
+    output_rows : tuple of ndarray
+        ``(Cx, Cacc, Cf, Du, Ddu)``: every output as ``Cx x + Cacc Q'' + Cf F
+        + Du u + Ddu du`` with ``F`` the wheels' dynamic contact forces (the
+        nonlinear loop's form).
+    """
+
+    linear: VehicleMatrices
+    mass: np.ndarray
+    suspension_stiffness: np.ndarray
+    suspension_damping: np.ndarray
+    slots: np.ndarray
+    tyre_stiffness: np.ndarray
+    tyre_damping: np.ndarray
+    loads: np.ndarray
+    static_shape: np.ndarray
+    output_rows: tuple
+    suspension_rows: np.ndarray
+
+
+@functools.lru_cache(maxsize=64)
+def wheel_system(vehicle):
+    """The wheel-by-wheel system of a three-dimensional vehicle (see the module docstring)."""
+    vm, rm = vehicle_matrices(vehicle), roll_matrices(vehicle)
+    mech = vehicle.mechanics
+    roll = _roll_mechanics(vehicle.bodies, vehicle.axles, vehicle.hitches, vehicle.driver_seat)
+    n, nq, nr = vehicle.n_axles, vehicle.n_coordinates, len(roll["names"])
+    N, W = nq + nr, 2 * vehicle.n_axles
+    pitch = np.concatenate([np.arange(nq), N + np.arange(nq)])  # pitch-plane states in [Q, Q']
+    rolls = np.concatenate([nq + np.arange(nr), N + nq + np.arange(nr)])
+    half_sum, half_difference = np.zeros((n, W)), np.zeros((n, W))
+    for j in range(n):
+        half_sum[j, 2 * j : 2 * j + 2] = 0.5
+        half_difference[j, 2 * j : 2 * j + 2] = (0.5, -0.5)
+
+    # The joined linear system in the original coordinates Q = [q, r].
+    A = np.zeros((2 * N, 2 * N))
+    A[np.ix_(pitch, pitch)] = vm.A
+    A[np.ix_(rolls, rolls)] = rm.A
+    B = np.zeros((2 * N, 2 * W))
+    B[pitch] = np.hstack([vm.B_u @ half_sum, vm.B_du @ half_sum])
+    B[rolls] = np.hstack([rm.B_u @ half_difference, rm.B_du @ half_difference])
+    combos = _wheel_combinations(vm.output_names, rm.output_names, n)
+    names = tuple(combos)
+    C, D = np.zeros((len(names), 2 * N)), np.zeros((len(names), 2 * W))
+    Cacc, Cf = np.zeros((len(names), N)), np.zeros((len(names), W))
+
+    # What each system's output owes to the accelerations (a row over its
+    # coordinates) and to the tyre forces (a row over the wheels).
+    sum_acc = {acc: row for _, _, acc, row in kinematic_rows(mech, [b.name for b in vehicle.bodies])}
+    sum_force = {f"tyre_force_{j + 1}": np.repeat(np.eye(n)[j], 2) for j in range(n)}  # F_j = F_jL + F_jR
+    diff_acc, diff_force = {}, {}
+    index = {b.name: i for i, b in enumerate(vehicle.bodies)}
+    for i, b in enumerate(vehicle.bodies):
+        diff_acc[f"{b.name}_roll_acc"] = roll["body_row"][i]
+    for j in range(n):
+        diff_acc[f"axle_{j + 1}_roll_acc"] = roll["axle_row"][j]
+        sides = np.zeros(W)
+        sides[2 * j : 2 * j + 2] = (0.5, -0.5)
+        diff_force[f"tyre_force_{j + 1}"] = sides  # F_jd = (F_jL - F_jR)/2
+        diff_force[f"load_transfer_{j + 1}"] = 2.0 * sides / vehicle.static_tyre_loads[j]
+    seat = vehicle.driver_seat
+    if seat is not None:
+        body = vehicle.bodies[index[seat.body]]
+        row = roll["body_row"][index[seat.body]]
+        arm = body.cg_above_roll_axis + seat.height
+        diff_acc["driver_lat_acc"] = diff_acc["driver_lat_acc_kinematic"] = -arm * row
+        diff_acc["driver_acc"] = seat.y * row
+    sum_index = {name: k for k, name in enumerate(vm.output_names)}
+    diff_index = {name: k for k, name in enumerate(rm.output_names)}
+    for i, name in enumerate(names):
+        term_sum, term_diff = combos[name]
+        if term_sum is not None:
+            k, w = sum_index[term_sum[0]], term_sum[1]
+            C[i, pitch] += w * vm.C[k]
+            D[i] += w * np.concatenate([vm.D_u[k] @ half_sum, vm.D_du[k] @ half_sum])
+            if term_sum[0] in sum_acc:
+                Cacc[i, :nq] += w * sum_acc[term_sum[0]]
+            if term_sum[0] in sum_force:
+                Cf[i] += w * sum_force[term_sum[0]]
+        if term_diff is not None:
+            k, w = diff_index[term_diff[0]], term_diff[1]
+            C[i, rolls] += w * rm.C[k]
+            D[i] += w * np.concatenate([rm.D_u[k] @ half_difference, rm.D_du[k] @ half_difference])
+            if term_diff[0] in diff_acc:
+                Cacc[i, nq:] += w * diff_acc[term_diff[0]]
+            if term_diff[0] in diff_force:
+                Cf[i] += w * diff_force[term_diff[0]]
+
+    # Wheel coordinates: Q = T Q', the axle's (z_j, phi_j) -> (z_jL, z_jR).
+    T = np.eye(N)
+    slots = np.empty(W, dtype=np.int64)
+    for j, axle in enumerate(vehicle.axles):
+        s = mech.axle_slots[j]
+        a = nq + int(np.flatnonzero(roll["axle_row"][j])[0])
+        T[s, s] = T[s, a] = 0.5
+        T[a, s], T[a, a] = 1.0 / axle.track, -1.0 / axle.track
+        slots[2 * j], slots[2 * j + 1] = s, a
+    Tx = np.zeros((2 * N, 2 * N))
+    Tx[:N, :N] = Tx[N:, N:] = T
+    Tx_inv = np.linalg.inv(Tx)
+    A_w, B_w, C_w = Tx_inv @ A @ Tx, Tx_inv @ B, C @ Tx
+    linear = VehicleMatrices(
+        A=A_w,
+        B_u=B_w[:, :W],
+        B_du=B_w[:, W:],
+        C=C_w,
+        D_u=D[:, :W],
+        D_du=D[:, W:],
+        state_names=tuple(f"wheel_coordinate_{k + 1}" for k in range(N))
+        + tuple(f"wheel_coordinate_{k + 1}_rate" for k in range(N)),
+        output_names=names,
+    )
+
+    # The equations of motion without the tyres (added per wheel by the loop).
+    kt = np.repeat(np.array(mech.tyre_stiffness) / 2.0, 2)
+    ct = np.repeat(np.array(mech.tyre_damping) / 2.0, 2)
+    M, K, Cd = np.zeros((N, N)), np.zeros((N, N)), np.zeros((N, N))
+    M[:nq, :nq], M[nq:, nq:] = mech.mass, roll["M"]
+    K[:nq, :nq], K[nq:, nq:] = mech.stiffness, roll["K"]
+    Cd[:nq, :nq], Cd[nq:, nq:] = mech.damping, roll["C"]
+    M, K, Cd = T.T @ M @ T, T.T @ K @ T, T.T @ Cd @ T
+    K_s, C_s = K.copy(), Cd.copy()
+    K_s[slots, slots] -= kt
+    C_s[slots, slots] -= ct
+    road_stiffness = np.zeros((N, W))
+    road_stiffness[slots, np.arange(W)] = kt
+    # Each side's suspension deflection, for friction and bump stops per side.
+    sides = np.zeros((W, N))
+    for j, axle in enumerate(vehicle.axles):
+        twist = roll["body_row"][index[axle.body]] - roll["axle_row"][j]
+        for side, sign in enumerate((1.0, -1.0)):
+            sides[2 * j + side, :nq] = mech.point_rows[f"susp_defl_{j + 1}"]
+            sides[2 * j + side, nq:] = sign * axle.effective_spring_track / 2.0 * twist
+
+    # Every output as Cx x + Cacc Q'' + Cf F + Du u + Ddu du: what the linear
+    # form owes to the (linear) accelerations and tyre forces is taken out,
+    # so that the loop puts in the nonlinear ones.
+    Cacc_w = Cacc @ T
+    Fx = np.zeros((W, 2 * N))
+    Fx[np.arange(W), slots] = -kt
+    Fx[np.arange(W), N + slots] = -ct
+    Fin = np.hstack([np.diag(kt), np.diag(ct)])
+    Cx = C_w - Cacc_w @ A_w[N:] - Cf @ Fx
+    Din = D - Cacc_w @ B_w[N:] - Cf @ Fin
+    # Rounding leaves ~1e-16 relative where the linear form was all
+    # acceleration or tyre force: zero, as the pitch-plane loop's rows are,
+    # so that a wheel off the road reads exactly -P_j/2.
+    scale = np.maximum(np.max(np.abs(C_w), axis=1), np.max(np.abs(D), axis=1))
+    for rows in (Cx, Din):
+        rows[np.max(np.abs(rows), axis=1) <= 1e-12 * scale] = 0.0
+    return WheelSystem(
+        linear=linear,
+        mass=M,
+        suspension_stiffness=K_s,
+        suspension_damping=C_s,
+        slots=slots,
+        tyre_stiffness=kt,
+        tyre_damping=ct,
+        loads=np.repeat(np.asarray(vehicle.static_tyre_loads, dtype=float) / 2.0, 2),
+        static_shape=np.linalg.solve(K, road_stiffness),
+        output_rows=tuple(np.ascontiguousarray(a) for a in (Cx, Cacc_w, Cf, Din[:, :W], Din[:, W:])),
+        suspension_rows=sides @ T,
+    )
 
 
 def _friction_values(vehicle, suspension_friction):
@@ -269,6 +515,8 @@ def _bump_travel(vehicle, bump_stop):
 
 
 def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
+    if vehicle.three_dimensional:
+        return _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
     vm = vehicle_matrices(vehicle)
     mech = vehicle.mechanics
     nq, n = vehicle.n_coordinates, vehicle.n_axles
@@ -339,6 +587,74 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
     )
 
 
+def _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
+    """A three-dimensional vehicle wheel by wheel, lift-off per wheel (docs/model.md section 24)."""
+    system = wheel_system(vehicle)
+    names = system.linear.output_names
+    n = vehicle.n_axles
+    tyre_rows = tuple(names.index(f"tyre_force_{j + 1}") for j in range(n))
+    wheel_rows = tuple(names.index(f"tyre_force_{j + 1}_{side}") for j in range(n) for side in ("left", "right"))
+    nonlinear = bool(lift_off or np.any(friction > 0.0) or np.any(np.isfinite(travel)))
+    linear, nonlinear_arrays = None, ()
+    if nonlinear:
+        M_inv = np.linalg.inv(system.mass)
+        # Per side: half the axle's friction and bump-stop stiffness, the
+        # axle's travel at each side's spring (both sides alike: the axle's).
+        spring = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+        bump = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * spring / 2.0, 0.0)
+        arrays = (
+            M_inv @ system.suspension_stiffness,
+            M_inv @ system.suspension_damping,
+            M_inv[:, system.slots],
+            M_inv @ system.suspension_rows.T,
+            system.slots,
+            system.tyre_stiffness,
+            system.tyre_damping,
+            system.loads,
+            bool(lift_off),
+            system.suspension_rows,
+            np.repeat(np.asarray(friction, dtype=float) / 2.0, 2),
+            float(friction_velocity),
+            np.repeat(np.where(np.isfinite(travel), travel, np.inf), 2),
+            np.repeat(bump, 2),
+            *system.output_rows,
+        )
+        nonlinear_arrays = tuple(np.ascontiguousarray(a) if isinstance(a, np.ndarray) else a for a in arrays)
+    else:
+        linear = _first_order_hold(system.linear, step)
+    return _Dynamics(
+        names=names,
+        nonlinear=nonlinear,
+        lift_off=bool(lift_off),
+        substeps=int(substeps),
+        linear=linear,
+        nonlinear_arrays=nonlinear_arrays,
+        step=step,
+        static_shape=system.static_shape,
+        nq=system.mass.shape[0],
+        loads=np.array(vehicle.static_tyre_loads, dtype=float),
+        tyre_rows=tyre_rows,
+        wheel_rows=wheel_rows,
+        wheel_loads=system.loads,
+    )
+
+
+def _state_matrix(vehicle):
+    """The vehicle's state matrix: the pitch-plane one, or a three-dimensional vehicle's joined one (roll too)."""
+    return wheel_system(vehicle).linear.A if vehicle.three_dimensional else vehicle_matrices(vehicle).A
+
+
+def _refuse_three_dimensional_nonlinear(vehicle, friction, travel):
+    """An ensemble's linear reference has no friction per side yet: refuse friction and bump stops, saying so."""
+    if vehicle.three_dimensional and (np.any(friction > 0.0) or np.any(np.isfinite(travel))):
+        raise NotImplementedError(
+            "simulate_ensemble: suspension friction and bump stops on a three-dimensional vehicle are not supported "
+            "yet (its linear reference, the two-track random response, has no friction per side); set "
+            "suspension_friction to 0 and bump_stop to None (lift_off works per wheel), or run simulate, which "
+            "takes them per side"
+        )
+
+
 def _first_order_hold(vm, step):
     """Exact discretisation for input linear between samples (as ``scipy.signal.lsim``)."""
     B = np.hstack([vm.B_u, vm.B_du])
@@ -364,7 +680,7 @@ def _warn_if_coarse_for_vehicle(vehicle, spacing, speed):
     leaves the RMS tyre force of axle 2 28 % low. The road's own roll-off is
     checked by :func:`road_profile` (at 0.2 m it already costs 8 %).
     """
-    highest = float(np.max(np.abs(np.linalg.eigvals(vehicle_matrices(vehicle).A)))) / (2.0 * np.pi)
+    highest = float(np.max(np.abs(np.linalg.eigvals(_state_matrix(vehicle))))) / (2.0 * np.pi)
     band = speed / (2.0 * spacing)
     if band < 5.0 * highest:
         warnings.warn(
@@ -481,6 +797,23 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     -------
     int
     """
+    if vehicle.three_dimensional:
+        # The joined system wheel by wheel, each side with half the axle's friction slope and stop.
+        system = wheel_system(vehicle)
+        rows = system.suspension_rows
+        extra_c = np.repeat(np.asarray(friction, dtype=float) / 2.0, 2) / friction_velocity
+        spring = np.array([axle.suspension_stiffness for axle in vehicle.axles])
+        extra_k = np.repeat(np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * spring / 2.0, 0.0), 2)
+        K = system.suspension_stiffness + rows.T @ (extra_k[:, None] * rows)
+        C = system.suspension_damping + rows.T @ (extra_c[:, None] * rows)
+        K[system.slots, system.slots] += system.tyre_stiffness
+        C[system.slots, system.slots] += system.tyre_damping
+        N = K.shape[0]
+        A = np.block(
+            [[np.zeros((N, N)), np.eye(N)], [-np.linalg.solve(system.mass, K), -np.linalg.solve(system.mass, C)]]
+        )
+        fastest = float(np.max(np.abs(np.linalg.eigvals(A))))
+        return max(2, int(math.ceil(step * fastest / 0.25)))
     mech = vehicle.mechanics
     n = vehicle.n_axles
     rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)])
@@ -588,10 +921,20 @@ def simulate(
     start-up transient (``SimulationResult.transient``; another skip with
     ``rms_after(name, skip)``).
 
+    A three-dimensional vehicle runs wheel by wheel (docs/model.md section
+    19): its left wheels on the left path, its right wheels on the right
+    one (both on the one path of a :class:`RoadProfile`: coherence 1), each
+    wheel's tyre half its axle's stiffness and damping; with ``lift_off``
+    each wheel leaves the road by itself, when its contact force ``P_j/2 +
+    F_w`` would go negative; friction and bump stops act per side, half the
+    axle's on each. A pitch-plane vehicle on a
+    :class:`TwoTrackProfile` runs on the half-sum of the paths (as the
+    random response takes a ``TwoTrackRoad``).
+
     Parameters
     ----------
     vehicle : Vehicle
-    profile : RoadProfile
+    profile : RoadProfile or TwoTrackProfile
     speed : float
         m/s; the time step is ``profile.spacing / speed``.
     lift_off : bool
@@ -622,8 +965,16 @@ def simulate(
     """
     check_vehicle_and_road(vehicle)
     wanted = _wanted_outputs(vehicle, outputs)
-    if not isinstance(profile, RoadProfile):
-        raise TypeError(f"profile must be a RoadProfile (see road_profile), got {type(profile).__name__}")
+    if not isinstance(profile, (RoadProfile, TwoTrackProfile)):
+        raise TypeError(
+            f"profile must be a RoadProfile or a TwoTrackProfile (see road_profile), got {type(profile).__name__}"
+        )
+    if vehicle.three_dimensional:
+        return _simulate_wheels(
+            vehicle, profile, speed, lift_off, suspension_friction, friction_velocity, bump_stop, substeps, wanted
+        )
+    if isinstance(profile, TwoTrackProfile):
+        profile = profile.half_sum  # a pitch-plane vehicle runs on the half-sum (docs/model.md section 15)
     speed = check.speed(speed)
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
@@ -673,13 +1024,87 @@ def simulate(
     return SimulationResult(time, FrozenMapping(kept), u, in_contact, transient=_transient(vehicle))
 
 
+def _simulate_wheels(
+    vehicle, profile, speed, lift_off, suspension_friction, friction_velocity, bump_stop, substeps, wanted
+):
+    """:func:`simulate` of a three-dimensional vehicle, wheel by wheel (docs/model.md section 24)."""
+    speed = check.speed(speed)
+    friction = _friction_values(vehicle, suspension_friction)
+    friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
+    travel = _bump_travel(vehicle, bump_stop)
+    paths = (profile.left, profile.right) if isinstance(profile, TwoTrackProfile) else (profile, profile)
+    spacing = paths[0].spacing
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
+    offsets = _axle_offsets(vehicle, spacing)
+    length = paths[0].position[-1] - paths[0].position[0]
+    count = int(np.floor((length - np.max(vehicle.axle_positions)) / spacing + 1e-9)) + 1
+    if count < 2:
+        raise ValueError(
+            f"the profile ({length:.3g} m) is shorter than the vehicle's "
+            f"wheelbase ({np.max(vehicle.axle_positions):.3g} m) plus one step"
+        )
+    dt = spacing / speed
+    _warn_if_coarse_for_vehicle(vehicle, spacing, speed)
+    time = dt * np.arange(count)
+    index = np.arange(count)[None, :] + (np.max(offsets) - offsets)[:, None]
+    u, du = _wheel_inputs([p.elevation for p in paths], [p.slope for p in paths], index, speed)
+    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps)
+    if wanted is not None:
+        # Lift-off needs the wheel forces for the contact record, asked for or not.
+        wheels = [dynamics.names[i] for i in dynamics.wheel_rows] if lift_off else []
+        dynamics = _only(dynamics, list(wanted) + [name for name in wheels if name not in wanted])
+    values = np.empty((len(dynamics.names), count))
+    dynamics.run(dynamics.start(u[:, 0]), u, du, values)
+    n = vehicle.n_axles
+    wheel_in_contact = np.ones((n, 2, count), dtype=bool)
+    if lift_off:
+        wheel_in_contact = (values[list(dynamics.wheel_rows)] > -dynamics.wheel_loads[:, None]).reshape(n, 2, count)
+    kept = dict(zip(dynamics.names, values))
+    if wanted is not None:
+        kept = {name: kept[name] for name in wanted}
+    wheel_road = u.reshape(n, 2, count)
+    return SimulationResult(
+        time,
+        FrozenMapping(kept),
+        wheel_road.mean(axis=1),
+        wheel_in_contact.any(axis=1),
+        transient=_transient(vehicle),
+        wheel_road=wheel_road,
+        wheel_in_contact=wheel_in_contact,
+    )
+
+
+def _wheel_inputs(elevations, slopes, index, speed):
+    """Road heights (m) and rates (m/s) under every wheel, ``(2 n_axles, K)``: rows left, right of each axle.
+
+    ``elevations`` and ``slopes`` are the (left, right) paths' samples;
+    ``index`` the fractional sample under each axle, ``(n_axles, K)``.
+    """
+    n, count = index.shape
+    u, du = np.empty((2 * n, count)), np.empty((2 * n, count))
+    for side, (elevation, slope) in enumerate(zip(elevations, slopes)):
+        grid = np.arange(len(elevation))
+        u[side::2] = np.interp(index, grid, elevation)
+        du[side::2] = speed * np.interp(index, grid, slope)
+    return np.ascontiguousarray(u), np.ascontiguousarray(du)
+
+
+def _output_names(vehicle):
+    """What :func:`simulate` returns: a three-dimensional vehicle's per-wheel and roll outputs too."""
+    return (
+        wheel_system(vehicle).linear.output_names
+        if vehicle.three_dimensional
+        else vehicle_matrices(vehicle).output_names
+    )
+
+
 def _wanted_outputs(vehicle, outputs):
     """The output names asked of :func:`simulate` (a tuple without repeats), or None for all."""
     if outputs is None:
         return None
     if isinstance(outputs, str):
         outputs = [outputs]
-    known = vehicle_matrices(vehicle).output_names
+    known = _output_names(vehicle)
     wanted = []
     for name in outputs:
         if name not in known:
@@ -695,6 +1120,7 @@ def _only(dynamics, names):
     """``dynamics`` computing only the outputs ``names`` (the rows of its output arrays picked)."""
     rows = [dynamics.names.index(name) for name in names]
     tyre_rows = tuple(names.index(dynamics.names[i]) for i in dynamics.tyre_rows if dynamics.names[i] in names)
+    wheel_rows = tuple(names.index(dynamics.names[i]) for i in dynamics.wheel_rows if dynamics.names[i] in names)
     linear, nonlinear_arrays = dynamics.linear, dynamics.nonlinear_arrays
     if linear is not None:
         Ad, B0, B1, C, D = linear
@@ -704,7 +1130,12 @@ def _only(dynamics, names):
         head, tail = nonlinear_arrays[:-5], nonlinear_arrays[-5:]
         nonlinear_arrays = head + tuple(np.ascontiguousarray(a[rows]) for a in tail)
     return dataclasses.replace(
-        dynamics, names=tuple(names), tyre_rows=tyre_rows, linear=linear, nonlinear_arrays=nonlinear_arrays
+        dynamics,
+        names=tuple(names),
+        tyre_rows=tyre_rows,
+        wheel_rows=wheel_rows,
+        linear=linear,
+        nonlinear_arrays=nonlinear_arrays,
     )
 
 
@@ -753,6 +1184,15 @@ class EnsembleResult(ReadOnlyArrays):
         s of statistics per realisation, and s discarded before them.
     spacing, speed : float
         m and m/s.
+    wheel_lift_off_fraction, wheel_lift_off_fraction_standard_error : ndarray or None
+        A three-dimensional vehicle's fraction of the time each wheel (left,
+        right) is off the road, ``(n_axles, 2)``, and its standard error;
+        then the per-axle ``lift_off_fraction`` counts the time the whole
+        axle is off (both wheels) and the histograms are of the axle's total
+        ``F_j / Ps_j``. None for a pitch-plane vehicle.
+    wheel_lift_off_rate_per_km, wheel_lift_off_rate_standard_error : ndarray or None
+        Lift-off events per km of each wheel, ``(n_axles, 2)``, and standard
+        error (three-dimensional vehicles).
     """
 
     names: tuple
@@ -773,6 +1213,10 @@ class EnsembleResult(ReadOnlyArrays):
     transient: float
     spacing: float
     speed: float
+    wheel_lift_off_fraction: np.ndarray | None = None
+    wheel_lift_off_fraction_standard_error: np.ndarray | None = None
+    wheel_lift_off_rate_per_km: np.ndarray | None = None
+    wheel_lift_off_rate_standard_error: np.ndarray | None = None
 
 
 def _transient(vehicle):
@@ -783,7 +1227,7 @@ def _transient(vehicle):
     rate of the vehicle's modes; after 7 time constants its amplitude is
     below 1e-3 of where it began, and its share of a mean square below 1e-6.
     """
-    rates = -np.linalg.eigvals(vehicle_matrices(vehicle).A).real
+    rates = -np.linalg.eigvals(_state_matrix(vehicle)).real
     return 7.0 / float(np.min(rates))
 
 
@@ -804,7 +1248,11 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
     pad = 0 if reach == 0 else int(np.max(windows))
     n, ny = offsets.size, len(dynamics.names)
     tyre_rows, record_rows = list(dynamics.tyre_rows), list(record_rows)
-    elevation, slope, base = np.empty(0), np.empty(0), 0  # profile samples base, base+1, ...
+    # A three-dimensional vehicle: two paths (rows left, right), a wheel each side.
+    two, wheel_rows = bool(dynamics.wheel_rows), list(dynamics.wheel_rows)
+    empty = np.empty((2, 0)) if two else np.empty(0)
+    elevation, slope, base = empty, empty, 0  # profile samples base, base+1, ...
+    wheel_off, wheel_events, wheel_was_off = np.zeros(len(wheel_rows)), np.zeros(len(wheel_rows)), None
     mean_square = np.zeros(ny)
     off_steps, events = np.zeros(n), np.zeros(n)
     counts = np.zeros((n, edges.size - 1))
@@ -815,9 +1263,12 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
     while True:
         stop = min(start + _CHUNK, total)
         needed = int(math.ceil(stop + lag.max() + reach)) + 2 - base
-        if needed > elevation.size:
-            piece = stream.take(needed - elevation.size)
-            if pad and base == 0 and elevation.size == 0:
+        if needed > elevation.shape[-1]:
+            piece = stream.take(needed - elevation.shape[-1])
+            if two:
+                piece_e = np.stack([piece.left.elevation, piece.right.elevation])
+                piece_s = np.stack([piece.left.slope, piece.right.slope])
+            elif pad and base == 0 and elevation.size == 0:
                 # Before the road's first sample a window sees that sample
                 # (a start-up effect, inside the transient).
                 piece_e = np.concatenate([np.full(pad, piece.elevation[0]), piece.elevation])
@@ -825,9 +1276,11 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
                 base = -pad
             else:
                 piece_e, piece_s = piece.elevation, piece.slope
-            elevation, slope = np.concatenate([elevation, piece_e]), np.concatenate([slope, piece_s])
+            elevation, slope = np.concatenate([elevation, piece_e], axis=-1), np.concatenate([slope, piece_s], axis=-1)
         index = np.arange(start, stop + 1)[None, :] + lag[:, None] - base
-        if pad:
+        if two:
+            u, du = _wheel_inputs(elevation, slope, index, speed)
+        elif pad:
             u, du = _road_under_axles(elevation, slope, index, windows, speed)
             u, du = np.ascontiguousarray(u), np.ascontiguousarray(du)
         else:
@@ -854,12 +1307,22 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
                 counts[j] += np.histogram(relative[j], bins=edges)[0]
             at = start + first - (skip + 1)
             records[:, at : at + kept.shape[1]] = kept[record_rows]
+            if two:
+                # Each wheel by itself: off where its force reaches -P_j/2.
+                wheel = kept[wheel_rows] / dynamics.wheel_loads[:, None]
+                off = wheel <= -1.0 if dynamics.lift_off else np.zeros(wheel.shape, dtype=bool)
+                wheel_off += off.sum(axis=1)
+                before = off[:, :1] if wheel_was_off is None else wheel_was_off
+                wheel_events += np.sum(off & ~np.concatenate([before, off[:, :-1]], axis=1), axis=1)
+                wheel_was_off = off[:, -1:]
         if stop == total:
+            if two:
+                return mean_square / steps, off_steps / steps, events, counts, records, wheel_off / steps, wheel_events
             return mean_square / steps, off_steps / steps, events, counts, records
         # The next chunk starts at sample `stop`: no axle needs earlier
         # samples than its window's reach.
         keep = 0 if pad == 0 else pad + 2
-        elevation, slope, base = elevation[stop - keep - base :], slope[stop - keep - base :], stop - keep
+        elevation, slope, base = elevation[..., stop - keep - base :], slope[..., stop - keep - base :], stop - keep
         start = stop
 
 
@@ -901,6 +1364,9 @@ def simulate_ensemble(
     ----------
     vehicle : Vehicle
     road : road model
+        One wheel path, or a :class:`~vehicle_ss.TwoTrackRoad` (a
+        three-dimensional vehicle's left and right wheels on its two paths; a
+        pitch-plane vehicle on their half-sum).
     speed : float
         m/s; the time step is ``spacing / speed``.
     duration : float
@@ -913,9 +1379,11 @@ def simulate_ensemble(
     spacing : float
         Road sample spacing, m.
     lift_off : bool
-        Let wheels leave the road.
+        Let wheels leave the road (a three-dimensional vehicle's each by
+        itself, docs/model.md section 24).
     suspension_friction : float or sequence of float, optional
-        Coulomb friction force per suspension, N (default: the axles').
+        Coulomb friction force per suspension, N (default: the axles'; not
+        on a three-dimensional vehicle yet).
     friction_velocity : float
         ``eps`` of the friction law ``F tanh(v / eps)``, m/s.
     bump_stop : float or sequence of float, optional
@@ -957,6 +1425,7 @@ def simulate_ensemble(
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
+    _refuse_three_dimensional_nonlinear(vehicle, friction, travel)
     substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
     if isinstance(record, str):
         record = (record,)
@@ -985,10 +1454,16 @@ def simulate_ensemble(
     # One task per realisation (fixed by the input, never by the workers),
     # a partial of a module-level function so that processes and clusters
     # can run it; the results come back in the order of the realisations.
+    if vehicle.three_dimensional:
+        # Two paths (a one-track road is two identical ones: coherence 1).
+        stream_road = road if isinstance(road, TwoTrackRoad) else TwoTrackRoad(road, 1.0)
+    else:
+        # A pitch-plane vehicle on two tracks runs on the half-sum (the filter it always drew).
+        stream_road = road.half_sum if isinstance(road, TwoTrackRoad) else road
     task = functools.partial(
         _one_realisation,
         dynamics,
-        road,
+        stream_road,
         speed,
         spacing,
         offsets,
@@ -1018,6 +1493,17 @@ def simulate_ensemble(
     density = counts / (realisations * steps * widths)
     linear = _linear_reference(vehicle, road, speed, friction, friction_velocity)
     records = {name: np.array([r[4][i] for r in results]) for i, name in enumerate(record)}
+    wheels = {}
+    if vehicle.three_dimensional:
+        shape = (vehicle.n_axles, 2)
+        wheel_off = np.array([r[5] for r in results])  # (R, 2 n)
+        wheel_rates = np.array([r[6] for r in results]) / km
+        wheels = dict(
+            wheel_lift_off_fraction=wheel_off.mean(axis=0).reshape(shape),
+            wheel_lift_off_fraction_standard_error=(wheel_off.std(axis=0, ddof=1) / root).reshape(shape),
+            wheel_lift_off_rate_per_km=wheel_rates.mean(axis=0).reshape(shape),
+            wheel_lift_off_rate_standard_error=(wheel_rates.std(axis=0, ddof=1) / root).reshape(shape),
+        )
     return EnsembleResult(
         names=dynamics.names,
         rms=FrozenMapping(dict(zip(dynamics.names, rms.tolist()))),
@@ -1037,11 +1523,16 @@ def simulate_ensemble(
         transient=(skip + 1) * step,
         spacing=spacing,
         speed=speed,
+        **wheels,
     )
 
 
 def _linear_reference(vehicle, road, speed, friction, friction_velocity):
     """The linear-theory response with the friction linearised by the same law."""
+    if vehicle.three_dimensional:
+        from .covariance import two_track_response  # no friction here (refused before)
+
+        return two_track_response(vehicle, road, speed)
     # Infinite variances are stated in the result (its infinite_variance).
     with_friction = bool(np.any(friction > 0.0))
     return response_of_model(
