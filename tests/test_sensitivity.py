@@ -2,6 +2,7 @@
 
 import dataclasses
 import pickle
+import warnings
 
 import numpy as np
 import pytest
@@ -10,6 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import vehicle_ss as vs
+from vehicle_ss import friction as friction_module
 from vehicle_ss.sensitivity import sensitivity
 
 ROAD = vs.paper_road()
@@ -29,9 +31,16 @@ FORCES = ("tyre_force_",)
 POSITIONS = ("x", "front_x", "rear_x", "front_height", "rear_height", "height")
 
 
-def values_of(vehicle, road, speed, outputs, method="exact"):
+def values_of(vehicle, road, speed, outputs, method="exact", friction_velocity=None):
     """Rows of a Sensitivity from one random_response (the reference)."""
-    r = quiet_response(vehicle, road, speed, method=method, ride_weighting=vehicle.driver_seat is not None)
+    r = quiet_response(
+        vehicle,
+        road,
+        speed,
+        method=method,
+        ride_weighting=vehicle.driver_seat is not None,
+        friction_velocity=friction_velocity,
+    )
     values = []
     for output in outputs:
         for kind, array in (("dlc_", r.dlc), ("lift_off_probability_", r.lift_off_probability)):
@@ -43,7 +52,7 @@ def values_of(vehicle, road, speed, outputs, method="exact"):
     return np.array(values)
 
 
-def reference(vehicle, road, speed, parameter, value, outputs, method="exact"):
+def reference(vehicle, road, speed, parameter, value, outputs, method="exact", friction_velocity=None):
     """Central differences at h and h/2 with Richardson extrapolation on the whole random response.
 
     The relative step 1e-3 makes the truncation error ~ (1e-3)^4 and the
@@ -52,10 +61,11 @@ def reference(vehicle, road, speed, parameter, value, outputs, method="exact"):
 
     def at(x):
         if parameter == "speed":
-            return values_of(vehicle, road, x, outputs, method)
+            return values_of(vehicle, road, x, outputs, method, friction_velocity)
         if parameter in ("gd0", "nc", "nh"):
-            return values_of(vehicle, dataclasses.replace(road, **{parameter: x}), speed, outputs, method)
-        return values_of(vehicle.with_parameters({parameter: x}), road, speed, outputs, method)
+            moved = dataclasses.replace(road, **{parameter: x})
+            return values_of(vehicle, moved, speed, outputs, method, friction_velocity)
+        return values_of(vehicle.with_parameters({parameter: x}), road, speed, outputs, method, friction_velocity)
 
     if value == 0.0 and parameter.partition(".")[2] not in POSITIONS:
         # A damping at zero cannot go negative: one-sided differences at h and
@@ -69,12 +79,12 @@ def reference(vehicle, road, speed, parameter, value, outputs, method="exact"):
     return (4 * narrow - wide) / 3
 
 
-def assert_agrees(s, vehicle, road, speed, parameters, outputs, method="exact", rtol=1e-6):
+def assert_agrees(s, vehicle, road, speed, parameters, outputs, method="exact", rtol=1e-6, friction_velocity=None):
     for p in parameters:
         q = s.parameters.index(p)
         if s.parameter_values[q] == 0.0 and p.partition(".")[2] not in POSITIONS:
             continue  # a damping at zero: see test_zero_tyre_damping
-        expected = reference(vehicle, road, speed, p, s.parameter_values[q], outputs, method)
+        expected = reference(vehicle, road, speed, p, s.parameter_values[q], outputs, method, friction_velocity)
         got = np.array([s.derivative[s.outputs.index(o), q] for o in outputs])
         # Relative to the largest derivative of the row set (a derivative that is
         # zero by symmetry has no relative scale of its own).
@@ -143,12 +153,12 @@ def test_tractor_semitrailer_derivatives_agree_for_a_few_parameters():
     assert_agrees(s, truck, ROAD, 25.0, parameters, ["tyre_force_3", "driver_acc", "dlc_2", "trailer_pitch"])
 
 
-def elasticity_sum(s, output):
+def elasticity_sum(s, output, fields=SCALED_FIELDS):
     """Sum over the scaled fields of d ln(value) / d ln(p), zero-valued parameters included (they add 0)."""
     i = s.outputs.index(output)
     total, largest = 0.0, 0.0
     for q, p in enumerate(s.parameters):
-        if p.partition(".")[2] in SCALED_FIELDS:
+        if p.partition(".")[2] in fields:
             term = s.derivative[i, q] * s.parameter_values[q] / s.values[i]
             total += term
             largest = max(largest, abs(term))
@@ -230,9 +240,95 @@ def test_bad_and_unsupported_inputs():
         sensitivity(car, ROAD, 20.0, method="magic")
     with pytest.raises(NotImplementedError, match="frequency"):
         sensitivity(car, ROAD, 20.0, method="frequency")
-    with pytest.raises(NotImplementedError, match="friction"):
-        sensitivity(car, ROAD, 20.0, parameters=["axle_1.suspension_friction"])
-    with pytest.raises(NotImplementedError, match="friction"):
-        sensitivity(vs.tractor_semitrailer(fs1=2000.0), ROAD, 20.0)
+    with pytest.raises(NotImplementedError, match="contact length"):
+        sensitivity(car, ROAD, 20.0, parameters=["axle_1.contact_length"])
+    with pytest.raises(ValueError, match="friction_velocity"):
+        sensitivity(car, ROAD, 20.0, friction_velocity=-1.0)
     with pytest.raises(ValueError, match="speed"):
         sensitivity(car, ROAD, -1.0)
+
+
+@pytest.fixture
+def tight_fixed_point(monkeypatch):
+    """The friction fixed point iterated to a relative change of 1e-14 (the issue's reference), not 1e-10."""
+    solve = friction_module.solve_fixed_point
+    monkeypatch.setattr(
+        friction_module, "solve_fixed_point", lambda *args, **kwargs: solve(*args, **{**kwargs, "tolerance": 1e-14})
+    )
+
+
+FRICTION_PARAMETERS = [
+    "axle_1.suspension_friction",
+    "axle_2.suspension_friction",
+    "axle_1.suspension_damping",
+    "axle_2.suspension_damping",
+    "axle_2.suspension_stiffness",
+    "body.mass",
+    "axle_1.x",
+    "speed",
+    "gd0",
+]
+FRICTION_OUTPUTS = ["tyre_force_1", "driver_acc_wk", "susp_defl_rate_2", "dlc_2", "lift_off_probability_1"]
+
+
+def half_with_friction():
+    return half().with_parameters({"axle_1.suspension_friction": 150.0, "axle_2.suspension_friction": 250.0})
+
+
+# The friction is large here on purpose (42 % of the equivalent damping), beyond the linearisation's
+# measured range: the derivative of the linearised response is checked, not its accuracy.
+@pytest.mark.filterwarnings("ignore::vehicle_ss.FrictionLinearisationWarning")
+@pytest.mark.parametrize("friction_velocity", [None, 0.02], ids=["coulomb", "smoothed"])
+def test_derivatives_through_the_friction_fixed_point_agree_with_richardson(tight_fixed_point, friction_velocity):
+    car = half_with_friction()
+    s = sensitivity(car, ROAD, 20.0, parameters=FRICTION_PARAMETERS, friction_velocity=friction_velocity)
+    r = quiet_response(car, ROAD, 20.0, ride_weighting=True, friction_velocity=friction_velocity)
+    # The friction takes a real share of the damping here (so the fixed point matters).
+    assert np.all(r.friction.equivalent_damping > 1.1 * np.array([1500.0, 1400.0]))
+    assert_agrees(
+        s, car, ROAD, 20.0, FRICTION_PARAMETERS, FRICTION_OUTPUTS, friction_velocity=friction_velocity, rtol=1e-6
+    )
+
+
+def test_derivative_with_respect_to_friction_at_zero_is_the_one_sided_one(tight_fixed_point):
+    car = half_with_friction().with_parameters({"axle_2.suspension_friction": 0.0})
+    s = sensitivity(car, ROAD, 20.0, parameters=["axle_2.suspension_friction"])
+    rows = ["tyre_force_2", "driver_acc", "dlc_2"]
+
+    def at(force):
+        with warnings.catch_warnings():  # a few newtons: deliberately below any real friction
+            warnings.simplefilter("ignore", vs.PlausibilityWarning)
+            return values_of(car.with_parameters({"axle_2.suspension_friction": force}), ROAD, 20.0, rows)
+
+    # Friction cannot go negative: one-sided differences at h, h/2, h/4 extrapolated
+    # twice (error ~ h^3: measured 1.5e-8 at h = 5 N, 1e-6 at 20 N, 8e-6 at 40 N).
+    h, base = 5.0, at(0.0)
+    slopes = [(at(h / k) - base) / (h / k) for k in (1, 2, 4)]
+    expected = (8 * slopes[2] - 6 * slopes[1] + slopes[0]) / 3
+    got = s.derivative[[s.outputs.index(o) for o in rows], 0]
+    np.testing.assert_allclose(got, expected, rtol=1e-6)
+    assert np.all(np.isnan(s.elasticity[:, 0]))  # the parameter is zero
+
+
+def test_scaling_identity_with_friction():
+    s = sensitivity(half_with_friction(), ROAD, 22.0)
+    checked = 0
+    for i, output in enumerate(s.outputs):
+        if not (np.isfinite(s.values[i]) and s.values[i] > 0.0) or np.isnan(s.derivative[i]).any():
+            continue
+        total, largest = elasticity_sum(s, output, SCALED_FIELDS + ("suspension_friction",))
+        expected = 1.0 if output.startswith(FORCES) else 0.0
+        # Scaling every mass, stiffness, damping and friction force scales the
+        # equivalent damping with them; the fixed point is converged to 1e-10,
+        # which is the error left in the identity (the issue asks 1e-9).
+        assert abs(total - expected) <= 1e-9 * max(largest, 1.0), (output, total)
+        checked += 1
+    assert checked > 15
+
+
+def test_a_locked_suspension_gives_nan_with_its_reason():
+    # 64 kN on the loaded tractor's front axle locks it (tests/test_friction.py).
+    truck = vs.tractor_semitrailer("loaded", fs1=64e3)
+    s = sensitivity(truck, ROAD, 25.0, parameters=["trailer.mass", "speed"])
+    assert np.all(np.isnan(s.derivative)) and np.all(np.isfinite(s.values[:3]))
+    assert "locks the suspension of axle_1" in s.reasons[("tyre_force_2", "speed")]

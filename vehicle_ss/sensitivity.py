@@ -28,6 +28,7 @@ from ._lti import with_ride_weighting
 from ._results import json_value
 from .assembly import mechanics, static_tyre_loads
 from .covariance import DEFAULT_PADE_ORDER, quiet_response
+from .friction import COULOMB_GAIN, _expected_sech_squared
 from .naming import part_fields
 from .parameters import design_parts
 from .parts import pitches
@@ -46,10 +47,9 @@ ROAD_PARAMETERS = ("gd0", "nc", "nh")
 # Fields that are positions (m): their step and ranking scale are at least 1 m,
 # since a position of zero (a seat at CG height) is an ordinary value.
 _POSITION_FIELDS = frozenset({"x", "front_x", "rear_x", "front_height", "rear_height", "height"})
-# Fields not differentiated yet: dry friction needs the fixed point's implicit
-# derivative and a contact length the windowed (integrator) solver's.
+# Fields not differentiated yet: a contact length needs the windowed
+# (integrator) solver's derivative.
 _NOT_YET = {
-    "suspension_friction": "suspension friction (the friction fixed point is not differentiated yet)",
     "contact_length": "tyre contact length (the contact-window solver is not differentiated yet)",
 }
 # Relative step of the differences on the arrays. The arrays are rational in
@@ -209,8 +209,7 @@ def default_parameters(vehicle, road):
     -------
     tuple of str
         Every ``<part>.<field>`` of the vehicle (part names only: a preset's
-        short names alias the same fields) but suspension friction and
-        contact length, the road's ``gd0``, ``nc``, ``nh`` where it has
+        short names alias the same fields) but contact length, the road's ``gd0``, ``nc``, ``nh`` where it has
         them, and ``speed``.
     """
     # A bounce-only body's points must sit at its CG (x = 0): no x to move.
@@ -233,14 +232,16 @@ def _road_parameters(road):
     return tuple(name for name in ROAD_PARAMETERS if name in fields)
 
 
-def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exact"):
+def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exact", friction_velocity=None):
     """Exact derivatives of every RMS, DLC and lift-off probability with respect to parameters.
 
     Parameters
     ----------
     vehicle : Vehicle
-        A pitch-plane vehicle without suspension friction or contact lengths
-        (those are not differentiated yet: NotImplementedError).
+        A pitch-plane vehicle without contact lengths (those are not
+        differentiated yet: NotImplementedError). Suspension friction is
+        differentiated through the friction fixed point by the implicit
+        function theorem (docs/model.md section 18).
     road : RoadModel
         One track.
     speed : float
@@ -255,6 +256,10 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
         ``nh`` and ``speed``; default :func:`default_parameters`.
     method : {"exact", "pade"}
         The covariance method differentiated (docs/model.md section 7).
+    friction_velocity : float, optional
+        ``eps`` of the smoothed friction law ``F tanh(v / eps)``, m/s, as in
+        :func:`~vehicle_ss.random_response`; None (default) for ideal
+        Coulomb friction.
 
     Returns
     -------
@@ -265,8 +270,8 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
     ValueError
         For an unknown output, parameter or method.
     NotImplementedError
-        For friction, contact lengths, a three-dimensional vehicle, a
-        two-track road, a system, or ``method="frequency"``.
+        For contact lengths, a three-dimensional vehicle, a two-track road,
+        a system, or ``method="frequency"``.
     """
     if not isinstance(vehicle, Vehicle):
         raise NotImplementedError(
@@ -285,8 +290,10 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
         if np.any(np.asarray(getattr(mech, field)) != 0.0):
             raise NotImplementedError(f"sensitivity of a vehicle with {what}")
     speed = check.speed(speed)
+    if friction_velocity is not None:
+        friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     ride = vehicle.driver_seat is not None
-    response = quiet_response(vehicle, road, speed, method, ride_weighting=ride)
+    response = quiet_response(vehicle, road, speed, method, ride_weighting=ride, friction_velocity=friction_velocity)
     names = tuple(response.rms)
     n = vehicle.n_axles
     rows = names + tuple(f"dlc_{j + 1}" for j in range(n)) + tuple(f"lift_off_probability_{j + 1}" for j in range(n))
@@ -321,9 +328,131 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
             part, _, field = name.partition(".")
             values[name] = float(getattr(fields[part][2], field))
     pade_order = DEFAULT_PADE_ORDER
-    arrays = _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order)
-    variance, dvariance = _variance_derivatives(arrays, method)
+    friction = np.asarray(mech.suspension_friction, dtype=float)
+    through_friction = np.any(friction > 0.0) or any(p.endswith(".suspension_friction") for p in vehicle_params)
+    if not through_friction:
+        arrays = _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order)
+        variance, dvariance = _variance_derivatives(arrays, method)
+        return _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method)
+    locked = np.asarray(response.friction.locked)
+    if np.any(locked):
+        return _locked(response, names, rows, outputs, parameters, values, method, np.flatnonzero(locked))
+    arrays, variance, dvariance = _friction_derivatives(
+        vehicle,
+        road,
+        speed,
+        parameters,
+        vehicle_params,
+        values,
+        ride,
+        method,
+        pade_order,
+        response,
+        names,
+        friction_velocity,
+    )
     return _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method)
+
+
+def _friction_derivatives(
+    vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order, response, names, eps
+):
+    """Arrays and variance derivatives through the friction fixed point (implicit function theorem).
+
+    The response is that of the linear model with the equivalent damping
+    ``c_eq = c + k(F, sigma(c_eq, p))`` in place of the friction
+    (docs/model.md section 9). That model is differentiated as any other,
+    at fixed ``c_eq`` and with respect to each ``c_eq_j`` too; then
+    ``(I - K_sigma S_c) dc_eq = dc + K_F dF + K_sigma S_p`` gives the fixed
+    point's derivative, ``S = d sigma`` of the deflection-rate RMS values,
+    ``K_sigma = dk/dsigma`` and ``K_F = dk/dF`` of the friction law.
+    """
+    n = vehicle.n_axles
+    friction = np.asarray(vehicle.mechanics.suspension_friction, dtype=float)
+    c_eq = np.asarray(response.friction.equivalent_damping, dtype=float).reshape(-1)[:n]
+    damping_names = [f"axle_{j + 1}.suspension_damping" for j in range(n)]
+    friction_names = [f"axle_{j + 1}.suspension_friction" for j in range(n)]
+    if np.any(friction > 0.0):
+        with plausibility.quiet():  # the equivalent damping is a damping the model already judged
+            linear = vehicle.with_parameters(
+                {**dict(zip(damping_names, c_eq.tolist())), **dict.fromkeys(friction_names, 0.0)}
+            )
+    else:
+        # Friction-free, differentiated in a friction: the vehicle is its own linear model.
+        linear, c_eq = vehicle, np.asarray(vehicle.mechanics.suspension_damping, dtype=float)
+    # The linear model's columns: every parameter but the frictions, and each c_eq_j.
+    lin_parameters = [p for p in parameters if p not in friction_names]
+    lin_parameters += [p for p in damping_names if p not in lin_parameters]
+    lin_vehicle = [p for p in lin_parameters if p != "speed" and p not in ROAD_PARAMETERS]
+    lin_values = {p: values[p] for p in lin_parameters if p in values}
+    lin_values.update(zip(damping_names, c_eq.tolist()))
+    arrays = _array_derivatives(linear, road, speed, lin_parameters, lin_vehicle, lin_values, ride, method, pade_order)
+    variance, dlin = _variance_derivatives(arrays, method)
+    rate = [names.index(f"susp_defl_rate_{j + 1}") for j in range(n)]
+    sigma = np.sqrt(variance[rate])
+    gain, gain_sigma = _friction_law_slopes(friction, sigma, eps)
+    columns = [lin_parameters.index(p) for p in damping_names]
+    S_c = dlin[columns][:, rate].T / (2.0 * sigma[:, None])  # d sigma_j / d c_eq_i
+    system = np.identity(n) - gain_sigma[:, None] * S_c
+    # T maps the linear model's columns to the vehicle's: d/dp = sum_q T[p, q] d/dq_lin.
+    T = np.zeros((len(parameters), len(lin_parameters)))
+    for i, p in enumerate(parameters):
+        rhs = np.zeros(n)
+        if p in friction_names:
+            rhs[friction_names.index(p)] = gain[friction_names.index(p)]
+        elif p in damping_names:
+            rhs[damping_names.index(p)] = 1.0
+        else:
+            q = lin_parameters.index(p)
+            T[i, q] = 1.0
+            rhs = gain_sigma * dlin[q, rate] / (2.0 * sigma)
+        T[i, columns] += np.linalg.solve(system, rhs)
+    total = dict(arrays)
+    for key in ("dDw", "dloads"):
+        total[key] = np.tensordot(T, arrays[key], axes=1)
+    return total, variance, T @ dlin
+
+
+def _friction_law_slopes(friction, sigma, eps):
+    """``dk/dF`` (s/m) and ``dk/dsigma`` (N s^2/m^2) of the equivalent friction damping ``k(F, sigma)``."""
+    if eps is None:
+        # k = sqrt(2/pi) F / sigma (docs/model.md section 9).
+        return COULOMB_GAIN / sigma, -COULOMB_GAIN * friction / sigma**2
+    # k = (F / eps) E(sigma / eps), E(r) = E[sech^2(z / r)]: E' by Richardson-extrapolated
+    # central differences at a relative step of 1e-3 (E is smooth and its quadrature exact
+    # to ~1e-15, so the error is ~1e-12 relative).
+    r = sigma / eps
+    h = 1e-3 * r
+    wide = (_expected_sech_squared(r + h) - _expected_sech_squared(r - h)) / (2.0 * h)
+    narrow = (_expected_sech_squared(r + h / 2) - _expected_sech_squared(r - h / 2)) / h
+    slope = (4.0 * narrow - wide) / 3.0
+    return _expected_sech_squared(r) / eps, friction / eps**2 * slope
+
+
+def _locked(response, names, rows, outputs, parameters, values, method, axles):
+    """A locked suspension: the values, and every derivative NaN with its reason."""
+    value = np.concatenate(
+        [
+            [response.rms[name] for name in names],
+            np.asarray(response.dlc, dtype=float),
+            np.asarray(response.lift_off_probability, dtype=float),
+        ]
+    )
+    where = ", ".join(f"axle_{j + 1}" for j in axles)
+    why = f"friction locks the suspension of {where}: the response is the rigid limit, not differentiable in it"
+    pick = [rows.index(o) for o in outputs]
+    nan = np.full((len(outputs), len(parameters)), np.nan)
+    return Sensitivity(
+        outputs=tuple(outputs),
+        parameters=tuple(parameters),
+        values=read_only(value[pick]),
+        parameter_values=read_only(np.array([values[p] for p in parameters])),
+        derivative=read_only(nan),
+        elasticity=read_only(nan.copy()),
+        scale=read_only(np.array([_scale(p, values[p]) for p in parameters])),
+        reasons=FrozenMapping({(o, p): why for o in outputs for p in parameters}),
+        method=method,
+    )
 
 
 def _step(name, value):
