@@ -238,8 +238,6 @@ def test_bad_and_unsupported_inputs():
         sensitivity(car, ROAD, 20.0, outputs=["nothing"])
     with pytest.raises(ValueError, match="method must be one of"):
         sensitivity(car, ROAD, 20.0, method="magic")
-    with pytest.raises(NotImplementedError, match="frequency"):
-        sensitivity(car, ROAD, 20.0, method="frequency")
     with pytest.raises(NotImplementedError, match="contact length"):
         sensitivity(car, ROAD, 20.0, parameters=["axle_1.contact_length"])
     with pytest.raises(ValueError, match="friction_velocity"):
@@ -277,6 +275,7 @@ def half_with_friction():
 
 # The friction is large here on purpose (42 % of the equivalent damping), beyond the linearisation's
 # measured range: the derivative of the linearised response is checked, not its accuracy.
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore::vehicle_ss.FrictionLinearisationWarning")
 @pytest.mark.parametrize("friction_velocity", [None, 0.02], ids=["coulomb", "smoothed"])
 def test_derivatives_through_the_friction_fixed_point_agree_with_richardson(tight_fixed_point, friction_velocity):
@@ -332,3 +331,19 @@ def test_a_locked_suspension_gives_nan_with_its_reason():
     s = sensitivity(truck, ROAD, 25.0, parameters=["trailer.mass", "speed"])
     assert np.all(np.isnan(s.derivative)) and np.all(np.isfinite(s.values[:3]))
     assert "locks the suspension of axle_1" in s.reasons[("tyre_force_2", "speed")]
+
+
+@pytest.mark.slow
+def test_frequency_method_derivatives_agree_with_its_own_richardson():
+    car = half()
+    s = sensitivity(car, ROAD, 20.0, method="frequency")
+    exact = sensitivity(car, ROAD, 20.0)
+    # The values are the quadrature's: within 1e-12 of the exact method's (measured 8e-14);
+    # a lift-off probability Phi(-1/DLC) multiplies a DLC's relative error by 1/DLC^2 (~70 here).
+    rms = np.array([not o.startswith("lift_off") for o in s.outputs])
+    finite = np.isfinite(exact.values) & (exact.values > 0.0) & rms
+    np.testing.assert_allclose(s.values[finite], exact.values[finite], rtol=1e-12)
+    # The reference differentiates the frequency method's own random_response
+    # (measured 7e-11 to 2e-10 from these derivatives).
+    parameters = ["axle_1.suspension_damping", "body.pitch_inertia", "axle_2.x", "speed", "nh"]
+    assert_agrees(s, car, ROAD, 20.0, parameters, ["tyre_force_1", "driver_acc_wk", "dlc_2"], method="frequency")

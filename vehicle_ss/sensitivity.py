@@ -38,8 +38,8 @@ from .vehicle import Vehicle
 
 __all__ = ["Sensitivity", "sensitivity"]
 
-SENSITIVITY_METHODS = ("exact", "pade")
-"""Covariance methods :func:`sensitivity` differentiates (the frequency method is not done yet)."""
+SENSITIVITY_METHODS = ("exact", "pade", "frequency")
+"""Covariance methods :func:`sensitivity` differentiates (docs/model.md section 18)."""
 
 ROAD_PARAMETERS = ("gd0", "nc", "nh")
 """The road's parameters :func:`sensitivity` differentiates, where the road model has them."""
@@ -254,8 +254,11 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
     parameters : sequence of str, optional
         Columns: ``<part>.<field>`` names, the road's ``gd0``, ``nc``,
         ``nh`` and ``speed``; default :func:`default_parameters`.
-    method : {"exact", "pade"}
+    method : {"exact", "pade", "frequency"}
         The covariance method differentiated (docs/model.md section 7).
+        ``"frequency"`` evaluates the exact method's integral by quadrature
+        (to about 1e-13): its values are the quadrature's, its derivatives
+        the integral's, by the exact method's formulas.
     friction_velocity : float, optional
         ``eps`` of the smoothed friction law ``F tanh(v / eps)``, m/s, as in
         :func:`~vehicle_ss.random_response`; None (default) for ideal
@@ -271,15 +274,13 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
         For an unknown output, parameter or method.
     NotImplementedError
         For contact lengths, a three-dimensional vehicle, a two-track road,
-        a system, or ``method="frequency"``.
+        or a system.
     """
     if not isinstance(vehicle, Vehicle):
         raise NotImplementedError(
             "sensitivity takes a Vehicle; systems given with their array derivatives are not supported yet"
         )
     if method not in SENSITIVITY_METHODS:
-        if method in _engine.METHODS:
-            raise NotImplementedError(f"method={method!r} is not differentiated yet; use one of {SENSITIVITY_METHODS}")
         raise ValueError(f"method must be one of {SENSITIVITY_METHODS}, got {method!r}")
     if vehicle.three_dimensional:
         raise NotImplementedError("sensitivity of a three-dimensional vehicle is not supported yet")
