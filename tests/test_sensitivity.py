@@ -347,3 +347,84 @@ def test_frequency_method_derivatives_agree_with_its_own_richardson():
     # (measured 7e-11 to 2e-10 from these derivatives).
     parameters = ["axle_1.suspension_damping", "body.pitch_inertia", "axle_2.x", "speed", "nh"]
     assert_agrees(s, car, ROAD, 20.0, parameters, ["tyre_force_1", "driver_acc_wk", "dlc_2"], method="frequency")
+
+
+def system_arrays(vehicle):
+    system = vs.vehicle_system(vehicle)
+    return [np.asarray(getattr(system, name), dtype=float) for name in "ABCD"]
+
+
+def test_a_system_with_its_array_derivatives_matches_the_vehicle():
+    car = half()
+    m, h = 1200.0, 1.2
+    # The system's arrays' derivative in the body mass: they are rational in it, so
+    # Richardson at a relative step of 1e-3 leaves ~1e-12 of them.
+    at = [system_arrays(car.with_parameters({"body.mass": x})) for x in (m + h, m - h, m + h / 2, m - h / 2)]
+    d = tuple((4 * (a2 - b2) / h - (a1 - b1) / (2 * h)) / 3 for a1, b1, a2, b2 in zip(*at))
+    kwargs = {"axle_positions": car.axle_positions, "static_tyre_loads": car.static_tyre_loads}
+    s = sensitivity(vs.vehicle_system(car), ROAD, 20.0, parameters={"body mass": d}, **kwargs)
+    assert s.parameters == ("body mass", "gd0", "nc", "nh", "speed")
+    v = sensitivity(car, ROAD, 20.0, parameters=["body.mass", "speed", "gd0"])
+    for output in ("tyre_force_1", "driver_acc", "susp_defl_2", "axle_1_acc"):
+        got = s.derivative[s.outputs.index(output), [0, 4, 1]]
+        # The same linear model: the same derivatives but for the arrays' differences (~1e-10).
+        np.testing.assert_allclose(got, v.derivative[v.outputs.index(output)], rtol=1e-8)
+    # The system's static loads stay as given: its DLC moves by the force alone.
+    i = s.outputs.index("dlc_1")
+    assert s.derivative[i, 0] == pytest.approx(
+        s.derivative[s.outputs.index("tyre_force_1"), 0] / car.static_tyre_loads[0]
+    )
+    assert np.isnan(s.elasticity[0, 0]) and "no value" in s.reasons[("tyre_force_1", "body mass")]
+    assert s.elasticity[0, 1] == pytest.approx(0.5, rel=1e-9)
+
+
+def test_a_system_direction_agrees_with_richardson_on_the_moved_system():
+    import control
+
+    car = half()
+    system = vs.vehicle_system(car)
+    A, B, C, D = system_arrays(car)
+    rng = np.random.default_rng(26)
+    # A direction of the arrays that no vehicle parameter gives: each entry of the
+    # dampings' block and of the first input column moved by its own random share.
+    k = A.shape[0] // 2
+    dA = np.zeros_like(A)
+    dA[k:, k:] = A[k:, k:] * rng.normal(size=(k, k))
+    dB = np.zeros_like(B)
+    dB[:, 0] = B[:, 0] * rng.normal(size=B.shape[0])
+    dC, dD = np.zeros_like(C), np.zeros_like(D)
+    labels = {"inputs": system.input_labels, "outputs": system.output_labels, "states": system.state_labels}
+    kwargs = {"axle_positions": car.axle_positions}
+    s = sensitivity(system, ROAD, 20.0, parameters={"q": (dA, dB, dC, dD)}, method="pade", **kwargs)
+    rows = ["tyre_force_1", "driver_acc", "susp_defl_rate_2"]
+
+    def at(t):
+        moved = control.ss(A + t * dA, B + t * dB, C, D, **labels)
+        r = quiet_response(moved, ROAD, 20.0, method="pade", **kwargs)
+        return np.array([r.rms[o] for o in rows])
+
+    # Each entry moves by ~1e-3 of itself at h: truncation ~1e-12, rounding ~1e-12 / 1e-3.
+    h = 1e-3
+    expected = (4 * (at(h / 2) - at(-h / 2)) / h - (at(h) - at(-h)) / (2 * h)) / 3
+    got = s.derivative[[s.outputs.index(o) for o in rows], 0]
+    np.testing.assert_allclose(got, expected, rtol=1e-6)
+    assert "dlc_1" not in s.outputs  # no static loads given
+
+
+def test_bad_system_parameters():
+    car = half()
+    system = vs.vehicle_system(car)
+    kwargs = {"axle_positions": car.axle_positions}
+    zeros = tuple(np.zeros_like(a) for a in system_arrays(car))
+    with pytest.raises(ValueError, match="non-empty mapping"):
+        sensitivity(system, ROAD, 20.0, parameters=["body.mass"], **kwargs)
+    with pytest.raises(ValueError, match="dB must have the shape"):
+        sensitivity(system, ROAD, 20.0, parameters={"p": (zeros[0], zeros[0], zeros[2], zeros[3])}, **kwargs)
+    with pytest.raises(ValueError, match="every array derivative is zero"):
+        sensitivity(system, ROAD, 20.0, parameters={"p": zeros}, **kwargs)
+    with pytest.raises(ValueError, match="other than the road's"):
+        sensitivity(system, ROAD, 20.0, parameters={"speed": zeros}, **kwargs)
+    with pytest.raises(ValueError, match="axle_positions is required"):
+        sensitivity(system, ROAD, 20.0, parameters={"p": zeros})
+    with pytest.raises(ValueError, match="for a control.StateSpace"):
+        sensitivity(car, ROAD, 20.0, axle_positions=[0.0, 2.6])

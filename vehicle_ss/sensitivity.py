@@ -33,6 +33,7 @@ from .naming import part_fields
 from .parameters import design_parts
 from .parts import pitches
 from .statespace import state_space_arrays
+from .systems import linear_model
 from .twotrack import TwoTrackRoad
 from .vehicle import Vehicle
 
@@ -232,16 +233,30 @@ def _road_parameters(road):
     return tuple(name for name in ROAD_PARAMETERS if name in fields)
 
 
-def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exact", friction_velocity=None):
+def sensitivity(
+    vehicle,
+    road,
+    speed,
+    outputs=None,
+    parameters=None,
+    method="exact",
+    friction_velocity=None,
+    *,
+    axle_positions=None,
+    static_tyre_loads=None,
+    road_inputs=None,
+):
     """Exact derivatives of every RMS, DLC and lift-off probability with respect to parameters.
 
     Parameters
     ----------
-    vehicle : Vehicle
+    vehicle : Vehicle or control.StateSpace
         A pitch-plane vehicle without contact lengths (those are not
         differentiated yet: NotImplementedError). Suspension friction is
         differentiated through the friction fixed point by the implicit
-        function theorem (docs/model.md section 18).
+        function theorem (docs/model.md section 18). Or a linear system
+        with road inputs, as :func:`~vehicle_ss.random_response` takes it,
+        with ``parameters`` its arrays' derivatives.
     road : RoadModel
         One track.
     speed : float
@@ -251,9 +266,16 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
         ``lift_off_probability_j``; default all of them. With a driver seat
         the ISO 2631-1 weighted accelerations ``driver_acc_wk`` and
         ``driver_fore_aft_acc_wd`` are among them.
-    parameters : sequence of str, optional
+    parameters : sequence of str or Mapping, optional
         Columns: ``<part>.<field>`` names, the road's ``gd0``, ``nc``,
-        ``nh`` and ``speed``; default :func:`default_parameters`.
+        ``nh`` and ``speed``; default :func:`default_parameters`. For a
+        system (required): a mapping ``name -> (dA, dB, dC, dD)``, the
+        derivatives of the system's four arrays (its own shapes and input
+        order) with respect to that parameter, in the arrays' units per
+        unit of the parameter; the road's parameters and ``speed`` are
+        columns too. A system's parameter has no value, so no elasticity
+        (NaN with its reason); :meth:`Sensitivity.ranked` takes its
+        derivative per unit.
     method : {"exact", "pade", "frequency"}
         The covariance method differentiated (docs/model.md section 7).
         ``"frequency"`` evaluates the exact method's integral by quadrature
@@ -263,6 +285,17 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
         ``eps`` of the smoothed friction law ``F tanh(v / eps)``, m/s, as in
         :func:`~vehicle_ss.random_response`; None (default) for ideal
         Coulomb friction.
+    axle_positions : array_like, optional
+        For a system only (required there): each axle's distance behind the
+        leading one, m, as for :func:`~vehicle_ss.random_response`.
+    static_tyre_loads : array_like, optional
+        For a system only: static tyre load per axle, N; with them the
+        system's ``tyre_force_j`` give the ``dlc_j`` and
+        ``lift_off_probability_j`` rows (the loads do not move with its
+        parameters).
+    road_inputs : sequence of str or int, optional
+        For a system only: its road inputs' order, as for
+        :func:`~vehicle_ss.random_response`.
 
     Returns
     -------
@@ -273,15 +306,19 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
     ValueError
         For an unknown output, parameter or method.
     NotImplementedError
-        For contact lengths, a three-dimensional vehicle, a two-track road,
-        or a system.
+        For contact lengths, a three-dimensional vehicle or a two-track
+        road.
     """
-    if not isinstance(vehicle, Vehicle):
-        raise NotImplementedError(
-            "sensitivity takes a Vehicle; systems given with their array derivatives are not supported yet"
-        )
     if method not in SENSITIVITY_METHODS:
         raise ValueError(f"method must be one of {SENSITIVITY_METHODS}, got {method!r}")
+    if not isinstance(vehicle, Vehicle):
+        if friction_velocity is not None:
+            raise ValueError("friction_velocity needs a Vehicle; a control.StateSpace has no suspension friction")
+        return _system_sensitivity(
+            vehicle, road, speed, outputs, parameters, method, axle_positions, static_tyre_loads, road_inputs
+        )
+    if any(value is not None for value in (axle_positions, static_tyre_loads, road_inputs)):
+        raise ValueError("axle_positions, static_tyre_loads and road_inputs are for a control.StateSpace")
     if vehicle.three_dimensional:
         raise NotImplementedError("sensitivity of a three-dimensional vehicle is not supported yet")
     if isinstance(road, TwoTrackRoad):
@@ -353,6 +390,93 @@ def sensitivity(vehicle, road, speed, outputs=None, parameters=None, method="exa
         friction_velocity,
     )
     return _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method)
+
+
+def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_positions, loads, road_inputs):
+    """:func:`sensitivity` of a ``control.StateSpace`` whose arrays' derivatives are given."""
+    import control  # as systems.py: only where a system is given
+
+    if isinstance(road, TwoTrackRoad):
+        raise NotImplementedError("sensitivity on a two-track road is not supported yet")
+    model = linear_model(system, axle_positions, loads, road_inputs)
+    if not isinstance(parameters, Mapping) or not parameters:
+        raise ValueError(
+            "parameters must be a non-empty mapping name -> (dA, dB, dC, dD) for a control.StateSpace "
+            "(the derivatives of its arrays with respect to each parameter)"
+        )
+    speed = check.speed(speed)
+    road_names = _road_parameters(road)
+    shapes = [np.shape(getattr(system, name)) for name in "ABCD"]
+    directions = {}
+    for name, arrays in parameters.items():
+        if not isinstance(name, str) or name in road_names or name == "speed":
+            raise ValueError(
+                f"a system's parameter name must be a string other than the road's and speed, got {name!r}"
+            )
+        if not isinstance(arrays, (tuple, list)) or len(arrays) != 4:
+            raise ValueError(f"parameters[{name!r}] must be the four arrays (dA, dB, dC, dD)")
+        given = []
+        for label, array, shape in zip("ABCD", arrays, shapes):
+            array = np.asarray(array, dtype=float)
+            if array.shape != shape:
+                raise ValueError(
+                    f"parameters[{name!r}]: d{label} must have the shape of {label}, {shape}, got {array.shape}"
+                )
+            if not np.all(np.isfinite(array)):
+                raise ValueError(f"parameters[{name!r}]: d{label} must be finite")
+            given.append(array)
+        directions[name] = given
+    response = quiet_response(
+        system, road, speed, method, axle_positions=axle_positions, static_tyre_loads=loads, road_inputs=road_inputs
+    )
+    names = tuple(response.rms)
+    n = model.n_axles if model.static_tyre_loads is not None else 0
+    rows = names + tuple(f"dlc_{j + 1}" for j in range(n)) + tuple(f"lift_off_probability_{j + 1}" for j in range(n))
+    outputs = rows if outputs is None else tuple(outputs)
+    for name in outputs:
+        if name not in rows:
+            raise ValueError(f"unknown output {name!r}; valid outputs: {', '.join(rows)}")
+    moving = tuple(directions)
+    columns = moving + road_names + ("speed",)
+    values = {name: np.nan for name in moving}
+    values.update({name: float(getattr(road, name)) for name in road_names})
+    values["speed"] = speed
+    labels = {
+        "inputs": list(system.input_labels),
+        "outputs": list(system.output_labels),
+        "states": list(system.state_labels),
+    }
+    base = model.arrays
+    array_fields = ("A", "B_u", "B_du", "C", "D_u", "D_du")
+    # The system's arrays along each direction, in the engine's split (u, du) of the inputs.
+    split = [
+        linear_model(control.ss(*arrays, **labels), axle_positions, loads, road_inputs).arrays
+        for arrays in directions.values()
+    ]
+    steps = []
+    stacked = {field: [] for field in array_fields}
+    for name, d in zip(moving, split):
+        # The augmented arrays are at most quadratic along a direction (the tyre force
+        # rates multiply C by A), so the central differences are exact but for rounding:
+        # a step moving the arrays by 1e-3 of their size keeps that ~1e-13.
+        size = max(np.max(np.abs(getattr(base, f))) for f in array_fields)
+        moved = max(np.max(np.abs(getattr(d, f)), initial=0.0) for f in array_fields)
+        if moved == 0.0:
+            raise ValueError(f"parameters[{name!r}]: every array derivative is zero")
+        step = 1e-3 * size / moved
+        steps.append(step)
+        for offset in _OFFSETS:
+            for f in array_fields:
+                stacked[f].append(getattr(base, f) + step * offset * getattr(d, f))
+    for f in array_fields:
+        stacked[f].append(getattr(base, f))
+    vm = dataclasses.replace(base, **{f: np.stack(v) for f, v in stacked.items()})
+    count = 4 * len(moving) + 1
+    positions = np.broadcast_to(model.axle_positions, (count, model.n_axles))
+    static = np.broadcast_to(model.static_tyre_loads if n else np.zeros(0), (count, n))
+    arrays = _derived(vm, static, positions, road, speed, columns, moving, steps, values, method, DEFAULT_PADE_ORDER)
+    variance, dvariance = _variance_derivatives(arrays, method)
+    return _assemble(response, names, rows, outputs, columns, values, arrays, variance, dvariance, method)
 
 
 def _friction_derivatives(
@@ -464,8 +588,9 @@ def _step(name, value):
 
 
 def _scale(name, value):
-    # 1 SI unit for a parameter at zero (1 m for a position, 1 N s/m for a damping).
-    return abs(value) if value != 0.0 else 1.0
+    # 1 SI unit for a parameter at zero (1 m for a position, 1 N s/m for a damping)
+    # or without a value (a system's direction: per unit of its parameter).
+    return abs(value) if value != 0.0 and np.isfinite(value) else 1.0
 
 
 _OFFSETS = np.array([1.0, -1.0, 0.5, -0.5])
@@ -524,9 +649,6 @@ def _plain(aug, method, pade_order):
 
 def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
     """The base arrays and their derivatives with respect to each parameter (in ``parameters`` order)."""
-    with plausibility.quiet():  # perturbed values are checked values moved by 1e-4
-        base_filter = road.filter_arrays(speed)
-    P = len(parameters)
     count = len(vehicle_params)
     # One batch: 4 perturbed designs per vehicle parameter, then the base design.
     batch = {}
@@ -542,21 +664,36 @@ def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values,
     vm = state_space_arrays(mech, [b.name for b in parts["bodies"]])
     vm = with_ride_weighting(vm) if ride else vm
     positions = np.asarray(mech.axle_positions, dtype=float)
+    steps = [_step(name, values[name]) for name in vehicle_params]
+    return _derived(vm, loads, positions, road, speed, parameters, vehicle_params, steps, values, method, pade_order)
+
+
+def _derived(vm, loads, positions, road, speed, parameters, moving, steps, values, method, pade_order):
+    """The arrays' derivatives from a batch of ``4 len(moving) + 1`` designs' state-space arrays (the base last).
+
+    ``moving[i]`` is moved by ``steps[i] * _OFFSETS`` in designs ``4 i .. 4 i + 3``;
+    the road's parameters and the speed among ``parameters`` move the filter and delays.
+    """
+    with plausibility.quiet():  # perturbed values are checked values moved by 1e-4
+        base_filter = road.filter_arrays(speed)
+    P = len(parameters)
+    count = len(moving)
+    designs = 4 * count + 1
     aug = _augmented_of(vm, base_filter, positions, speed)
-    stacked = _plain_batch(aug, mech.mass.shape[0], method, pade_order)
+    stacked = _plain_batch(aug, designs, method, pade_order)
     A, B, C, Dw, tau = (x[-1] for x in stacked)
     shapes = [x.shape for x in (A, B, C, Dw, tau)]
     dA, dB, dC, dDw, dtau = (np.zeros((P,) + s) for s in shapes)
     dloads = np.zeros((P, loads.shape[-1]))
     if count:
         # Every vehicle parameter's four perturbed designs at once: (count, 4, ...).
-        q = [parameters.index(name) for name in vehicle_params]
-        h = np.array([_step(name, values[name]) for name in vehicle_params])
+        q = [parameters.index(name) for name in moving]
+        h = np.asarray(steps, dtype=float)
         for target, x in zip((dA, dB, dC, dDw, dtau, dloads), stacked + (loads,)):
             four = np.moveaxis(x[:-1].reshape((count, 4) + x.shape[1:]), 1, 0)
             target[q] = _richardson(four, h.reshape((-1,) + (1,) * (x.ndim - 1)))
     # The road's parameters and the speed: the same vehicle, other filters and delays.
-    vm_base = _single(vm, mech.mass.shape[0] - 1)
+    vm_base = _single(vm, designs - 1)
     moved = [name for name in parameters if name in ROAD_PARAMETERS or name == "speed"]
     if moved:
         # Every road parameter's and the speed's four perturbed filters as one batch.
@@ -670,7 +807,7 @@ def _assemble(response, names, rows, outputs, parameters, values, arrays, varian
     )
     dprob = (density / np.where((dlc > 0) & np.isfinite(dlc), dlc, 1.0) ** 2)[:, None] * ddlc
     value[len(names) : len(names) + n] = dlc
-    value[len(names) + n :] = np.asarray(response.lift_off_probability, dtype=float)
+    value[len(names) + n :] = np.asarray(response.lift_off_probability if n else [], dtype=float)
     derivative[len(names) : len(names) + n] = ddlc
     derivative[len(names) + n :] = dprob
     for j in range(n):
@@ -689,6 +826,8 @@ def _assemble(response, names, rows, outputs, parameters, values, arrays, varian
     elasticity[~defined | zero_parameter | bad_value] = np.nan
     for i, q in zip(*np.nonzero(zero_parameter)):
         reasons[(rows[i], parameters[q])] = "the parameter is zero: no elasticity (the derivative is defined)"
+    for i, q in zip(*np.nonzero(defined & np.isnan(pvalues)[None, :])):
+        reasons[(rows[i], parameters[q])] = "a system's parameter has no value given: no elasticity"
     for i, q in zip(*np.nonzero(bad_value)):
         reasons[(rows[i], parameters[q])] = "the value is zero or infinite: no elasticity"
     pick = [rows.index(o) for o in outputs]
