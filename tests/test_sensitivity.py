@@ -1,6 +1,7 @@
 """Exact sensitivities: against Richardson-extrapolated central differences, and the scaling identities."""
 
 import dataclasses
+import pathlib
 import pickle
 import warnings
 
@@ -428,3 +429,67 @@ def test_bad_system_parameters():
         sensitivity(system, ROAD, 20.0, parameters={"p": zeros})
     with pytest.raises(ValueError, match="for a control.StateSpace"):
         sensitivity(car, ROAD, 20.0, axle_positions=[0.0, 2.6])
+
+
+def built_b_double(front_friction=0.0):
+    """examples/vehicles/b_double.toml, built here: a tractor with a tandem drive and two tridem trailers."""
+    bodies = (
+        vs.Body("tractor", 7800.0, 25000.0),
+        vs.Body("lead_trailer", 16000.0, 160000.0),
+        vs.Body("rear_trailer", 17000.0, 200000.0),
+    )
+    axles = [
+        vs.Axle("tractor", 1.6, 600.0, 400e3, 14e3, 1.9e6, 800.0, suspension_friction=front_friction),
+        vs.Axle("tractor", -2.4, 1000.0, 450e3, 18e3, 3.6e6, 1000.0),
+        vs.Axle("tractor", -3.7, 1000.0, 450e3, 18e3, 3.6e6, 1000.0),
+    ]
+    axles += [vs.Axle("lead_trailer", x, 750.0, 350e3, 15e3, 3.4e6, 800.0) for x in (-3.0, -4.3, -5.6)]
+    axles += [vs.Axle("rear_trailer", x, 750.0, 350e3, 15e3, 3.4e6, 800.0) for x in (-3.6, -4.9, -6.2)]
+    hitches = (
+        vs.Hitch("pin", "tractor", "lead_trailer", -2.75, 4.0, 0.3, -1.0),
+        vs.Hitch("pin", "lead_trailer", "rear_trailer", -4.6, 5.0, 0.1, -1.0),
+    )
+    return vs.build_vehicle(bodies, axles, hitches, vs.DriverSeat("tractor", 0.9, 1.0), name="B-double")
+
+
+def test_built_b_double_matches_its_file():
+    built = built_b_double()
+    shipped = vs.load_vehicle(pathlib.Path(__file__).parents[1] / "examples" / "vehicles" / "b_double.toml")
+    assert vs.parameter_names(built) == vs.parameter_names(shipped)
+    r, s = (quiet_response(v, ROAD, 25.0) for v in (built, shipped))
+    assert r.rms == s.rms
+
+
+@pytest.mark.slow
+def test_built_b_double_with_friction_derivatives_agree_with_richardson(tight_fixed_point):
+    truck = built_b_double(front_friction=800.0)
+    parameters = [
+        "axle_1.suspension_friction",
+        "axle_5.suspension_damping",
+        "axle_8.tyre_stiffness",
+        "lead_trailer.pitch_inertia",
+        "rear_trailer.mass",
+        "axle_4.x",
+        "hitch_2.front_height",
+        "driver_seat.x",
+        "speed",
+        "nc",
+    ]
+    outputs = ["tyre_force_5", "tyre_force_9", "driver_acc_wk", "lead_trailer_pitch", "dlc_2", "susp_defl_1"]
+    s = sensitivity(truck, ROAD, 25.0, parameters=parameters)
+    assert_agrees(s, truck, ROAD, 25.0, parameters, outputs)
+
+
+@pytest.mark.slow
+def test_scaling_identity_on_a_built_b_double_with_friction():
+    s = sensitivity(built_b_double(front_friction=800.0), ROAD, 25.0)
+    checked = 0
+    for i, output in enumerate(s.outputs):
+        if not (np.isfinite(s.values[i]) and s.values[i] > 0.0) or np.isnan(s.derivative[i]).any():
+            continue
+        total, largest = elasticity_sum(s, output, SCALED_FIELDS + ("suspension_friction",))
+        expected = 1.0 if output.startswith(FORCES) else 0.0
+        assert abs(total - expected) <= 1e-9 * max(largest, 1.0), (output, total)
+        checked += 1
+    # Every kinematic output, weighted acceleration, tyre force, DLC and lift-off probability.
+    assert checked > 80 and any(o.startswith("lift_off") for o in s.outputs)
