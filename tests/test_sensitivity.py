@@ -1,6 +1,7 @@
 """Exact sensitivities: against Richardson-extrapolated central differences, and the scaling identities."""
 
 import dataclasses
+import os
 import pathlib
 import pickle
 import warnings
@@ -53,7 +54,7 @@ def values_of(vehicle, road, speed, outputs, method="exact", friction_velocity=N
     return np.array(values)
 
 
-def reference(vehicle, road, speed, parameter, value, outputs, method="exact", friction_velocity=None):
+def reference(vehicle, road, speed, parameter, value, outputs, method="exact", friction_velocity=None, step=1e-3):
     """Central differences at h and h/2 with Richardson extrapolation on the whole random response.
 
     The relative step 1e-3 makes the truncation error ~ (1e-3)^4 and the
@@ -74,18 +75,21 @@ def reference(vehicle, road, speed, parameter, value, outputs, method="exact", f
         h = 1e-4
         base = at(0.0)
         return 2 * (at(h / 2) - base) / (h / 2) - (at(h) - base) / h
-    h = 1e-3 * (abs(value) if value != 0.0 else 1.0)
+    h = step * (abs(value) if value != 0.0 else 1.0)
     wide = (at(value + h) - at(value - h)) / (2 * h)
     narrow = (at(value + h / 2) - at(value - h / 2)) / h
     return (4 * narrow - wide) / 3
 
 
-def assert_agrees(s, vehicle, road, speed, parameters, outputs, method="exact", rtol=1e-6, friction_velocity=None):
+def assert_agrees(
+    s, vehicle, road, speed, parameters, outputs, method="exact", rtol=1e-6, friction_velocity=None, step=1e-3
+):
     for p in parameters:
         q = s.parameters.index(p)
         if s.parameter_values[q] == 0.0 and p.partition(".")[2] not in POSITIONS:
             continue  # a damping at zero: see test_zero_tyre_damping
-        expected = reference(vehicle, road, speed, p, s.parameter_values[q], outputs, method, friction_velocity)
+        value = s.parameter_values[q]
+        expected = reference(vehicle, road, speed, p, value, outputs, method, friction_velocity, step)
         got = np.array([s.derivative[s.outputs.index(o), q] for o in outputs])
         # Relative to the largest derivative of the row set (a derivative that is
         # zero by symmetry has no relative scale of its own).
@@ -95,7 +99,7 @@ def assert_agrees(s, vehicle, road, speed, parameters, outputs, method="exact", 
         noise = (
             1e-11
             * np.array([abs(s.values[s.outputs.index(o)]) for o in outputs])
-            / (1e-3 * (abs(s.parameter_values[q]) or 1.0))
+            / (step * (abs(s.parameter_values[q]) or 1.0))
         )
         error = np.abs(got - expected)
         assert np.all(error <= rtol * np.abs(expected) + rtol * scale + noise), (p, got, expected)
@@ -129,13 +133,15 @@ def test_half_car_derivatives_agree_with_richardson_exact_and_pade():
     outputs = ["tyre_force_2", "driver_acc", "driver_acc_wk", "susp_defl_1", "dlc_1", "lift_off_probability_2"]
     for method in ("exact", "pade"):
         s = sensitivity(car, ROAD, 20.0, method=method)
-        # Pade with nh: open (4e-6 against the reference; which side errs is not yet known).
-        parameters = [p for p in s.parameters if not (method == "pade" and p == "nh")]
-        # The Pade reference solves a dense Lyapunov equation of about 200 states whose
-        # rounding changes with the BLAS thread count (2.7e-8 of a value, measured with
-        # threaded against single-threaded OpenBLAS), which the reference's 1e-3 relative
-        # step amplifies to 3e-5 in a derivative; the exact reference has no such solve.
-        assert_agrees(s, car, ROAD, 20.0, parameters, outputs, method=method, rtol=1e-6 if method == "exact" else 1e-4)
+        # The Pade reference solves a dense Lyapunov equation of about 200 states: its
+        # rounding (~1e-12 of a value on one BLAS thread) over the step 1e-3 left up to
+        # 2e-6 (nc, nh); a step of 1e-2 leaves at most 3e-7 (measured), its truncation
+        # (1e-2)^4 below that. Threaded BLAS changes that rounding to 2.7e-8 of a value
+        # (measured against one thread), 3e-6 over the step: 1e-4 there.
+        one_thread = os.environ.get("OPENBLAS_NUM_THREADS") == "1"
+        rtol = 1e-6 if method == "exact" or one_thread else 1e-4
+        step = 1e-3 if method == "exact" else 1e-2
+        assert_agrees(s, car, ROAD, 20.0, s.parameters, outputs, method=method, rtol=rtol, step=step)
 
 
 def test_half_car_a_few_derivatives_agree():
