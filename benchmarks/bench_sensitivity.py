@@ -51,7 +51,10 @@ def optimiser_comparison():
     b_double = vs.load_vehicle(pathlib.Path(__file__).resolve().parents[1] / "examples" / "vehicles" / "b_double.toml")
     cases = [(truck, *problem) for problem in problems] + [(b_double, "B-double's 9 dampers", None, 2)]
     for vehicle, label, parameters, points in cases:
-        for search, kwargs in (("gradient (SLSQP)", {"gradient": True}), (f"today ({points}-pt grid+NM)", {})):
+        for search, kwargs in (
+            ("gradient (SLSQP)", {"gradient": True}),
+            (f"today ({points}-pt grid+NM)", {"gradient": False}),
+        ):
             start = time.perf_counter()
             r = vs.optimize_suspension(
                 vehicle, road, 25.0, parameters=parameters, grid_points=points, workers=1, progress=False, **kwargs

@@ -57,7 +57,7 @@ def test_two_dampers_satisfy_kkt_and_match_todays_search():
     # ~sqrt(1e-12) = 1e-6 of a gradient (measured: 5e-12 here, 6e-9 on six
     # parameters); the initial design reads 1.0.
     assert residual < 1e-6 and len(active) >= 1 and np.all(multipliers >= 0)
-    today = vs.optimize_suspension(truck, ROAD, SPEED, parameters=DAMPERS)
+    today = vs.optimize_suspension(truck, ROAD, SPEED, parameters=DAMPERS, gradient=False)
     # The bar: no worse than today's search by more than 1e-4 relative.
     assert result.objective <= today.objective * (1 + 1e-4)
     assert result.evaluations < today.evaluations / 5
@@ -89,7 +89,7 @@ def test_three_dampers_and_three_springs_satisfy_kkt_and_match_todays_search():
     residual, _, _ = kkt_residual(truck, result, ALL)
     assert residual < 1e-6  # as in the two-damper test
     # Today's search with a 4-point grid (4^6 designs; the default 7^6 would take minutes).
-    today = vs.optimize_suspension(truck, ROAD, SPEED, parameters=ALL, grid_points=4)
+    today = vs.optimize_suspension(truck, ROAD, SPEED, parameters=ALL, grid_points=4, gradient=False)
     assert result.objective <= today.objective * (1 + 1e-4)
 
 
@@ -98,7 +98,7 @@ def test_weighted_smooth_objective_by_gradient():
     objective = {"driver_acc_wk": 1.0, "tyre_force_1": 1e-4}
     params = ("axle_1.suspension_damping", "axle_2.suspension_damping")
     result = vs.optimize_suspension(car, ROAD, 20.0, objective=objective, parameters=params, gradient=True)
-    today = vs.optimize_suspension(car, ROAD, 20.0, objective=objective, parameters=params)
+    today = vs.optimize_suspension(car, ROAD, 20.0, objective=objective, parameters=params, gradient=False)
     assert result.objective <= today.objective * (1 + 1e-4)
 
 
@@ -110,5 +110,33 @@ def test_b_double_dampers_by_gradient_match_todays_search():
     residual, _, _ = kkt_residual(b_double, result, dampers)
     assert residual < 1e-6  # as in the two-damper test
     # Today's search with a 2-point grid (2^9 designs), its 2000 evaluations spent.
-    today = vs.optimize_suspension(b_double, ROAD, SPEED, grid_points=2, workers=1)
+    today = vs.optimize_suspension(b_double, ROAD, SPEED, grid_points=2, workers=1, gradient=False)
     assert result.objective <= today.objective * (1 + 1e-4)
+
+
+def test_the_default_is_the_gradient_search_where_the_objective_is_smooth():
+    truck = vs.tractor_semitrailer()
+    default = vs.optimize_suspension(truck, ROAD, SPEED, parameters=DAMPERS)
+    assert default == vs.optimize_suspension(truck, ROAD, SPEED, parameters=DAMPERS, gradient=True)
+    residual, multipliers, active = kkt_residual(truck, default, DAMPERS)
+    assert residual < 1e-6 and np.all(multipliers >= 0)  # as in the two-damper test
+    assert "without gradients" not in default.message
+
+
+@pytest.mark.slow  # over 0.25 s
+def test_the_default_searches_without_gradients_with_friction_or_a_grid():
+    car = vs.half_car(1200.0, 2100.0, 1.1, 1.5, 40.0, 45.0, 2.2e4, 2.0e4, 1500.0, 1400.0, 2e5, 2e5, seat_x=0.3)
+    params = ("axle_1.suspension_damping",)
+    rubbing = car.with_parameters({"axle_1.suspension_friction": 100.0})
+    r = vs.optimize_suspension(rubbing, ROAD, 20.0, parameters=params)
+    assert "searched without gradients: suspension friction may lock" in r.message
+    assert r.evaluations > 7  # the 7-point grid and Nelder-Mead
+    # Asked explicitly, the gradient search runs through the friction fixed point.
+    exact = vs.optimize_suspension(rubbing, ROAD, 20.0, parameters=params, gradient=True)
+    assert exact.objective <= r.objective * (1 + 1e-4) and "without gradients" not in exact.message
+    gridded = vs.optimize_suspension(car, ROAD, 20.0, parameters=params, grid_points=5)
+    assert "a grid was asked for" in gridded.message
+    assert (
+        gridded.parameters
+        == vs.optimize_suspension(car, ROAD, 20.0, parameters=params, grid_points=5, gradient=False).parameters
+    )

@@ -142,11 +142,11 @@ def optimize_suspension(
     parameters=None,
     bounds=None,
     limits=None,
-    grid_points=7,
+    grid_points=None,
     progress=None,
     workers=None,
     executor=None,
-    gradient=False,
+    gradient=None,
 ):
     """Find suspension parameters that minimise an RMS objective.
 
@@ -173,8 +173,9 @@ def optimize_suspension(
     limits : Mapping[str, float], optional
         Upper limits on RMS outputs, e.g. ``{"susp_defl_2": 0.03}`` (m),
         held by an exact penalty.
-    grid_points : int
-        Points per parameter of the starting grid (log-spaced in the bounds).
+    grid_points : int, optional
+        Points per parameter of the starting grid (log-spaced in the bounds),
+        default 7. Giving it asks for the grid search (see ``gradient``).
     progress : bool, optional
         Show progress on stderr (default: on for a terminal, after 2 s).
     workers : int, optional
@@ -185,16 +186,25 @@ def optimize_suspension(
         ``Client.get_executor()``); not together with ``workers``. The search
         that follows evaluates one design at a time, in the calling thread
         (sending one design away costs more than solving it).
-    gradient : bool
-        False (default, today's numbers): the grid, then Nelder-Mead on the
-        penalised objective. True: SLSQP on the log-parameters from the
+    gradient : bool, optional
+        False: the grid, then Nelder-Mead on the penalised objective. True:
+        SLSQP on the log-parameters from the
         vehicle as given (clipped into the bounds), with the exact gradients
         of :func:`~vehicle_ss.sensitivity`, each RMS limit an inequality
         constraint and ``"max_dlc"`` in epigraph form (minimise ``t``
         subject to ``DLC_j <= t``), no grid (``grid_points``, ``workers``
         and ``executor`` unused); a local optimum (docs/model.md section 18).
-        Not for friction, contact lengths or three-dimensional vehicles
-        (NotImplementedError, as :func:`~vehicle_ss.sensitivity`).
+        Not for contact lengths or three-dimensional vehicles
+        (NotImplementedError, as :func:`~vehicle_ss.sensitivity`). None
+        (default): True where the objective is smooth and no grid is asked
+        for, else False. It is not smooth, or not differentiated, with
+        suspension friction (a suspension the friction locks is the rigid
+        limit, where the response has no derivative), contact lengths, a
+        three-dimensional vehicle, a contact length or friction among the
+        parameters, or an objective term or limit that is infinite, zero or
+        undefined at the start; a grid is asked for by giving
+        ``grid_points``. The result's ``message`` then says why the search
+        had no gradients.
 
     Returns
     -------
@@ -233,7 +243,8 @@ def optimize_suspension(
         upper.append(hi)
     lower, upper = np.log(lower), np.log(upper)
     weighting = _needs_weighting(objective, limits)
-    grid_points = int(grid_points)
+    grid_asked = grid_points is not None
+    grid_points = 7 if grid_points is None else int(grid_points)
     if not gradient and (grid_points < 2 or grid_points ** len(parameters) > 200_000):
         raise ValueError("grid_points must be >= 2 with at most 200000 grid designs in all")
 
@@ -243,6 +254,13 @@ def optimize_suspension(
     initial = evaluate()
     checked_limits = _check_limits(limits, initial.rms)
     initial_objective = float(objective_value(initial, objective))
+    why_not = None
+    if gradient is None:
+        why_not = "a grid was asked for (grid_points)" if grid_asked else None
+        why_not = why_not or _not_smooth(vehicle, parameters, objective, checked_limits, initial)
+        gradient = why_not is None
+        if not gradient and (grid_points < 2 or grid_points ** len(parameters) > 200_000):
+            raise ValueError("grid_points must be >= 2 with at most 200000 grid designs in all")
 
     def penalised(result):
         value = objective_value(result, objective)
@@ -305,7 +323,7 @@ def optimize_suspension(
         initial_objective=initial_objective,
         feasible=bool(_violation(final, checked_limits).ravel()[0] == 0.0),
         evaluations=count[0],
-        message=str(search.message),
+        message=str(search.message) + ("" if why_not is None else f" (searched without gradients: {why_not})"),
         at_bound=FrozenMapping(
             {
                 name: bool(min(abs(x - lo), abs(hi - x)) < 1e-3)
@@ -450,6 +468,25 @@ def _field_map(vehicle, parameters):
         moved = fields_of(vehicle.with_parameters({name: 1.5 * value}))
         result.append({f: (moved[f] - base[f]) / (0.5 * value) for f in base if moved.get(f, base[f]) != base[f]})
     return result
+
+
+def _not_smooth(vehicle, parameters, objective, limits, initial):
+    """Why the gradient search does not apply to this problem (None where it does)."""
+    mech = vehicle.mechanics
+    if vehicle.three_dimensional:
+        return "a three-dimensional vehicle is not differentiated yet"
+    if np.any(np.asarray(mech.contact_length) > 0.0):
+        return "tyre contact lengths are not differentiated yet"
+    if np.any(np.asarray(mech.suspension_friction) > 0.0):
+        return "suspension friction may lock a suspension, where the response has no derivative"
+    for name, alias in zip(parameters, _field_map(vehicle, parameters)):
+        if any(f.endswith((".contact_length", ".suspension_friction")) for f in alias):
+            return f"parameter {name!r} is a contact length or a friction"
+    values = [objective_value(initial, {term: 1.0}) for term in _terms(objective)]
+    values += [initial.rms[name] for name in limits]
+    if not all(np.all(np.isfinite(v) & (np.asarray(v) > 0.0)) for v in values):
+        return "an objective term or limit is infinite, zero or undefined at the start"
+    return None
 
 
 def _gradient_search(vehicle, road, speed, objective, parameters, lower, upper, limits, x0):
