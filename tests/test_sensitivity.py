@@ -257,9 +257,13 @@ def test_bad_and_unsupported_inputs():
 def tight_fixed_point(monkeypatch):
     """The friction fixed point iterated to a relative change of 1e-14 (the issue's reference), not 1e-10."""
     solve = friction_module.solve_fixed_point
+    tolerance = {"value": 1e-14}  # a test may loosen it (the Pade solve's own rounding)
     monkeypatch.setattr(
-        friction_module, "solve_fixed_point", lambda *args, **kwargs: solve(*args, **{**kwargs, "tolerance": 1e-14})
+        friction_module,
+        "solve_fixed_point",
+        lambda *args, **kwargs: solve(*args, **{**kwargs, "tolerance": tolerance["value"]}),
     )
+    return tolerance
 
 
 FRICTION_PARAMETERS = [
@@ -499,3 +503,34 @@ def test_scaling_identity_on_a_built_b_double_with_friction():
         checked += 1
     # Every kinematic output, weighted acceleration, tyre force, DLC and lift-off probability.
     assert checked > 80 and any(o.startswith("lift_off") for o in s.outputs)
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::vehicle_ss.FrictionLinearisationWarning")
+@pytest.mark.parametrize("method", ["exact", "pade", "frequency"])
+@settings(
+    max_examples=2, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture]
+)
+@given(
+    mass=st.floats(900.0, 1500.0),
+    damping=st.floats(1000.0, 2500.0),
+    friction=st.floats(20.0, 200.0),
+    speed=st.floats(12.0, 30.0),
+)
+def test_random_half_cars_with_friction_agree_with_richardson(
+    tight_fixed_point, mass, damping, friction, speed, method
+):
+    # The Pade system's dense solve repeats to ~1e-13, so its fixed point stops at 1e-12
+    # (an error of 1e-12 over the reference's step 1e-2: 1e-10).
+    tight_fixed_point["value"] = 1e-12 if method == "pade" else 1e-14
+    car = half().with_parameters(
+        {"body.mass": mass, "axle_1.suspension_damping": damping, "axle_2.suspension_friction": friction}
+    )
+    parameters = ["axle_2.suspension_friction", "axle_1.suspension_damping", "body.mass", "axle_1.x", "speed", "nh"]
+    s = sensitivity(car, ROAD, speed, parameters=parameters, method=method)
+    # The Pade reference's step as in the half-car test (its dense solve's rounding), on one BLAS thread.
+    one_thread = os.environ.get("OPENBLAS_NUM_THREADS") == "1"
+    rtol = 1e-6 if method != "pade" or one_thread else 1e-4
+    step = 1e-2 if method == "pade" else 1e-3
+    outputs = ["tyre_force_1", "driver_acc_wk", "susp_defl_rate_2", "dlc_2"]
+    assert_agrees(s, car, ROAD, speed, parameters, outputs, method=method, rtol=rtol, step=step)
