@@ -206,11 +206,12 @@ def test_warnings_print_class_and_message_only(monkeypatch, capsys):
 
 
 def test_friction_in_a_vehicle_file_is_stated(tmp_path, capsys):
-    path = tmp_path / "rubbing.toml"
+    # Friction is differentiated now (the implicit function theorem); tyre contact lengths are not.
+    path = tmp_path / "enveloping.toml"
     path.write_text(
         (VEHICLE_FILES / "truck_drawbar_trailer.toml")
         .read_text()
-        .replace("suspension_friction = 0.0", "suspension_friction = 1500.0")
+        .replace("suspension_friction = 0.0", "suspension_friction = 0.0\ncontact_length = 0.2")
     )
     truck = vs.load_vehicle(path)
     assert np.any(truck.mechanics.suspension_friction > 0)
@@ -327,11 +328,12 @@ def test_sensitivity_mistakes_are_one_line(capsys, argv, message):
 
 
 def test_sensitivity_of_what_it_cannot_differentiate_is_one_line(tmp_path, capsys):
-    path = tmp_path / "rubbing.toml"
+    # Friction is differentiated now (the implicit function theorem); tyre contact lengths are not.
+    path = tmp_path / "enveloping.toml"
     path.write_text(
         (VEHICLE_FILES / "truck_drawbar_trailer.toml")
         .read_text()
-        .replace("suspension_friction = 0.0", "suspension_friction = 1500.0")
+        .replace("suspension_friction = 0.0", "suspension_friction = 0.0\ncontact_length = 0.2")
     )
     assert main(["sensitivity", "--vehicle", str(path)]) == 2
     err = capsys.readouterr().err
