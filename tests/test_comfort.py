@@ -136,7 +136,7 @@ def test_pitch_we_output_is_we_times_the_pitch_acceleration(loaded):
     from vehicle_ss.statespace import vehicle_matrices
 
     vm = vehicle_matrices(loaded)
-    plain, weighted = with_ride_weighting(vm), with_ride_weighting(vm, seat_body="tractor")
+    plain, weighted = with_ride_weighting(vm, rotational=False), with_ride_weighting(vm, seat_body="tractor")
     assert weighted.output_names == plain.output_names + ("tractor_pitch_acc_we",)
     # The outputs that were there keep their rows (the new states are appended last).
     n = plain.A.shape[0]
@@ -153,8 +153,73 @@ def test_pitch_we_output_is_we_times_the_pitch_acceleration(loaded):
         expected = transfer(plain, "tractor_pitch_acc", f) * complex(np.squeeze(vs.iso2631_we()(2j * np.pi * f)))
         # One solve of a well-scaled system each way: agreement to rounding.
         np.testing.assert_allclose(transfer(weighted, "tractor_pitch_acc_we", f), expected, rtol=1e-9)
-    # A body without pitch, or no body named, adds nothing.
+    # A body without pitch adds nothing; unnamed, the body is found from the arrays.
     assert with_ride_weighting(vm, seat_body="nobody").output_names == plain.output_names
+    assert with_ride_weighting(vm).output_names == weighted.output_names
+
+
+def test_the_body_carrying_the_seat_is_found_from_the_arrays(loaded):
+    from vehicle_ss._lti import carrying_body
+    from vehicle_ss.statespace import vehicle_matrices
+
+    assert carrying_body(vehicle_matrices(loaded), "driver_acc") == "tractor"
+    cab = vehicle_matrices(vs.tractor_semitrailer("loaded", cab=True))
+    assert carrying_body(cab, "seat_floor_acc") == "cab" and carrying_body(cab, "driver_acc") == "cab"
+    # No pitch, no body: the quarter car's driver point is its body's bounce.
+    car = vs.build_vehicle(
+        [vs.Body("body", 400.0)],
+        [vs.Axle("body", 0.0, 40.0, 2e4, 1500.0, 2e5)],
+        driver_seat=vs.DriverSeat("body", 0.0, 0.5),
+    )
+    assert carrying_body(vehicle_matrices(car), "driver_acc") is None
+    assert carrying_body(vehicle_matrices(car), "seat_floor_acc") is None
+
+
+def test_random_response_weights_the_seat_bodys_pitch_with_we(loaded):
+    plain = vs.random_response(loaded, vs.paper_road(), 25.0)
+    weighted = vs.random_response(loaded, vs.paper_road(), 25.0, ride_weighting=True)
+    assert "tractor_pitch_acc_we" in weighted.rms and "trailer_pitch_acc_we" not in weighted.rms
+    # The outputs that were there are today's: the new states only feed the new output.
+    for name in plain.rms:
+        assert weighted.rms[name] == pytest.approx(plain.rms[name], rel=1e-12)
+    cab = vs.random_response(vs.tractor_semitrailer("loaded", cab=True), vs.paper_road(), 25.0, ride_weighting=True)
+    assert "cab_pitch_acc_we" in cab.rms and "tractor_pitch_acc_we" not in cab.rms
+
+
+@pytest.mark.slow  # two long frequency integrations
+def test_weighted_pitch_rms_matches_frequency_integration_of_the_we_weighted_psd():
+    cab = vs.tractor_semitrailer("loaded", cab=True)
+    road, speed = vs.paper_road(), 25.0
+    exact = vs.random_response(cab, road, speed, ride_weighting=True).rms["cab_pitch_acc_we"]
+    # Independently: integrate |We|^2 times the unweighted pitch acceleration PSD. We falls as 1/f^3
+    # above 100 Hz and as f^2 below 0.4 Hz: the grid to 10^3.5 Hz leaves out < 1e-8 of the variance.
+    f = np.concatenate([np.linspace(0.0, 1.0, 2001)[:-1], np.logspace(0.0, 3.5, 20001)])
+    spectrum = vs.psd(cab, road, speed, ["cab_pitch_acc"], f)["cab_pitch_acc"]
+    weighted = np.trapezoid(spectrum * vs.weighting_magnitude(f, "We") ** 2, f)
+    # Trapezoid on this grid (spacing 5e-4 Hz below 1 Hz, relative 4e-4 above): error below 1e-4.
+    assert np.sqrt(weighted) == pytest.approx(exact, rel=1e-4)
+
+
+def test_seat_comfort_adds_the_rotational_axes_with_the_standards_factors():
+    from types import SimpleNamespace
+
+    cab = vs.random_response(vs.tractor_semitrailer("loaded", cab=True), vs.paper_road(), 25.0, ride_weighting=True)
+    comfort = vs.seat_comfort(cab)
+    r = cab.rms
+    expected = np.sqrt(r["seat_fore_aft_acc_wd"] ** 2 + r["seat_acc_wk"] ** 2 + (0.4 * r["cab_pitch_acc_we"]) ** 2)
+    assert comfort.vibration_total_value == pytest.approx(expected, rel=1e-14)
+    assert comfort.weighted_vertical == r["seat_acc_wk"] and comfort.weighted_pitch == r["cab_pitch_acc_we"]
+    assert comfort.outputs["pitch"] == "cab_pitch_acc_we" and "roll" not in comfort.outputs
+    assert comfort.reactions == vs.comfort_reactions(comfort.vibration_total_value)
+    # A three-dimensional response's roll (0.63 m/rad) and lateral (1) terms enter where it has them.
+    rms = dict(seat_acc_wk=0.5, seat_fore_aft_acc_wd=0.3, seat_lat_acc_wd=0.2, cab_pitch_acc_we=0.7)
+    three_d = vs.seat_comfort(SimpleNamespace(rms={**rms, "cab_roll_acc_we": 0.4}))
+    value = np.sqrt(0.3**2 + 0.2**2 + 0.5**2 + (0.63 * 0.4) ** 2 + (0.4 * 0.7) ** 2)
+    assert three_d.vibration_total_value == pytest.approx(value, rel=1e-15)
+    with pytest.raises(ValueError, match="no weighted x acceleration"):
+        vs.seat_comfort(vs.random_response(vs.tractor_semitrailer("loaded"), vs.paper_road(), 25.0))
+    with pytest.raises(TypeError, match="response must be a random response"):
+        vs.seat_comfort(0.5)
 
 
 def test_vibration_total_value_with_the_standards_factors():

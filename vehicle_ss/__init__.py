@@ -23,6 +23,7 @@ from .comfort import (
     WK_PARAMETERS,
     HistoryComfort,
     RideComfort,
+    SeatComfort,
     comfort_reactions,
     gaussian_vdv,
     health_axis,
@@ -31,6 +32,7 @@ from .comfort import (
     iso2631_we,
     iso2631_wk,
     ride_comfort,
+    seat_comfort,
     simulated_comfort,
     vibration_total_value,
     weighted_history,
@@ -287,4 +289,7 @@ __all__ = [
     "Leg",
     "Mission",
     "daily_exposure",
+    # ISO 2631-1 comfort at the seat surface in every modelled axis (issue 24, item 3)
+    "SeatComfort",
+    "seat_comfort",
 ]

@@ -175,18 +175,57 @@ def append_weighting(vm, output, weighting, name):
     )
 
 
-def with_ride_weighting(vm, seat_body=None):
-    """``vm`` with ``driver_acc_wk`` (Wk on ``driver_acc``) and ``driver_fore_aft_acc_wd`` (Wd).
+def carrying_body(vm, point):
+    """The body whose point ``point`` (an acceleration output) is: the one whose rows span it, or None.
 
-    With ``seat_body`` (the name of the body carrying the driver seat) and
-    that body pitching, also ``<seat_body>_pitch_acc_we`` (We on
+    A point on a rigid body has ``a = z_b'' + x th_b''`` (docs/model.md
+    section 5), so its row of ``[C, D_u, D_du]`` is a combination of the
+    body's ``<body>_acc`` and ``<body>_pitch_acc`` rows and of no other
+    body's (their rows are independent). The arrays name no parts, so the
+    body is found this way; the first design of a batch decides (the bodies
+    of a batch are the same). Bodies without pitch are not candidates (they
+    have no pitch to weight).
+    """
+    names = vm.output_names
+    if point not in names:
+        return None
+
+    def row(name):
+        i = names.index(name)
+        parts = (vm.C[..., i, :], vm.D_u[..., i, :], vm.D_du[..., i, :])
+        return np.concatenate([p[(0,) * (p.ndim - 1)] for p in parts])
+
+    target = row(point)
+    scale = np.max(np.abs(target))
+    for name in names:
+        body = name[: -len("_pitch_acc")]
+        if not name.endswith("_pitch_acc") or f"{body}_acc" not in names:
+            continue
+        basis = np.stack([row(f"{body}_acc"), row(name)], axis=1)
+        coefficients = np.linalg.lstsq(basis, target, rcond=None)[0]
+        # Rounding of the assembly only: the rows are sums of a few products.
+        if np.max(np.abs(basis @ coefficients - target)) <= 1e-9 * scale:
+            return body
+    return None
+
+
+def with_ride_weighting(vm, seat_body=None, rotational=True):
+    """``vm`` with the ISO 2631-1 weighted outputs of the driver's seat (docs/model.md sections 16 and 19).
+
+    ``driver_acc_wk`` (Wk on ``driver_acc``) and ``driver_fore_aft_acc_wd``
+    (Wd); with a suspended seat ``seat_acc_wk``, ``seat_floor_acc_wk`` and
+    ``seat_fore_aft_acc_wd``; with ``rotational`` and the body carrying the
+    seat pitching, ``<seat_body>_pitch_acc_we`` (We on
     ``<seat_body>_pitch_acc``, rad/s^2), appended last so that every other
-    output keeps its index. The arrays do not say which body carries the
-    seat, so the caller who knows the vehicle passes it.
+    output keeps its index. ``seat_body`` None: the body carrying the
+    suspended seat's floor point (``seat_floor_acc``), else the driver's
+    (``driver_acc``), found from the arrays (:func:`carrying_body`).
     """
     seated = "seat_acc" in vm.output_names
     if "driver_acc" not in vm.output_names and not seated:
         raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
+    if rotational and seat_body is None:
+        seat_body = carrying_body(vm, "seat_floor_acc" if seated else "driver_acc")
     if "driver_acc" in vm.output_names:
         vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
         vm = append_weighting(vm, "driver_fore_aft_acc", weighting_arrays(WD_PARAMETERS), "driver_fore_aft_acc_wd")
@@ -195,6 +234,6 @@ def with_ride_weighting(vm, seat_body=None):
         vm = append_weighting(vm, "seat_floor_acc", weighting_arrays(WK_PARAMETERS), "seat_floor_acc_wk")
         vm = append_weighting(vm, "seat_fore_aft_acc", weighting_arrays(WD_PARAMETERS), "seat_fore_aft_acc_wd")
     pitch = f"{seat_body}_pitch_acc"
-    if seat_body is not None and pitch in vm.output_names:
+    if rotational and seat_body is not None and pitch in vm.output_names:
         vm = append_weighting(vm, pitch, weighting_arrays(WE_PARAMETERS), f"{pitch}_we")
     return vm

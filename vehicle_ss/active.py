@@ -208,7 +208,7 @@ def _plant_arrays(vehicle):
         D_du=np.zeros((vm.C.shape[0], 0)),
     )
     if "driver_acc" in vm.output_names:
-        combined = with_ride_weighting(combined)
+        combined = with_ride_weighting(combined, rotational=False)  # the design weighs Wk and Wd only
     B, D = combined.B_u, combined.D_u
     return combined, B[:, : 2 * n], B[:, 2 * n :], D[:, : 2 * n], D[:, 2 * n :], vm
 

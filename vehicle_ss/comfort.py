@@ -45,6 +45,8 @@ __all__ = [
     "weighting_magnitude",
     "RideComfort",
     "ride_comfort",
+    "SeatComfort",
+    "seat_comfort",
     "vibration_total_value",
     "health_axis",
     "comfort_reactions",
@@ -561,4 +563,115 @@ def ride_comfort(vehicle, road, speed):
         vibration_total_value=float(vibration_total_value(awz, awx)),
         unweighted_vertical=r.rms["driver_acc"],
         unweighted_fore_aft=r.rms["driver_fore_aft_acc"],
+    )
+
+
+# The outputs carrying each axis at the seat surface, the suspended seat's
+# first, else the floor point's (docs/model.md section 16).
+_SEAT_OUTPUTS = {
+    "x": ("seat_fore_aft_acc_wd", "driver_fore_aft_acc_wd"),
+    "y": ("seat_lat_acc_wd", "driver_lat_acc_wd"),
+    "z": ("seat_acc_wk", "driver_acc_wk"),
+}
+
+
+@dataclass(frozen=True)
+class SeatComfort(ReadOnlyArrays):
+    """ISO 2631-1 comfort at the seat surface from a random response: the axes and their vibration total value.
+
+    Attributes
+    ----------
+    weighted_vertical, weighted_fore_aft, weighted_lateral : float or ndarray
+        Wk-weighted z, Wd-weighted x and y RMS accelerations, m/s^2 (the
+        lateral one 0 where the response has no lateral axis).
+    weighted_pitch, weighted_roll : float or ndarray
+        We-weighted RMS pitch and roll accelerations of the body carrying the
+        seat, rad/s^2 (0 where the response has no such axis).
+    vibration_total_value : float or ndarray
+        ``sqrt(sum_i (k_i a_wi)^2)`` with the comfort factors of clause 8.2.2
+        (:data:`COMFORT_FACTORS`: 1 on x, y, z, 0.4 m/rad pitch, 0.63 m/rad roll), m/s^2.
+    reactions : tuple of str or None
+        The Annex C reactions whose ranges contain the total value
+        (:func:`comfort_reactions`); None for a sweep's array of values.
+    outputs : FrozenMapping
+        Axis (``"x"``, ``"y"``, ``"z"``, ``"pitch"``, ``"roll"``) to the
+        response output it was read from, for the axes the response has.
+    """
+
+    weighted_vertical: object
+    weighted_fore_aft: object
+    weighted_lateral: object
+    weighted_pitch: object
+    weighted_roll: object
+    vibration_total_value: object
+    reactions: tuple | None
+    outputs: FrozenMapping
+
+
+def _rotational_output(rms, suffix):
+    found = [name for name in rms if name.endswith(suffix)]
+    if len(found) > 1:
+        raise ValueError(f"the response has several {suffix[1:]} outputs {found}: one body carries the seat")
+    return found[0] if found else None
+
+
+def seat_comfort(response):
+    """Comfort at the seat surface (ISO 2631-1 clause 8.2.2) from ``random_response(..., ride_weighting=True)``.
+
+    Reads the suspended seat's weighted outputs (``seat_acc_wk``,
+    ``seat_fore_aft_acc_wd``, ``seat_lat_acc_wd``) where the response has
+    them, else the floor point's (``driver_acc_wk``, ...), and the
+    We-weighted rotation of the body carrying the seat
+    (``<body>_pitch_acc_we``, and ``<body>_roll_acc_we`` where a
+    three-dimensional response has it); an axis the response lacks is 0.
+
+    Parameters
+    ----------
+    response : RandomResponse or SweepResult
+        Computed with ``ride_weighting=True`` on a vehicle with a driver seat.
+
+    Returns
+    -------
+    SeatComfort
+        Floats for one response, arrays (the sweep's shape) for a sweep.
+    """
+    rms = getattr(response, "rms", None)
+    if rms is None:
+        raise TypeError(f"response must be a random response (with rms), got {type(response).__name__}")
+    outputs, values = {}, {}
+    for axis, names in _SEAT_OUTPUTS.items():
+        name = next((n for n in names if n in rms), None)
+        if name is None and axis != "y":
+            raise ValueError(
+                f"the response has no weighted {axis} acceleration ({' or '.join(names)}): compute it with "
+                "random_response(..., ride_weighting=True) on a vehicle with a driver seat"
+            )
+        if name is not None:
+            outputs[axis] = name
+    for axis in ("pitch", "roll"):
+        name = _rotational_output(rms, f"_{axis}_acc_we")
+        if name is not None:
+            outputs[axis] = name
+    for axis in ("x", "y", "z", "pitch", "roll"):
+        value = np.asarray(rms[outputs[axis]], dtype=float) if axis in outputs else np.asarray(0.0)
+        if not np.all(np.isfinite(value)):
+            raise ValueError(f"{outputs[axis]} is not finite: a comfort value needs finite weighted RMS values")
+        values[axis] = float(value) if value.ndim == 0 else read_only(value)
+    total = vibration_total_value(
+        values["z"],
+        values["x"],
+        weighted_lateral=values["y"],
+        weighted_pitch=values["pitch"],
+        weighted_roll=values["roll"],
+    )
+    single = np.ndim(total) == 0
+    return SeatComfort(
+        weighted_vertical=values["z"],
+        weighted_fore_aft=values["x"],
+        weighted_lateral=values["y"],
+        weighted_pitch=values["pitch"],
+        weighted_roll=values["roll"],
+        vibration_total_value=float(total) if single else read_only(total),
+        reactions=comfort_reactions(float(total)) if single else None,
+        outputs=FrozenMapping(outputs),
     )

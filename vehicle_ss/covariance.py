@@ -212,7 +212,10 @@ def random_response(
     ride_weighting : bool
         Add the ISO 2631-1 weighted driver accelerations ``driver_acc_wk``
         (Wk) and ``driver_fore_aft_acc_wd`` (Wd) to the outputs (14 more
-        states; needs a driver seat).
+        states; needs a driver seat), the suspended seat's ``seat_acc_wk``,
+        ``seat_floor_acc_wk``, ``seat_fore_aft_acc_wd``, and the We-weighted
+        ``<body>_pitch_acc_we`` (rad/s^2) of the body carrying the seat
+        (docs/model.md sections 16 and 19).
     suspension_friction : float or sequence of float, optional
         Coulomb friction force of each suspension, N (one value for all, or
         one per axle); default: the axles' ``suspension_friction``. Where any

@@ -377,6 +377,7 @@ _UNITS = (
     ("_pitch", "rad"),
     ("_acc_wk", "m/s^2"),
     ("_acc_wd", "m/s^2"),
+    ("_acc_we", "rad/s^2"),  # We-weighted pitch or roll of the body carrying the seat (docs/model.md section 16)
     ("_acc", "m/s^2"),
     ("_bounce_rate", "m/s"),
     ("_bounce", "m"),
