@@ -81,7 +81,13 @@ OCCUPANT_MODELS = MappingProxyType(
         ),
     }
 )
-"""Built-in occupant models by name (docs/model.md section 19 gives their equations and sources)."""
+"""Built-in occupant models by name (docs/model.md section 19 gives their equations and sources).
+
+``"boileau-rakheja-1998"``: the values as the 4-DOF model is quoted in the
+seated-human literature; the paper's own table could not be opened in the
+material searched for the project, so they are not verified against it
+(section 19, "Where the numbers come from", gives the checks made instead:
+apparent mass 55.7 kg static, peak 90.5 kg at 4.6 Hz)."""
 
 
 def _occupant_model(occupant):

@@ -412,7 +412,16 @@ class TractorSemitrailerCabParameters(TractorSemitrailerParameters):
     mass, the CG and the pitch inertia about it are Table 1's ``Mt`` and
     ``It``. Table 1 has no cab: the cab, mount and seat values are
     representative of a sleeper cab on a full cab suspension and an
-    air-suspended seat (section 19 gives the reasoning).
+    air-suspended seat. They are estimates, not a cited truck's: no
+    published cab-suspension or seat parameter set was found in the
+    material searched (docs/model.md section 19, "Where the numbers come
+    from"): the mounts ``kmf = kmr = 60`` kN/m, ``cmf = cmr = 4`` kN s/m are
+    chosen for cab bounce and pitch at 1.97 and 1.56 Hz (loaded), damping
+    ratio about 0.3, in the 1-3 Hz band of full cab suspensions; the seat
+    ``ks = 6.5`` kN/m, ``cs = 500`` N s/m on ``ms = 20`` kg plus the 55.2 kg
+    driver for 1.48 Hz at damping ratio 0.36; the travel 0.075 m is an
+    assumption. The occupant's parameters are Boileau and Rakheja (1998)'s
+    as quoted (:data:`~vehicle_ss.OCCUPANT_MODELS`).
 
     Parameters
     ----------
