@@ -131,3 +131,22 @@ def test_axle_groups_runs(capsys, monkeypatch):
     # The walking beam's pitch is damped by the tyres only: its drive axles' DLC is far above the others'.
     assert min(dlc[1][1:3]) > 2 * max(dlc[0][1:3] + dlc[2][1:3])
     assert "group_1 dynamic load sharing, RMS deviation" in out
+
+
+def test_cab_and_seat_study_runs(capsys, monkeypatch):
+    out = run_example("cab_and_seat.py", capsys=capsys, monkeypatch=monkeypatch)
+    for text in ("Where the driver's vibration comes from", "Daily exposure over the mission", "best: cs ="):
+        assert text in out
+    # Each stage isolates on every leg: frame > cab floor > seat surface.
+    for line in out.splitlines():
+        if line.startswith("class "):
+            frame, floor, seat = (float(v) for v in line.split()[4:7])
+            assert frame > floor > seat
+    # The softer cab lowers the daily exposure of the vehicle as built.
+    a8 = {
+        name: float(line.split()[-5])
+        for line in out.splitlines()
+        for name in ("as built", "softer cab")
+        if line.startswith(name)
+    }
+    assert a8["softer cab"] < a8["as built"]
