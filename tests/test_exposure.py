@@ -85,6 +85,22 @@ def test_hours_outside_a_day_are_refused(hours):
         vs.daily_exposure(_Response(driver_acc_wk=0.5, driver_fore_aft_acc_wd=0.2), hours=hours)
 
 
+@pytest.mark.parametrize(
+    "hours, message",
+    [
+        (0.0, r"hours must be positive \(in h\)"),
+        (24.0 + 1e-9, "hours must be at most 24 h"),
+        (float("nan"), "hours must be finite"),
+    ],
+)
+def test_the_hours_error_names_the_rule_and_a_whole_day_is_allowed(hours, message):
+    response = _Response(driver_acc_wk=0.5, driver_fore_aft_acc_wd=0.2)
+    with pytest.raises(ValueError, match=message):
+        vs.daily_exposure(response, hours=hours)
+    # 24 h is the day's end, not past it: allowed, and A(8) grows as sqrt(T / 8 h).
+    assert vs.daily_exposure(response, hours=24.0).a8 == pytest.approx(0.5 * math.sqrt(3.0), rel=1e-15)
+
+
 def test_bad_legs_and_missions_are_refused(loaded):
     road = vs.paper_road()
     with pytest.raises(ValueError, match="exactly one of duration"):

@@ -205,3 +205,34 @@ def test_the_chain_rule_names_the_body():
         _frame_and_cab([front, vs.Mount("cab", "frame", -0.8, 0.9, 5e4, 3e3, friction=50.0)])
     with pytest.raises(ValueError, match="may not be named 'seat'"):
         vs.build_vehicle([vs.Body("seat", 400.0)], [vs.Axle("seat", 0.0, 40.0, 2e4, 1.5e3, 2e5)])
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (dict(ks=0.0), "ks must be positive"),
+        (dict(travel=0.0), "travel must be positive"),
+        (dict(travel=-0.05), "travel must be positive"),
+        (dict(kmf=-1.0), "kmf must be positive"),
+        ({"mount_1.stiffness": 0.0}, r"mount_1\.stiffness.* must be positive"),
+        ({"seat.stiffness": -5.0}, r"stiffness must be positive"),
+    ],
+)
+def test_bad_stiffness_or_travel_is_refused_by_name_in_presets_and_sweeps(change, message):
+    # Issue 24 item 4: a stiffness or a travel at or below zero is refused with the parameter's
+    # name, whether it is given to the preset's parameters, to with_parameters or swept.
+    cab = vs.tractor_semitrailer("loaded", cab=True)
+    with pytest.raises(ValueError, match=message):
+        cab.with_parameters(**change)
+    name, value = next(iter(change.items()))
+    with pytest.raises(ValueError, match=message):
+        vs.sweep(cab, vs.paper_road(), 25.0, **{name: [value, 1.0]})
+
+
+def test_a_mounts_bad_stiffness_names_the_mount_and_the_rule():
+    with pytest.raises(ValueError, match=r"stiffness of the mount of 'cab' on 'frame' must be positive \(in N/m\)"):
+        vs.Mount("cab", "frame", 0.5, 2.0, 0.0, 1e3)
+    with pytest.raises(ValueError, match=r"Seat.travel must be positive \(in m\), got -0.1"):
+        vs.Seat("cab", 0.0, 1.0, 20.0, 6e3, 500.0, travel=-0.1)
+    with pytest.raises(ValueError, match="Seat.travel must be finite"):
+        vs.Seat("cab", 0.0, 1.0, 20.0, 6e3, 500.0, travel=float("nan"))
