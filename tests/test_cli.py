@@ -206,12 +206,11 @@ def test_warnings_print_class_and_message_only(monkeypatch, capsys):
 
 
 def test_friction_in_a_vehicle_file_is_stated(tmp_path, capsys):
-    # Friction is differentiated now (the implicit function theorem); tyre contact lengths are not.
-    path = tmp_path / "enveloping.toml"
+    path = tmp_path / "rubbing.toml"
     path.write_text(
         (VEHICLE_FILES / "truck_drawbar_trailer.toml")
         .read_text()
-        .replace("suspension_friction = 0.0", "suspension_friction = 0.0\ncontact_length = 0.2")
+        .replace("suspension_friction = 0.0", "suspension_friction = 1500.0")
     )
     truck = vs.load_vehicle(path)
     assert np.any(truck.mechanics.suspension_friction > 0)
