@@ -118,7 +118,7 @@ def test_table1_drive_axle_and_bad_input():
         vs.bounce_test(truck, "axle_4")
     with pytest.raises(ValueError, match="procedure must be one of"):
         vs.bounce_test(truck, "axle_2", "shake")
-    with pytest.raises(ValueError, match="groups are not built"):
+    with pytest.raises(ValueError, match="no axle groups"):
         vs.bounce_test(truck, "group_1")
     with pytest.raises(TypeError, match="driven"):
         vs.Axle("tractor", 0.0, 500.0, 4e5, 1e4, 2e6, driven=1)
@@ -133,3 +133,47 @@ def test_a_three_dimensional_vehicle_bounces_as_its_pitch_plane():
     assert three.frequency == plane.frequency and three.damping_ratio == plane.damping_ratio
     assert three.linear_frequency == pytest.approx(plane.linear_frequency, rel=1e-12)
     assert three.linear_damping_ratio == pytest.approx(plane.linear_damping_ratio, rel=1e-12)
+
+
+def rocker_tandem():
+    """A bounce-only sprung mass on a rocker-equalised tandem of 1 kg axles on 2e9 N/m tyres: one degree of freedom.
+
+    The equaliser makes the two springs one of the series stiffness KS / 2 on the sum of the deflections
+    (docs/model.md section 21), which the body's bounce z makes 2 z: stiffness 4 KS / 2 = 2 KS, the two dampers
+    side by side 2 CS, one degree of freedom to about 1e-4 (the rigid tyres); the axles' antiphase motion meets
+    only the tyres (far above it).
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.PlausibilityWarning)  # the 1 kg axles and the rigid tyres, on purpose
+        axles = [vs.Axle("body", 0.0, 1.0, KS, CS, 2.0e9, 0.0, driven=True) for _ in range(2)]  # a bounce-only body
+        return vs.build_vehicle([vs.Body("body", MS)], axles, groups=[vs.AxleGroup("rocker", axles=(1, 2))])
+
+
+@pytest.mark.parametrize("procedure", ["pull_down", "drop", "step"])
+def test_a_group_is_tested_as_one_against_its_closed_form(procedure):
+    stiffness, damping = 2.0 * KS, 2.0 * CS
+    zeta = damping / (2.0 * math.sqrt(stiffness * MS))
+    fn = math.sqrt(stiffness / MS) / (2.0 * math.pi)
+    r = vs.bounce_test(rocker_tandem(), "group_1", procedure)
+    assert r.part == "group_1" and r.axles == (1, 2) and r.deflection.shape == (2, r.time.size)
+    # 1e-3 as for one axle: one degree of freedom to 1e-4, the peaks to 1e-5 of a period.
+    assert r.frequency == pytest.approx(fn * math.sqrt(1.0 - zeta**2), rel=1e-3)
+    assert r.damping_ratio == pytest.approx(zeta / math.sqrt(1.0 - zeta**2), rel=1e-3)
+    assert r.linear_frequency == pytest.approx(fn, rel=1e-3)
+    # Both transducers see the same decay (the equaliser), so the mean is each axle's.
+    assert r.axle_damping_ratio[0] == pytest.approx(r.axle_damping_ratio[1], rel=1e-6)
+    if procedure != "step":  # the undamped step gives no closed compression half-cycle, for one axle too
+        assert abs(r.damping_ratio_without_dampers) < 1e-3  # nothing but the rigid tyres' 1e-4 is left
+
+
+def test_a_group_is_held_as_annex_ii_point_4_says():
+    truck = rocker_tandem()
+    load = float(np.sum(truck.static_tyre_loads))
+    pulled = vs.bounce_test(truck, "group_1", "pull_down")
+    # Point 4(b) for the bogie: the group's load 1.5 times its static sum; the extra half goes through the two
+    # springs of the equaliser, each carrying half of it (the tyres, 1e4 times stiffer, take 1e-4 of it).
+    extra = (PULL_DOWN_LOAD_FACTOR - 1.0) * load
+    np.testing.assert_allclose(pulled.deflection[:, 0], -extra / 2.0 / KS, rtol=1e-3)
+    dropped = vs.bounce_test(truck, "group_1", "drop")
+    # Point 4(c): the mean extension over the group's axles is 80 mm (exactly: the held state is solved for it).
+    assert np.mean(dropped.deflection[:, 0]) == pytest.approx(0.080, rel=1e-12)

@@ -135,3 +135,55 @@ def test_driven_is_read_and_written_by_vehicle_files(tmp_path):
     )
     with pytest.raises(vs.VehicleFileError, match="'driven' must be true or false"):
         vs.load_vehicle(tmp_path / "bad.toml")
+
+
+def rocker_bogie(frequency=1.5, damping=0.3, driven=True):
+    """A bounce-only mass on a rocker-equalised tandem whose group bounce test gives F and D as asked.
+
+    The equaliser's springs act on the body's bounce as 2 ks, the two dampers as 2 cs (docs/model.md section 21):
+    one degree of freedom to 1e-4 (rigid tyres, 1 kg axles), with the closed forms of :func:`built`.
+    """
+    zeta = damping / math.sqrt(1.0 + damping**2)
+    fn = frequency / math.sqrt(1.0 - zeta**2)
+    total = MS * (2.0 * math.pi * fn) ** 2
+    cs = zeta * 2.0 * math.sqrt(total * MS) / 2.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.PlausibilityWarning)
+        axles = [vs.Axle("body", 0.0, 1.0, total / 2.0, cs, 2.0e9, 0.0, driven=driven) for _ in range(2)]
+        return vs.build_vehicle([vs.Body("body", MS)], axles, groups=[vs.AxleGroup("rocker", axles=(1, 2))])
+
+
+@pytest.mark.parametrize(
+    "changes, quantity, passes",
+    [
+        # F and D 0.5 % either side of each limit: the decay reads them to 1e-3 (test_bounce.py).
+        ({"frequency": 1.99}, "frequency", True),
+        ({"frequency": 2.01}, "frequency", False),
+        ({"damping": 0.201}, "damping", True),
+        ({"damping": 0.199}, "damping", False),
+    ],
+)
+def test_a_bogie_is_judged_as_one_just_inside_and_outside_each_limit(changes, quantity, passes):
+    r = verdict(rocker_bogie(**changes))
+    judged = {"frequency": ("frequency F", "frequency f"), "damping": ("mean damping ratio D", "damping ratio")}
+    group = [row for row in r.criteria if row.part == "group_1" and row.quantity in judged[quantity]]
+    assert {row.rule.split()[0] for row in group} == {"96/53/EC", "VSB"}  # both rules judge the bogie
+    assert all(row.passed is passes for row in group)
+    assert r.passed is passes
+    # Its axles' own rows of the bounce test show their values but are judged with the group; 2.2 stays theirs.
+    for row in r.criteria:
+        if row.part.startswith("axle_"):
+            dampers = row.quantity == "hydraulic damper fitted"
+            assert (row.passed is True) if dampers else (row.passed is None and "judged with group_1" in row.note)
+    g = r.groups["group_1"]
+    assert g.axles == (1, 2) and g.driven and g.test.part == "group_1"
+    assert g.frequency == r.groups["group_1"].test.frequency and g.static_load_sharing_spread == 0.0
+    assert pickle.loads(pickle.dumps(r)).groups["group_1"].damping_ratio == g.damping_ratio
+
+
+def test_the_eu_rule_does_not_apply_to_a_bogie_without_a_driving_axle():
+    r = verdict(rocker_bogie(damping=0.1, driven=False))
+    eu = [row for row in r.criteria if row.part == "group_1" and row.rule.startswith("96/53/EC")]
+    assert eu and all(row.passed is None and "no driving axle" in row.note for row in eu)
+    (vsb,) = [row for row in r.criteria if row.part == "group_1" and row.quantity == "damping ratio"]
+    assert vsb.passed is False  # VSB 11 judges every axle group

@@ -225,12 +225,19 @@ def evaluate_decay(time, deflection, equilibrium=0.0, shortest_half_cycle=0.0, l
 
 @dataclass(frozen=True, eq=False)
 class BounceTest(ReadOnlyArrays):
-    """The virtual bounce test of one axle (:func:`bounce_test`).
+    """The virtual bounce test of one axle or one axle group (:func:`bounce_test`).
+
+    For a group, ``frequency``, ``damping_ratio``,
+    ``damping_ratio_without_dampers`` and ``frequency_without_dampers`` are
+    the means over its axles (Annex II point 2.3's "mean damping ratio"),
+    each axle's own values are in ``axle_decays``, and ``deflection``,
+    ``deflection_without_dampers`` and ``equilibrium`` have one row per
+    axle of the group (docs/model.md section 21).
 
     Attributes
     ----------
     part : str
-        ``"axle_j"``.
+        ``"axle_j"`` or ``"group_g"``.
     procedure : str
         One of :data:`PROCEDURES`.
     frequency : float or None
@@ -251,15 +258,21 @@ class BounceTest(ReadOnlyArrays):
     linear_mode : str
         That mode's name (:attr:`~vehicle_ss.Modes.names`).
     decay, decay_without_dampers : DecayEvaluation
-        The peaks each value comes from.
+        The peaks each value comes from (a group: the means over its axles
+        and its first axle's peaks).
     time : ndarray
         s from the release (the step: from the moment the axle leaves the
         step).
     deflection, deflection_without_dampers : ndarray
         ``susp_defl_j`` of the two runs at ``time``, m, extension positive.
-    equilibrium : float
+    equilibrium : float or ndarray
         The deflection the decay settles to, m (the static deflection under
-        the road heights at the time; 0 for pull-down and drop).
+        the road heights at the time; 0 for pull-down and drop); one per
+        axle of a group.
+    axles : tuple of int
+        The axles recorded, numbered from 1 (one for ``"axle_j"``).
+    axle_decays, axle_decays_without_dampers : tuple of DecayEvaluation
+        The decay above each of them, as built and with the dampers removed.
     """
 
     part: str
@@ -277,23 +290,78 @@ class BounceTest(ReadOnlyArrays):
     deflection: np.ndarray
     deflection_without_dampers: np.ndarray
     equilibrium: float
+    axles: tuple = ()
+    axle_decays: tuple = ()
+    axle_decays_without_dampers: tuple = ()
+
+    @property
+    def axle_frequency(self):
+        """``F`` above each recorded axle, Hz (None where its decay gave none)."""
+        return tuple(d.frequency for d in self.axle_decays)
+
+    @property
+    def axle_damping_ratio(self):
+        """``D`` above each recorded axle (None where its decay gave none)."""
+        return tuple(d.damping_ratio for d in self.axle_decays)
+
+    @property
+    def axle_damping_ratio_without_dampers(self):
+        """``D_r`` above each recorded axle (None where its decay gave none)."""
+        return tuple(d.damping_ratio for d in self.axle_decays_without_dampers)
 
 
 def _axle_index(vehicle, part):
     if not isinstance(part, str):
-        raise TypeError(f"part must be a part name such as 'axle_2', got {part!r}")
-    if part.startswith("group_"):
-        raise ValueError(f"part {part!r}: axle groups are not built yet; test each axle ('axle_j')")
+        raise TypeError(f"part must be a part name such as 'axle_2' or 'group_1', got {part!r}")
     if part.startswith("axle_") and part[5:].isdigit():
         j = int(part[5:])
         if 1 <= j <= vehicle.n_axles:
             return j - 1
     names = [f"axle_{j + 1}" for j in range(vehicle.n_axles)]
-    raise ValueError(f"part must name an axle of this vehicle ({', '.join(names)}), got {part!r}")
+    names += [f"group_{g + 1}" for g in range(len(getattr(vehicle, "groups", ())))]
+    raise ValueError(f"part must name an axle or an axle group of this vehicle ({', '.join(names)}), got {part!r}")
+
+
+def _members(vehicle, part):
+    """The 0-based axles ``part`` tests: one for ``"axle_j"``, the group's for ``"group_g"``."""
+    groups = getattr(vehicle, "groups", ())
+    if isinstance(part, str) and part.startswith("group_") and part[6:].isdigit():
+        g = int(part[6:])
+        if 1 <= g <= len(groups):
+            return tuple(n - 1 for n in groups[g - 1].axles)
+        if not groups:
+            raise ValueError(
+                f"part {part!r}: this vehicle has no axle groups (build_vehicle(..., groups=[...])); "
+                f"test an axle ('axle_1' to 'axle_{vehicle.n_axles}')"
+            )
+    return (_axle_index(vehicle, part),)
+
+
+def _pushed_point(vehicle, members):
+    """The record's row (the members' mean ``susp_defl``) and the held force's distribution over ``q``.
+
+    One axle: its ``susp_defl_j`` row and the chassis point above it. A
+    group: the points above its axles, each weighted by its share of the
+    group's static load (docs/model.md section 21).
+    """
+    mech = vehicle.mechanics
+    slots = np.asarray(mech.axle_slots, dtype=int)
+    rows, points = [], []
+    for axle in members:
+        row = np.asarray(mech.point_rows[f"susp_defl_{axle + 1}"], dtype=float)
+        point = row.copy()
+        point[slots[axle]] += 1.0  # the chassis point above the axle: deflection plus the axle's own motion
+        rows.append(row)
+        points.append(point)
+    if len(members) == 1:
+        return rows[0], points[0]
+    loads = np.asarray(vehicle.static_tyre_loads, dtype=float)[list(members)]
+    weights = loads / loads.sum()
+    return np.mean(rows, axis=0), np.einsum("i,ij->j", weights, np.array(points))
 
 
 def bounce_mode(vehicle, axle):
-    """The linear model's bounce mode on an axle: index into :func:`~vehicle_ss.modes`.
+    """The linear model's bounce mode on an axle or a group: index into :func:`~vehicle_ss.modes`.
 
     The mode whose part of the recorded suspension deflection is largest
     one of its own cycles after the chassis above the axle is pushed down
@@ -302,23 +370,24 @@ def bounce_mode(vehicle, axle):
     ``exp(-2 pi zeta / sqrt(1 - zeta^2))`` of the damped mode closest to
     ``phi_i`` (largest ``|phi_i^T M psi_k|``). A well-damped pitch mode may
     hold more of the static deflection, but the decay a bounce test records
-    is the slower one.
+    is the slower one. For a group, ``r`` is the mean of its axles'
+    deflections and ``p`` the points above them weighted by their static
+    loads.
 
     Parameters
     ----------
     vehicle : Vehicle
-    axle : int
-        Axle index from 0.
+    axle : int or tuple of int
+        Axle index from 0, or a group's axle indices.
 
     Returns
     -------
     int
     """
+    members = tuple(axle) if isinstance(axle, (tuple, list)) else (axle,)
     m = modes(vehicle)
     mech = vehicle.mechanics
-    row = np.asarray(mech.point_rows[f"susp_defl_{axle + 1}"], dtype=float)
-    point = row.copy()
-    point[np.asarray(mech.axle_slots)[axle]] += 1.0
+    row, point = _pushed_point(vehicle, members)
     # A three-dimensional vehicle's modes append the roll coordinates after the pitch plane's; the test pushes both
     # sides of the axle alike, so only the pitch-plane coordinates take part (the roll modes get no share).
     nq = row.size
@@ -336,21 +405,22 @@ def bounce_mode(vehicle, axle):
     return int(matched[int(np.argmax(recorded))])
 
 
-def _held_equilibrium(vehicle, axle, procedure):
+def _held_equilibrium(vehicle, members, procedure):
     """Coordinates of the vehicle held for a pull-down or a drop: linear statics, wheels that unload lifted.
 
-    A vertical force at the chassis point above ``axle`` holds it; the rest
-    of the vehicle is in equilibrium. Tyres whose load would fall below zero
-    carry none (an active set, at most one pass per axle).
+    A vertical force at the chassis point above the axle holds it (for a
+    group: forces at the points above its axles in proportion to their
+    static loads, :func:`_pushed_point`); the rest of the vehicle is in
+    equilibrium. Tyres whose load would fall below zero carry none (an
+    active set, at most one pass per axle).
     """
     mech = vehicle.mechanics
     n = vehicle.n_axles
     slots = np.asarray(mech.axle_slots, dtype=int)
     kt = np.asarray(mech.tyre_stiffness, dtype=float)
     loads = np.asarray(vehicle.static_tyre_loads, dtype=float)
-    row = np.asarray(mech.point_rows[f"susp_defl_{axle + 1}"], dtype=float)
-    point = row.copy()
-    point[slots[axle]] += 1.0  # the chassis point above the axle: deflection plus the axle's own motion
+    row, point = _pushed_point(vehicle, members)
+    members = list(members)
     lifted = np.zeros(n, dtype=bool)
     for _ in range(n + 1):
         K = np.array(mech.stiffness, dtype=float)
@@ -358,13 +428,27 @@ def _held_equilibrium(vehicle, axle, procedure):
         for i in np.flatnonzero(lifted):
             K[slots[i], slots[i]] -= kt[i]
             constant[slots[i]] -= loads[i]  # the lifted tyre's dynamic force cancels its static load
-        per_force = np.linalg.solve(K, point)
-        offset = np.linalg.solve(K, constant)
-        if procedure == "pull_down":
+        try:
+            per_force = np.linalg.solve(K, point)
+            offset = np.linalg.solve(K, constant)
+        except np.linalg.LinAlgError:
+            # Every tyre of a rigid walking beam lifted: the beam hangs from its pivot, its pitch held by nothing
+            # (neutral); the least-squares solution of least norm holds it level.
+            per_force = np.linalg.lstsq(K, point, rcond=None)[0]
+            offset = np.linalg.lstsq(K, constant, rcond=None)[0]
+        if procedure == "pull_down" and len(members) == 1:
             # Tyre force -kt (q_slot) must reach (1.5 - 1) P.
+            axle = members[0]
             target = (PULL_DOWN_LOAD_FACTOR - 1.0) * loads[axle]
             force = (target / -kt[axle] - offset[slots[axle]]) / per_force[slots[axle]]
+        elif procedure == "pull_down":
+            # The group's load, summed over its tyres that carry any, must reach 1.5 times its static sum.
+            carrying = [i for i in members if not lifted[i]]
+            target = PULL_DOWN_LOAD_FACTOR * loads[members].sum() - loads[carrying].sum()
+            held = sum(kt[i] * offset[slots[i]] for i in carrying)
+            force = (target + held) / -sum(kt[i] * per_force[slots[i]] for i in carrying)
         else:
+            # The mean suspension extension over the members (one: the axle's own) reaches the drop height.
             force = (DROP_HEIGHT - row @ offset) / (row @ per_force)
         q = per_force * force + offset
         tyre_load = loads - kt * q[slots]
@@ -375,7 +459,12 @@ def _held_equilibrium(vehicle, axle, procedure):
     return q
 
 
-def _release_run(vehicle, axle, procedure, friction, friction_velocity, travel, duration):
+def _records(dynamics, outputs, members):
+    rows = [outputs[dynamics.names.index(f"susp_defl_{i + 1}")] for i in members]
+    return rows[0] if len(members) == 1 else np.array(rows)
+
+
+def _release_run(vehicle, members, procedure, friction, friction_velocity, travel, duration):
     """Hold, release and record: the compiled nonlinear loop from the held state on a flat road."""
     step = SAMPLE_INTERVAL
     substeps = required_substeps(vehicle, step, friction, friction_velocity, travel)
@@ -383,21 +472,27 @@ def _release_run(vehicle, axle, procedure, friction, friction_velocity, travel, 
     count = int(math.ceil(duration / step)) + 1
     u = np.zeros((vehicle.n_axles, count))
     outputs = np.empty((len(dynamics.names), count))
-    state = np.concatenate([_held_equilibrium(vehicle, axle, procedure), np.zeros(dynamics.nq)])
+    state = np.concatenate([_held_equilibrium(vehicle, members, procedure), np.zeros(dynamics.nq)])
     dynamics.run(state, u, u.copy(), outputs)
-    return step * np.arange(count), outputs[dynamics.names.index(f"susp_defl_{axle + 1}")], 0.0
+    equilibrium = 0.0 if len(members) == 1 else np.zeros(len(members))
+    return step * np.arange(count), _records(dynamics, outputs, members), equilibrium
 
 
-def _step_run(vehicle, axle, friction, friction_velocity, travel, duration):
-    """Driven down the step: the decay from the moment the axle drops until the next axle behind it does."""
+def _step_run(vehicle, members, friction, friction_velocity, travel, duration):
+    """Driven down the step: the decay from the moment the (last) tested axle drops until the next axle behind does.
+
+    A group's decay starts when its last axle has left the step (Annex II
+    point 4(a): "after the wheels on the driving axle have left the step").
+    """
     speed = STEP_SPEED
     spacing = speed * SAMPLE_INTERVAL
     positions = np.asarray(vehicle.axle_positions, dtype=float)  # m behind the leading axle
     lead = 0.2  # m of level road before the leading axle drops: the vehicle starts at rest there
     wheelbase = float(np.max(positions))
     drop_time = (lead + positions) / speed
-    later = drop_time[drop_time > drop_time[axle] + 1e-9]
-    end = min(drop_time[axle] + duration, float(np.min(later)) if later.size else math.inf)
+    start = float(np.max(drop_time[list(members)]))
+    later = drop_time[drop_time > start + 1e-9]
+    end = min(start + duration, float(np.min(later)) if later.size else math.inf)
     length = wheelbase + lead + speed * end + 2.0 * spacing
     count = int(math.ceil(length / spacing)) + 1
     x = spacing * np.arange(count)
@@ -424,18 +519,28 @@ def _step_run(vehicle, axle, friction, friction_velocity, travel, duration):
     # Sample k of the leading axle is position k + max offset; axle j reaches the edge when
     # its own position, wheelbase - offset_j + v t behind the start, equals the edge.
     time = run.time
-    keep = (time >= drop_time[axle] - 1e-12) & (time <= end + 1e-12)
-    u_after = np.where(drop_time <= drop_time[axle] + 1e-9, -STEP_HEIGHT, 0.0)
+    keep = (time >= start - 1e-12) & (time <= end + 1e-12)
+    u_after = np.where(drop_time <= start + 1e-9, -STEP_HEIGHT, 0.0)
     mech = vehicle.mechanics
     static_shape = np.linalg.solve(mech.stiffness, mech.road_stiffness)
-    equilibrium = float(np.asarray(mech.point_rows[f"susp_defl_{axle + 1}"]) @ static_shape @ u_after)
-    return time[keep] - drop_time[axle], run.outputs[f"susp_defl_{axle + 1}"][keep], equilibrium
+    settled = [float(np.asarray(mech.point_rows[f"susp_defl_{i + 1}"]) @ static_shape @ u_after) for i in members]
+    records = [run.outputs[f"susp_defl_{i + 1}"][keep] for i in members]
+    if len(members) == 1:
+        return time[keep] - start, records[0], settled[0]
+    return time[keep] - start, np.array(records), np.array(settled)
+
+
+def _mean(values):
+    """The mean over a group's axles, or None when any of them could not be read."""
+    if any(v is None for v in values):
+        return None
+    return float(np.mean(values))
 
 
 def bounce_test(
     vehicle, part, procedure="step", suspension_friction=None, friction_velocity=0.01, bump_stop=None, lowpass=None
 ):
-    """The virtual bounce test of Directive 96/53/EC Annex II on one axle.
+    """The virtual bounce test of Directive 96/53/EC Annex II on one axle or one axle group.
 
     The vehicle as given is taken to be at its maximum load (point 2.1).
     Each procedure is run twice: as built, and with the part's dampers
@@ -443,11 +548,23 @@ def bounce_test(
     the suspension's dry friction is integrated (smoothed, as in
     :func:`~vehicle_ss.simulate`), bump stops act when given.
 
+    A group (``"group_g"``, a bogie) is tested as one (point 2.1: "the
+    sprung mass above a driving axle or bogie"): all its axles excited
+    together (the pull-down to 1.5 times the group's static load, the lift
+    by 80 mm of the mean extension over its axles, the step: the decay
+    from the moment its last axle has left the step), the decay recorded
+    above each of its axles (point 4: "for twin-drive bogies, vertical
+    displacement transducers must be fitted between each driving axle and
+    the chassis directly above it"), and ``F``, ``D`` and ``D_r`` the means
+    over its axles (point 2.3's "mean damping ratio"; docs/model.md section
+    21).
+
     Parameters
     ----------
     vehicle : Vehicle
     part : str
-        ``"axle_j"`` (axles numbered from 1).
+        ``"axle_j"`` (axles numbered from 1) or ``"group_g"`` (groups
+        numbered from 1).
     procedure : {"step", "pull_down", "drop"}
         Annex II point 4(a), 4(b) or 4(c) (see the module docstring).
     suspension_friction : float or sequence of float, optional
@@ -467,45 +584,88 @@ def bounce_test(
     BounceTest
     """
     check_vehicle_and_road(vehicle)
-    axle = _axle_index(vehicle, part)
+    members = _members(vehicle, part)
     if procedure not in PROCEDURES:
         raise ValueError(f"procedure must be one of {PROCEDURES} (Annex II point 4(a)-(c)), got {procedure!r}")
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
     m = modes(vehicle)
-    k = bounce_mode(vehicle, axle)
+    k = bounce_mode(vehicle, members if len(members) > 1 else members[0])
     linear_frequency = float(m.natural_frequency[k])
     duration = max(MINIMUM_RECORD, DECAY_CYCLES / linear_frequency)
+    removed = {}
+    for axle in members:  # point 2.4: all the part's hydraulic dampers removed
+        removed.update(damper_parameters(vehicle, axle))  # a walking beam's damper too
     with plausibility.quiet():  # the vehicle as given has had its say; removing a damper is the test's
-        undamped = vehicle.with_parameters(damper_parameters(vehicle, axle))  # a walking beam's damper too
+        undamped = vehicle.with_parameters(removed)
     traces = []
     for built in (vehicle, undamped):
         if procedure == "step":
-            traces.append(_step_run(built, axle, friction, friction_velocity, travel, duration))
+            traces.append(_step_run(built, members, friction, friction_velocity, travel, duration))
         else:
-            traces.append(_release_run(built, axle, procedure, friction, friction_velocity, travel, duration))
+            traces.append(_release_run(built, members, procedure, friction, friction_velocity, travel, duration))
     (time, deflection, equilibrium), (time_r, deflection_r, _) = traces
     # The landing of a wheel after the step rings at the wheel-hop frequency; a quarter of the bounce period
     # (half its half-cycle) tells the two apart (docs/model.md section 17).
     shortest = 0.25 / linear_frequency
-    decay = evaluate_decay(time, deflection, equilibrium, shortest, lowpass)
-    decay_r = evaluate_decay(time_r, deflection_r, equilibrium, shortest, lowpass)
     size = min(time.size, time_r.size)
-    return BounceTest(
+    common = dict(
         part=part,
         procedure=procedure,
-        frequency=decay.frequency,
-        damping_ratio=decay.damping_ratio,
-        damping_ratio_without_dampers=decay_r.damping_ratio,
-        frequency_without_dampers=decay_r.frequency,
         linear_frequency=linear_frequency,
         linear_damping_ratio=float(m.damping_ratio[k]),
         linear_mode=m.names[k],
-        decay=decay,
-        decay_without_dampers=decay_r,
         time=read_only(time[:size]),
-        deflection=read_only(deflection[:size]),
-        deflection_without_dampers=read_only(deflection_r[:size]),
-        equilibrium=equilibrium,
+        equilibrium=equilibrium if len(members) == 1 else read_only(equilibrium),
+        axles=tuple(i + 1 for i in members),
+    )
+    if len(members) == 1:
+        decay = evaluate_decay(time, deflection, equilibrium, shortest, lowpass)
+        decay_r = evaluate_decay(time_r, deflection_r, equilibrium, shortest, lowpass)
+        return BounceTest(
+            frequency=decay.frequency,
+            damping_ratio=decay.damping_ratio,
+            damping_ratio_without_dampers=decay_r.damping_ratio,
+            frequency_without_dampers=decay_r.frequency,
+            decay=decay,
+            decay_without_dampers=decay_r,
+            deflection=read_only(deflection[:size]),
+            deflection_without_dampers=read_only(deflection_r[:size]),
+            axle_decays=(decay,),
+            axle_decays_without_dampers=(decay_r,),
+            **common,
+        )
+    decays = tuple(evaluate_decay(time, d, e, shortest, lowpass) for d, e in zip(deflection, equilibrium))
+    decays_r = tuple(evaluate_decay(time_r, d, e, shortest, lowpass) for d, e in zip(deflection_r, equilibrium))
+    notes = [f"axle_{i + 1}: {d.note}" for i, d in zip(members, decays) if d.note]
+    notes_r = [f"axle_{i + 1}: {d.note}" for i, d in zip(members, decays_r) if d.note]
+    mean_decay = DecayEvaluation(
+        peak_times=decays[0].peak_times,
+        peak_amplitudes=decays[0].peak_amplitudes,
+        frequency=_mean([d.frequency for d in decays]),
+        damping_ratio=_mean([d.damping_ratio for d in decays]),
+        mean_frequency=_mean([d.mean_frequency for d in decays]),
+        note="; ".join(notes),
+    )
+    mean_decay_r = DecayEvaluation(
+        peak_times=decays_r[0].peak_times,
+        peak_amplitudes=decays_r[0].peak_amplitudes,
+        frequency=_mean([d.frequency for d in decays_r]),
+        damping_ratio=_mean([d.damping_ratio for d in decays_r]),
+        mean_frequency=_mean([d.mean_frequency for d in decays_r]),
+        note="; ".join(notes_r),
+    )
+    return BounceTest(
+        frequency=mean_decay.frequency,
+        damping_ratio=mean_decay.damping_ratio,
+        damping_ratio_without_dampers=mean_decay_r.damping_ratio,
+        frequency_without_dampers=mean_decay_r.frequency,
+        decay=mean_decay,
+        decay_without_dampers=mean_decay_r,
+        deflection=read_only(deflection[:, :size]),
+        deflection_without_dampers=read_only(deflection_r[:, :size]),
+        axle_decays=decays,
+        axle_decays_without_dampers=decays_r,
+        **common,
     )

@@ -1097,6 +1097,13 @@ def format_road_friendliness(result):
         if result.dlc is not None:
             line += f" {result.dlc[j]:7.3f} {result.lift_off_probability[j]:11.3g} {result.road_damage[j]:9.3f}"
         lines.append(line)
+    for name, group in (result.groups or {}).items():  # a bogie tested as one: the means over its axles
+        lines.append(
+            f"{name:<7} {'yes' if group.driven else 'no':<6} {number(group.frequency, '7.3f')} "
+            f"{number(group.damping_ratio, '7.3f')} {number(group.damping_ratio_without_dampers, '7.3f')} "
+            f"{number(group.friction_share, '7.3f')}  (axles {', '.join(map(str, group.axles))}, "
+            f"static load-sharing spread {group.static_load_sharing_spread:.3f})"
+        )
     if result.speed is not None:
         lines.append(f"road statistics at {result.speed * 3.6:g} km/h; damage^4 = E[max(P + F, 0)^4] / P^4")
     lines += ["", result.table()]

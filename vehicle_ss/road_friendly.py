@@ -17,6 +17,11 @@ two rule sets, each criterion a row with its limit, value and verdict:
   Hz, damping at least 20 % of critical, friction at most 50 % of the total
   damping.
 
+An axle group (a bogie) is tested as one (``bounce_test(vehicle, "group_g")``,
+Annex II point 2.1 "a driving axle or bogie", VSB 11 "axle or axle group"): its
+rows judge the dynamic criteria, and its axles' own rows of those criteria
+show their values but do not apply (docs/model.md section 21).
+
 On a stated road and speed the verdict also gives each axle's DLC, lift-off
 probability and fourth-power road damage (:func:`~vehicle_ss.random_response`).
 """
@@ -32,7 +37,7 @@ from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
 from .bounce import PROCEDURES, bounce_test
 from .groups import hydraulic_damping, static_load_sharing_spread
 
-__all__ = ["EU_RULE", "VSB11_RULE", "Criterion", "RoadFriendliness", "road_friendliness"]
+__all__ = ["EU_RULE", "VSB11_RULE", "Criterion", "GroupVerdict", "RoadFriendliness", "road_friendliness"]
 
 EU_RULE = "96/53/EC Annex II"
 """The EU rule's name in :attr:`Criterion.rule` (point numbers follow it)."""
@@ -112,6 +117,48 @@ def _row(rule, part, quantity, unit, relation, limit, value, applies=True, note=
 
 
 @dataclass(frozen=True, eq=False)
+class GroupVerdict(ReadOnlyArrays):
+    """What the verdict finds for one axle group (:attr:`RoadFriendliness.groups`).
+
+    Attributes
+    ----------
+    part : str
+        ``"group_g"``.
+    axles : tuple of int
+        Its axles, numbered from 1.
+    driven : bool
+        Whether any of them is a driving axle (then Annex II applies: the
+        bogie of a driving axle).
+    test : BounceTest
+        The group's bounce test (``bounce_test(vehicle, "group_g")``).
+    frequency, damping_ratio, damping_ratio_without_dampers : float or None
+        Means over its axles of the decay's ``F`` (Hz), ``D`` and ``D_r``.
+    friction_share : float or None
+        ``D_r / D``.
+    static_load_sharing : ndarray
+        ``LSC_i = n P_i / sum_j P_j`` of its axles.
+    static_load_sharing_spread : float
+        ``max LSC - min LSC`` (VSB 11's 5 % rule).
+    dynamic_load_sharing : ndarray or None
+        RMS deviation of each axle's dynamic load-sharing coefficient from
+        the static one on the stated road and speed (linearised,
+        docs/model.md section 21); None without a road.
+    """
+
+    part: str
+    axles: tuple
+    driven: bool
+    test: object
+    frequency: float | None
+    damping_ratio: float | None
+    damping_ratio_without_dampers: float | None
+    friction_share: float | None
+    static_load_sharing: np.ndarray
+    static_load_sharing_spread: float
+    dynamic_load_sharing: np.ndarray | None
+
+
+@dataclass(frozen=True, eq=False)
 class RoadFriendliness(ReadOnlyArrays):
     """The road-friendliness verdict of a vehicle (:func:`road_friendliness`).
 
@@ -145,6 +192,9 @@ class RoadFriendliness(ReadOnlyArrays):
         ``group_g`` -> the RMS deviation of each axle's dynamic
         load-sharing coefficient from the static one on the stated road and
         speed (linearised, docs/model.md section 19); None without a road.
+    groups : Mapping[str, GroupVerdict]
+        ``group_g`` -> the group's bounce test as one and its load sharing
+        (empty without groups; :func:`road_friendliness` always fills it).
     """
 
     procedure: str
@@ -161,6 +211,7 @@ class RoadFriendliness(ReadOnlyArrays):
     criteria: tuple
     load_sharing: object = None
     dynamic_load_sharing: object = None
+    groups: object = None
 
     @property
     def passed(self):
@@ -192,15 +243,88 @@ def _ratio(numerator, denominator):
     return numerator / denominator
 
 
-def _criteria(vehicle, tests):
+def _dynamic_rows(part, test, eu, eu_note, vsb=True, vsb_note=""):
+    """The rows the bounce test judges: Annex II 2.3-2.5 (where ``eu``) and VSB 11's three (where ``vsb``)."""
+    share = _ratio(test.damping_ratio_without_dampers, test.damping_ratio)
+    unmeasured = test.decay.note or test.decay_without_dampers.note
+    return [
+        _row(
+            f"{EU_RULE} 2.3",
+            part,
+            "mean damping ratio D",
+            "",
+            ">",
+            DAMPING_LIMIT,
+            test.damping_ratio,
+            eu,
+            eu_note or test.decay.note,
+        ),
+        _row(
+            f"{EU_RULE} 2.4",
+            part,
+            "D_r / D (dampers removed)",
+            "",
+            "<=",
+            UNDAMPED_SHARE_LIMIT,
+            share,
+            eu,
+            eu_note or unmeasured,
+        ),
+        _row(
+            f"{EU_RULE} 2.5",
+            part,
+            "frequency F",
+            "Hz",
+            "<=",
+            FREQUENCY_LIMIT,
+            test.frequency,
+            eu,
+            eu_note or test.decay.note,
+        ),
+        _row(
+            f"{VSB11_RULE}",
+            part,
+            "frequency f",
+            "Hz",
+            "<=",
+            FREQUENCY_LIMIT,
+            test.frequency,
+            vsb,
+            vsb_note or test.decay.note,
+        ),
+        _row(
+            f"{VSB11_RULE}",
+            part,
+            "damping ratio",
+            "",
+            ">=",
+            DAMPING_LIMIT,
+            test.damping_ratio,
+            vsb,
+            vsb_note or test.decay.note,
+        ),
+        _row(
+            f"{VSB11_RULE}",
+            part,
+            "friction share of damping",
+            "",
+            "<=",
+            UNDAMPED_SHARE_LIMIT,
+            share,
+            vsb,
+            vsb_note or unmeasured,
+        ),
+    ]
+
+
+def _criteria(vehicle, tests, group_tests=()):
     rows = []
+    member = {n - 1: f"group_{g + 1}" for g, group in enumerate(getattr(vehicle, "groups", ())) for n in group.axles}
     for j, (axle, test) in enumerate(zip(vehicle.axles, tests)):
         part = f"axle_{j + 1}"
-        share = _ratio(test.damping_ratio_without_dampers, test.damping_ratio)
         eu = axle.driven
         eu_note = "" if eu else "not a driving axle"
-        unmeasured = test.decay.note or test.decay_without_dampers.note
-        rows += [
+        rows.append(
             _row(
                 f"{EU_RULE} 2.2",
                 part,
@@ -211,66 +335,20 @@ def _criteria(vehicle, tests):
                 hydraulic_damping(vehicle, j),  # a walking beam's damper counts for its axles
                 eu,
                 eu_note,
-            ),
-            _row(
-                f"{EU_RULE} 2.3",
-                part,
-                "mean damping ratio D",
-                "",
-                ">",
-                DAMPING_LIMIT,
-                test.damping_ratio,
-                eu,
-                eu_note or test.decay.note,
-            ),
-            _row(
-                f"{EU_RULE} 2.4",
-                part,
-                "D_r / D (dampers removed)",
-                "",
-                "<=",
-                UNDAMPED_SHARE_LIMIT,
-                share,
-                eu,
-                eu_note or unmeasured,
-            ),
-            _row(
-                f"{EU_RULE} 2.5",
-                part,
-                "frequency F",
-                "Hz",
-                "<=",
-                FREQUENCY_LIMIT,
-                test.frequency,
-                eu,
-                eu_note or test.decay.note,
-            ),
-            _row(
-                f"{VSB11_RULE}", part, "frequency f", "Hz", "<=", FREQUENCY_LIMIT, test.frequency, note=test.decay.note
-            ),
-            _row(
-                f"{VSB11_RULE}",
-                part,
-                "damping ratio",
-                "",
-                ">=",
-                DAMPING_LIMIT,
-                test.damping_ratio,
-                note=test.decay.note,
-            ),
-            _row(
-                f"{VSB11_RULE}",
-                part,
-                "friction share of damping",
-                "",
-                "<=",
-                UNDAMPED_SHARE_LIMIT,
-                share,
-                note=unmeasured,
-            ),
-        ]
+            )
+        )
+        if j in member and group_tests:
+            # A bogie is judged as one (Annex II point 2.1: "above a driving axle or bogie"; VSB 11: "axle or axle
+            # group"): the group's rows apply, the axle's show its own test. Point 2.2 stays per axle.
+            judged = f"judged with {member[j]}: a bogie is tested as one (Annex II point 2.1)"
+            rows += _dynamic_rows(part, test, False, eu_note or judged, False, judged)
+        else:
+            rows += _dynamic_rows(part, test, eu, eu_note)
     spreads = static_load_sharing_spread(vehicle)  # docs/model.md section 21: one row per group
-    for group, spread in spreads.items():
+    for g, (group, spread) in enumerate(spreads.items()):
+        if group_tests:
+            eu = any(vehicle.axles[n - 1].driven for n in vehicle.groups[g].axles)
+            rows += _dynamic_rows(group, group_tests[g], eu, "" if eu else "no driving axle in the group")
         rows.append(
             _row(f"{VSB11_RULE}", group, "static load sharing, any two axles", "", "<=", LOAD_SHARING_LIMIT, spread)
         )
@@ -294,10 +372,12 @@ def _criteria(vehicle, tests):
 def road_friendliness(
     vehicle, road=None, speed=None, procedure="step", suspension_friction=None, friction_velocity=0.01, bump_stop=None
 ):
-    """The road-friendliness verdict: the bounce test of every axle against Annex II and VSB 11.
+    """The road-friendliness verdict: the bounce test of every axle and axle group against Annex II and VSB 11.
 
     The vehicle as given is taken to be at its maximum load (Annex II point
-    2.1).
+    2.1). Each axle group is also tested as one (:func:`~vehicle_ss.bounce_test`
+    with ``"group_g"``), and its rows judge the bounce test's criteria for
+    its axles (docs/model.md section 21).
 
     Parameters
     ----------
@@ -329,6 +409,10 @@ def road_friendliness(
         bounce_test(vehicle, f"axle_{j + 1}", procedure, suspension_friction, friction_velocity, bump_stop)
         for j in range(vehicle.n_axles)
     )
+    group_tests = tuple(
+        bounce_test(vehicle, f"group_{g + 1}", procedure, suspension_friction, friction_velocity, bump_stop)
+        for g in range(len(getattr(vehicle, "groups", ())))
+    )
     dlc = lift_off = damage = dynamic = None
     if road is not None:
         from .covariance import quiet_response  # the verdict states what is infinite; it does not warn
@@ -344,6 +428,23 @@ def road_friendliness(
                 for name, _, members in vehicle.mechanics.groups
             }
         )
+    verdicts = {}
+    for g, (name, _, members) in enumerate(vehicle.mechanics.groups):
+        test = group_tests[g]
+        sharing = np.asarray(vehicle.load_sharing[name], dtype=float)
+        verdicts[name] = GroupVerdict(
+            part=name,
+            axles=tuple(i + 1 for i in members),
+            driven=any(vehicle.axles[i].driven for i in members),
+            test=test,
+            frequency=test.frequency,
+            damping_ratio=test.damping_ratio,
+            damping_ratio_without_dampers=test.damping_ratio_without_dampers,
+            friction_share=_ratio(test.damping_ratio_without_dampers, test.damping_ratio),
+            static_load_sharing=read_only(sharing),
+            static_load_sharing_spread=float(np.ptp(sharing)),
+            dynamic_load_sharing=None if dynamic is None else dynamic[name],
+        )
     return RoadFriendliness(
         procedure=procedure,
         tests=tests,
@@ -356,7 +457,8 @@ def road_friendliness(
         dlc=dlc,
         lift_off_probability=lift_off,
         road_damage=damage,
-        criteria=_criteria(vehicle, tests),
+        criteria=_criteria(vehicle, tests, group_tests),
         load_sharing=vehicle.load_sharing,
         dynamic_load_sharing=dynamic,
+        groups=FrozenMapping(verdicts),
     )
