@@ -80,3 +80,67 @@ def test_damage_along_a_profile_agrees_with_the_quadrature_within_its_sampling_e
     )
     assert along.total.shape == along.position.shape
     assert along.position[0] >= profile.position[0] + max(truck.axle_positions)
+
+
+def test_group_damage_sums_the_axles_against_their_static_loads():
+    from test_groups import rigid_beam_truck  # the tests' directory is on the path (conftest.py, helpers)
+
+    truck = rigid_beam_truck()
+    r = vs.random_response(truck, vs.BandLimitedRoad(vs.iso8608("B")), vs.kmh(60))
+    loads = np.asarray(truck.static_tyre_loads)
+    # By hand: the axles' own factors (the rigid beam's tandem rings, DLC 0.7: lift-off counts), weighted by P^k.
+    for k in (4.0, 2.5):
+        axle = vs.power_law_damage(r.dlc, k)
+        by_hand = (loads[1] ** k * axle[1] + loads[2] ** k * axle[2]) / (loads[1] ** k + loads[2] ** k)
+        assert r.group_road_damage(k)["group_1"] == pytest.approx(by_hand, rel=1e-14)  # the same sums, reordered
+    assert set(r.group_road_damage()) == {"group_1"}
+    # A sweep gives one factor per design: the rebuilt vehicle's (1e-9: the batched and the single solve).
+    s = vs.sweep(truck, vs.BandLimitedRoad(vs.iso8608("B")), vs.kmh(60), {"group_1.damping": [10e3, 30e3]})
+    swept = s.group_road_damage()["group_1"]
+    assert swept.shape == (2,) and swept[1] == pytest.approx(r.group_road_damage()["group_1"], rel=1e-9)
+    assert vs.pavement_loading(r).group_damage["group_1"] == r.group_road_damage()["group_1"]
+    assert len(vs.random_response(vs.tractor_semitrailer(), vs.paper_road(), 20.0).group_road_damage()) == 0
+
+
+def test_per_wheel_damage_and_95th_percentile_forces_on_two_tracks():
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    road = vs.TwoTrackRoad(vs.BandLimitedRoad(vs.iso8608("A")), 0.5, path_spacing=2.0)  # DLC below 0.15
+    r = vs.random_response(truck, road, vs.kmh(80))
+    dlc = np.asarray(r.wheel_dlc)
+    assert dlc.shape == (3, 2) and np.all(dlc < 0.15)
+    # 1e-9: the quadrature (1e-12) against the closed form, whose lift-off tail is below 1e-11 here.
+    np.testing.assert_allclose(r.wheel_road_damage(4.0), 1.0 + 6.0 * dlc**2 + 3.0 * dlc**4, rtol=1e-9)
+    wheel_load = np.asarray(truck.static_tyre_loads)[:, None] / 2.0
+    sigma = np.array([[r.rms[f"tyre_force_{j}_{side}"] for side in ("left", "right")] for j in (1, 2, 3)])
+    np.testing.assert_allclose(r.wheel_force_quantile(), wheel_load + special.ndtri(0.95) * sigma, rtol=1e-14)
+    p = vs.pavement_loading(r)
+    assert p.wheel_damage.shape == (3, 2) and p.wheel_forces_95.shape == (3, 2)
+    planar = vs.pavement_loading(vs.random_response(vs.tractor_semitrailer(), vs.paper_road(), 20.0))
+    assert planar.wheel_damage is None and planar.wheel_forces_95 is None
+
+
+def test_mission_damage_is_the_legs_summed_by_hand():
+    truck = vs.tractor_semitrailer()
+    smooth, rough = vs.BandLimitedRoad(vs.iso8608("A")), vs.BandLimitedRoad(vs.iso8608("C"))
+    mission = vs.Mission([vs.Leg(smooth, vs.kmh(90), distance=300e3), vs.Leg(rough, vs.kmh(60), duration=3600.0)])
+    m = vs.mission_road_damage(truck, mission, passes_per_year=50_000, exponent=4.0)
+    loads = np.asarray(truck.static_tyre_loads)
+    static = (loads / vs.STANDARD_AXLE_LOAD) ** 4
+    per_pass = [
+        float(np.sum(static * vs.random_response(truck, road, v).road_damage(4.0)))
+        for road, v in ((smooth, vs.kmh(90)), (rough, vs.kmh(60)))
+    ]
+    km = np.array([300.0, 60.0])  # the second leg: an hour at 60 km/h
+    # 1e-12: the same responses and sums, in another order.
+    np.testing.assert_allclose(m.distance, km * 1e3, rtol=1e-12)
+    np.testing.assert_allclose(m.esal_per_pass, per_pass, rtol=1e-12)
+    assert m.esal_km_per_pass == pytest.approx(float(np.dot(per_pass, km)), rel=1e-12)
+    assert m.damage_per_km == pytest.approx(float(np.dot(per_pass, km)) / 360.0, rel=1e-12)
+    np.testing.assert_allclose(m.esal_per_year, 50_000 * np.array(per_pass), rtol=1e-12)
+    assert m.esal_km_per_year == pytest.approx(50_000 * m.esal_km_per_pass, rel=1e-12)
+    assert m.static_esal_per_pass == pytest.approx(float(np.sum(static)), rel=1e-12)
+    assert m.esal_per_pass[1] > m.esal_per_pass[0] > m.static_esal_per_pass  # rougher road, more wear
+    with pytest.raises(ValueError, match="passes_per_year must be positive"):
+        vs.mission_road_damage(truck, mission, 0.0)
+    with pytest.raises(TypeError, match="mission must be a Mission"):
+        vs.mission_road_damage(truck, [mission.legs[0]], 1.0)

@@ -39,7 +39,15 @@ from .comfort import (
 )
 from .comparison import RoadComparison, compare_roads, iri
 from .covariance import METHODS, RandomResponse, TwoTrackResponse, psd, random_response
-from .damage import STANDARD_AXLE_LOAD, DamageAlongRoad, PavementLoading, damage_along_road, pavement_loading
+from .damage import (  # road damage over a Mission (section 17)
+    STANDARD_AXLE_LOAD,
+    DamageAlongRoad,
+    MissionRoadDamage,
+    PavementLoading,
+    damage_along_road,
+    mission_road_damage,
+    pavement_loading,
+)
 from .exposure import EXPOSURE_LIMITS, DailyExposure, Leg, Mission, daily_exposure
 from .files import VehicleFileError, load_vehicle, save_vehicle
 from .frequency import FrequencyResponse, frequency_response
@@ -142,6 +150,9 @@ __all__ = [
     "damage_along_road",
     "pavement_loading",
     "power_law_damage",
+    # Section 17: road damage over a Mission and a year of traffic.
+    "MissionRoadDamage",
+    "mission_road_damage",
     "RoadFriendliness",
     "road_friendliness",
     "ActiveSuspension",

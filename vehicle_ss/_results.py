@@ -12,6 +12,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import metrics
+from ._immutable import FrozenMapping
 from .metrics import RoadHolding
 
 __all__ = []  # private: the result types re-export what users read
@@ -145,12 +146,52 @@ class ResultParts:
             raise ValueError(self.road_holding_note)
         return metrics.power_law_damage(self.dlc, exponent)
 
+    def group_road_damage(self, exponent=4.0):
+        """Power-law road damage per load-sharing axle group, relative to its static loads' (docs/model.md section 17).
+
+        ``sum_i E[max(P_i + F_i, 0)^k] / sum_i P_i^k`` over the group's axles
+        ``i``: the group's damage of one pass over the damage its static
+        loads alone would do (each axle's pass a separate load application,
+        as the per-axle factor counts it). 1 for a static load; equal axle
+        loads give the mean of the axles' :meth:`road_damage`.
+
+        Parameters
+        ----------
+        exponent : float
+            ``k`` of the damage law ``W^k``, at least 1.
+
+        Returns
+        -------
+        Mapping[str, float or ndarray]
+            ``group_g`` -> the factor (an array of the designs' shape for a
+            sweep); empty without groups.
+        """
+        damage = self.road_damage(exponent)
+        k = metrics.damage_exponent(exponent)
+        loads = np.asarray(self.static_tyre_loads, dtype=float)
+        out = {}
+        for name, members in output_groups(self.rms).items():
+            weights = loads[..., members] ** k
+            value = np.sum(weights * damage[..., members], axis=-1) / np.sum(weights, axis=-1)
+            out[name] = float(value) if np.ndim(value) == 0 else read_only(value)
+        return FrozenMapping(out)
+
 
 for _name in ROAD_HOLDING_FIELDS:
     setattr(ResultParts, _name, _delegate("road_holding", _name))
 for _name in FRICTION_FIELDS:
     setattr(ResultParts, _name, _delegate("friction", _name))
 del _name
+
+
+def output_groups(names):
+    """``group_g`` -> its 0-based axles, read from the outputs ``group_g_load_sharing_i`` a grouped vehicle has."""
+    groups = {}
+    for name in names:
+        head, found, tail = name.partition("_load_sharing_")
+        if found and head.startswith("group_") and head[6:].isdigit() and tail.isdigit():
+            groups.setdefault(head, []).append(int(tail) - 1)
+    return groups
 
 
 def json_value(value):

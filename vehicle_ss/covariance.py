@@ -788,6 +788,47 @@ class TwoTrackResponse(RandomResponse):
         """Lift-off rate per wheel, per km, ``(n_axles, 2)``."""
         return self.wheel_road_holding.lift_off_rate_per_km
 
+    def wheel_road_damage(self, exponent=4.0):
+        """Power-law road damage per wheel, ``E[max(P + F, 0)^k] / P^k``, ``(n_axles, 2)`` (left, right).
+
+        Each wheel's static load is half its axle's (``wheel_road_holding``);
+        by the quadrature of :meth:`road_damage`.
+
+        Parameters
+        ----------
+        exponent : float
+            ``k`` of the damage law ``W^k``, at least 1.
+
+        Returns
+        -------
+        ndarray
+        """
+        if self.wheel_road_holding is None:
+            raise ValueError("per-wheel road holding needs the static tyre loads and both wheels' forces")
+        return metrics.power_law_damage(self.wheel_road_holding.dlc, exponent)
+
+    def wheel_force_quantile(self, probability=0.95):
+        """The wheel force exceeded with probability ``1 - probability``, per wheel, N, ``(n_axles, 2)``.
+
+        ``P + Phi^-1(probability) sigma`` with ``P`` half the axle's static
+        load; the default gives the 95th-percentile wheel force ``P + 1.645 sigma``.
+
+        Parameters
+        ----------
+        probability : float
+            Strictly between 0 and 1.
+
+        Returns
+        -------
+        ndarray
+        """
+        from .damage import wheel_force_quantile  # damage imports the time domain, which imports this module
+
+        if self.wheel_road_holding is None:
+            raise ValueError("per-wheel road holding needs the static tyre loads and both wheels' forces")
+        loads = np.asarray(self.wheel_road_holding.static_tyre_loads, dtype=float)
+        return wheel_force_quantile(loads, np.asarray(self.wheel_road_holding.dlc) * loads, probability)
+
 
 # The parent's attributes are this result's too: document them in one place, the parent's docstring.
 TwoTrackResponse.__doc__ = (

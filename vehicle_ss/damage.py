@@ -30,6 +30,8 @@ __all__ = [
     "pavement_loading",
     "DamageAlongRoad",
     "damage_along_road",
+    "MissionRoadDamage",
+    "mission_road_damage",
 ]
 
 STANDARD_AXLE_LOAD = 18000.0 * 4.4482216152605
@@ -107,7 +109,18 @@ class PavementLoading(ReadOnlyArrays):
     total_esal_per_pass : float
         Of the whole vehicle.
     wheel_force_95 : ndarray
-        95th-percentile wheel force ``P + 1.645 sigma``, N.
+        95th-percentile wheel force ``P + 1.645 sigma``, N (per axle: the
+        pitch plane's wheel is the axle).
+    group_damage : Mapping[str, float]
+        ``group_g`` -> ``sum_i E[max(P_i + F_i, 0)^k] / sum_i P_i^k`` over its
+        axles (:meth:`~vehicle_ss.RandomResponse.group_road_damage`); empty
+        without groups.
+    wheel_damage : ndarray or None
+        Per wheel, ``(n_axles, 2)`` (left, right), on a two-track response;
+        None otherwise.
+    wheel_forces_95 : ndarray or None
+        The 95th-percentile force of each wheel, N, ``(n_axles, 2)``, its
+        static load half the axle's; None without two tracks.
     """
 
     exponent: float
@@ -118,6 +131,9 @@ class PavementLoading(ReadOnlyArrays):
     esal_per_pass: np.ndarray
     total_esal_per_pass: float
     wheel_force_95: np.ndarray
+    group_damage: object = None
+    wheel_damage: np.ndarray | None = None
+    wheel_forces_95: np.ndarray | None = None
 
 
 def pavement_loading(response, exponent=4.0, standard_axle_load=STANDARD_AXLE_LOAD):
@@ -145,6 +161,7 @@ def pavement_loading(response, exponent=4.0, standard_axle_load=STANDARD_AXLE_LO
     dlc = np.asarray(response.dlc, dtype=float)
     damage = response.road_damage(exponent)
     esal = equivalent_standard_axles(loads, damage, exponent, standard_axle_load)
+    two_track = getattr(response, "wheel_road_holding", None) is not None
     return PavementLoading(
         exponent=float(exponent),
         standard_axle_load=float(standard_axle_load),
@@ -154,6 +171,9 @@ def pavement_loading(response, exponent=4.0, standard_axle_load=STANDARD_AXLE_LO
         esal_per_pass=read_only(esal),
         total_esal_per_pass=float(np.sum(esal)),
         wheel_force_95=read_only(wheel_force_quantile(loads, dlc * loads)),
+        group_damage=response.group_road_damage(exponent),
+        wheel_damage=read_only(response.wheel_road_damage(exponent)) if two_track else None,
+        wheel_forces_95=read_only(response.wheel_force_quantile(0.95)) if two_track else None,
     )
 
 
@@ -250,4 +270,115 @@ def damage_along_road(vehicle, profile, speed, exponent=4.0, standard_axle_load=
         mean_damage=read_only(relative.mean(axis=1)),
         exponent=k,
         standard_axle_load=standard,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class MissionRoadDamage(ReadOnlyArrays):
+    """The road damage of a vehicle over a mission and a year of its traffic (:func:`mission_road_damage`).
+
+    One pass of the vehicle puts ``esal_per_pass[leg]`` standard axle passes
+    on every point of a leg's road (the sum over its axles of ``(P_j /
+    P_std)^k`` times the dynamic factor ``E[max(P_j + F_j, 0)^k] / P_j^k``,
+    docs/model.md section 17).
+
+    Attributes
+    ----------
+    exponent : float
+        ``k`` of the damage law.
+    standard_axle_load : float
+        N.
+    passes_per_year : float
+        The stated traffic: passes of the vehicle over the mission's road per
+        year.
+    distance : ndarray, (n_legs,)
+        m of road each leg covers.
+    damage : ndarray, (n_legs, n_axles)
+        ``E[max(P + F, 0)^k] / P^k`` of each axle on each leg.
+    esal_per_pass : ndarray, (n_legs,)
+        Standard axle passes per pass on each leg's road.
+    static_esal_per_pass : float
+        The same for the static loads alone (no road: the damage factor 1).
+    esal_km_per_pass : float
+        ``sum_legs esal_per_pass * distance`` in km: standard axle-km of one
+        mission, the wear summed along the road it covers.
+    damage_per_km : float
+        ``esal_km_per_pass`` over the mission's km: standard axle passes per
+        km driven (the legs' ``esal_per_pass`` weighted by their distances).
+    esal_per_year : ndarray, (n_legs,)
+        Standard axle passes per year on every point of each leg's road:
+        ``passes_per_year * esal_per_pass``.
+    esal_km_per_year : float
+        ``passes_per_year * esal_km_per_pass``.
+    """
+
+    exponent: float
+    standard_axle_load: float
+    passes_per_year: float
+    distance: np.ndarray
+    damage: np.ndarray
+    esal_per_pass: np.ndarray
+    static_esal_per_pass: float
+    esal_km_per_pass: float
+    damage_per_km: float
+    esal_per_year: np.ndarray
+    esal_km_per_year: float
+
+
+def mission_road_damage(
+    vehicle, mission, passes_per_year, exponent=4.0, standard_axle_load=STANDARD_AXLE_LOAD, method="exact"
+):
+    """Road damage over a :class:`~vehicle_ss.Mission`: per leg, per km driven and per year of a stated traffic.
+
+    Each leg is a stretch of road of its distance (given, or its speed
+    times its duration) at one speed; on it the vehicle's random response
+    (:func:`~vehicle_ss.random_response`) gives each axle's power-law damage
+    factor, and so the standard axle passes one pass puts on every point of
+    that road.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    mission : Mission
+        Its legs' roads and speeds (m/s) and distances (m).
+    passes_per_year : float
+        Passes of the vehicle over the mission's road per year (> 0).
+    exponent : float
+        ``k`` of the damage law, at least 1 (4: the AASHO fourth-power law).
+    standard_axle_load : float
+        N (default :data:`STANDARD_AXLE_LOAD`, the AASHTO 80 kN single axle).
+    method : {"exact", "pade", "frequency"}
+        Covariance method of each leg's response.
+
+    Returns
+    -------
+    MissionRoadDamage
+    """
+    from .covariance import quiet_response  # the result states what it uses; infinite variances stay in the DLC
+    from .exposure import Mission
+
+    if not isinstance(mission, Mission):
+        raise TypeError(f"mission must be a Mission(legs), got {type(mission).__name__}")
+    passes = check.positive("passes_per_year", passes_per_year, "passes per year")
+    k = damage_exponent(exponent)
+    standard = check.positive("standard_axle_load", standard_axle_load, "N")
+    loads = np.asarray(vehicle.static_tyre_loads, dtype=float)
+    damage = np.array(
+        [quiet_response(vehicle, leg.road, leg.speed, method).road_damage(k) for leg in mission.legs], dtype=float
+    )
+    distance = np.array([leg.driving_distance for leg in mission.legs], dtype=float)
+    esal = equivalent_standard_axles(loads, damage, k, standard).sum(axis=-1)
+    esal_km = float(np.sum(esal * distance) / 1000.0)
+    return MissionRoadDamage(
+        exponent=k,
+        standard_axle_load=standard,
+        passes_per_year=passes,
+        distance=read_only(distance),
+        damage=read_only(damage),
+        esal_per_pass=read_only(esal),
+        static_esal_per_pass=float(np.sum(equivalent_standard_axles(loads, 1.0, k, standard))),
+        esal_km_per_pass=esal_km,
+        damage_per_km=esal_km / float(np.sum(distance) / 1000.0),
+        esal_per_year=read_only(passes * esal),
+        esal_km_per_year=passes * esal_km,
     )
