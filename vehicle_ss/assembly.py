@@ -56,6 +56,15 @@ class Mechanics(NamedTuple):
     mount_stiffness: np.ndarray = None  # (..., n_mounts) N/m
     mount_damping: np.ndarray = None  # (..., n_mounts) N s/m
     groups: tuple = ()  # (name, kind, axle indices) of each load-sharing group (docs/model.md section 21)
+    # Section 23: first-order internal states (linked air springs' forces) beside x = [q, q'], None without any:
+    # M q'' + C q' + K q = ... + internal_force z,  z' = internal_rate q' + internal_matrix z.
+    internal_names: tuple = ()
+    internal_force: np.ndarray = None  # (..., nq, ni) N per state unit
+    internal_rate: np.ndarray = None  # (..., ni, nq)
+    internal_matrix: np.ndarray = None  # (..., ni, ni) 1/s
+    internal_output_names: tuple = ()
+    internal_output_q: np.ndarray = None  # (..., n_out, nq): outputs over q
+    internal_output_z: np.ndarray = None  # (..., n_out, ni): outputs over z
 
     def map(self, function):
         """The same mechanics with ``function`` applied to every array (slicing designs, adding a batch axis)."""
@@ -199,8 +208,10 @@ def mechanics(
         gravity_force[..., slot] -= GRAVITY * np.asarray(axle.unsprung_mass, dtype=float)
         position.append(np.broadcast_to(cg_position[b] + np.asarray(axle.x, dtype=float), batch))
     position = np.stack(position, axis=-1)
+    internal = {}
     if groups:
         extra = _groups.group_terms(groups, axles, index, bounce, pitch, axle_slot, first_beam_slot, nq, batch)
+        internal = extra["internal"]
         mass, stiffness, damping = mass + extra["mass"], stiffness + extra["stiffness"], damping + extra["damping"]
         gravity_force = gravity_force + extra["gravity_force"]
         point_rows.update(extra["rows"])
@@ -272,6 +283,7 @@ def mechanics(
         contact_length=per_axle("contact_length"),
         **dict(zip(("mount_stiffness", "mount_damping"), _mounts.mount_arrays(mounts, batch))),
         groups=_groups.structure(groups),
+        **internal,
     )
 
 

@@ -55,7 +55,8 @@ the builder's own field names and SI units::
     travel = 0.075                         # m (optional)
     occupant = "boileau-rakheja-1998"      # or a rigid mass in kg (optional: none)
     [[group]]                              # optional: a load-sharing axle group (docs/model.md section 21)
-    kind = "walking_beam"                  # or "rocker" (then only kind and axles)
+    kind = "walking_beam"                  # or "rocker" (then only kind and axles), or "linked_air"
+                                           # (then area, m^2, and conductance, m^3/(s Pa); section 23)
     axles = [2, 3]                         # axle numbers, 1 the first [[axle]]
     pivot_x = -2.65                        # m ahead of the body's CG
     stiffness = 800000.0                   # N/m, body to pivot
@@ -131,7 +132,15 @@ _TABLES = {
     "group": (
         AxleGroup,
         ("kind", "axles"),
-        {"pivot_x": None, "stiffness": None, "damping": None, "pitch_inertia": None, "mass": 0.0},
+        {
+            "pivot_x": None,
+            "stiffness": None,
+            "damping": None,
+            "pitch_inertia": None,
+            "mass": 0.0,
+            "area": None,  # linked_air (docs/model.md section 23)
+            "conductance": None,
+        },
     ),
 }
 _TEXT_KEYS = {"name", "body", "kind", "front", "rear", "upper", "lower"}

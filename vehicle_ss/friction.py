@@ -300,7 +300,7 @@ class RateSystems:
         # The same damping matrix as damped_arrays.
         damping = mech.damping + np.einsum("...j,...jq,...jp->...qp", extra, self.rows, self.rows)
         A = np.array(np.broadcast_to(base.A, damping.shape[:-2] + base.A.shape[-2:]))
-        A[..., nq:, nq:] = np.linalg.solve(mech.mass, -damping)
+        A[..., nq : 2 * nq, nq : 2 * nq] = np.linalg.solve(mech.mass, -damping)  # internal states (if any) after
         return VehicleMatrices(
             A=A,
             B_u=base.B_u,

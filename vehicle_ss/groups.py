@@ -1,4 +1,4 @@
-"""Load-sharing axle groups: walking beams and rocker-equalised leaf springs.
+"""Load-sharing axle groups: walking beams, rocker-equalised leaf springs and linked air springs.
 
 A group joins axles of one body so that they share its load
 (docs/model.md section 21). :class:`AxleGroup` describes one and checks its
@@ -22,24 +22,35 @@ from .parts import GRAVITY
 
 __all__ = ["AxleGroup", "KINDS"]
 
-KINDS = ("walking_beam", "rocker")
+KINDS = ("walking_beam", "rocker", "linked_air")
 """The kinds of load-sharing group (docs/model.md section 21)."""
 
 # Kind -> (fields it needs, fields it may take); any other group field must stay at its default.
 _KIND_FIELDS = {
     "walking_beam": (("pivot_x", "stiffness", "damping"), ("pitch_inertia", "mass")),
     "rocker": ((), ()),
+    "linked_air": (("area", "conductance"), ()),
 }
-_DEFAULTS = {"pivot_x": None, "stiffness": None, "damping": None, "pitch_inertia": None, "mass": 0.0}
+_DEFAULTS = {
+    "pivot_x": None,
+    "stiffness": None,
+    "damping": None,
+    "pitch_inertia": None,
+    "mass": 0.0,
+    "area": None,
+    "conductance": None,
+}
 _MEANING = {
     "pivot_x": "the beam's pivot, m ahead of the body's CG",
     "stiffness": "the spring between body and pivot, N/m",
     "damping": "the damper between body and pivot, N s/m",
     "pitch_inertia": "the beam's pitch inertia about its pivot, kg m^2",
     "mass": "the beam's mass, kg",
+    "area": "the air springs' effective area, m^2",
+    "conductance": "each linking pipe's volume flow per pressure difference, m^3/(s Pa)",
 }
 
-GROUP_FIELDS = ("pivot_x", "stiffness", "damping", "pitch_inertia", "mass")
+GROUP_FIELDS = ("pivot_x", "stiffness", "damping", "pitch_inertia", "mass", "area", "conductance")
 """The numeric fields of a group: the ``group_g.<field>`` parameters its kind uses."""
 
 
@@ -49,7 +60,7 @@ class AxleGroup:
 
     Parameters
     ----------
-    kind : {"walking_beam", "rocker"}
+    kind : {"walking_beam", "rocker", "linked_air"}
         ``"walking_beam"``: a rigid beam pivoted on a spring and damper to
         the body, its two axles at the beam's ends; an axle of the group
         with ``suspension_stiffness=None`` and ``suspension_damping=0`` is
@@ -59,10 +70,16 @@ class AxleGroup:
         equal-armed rocker on the body, so that every spring carries the
         same force; the dampers (``suspension_damping``) act between body
         and axle.
+        ``"linked_air"``: each axle on its own air spring (its
+        ``suspension_stiffness`` is the spring's stiffness when sealed, at
+        its static pressure), neighbouring springs (in the order given)
+        linked by a pipe: a linear pneumatic model whose air forces are
+        first-order states (docs/model.md section 23); the dampers act
+        between body and axle.
     axles : sequence of int
         The group's axles by number (1 is the first axle given to
         :func:`~vehicle_ss.build_vehicle`): two for a walking beam, two or
-        more for a rocker.
+        more for a rocker or linked air springs.
     pivot_x : float, optional
         Walking beam: position of the beam's pivot ahead of the body's CG,
         m (negative behind).
@@ -76,6 +93,13 @@ class AxleGroup:
         rigid on it).
     mass : float
         Walking beam: the beam's mass, kg, its CG at the pivot (default 0).
+    area : float, optional
+        Linked air: the air springs' effective area ``A`` (force over gauge
+        pressure), m^2, the same for every spring of the group.
+    conductance : float, optional
+        Linked air: each pipe's linearised volume flow per pressure
+        difference ``G``, m^3/(s Pa), at the static pressure (> 0; a sealed
+        spring is an independent axle).
 
     Raises
     ------
@@ -92,6 +116,8 @@ class AxleGroup:
     damping: float | None = None
     pitch_inertia: float | None = None
     mass: float = 0.0
+    area: float | None = None
+    conductance: float | None = None
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -108,6 +134,12 @@ class AxleGroup:
                     f"{name} of {what}: a {self.kind} takes no {name} (its springs and dampers are its axles'; "
                     "docs/model.md section 21)"
                 )
+        if self.kind == "linked_air":
+            for name, unit in (("area", "m^2"), ("conductance", "m^3/(s Pa)")):
+                value = check.positive(f"{name} of {what}", getattr(self, name), unit)
+                object.__setattr__(self, name, value)
+                plausibility.check_field("AxleGroup", name, value, f"{name} of {what}")
+            return
         if self.kind != "walking_beam":
             return
         rules = {
@@ -132,7 +164,9 @@ class AxleGroup:
 
 
 GroupValues = namedtuple(
-    "GroupValues", "kind axles pivot_x stiffness damping pitch_inertia mass", defaults=(None, None, None, None, 0.0)
+    "GroupValues",
+    "kind axles pivot_x stiffness damping pitch_inertia mass area conductance",
+    defaults=(None, None, None, None, 0.0, None, None),
 )
 """The unchecked twin of :class:`AxleGroup` whose numbers may be arrays (one value per design)."""
 
@@ -240,12 +274,13 @@ def batch_shape(groups):
 def own_suspension(groups, axle_index):
     """Whether axle ``axle_index`` (0-based) keeps its own spring and its own damper between body and axle.
 
-    A rocker's axles keep their dampers (the springs become the group's); a
-    walking beam's axles keep neither (a bushing acts on the beam's end).
+    A rocker's and linked air springs' axles keep their dampers (the springs
+    become the group's); a walking beam's axles keep neither (a bushing acts
+    on the beam's end).
     """
     for group in groups:
         if axle_index + 1 in group.axles:
-            return False, group.kind == "rocker"
+            return False, group.kind in ("rocker", "linked_air")
     return True, True
 
 
@@ -306,17 +341,22 @@ def group_terms(groups, axles, body_index, bounce, pitch, axle_slot, first_slot,
         "gravity_force": np.zeros(batch + (nq,)),
         "rows": {},
     }
+    internal = []
     slot = first_slot
     for g, group in enumerate(groups):
         members = [n - 1 for n in group.axles]
         b = body_index[axles[members[0]].body]
         # Body point above axle i minus axle i: section 3's r_i.
         above = {i: bounce[b] + scalar(axles[i].x) * pitch[b] - unit(axle_slot[i]) for i in members}
-        if group.kind == "rocker":
+        if group.kind in ("rocker", "linked_air"):
             # The equaliser makes every spring carry one force: one spring of the series stiffness on sum r_i.
+            # Linked air springs do so at equilibrium (the pipe equalises the pressures), and their air states
+            # carry the rest (docs/model.md section 23).
             series = 1.0 / sum(1.0 / np.asarray(axles[i].suspension_stiffness, dtype=float) for i in members)
             total = sum(above[i] for i in members)
             terms["stiffness"] = terms["stiffness"] + scalar(series)[..., None] * _outer(total, total)
+            if group.kind == "linked_air":
+                internal.append(_air_terms(f"group_{g + 1}", group, axles, members, above, total, series, batch, nq))
             continue
         p = scalar(group.pivot_x)
         fixed = [i for i in members if rigid(axles[i])]
@@ -356,7 +396,76 @@ def group_terms(groups, axles, body_index, bounce, pitch, axle_slot, first_slot,
             )
         terms["rows"][f"group_{g + 1}_bounce"] = beam_bounce
         terms["rows"][f"group_{g + 1}_pitch"] = beam_pitch
+    terms["internal"] = _internal_arrays(internal, batch, nq)
     return terms
+
+
+def _air_terms(name, group, axles, members, above, total, series, batch, nq):
+    """One linked-air group's first-order states (docs/model.md section 23).
+
+    With ``f_i`` each spring's dynamic force (extension positive), ``k_i``
+    its sealed stiffness and ``beta_i = k_i G / A^2``:
+    ``f_i' = -k_i r_i' + beta_i sum_(j linked to i) (f_j - f_i)``. The states
+    are ``h_i = f_i + k_r S`` (``S = sum r_i``, ``k_r`` the series
+    stiffness, which ``K`` carries), of which ``sum h_i / k_i = 0`` always
+    (the group's air is conserved): ``z = (h_1 .. h_(m-1))``,
+    ``h_m = -k_m sum_(i<m) h_i / k_i``.
+    """
+    m = len(members)
+    k = np.stack([np.broadcast_to(np.asarray(axles[i].suspension_stiffness, dtype=float), batch) for i in members], -1)
+    rows = np.stack([np.broadcast_to(above[i], batch + (nq,)) for i in members], axis=-2)  # (..., m, nq): r_i
+    total = np.broadcast_to(total, batch + (nq,))
+    series = np.broadcast_to(np.asarray(series, dtype=float), batch)
+    W = np.zeros(batch + (m, m - 1))
+    W[..., : m - 1, :] = np.eye(m - 1)
+    W[..., m - 1, :] = -k[..., m - 1, None] / k[..., : m - 1]
+    laplacian = np.zeros((m, m))  # pipes between neighbours, in the order the axles are given
+    for i in range(m - 1):
+        laplacian[i, i] -= 1.0
+        laplacian[i + 1, i + 1] -= 1.0
+        laplacian[i, i + 1] = laplacian[i + 1, i] = 1.0
+    beta = k * (np.asarray(group.conductance, dtype=float) / np.asarray(group.area, dtype=float) ** 2)[..., None]
+    rate = -k[..., : m - 1, None] * rows[..., : m - 1, :] + series[..., None, None] * total[..., None, :]
+    matrix = (beta[..., : m - 1, None] * laplacian[: m - 1, :]) @ W
+    force = np.einsum("...iq,...ij->...qj", rows, W)
+    numbers = [i + 1 for i in members]
+    return {
+        "names": tuple(f"{name}_air_{n}" for n in numbers[: m - 1]),
+        "force": force,  # (..., nq, m - 1): generalised force of z on q
+        "rate": rate,  # (..., m - 1, nq): z' per q'
+        "matrix": matrix,  # (..., m - 1, m - 1): z' per z
+        "output_names": tuple(f"{name}_air_force_{n}" for n in numbers),
+        "output_q": np.broadcast_to(-series[..., None, None] * total[..., None, :], batch + (m, nq)),
+        "output_z": W,
+    }
+
+
+def _internal_arrays(blocks, batch, nq):
+    """The groups' first-order states as the Mechanics fields ``internal_*`` (None without any)."""
+    if not blocks:
+        return {}
+    sizes = [len(b["names"]) for b in blocks]
+    ni, no = sum(sizes), sum(len(b["output_names"]) for b in blocks)
+    force, rate = np.zeros(batch + (nq, ni)), np.zeros(batch + (ni, nq))
+    matrix, out_q, out_z = np.zeros(batch + (ni, ni)), np.zeros(batch + (no, nq)), np.zeros(batch + (no, ni))
+    start = out = 0
+    for block, size in zip(blocks, sizes):
+        stop, count = start + size, len(block["output_names"])
+        force[..., :, start:stop] = block["force"]
+        rate[..., start:stop, :] = block["rate"]
+        matrix[..., start:stop, start:stop] = block["matrix"]
+        out_q[..., out : out + count, :] = block["output_q"]
+        out_z[..., out : out + count, start:stop] = block["output_z"]
+        start, out = stop, out + count
+    return {
+        "internal_names": tuple(n for b in blocks for n in b["names"]),
+        "internal_force": force,
+        "internal_rate": rate,
+        "internal_matrix": matrix,
+        "internal_output_names": tuple(n for b in blocks for n in b["output_names"]),
+        "internal_output_q": out_q,
+        "internal_output_z": out_z,
+    }
 
 
 def structure(groups):

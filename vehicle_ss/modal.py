@@ -415,6 +415,34 @@ def _with_roll_modes(vehicle, eigenvalues, real, shapes, omega2, undamped):
     )
 
 
+def _air_flow_names(vehicle, names, eigenvalues, vectors, real):
+    """Name a real mode ``group g air flow`` where its linked air springs' energy exceeds its kinetic energy.
+
+    The first-order air states (docs/model.md section 23) have no kinetic
+    energy of their own; a real mode whose air-spring energy ``h_i^2 / (2 k_i)``
+    (over the reduced states of each group) exceeds ``lambda^2 q^T M q / 2`` is
+    the air flowing through the pipe, not a motion of a part.
+    """
+    mech = vehicle.mechanics
+    if mech.internal_force is None:
+        return names
+    nq = vehicle.n_coordinates
+    groups = [name.rsplit("_air_", 1) for name in mech.internal_names]
+    stiffness = np.asarray(mech.suspension_stiffness, dtype=float)
+    mass = np.asarray(mech.mass, dtype=float)
+    out = list(names)
+    for k in np.flatnonzero(real):
+        vector = np.real(vectors[:, k])
+        kinetic = 0.5 * eigenvalues[k].real ** 2 * vector[:nq] @ mass @ vector[:nq]
+        air = {}
+        for (group, axle), value in zip(groups, vector[2 * nq :]):
+            air[group] = air.get(group, 0.0) + 0.5 * value**2 / stiffness[int(axle) - 1]
+        if air and max(air.values()) > kinetic:
+            group = max(air, key=air.get)
+            out[k] = f"{group.replace('_', ' ')} air flow"
+    return out
+
+
 def modes(vehicle):
     """Modal analysis of a vehicle (or of a linear system's state matrix).
 
@@ -467,6 +495,7 @@ def modes(vehicle):
     shares = _shares(energy)
     names = _mode_names(vehicle, parts, shares, shapes)
     names = [name + (" (overdamped)" if real[k] else "") for k, name in enumerate(names)]
+    names = _air_flow_names(vehicle, names, eigenvalues, vectors, real)
 
     undamped_shares = _shares(kinetic_energy_split(vehicle, undamped.T)[1])
     undamped_names = tuple(_mode_names(vehicle, parts, undamped_shares, undamped.T))

@@ -220,6 +220,30 @@ _RANGES = (
         "2000 kg x (3 m)^2 / 12 = 1500 kg m^2, with margin. 0: no inertia beyond the axles on its ends.",
     ),
     PlausibleRange(
+        "air spring effective area",
+        "m^2",
+        0.005,
+        0.3,
+        False,
+        ("AxleGroup.area",),
+        (("cm^2", 1e-4), ("mm^2", 1e-6)),
+        "pi d^2 / 4 of an air spring's effective diameter d: 80 mm (a light vehicle's sleeve, 0.005 m^2) to 620 mm "
+        "(0.3 m^2); heavy vehicles' rolling-lobe springs have d of 250-350 mm (0.05-0.1 m^2).",
+    ),
+    PlausibleRange(
+        "pipe conductance",
+        "m^3/(s Pa)",
+        1e-12,
+        1e-3,
+        False,
+        ("AxleGroup.conductance",),
+        (("l/(s bar)", 1e-8),),
+        "Linearised volume flow per pressure difference of the pipe linking two air springs. Laminar flow "
+        "(Hagen-Poiseuille) gives pi d^4 / (128 mu l): 3.5e-7 for d = 4 mm, 2.8e-5 for d = 12 mm over l = 1 m "
+        "of air (mu = 1.8e-5 Pa s); turbulent flow linearised about a working amplitude is smaller. A wide "
+        "margin either side: 1e-12 is a sealed spring, 1e-3 an open gallery.",
+    ),
+    PlausibleRange(
         "contact length",
         "m",
         0.02,

@@ -98,6 +98,14 @@ def state_space_arrays(mech, body_names, locked=()):
     else:
         basis = None
     nr = nq if basis is None else basis.shape[-1]
+    # Section 23: first-order internal states z (linked air springs) after [q, q'].
+    internal = mech.internal_force is not None
+    ni = mech.internal_force.shape[-1] if internal else 0
+    if internal and basis is not None:
+        raise NotImplementedError(
+            "a suspension locked by friction in a vehicle with linked air springs is not modelled yet "
+            "(docs/model.md section 23)"
+        )
 
     def reduce(row):
         """A row over q as a row over the state's coordinates (batched)."""
@@ -106,7 +114,12 @@ def state_space_arrays(mech, body_names, locked=()):
     if basis is None:
         # q'' = Minv (-K q - C q' + Kf u + Cf du), one factorisation for all.
         acc = np.linalg.solve(
-            M, np.concatenate([-mech.stiffness, -mech.damping, mech.road_stiffness, mech.road_damping], axis=-1)
+            M,
+            np.concatenate(
+                [-mech.stiffness, -mech.damping, mech.road_stiffness, mech.road_damping]
+                + ([mech.internal_force] if internal else []),
+                axis=-1,
+            ),
         )
     else:
         # M T p'' + C T p' + K T p = Kf u + Cf du + D lambda, projected on T.
@@ -115,36 +128,43 @@ def state_space_arrays(mech, body_names, locked=()):
         )
         acc = basis @ np.linalg.solve(basis.T @ M @ basis, rhs)
     # acc rows over q; columns over [state coordinates, their rates, u, du].
-    acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n :]
+    acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n : 2 * nr + 2 * n]
+    acc_z = acc[..., 2 * nr + 2 * n :]  # (..., nq, ni): empty without internal states
 
-    A = np.zeros(batch + (2 * nr, 2 * nr))
-    A[..., :nr, nr:] = np.eye(nr)
+    nx = 2 * nr + ni
+    A = np.zeros(batch + (nx, nx))
+    A[..., :nr, nr : 2 * nr] = np.eye(nr)
     # p'' = T^T q'' (T orthonormal).
-    A[..., nr:, :] = acc_x if basis is None else basis.T @ acc_x
-    B_u = np.concatenate([np.zeros(batch + (nr, n)), acc_u if basis is None else basis.T @ acc_u], axis=-2)
-    B_du = np.concatenate([np.zeros(batch + (nr, n)), acc_du if basis is None else basis.T @ acc_du], axis=-2)
+    A[..., nr : 2 * nr, : 2 * nr] = acc_x if basis is None else basis.T @ acc_x
+    if internal:
+        A[..., nr : 2 * nr, 2 * nr :] = acc_z
+        A[..., 2 * nr :, nr : 2 * nr] = mech.internal_rate
+        A[..., 2 * nr :, 2 * nr :] = mech.internal_matrix
+    zero_z = np.zeros(batch + (ni, n))
+    B_u = np.concatenate([np.zeros(batch + (nr, n)), acc_u if basis is None else basis.T @ acc_u, zero_z], axis=-2)
+    B_du = np.concatenate([np.zeros(batch + (nr, n)), acc_du if basis is None else basis.T @ acc_du, zero_z], axis=-2)
 
     names, C_rows, Du_rows, Ddu_rows = [], [], [], []
     zero_n = np.zeros(batch + (n,))
 
     def add(name, c, du=zero_n, ddu=zero_n):
         names.append(name)
-        C_rows.append(np.broadcast_to(c, batch + (2 * nr,)))
+        C_rows.append(np.broadcast_to(c, batch + (nx,)))
         Du_rows.append(np.broadcast_to(du, batch + (n,)))
         Ddu_rows.append(np.broadcast_to(ddu, batch + (n,)))
 
     def through_acceleration(row):
         return (
-            np.einsum("...q,...qx->...x", row, acc_x),
+            np.einsum("...q,...qx->...x", row, np.concatenate([acc_x, acc_z], axis=-1)),
             np.einsum("...q,...qj->...j", row, acc_u),
             np.einsum("...q,...qj->...j", row, acc_du),
         )
 
     def position(row):
-        return np.concatenate([reduce(row), np.zeros(batch + (nr,))], axis=-1)
+        return np.concatenate([reduce(row), np.zeros(batch + (nr + ni,))], axis=-1)
 
     def rate(row):
-        return np.concatenate([np.zeros(batch + (nr,)), reduce(row)], axis=-1)
+        return np.concatenate([np.zeros(batch + (nr,)), reduce(row), np.zeros(batch + (ni,))], axis=-1)
 
     def add_kinematic(name, row, rate_name, acc_name):
         add(name, position(row))
@@ -174,6 +194,9 @@ def state_space_arrays(mech, body_names, locked=()):
         add(f"mount_force_{j + 1}", -k * position(row) - c * rate(row))
     if "seat_defl" in rows:
         add("seat_defl", position(rows["seat_defl"]))
+    for k, name in enumerate(mech.internal_output_names):  # section 23: each air spring's dynamic force, N
+        q_part = mech.internal_output_q[..., k, :]
+        add(name, np.concatenate([q_part, np.zeros(batch + (nr,)), mech.internal_output_z[..., k, :]], axis=-1))
     if mech.groups:
         # Section 19: each group's linearised dynamic load-sharing deviation, a combination of the tyre forces.
         from .assembly import static_tyre_loads
@@ -211,7 +234,7 @@ def state_space_arrays(mech, body_names, locked=()):
     coordinates = (
         tuple(mech.coordinate_names) if basis is None else tuple(f"rigid_coordinate_{k + 1}" for k in range(nr))
     )
-    states = coordinates + tuple(f"{c}_rate" for c in coordinates)
+    states = coordinates + tuple(f"{c}_rate" for c in coordinates) + tuple(mech.internal_names)
     return VehicleMatrices(
         A=A,
         B_u=B_u,

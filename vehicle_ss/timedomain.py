@@ -269,6 +269,12 @@ def _bump_travel(vehicle, bump_stop):
 
 
 def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
+    if getattr(vehicle.mechanics, "internal_force", None) is not None:
+        raise NotImplementedError(
+            "the time domain (and so the bounce test) of linked air springs is not built yet: their air forces are "
+            "first-order states the compiled loops do not carry (docs/model.md section 23); random_response, psd "
+            "and frequency_response take them"
+        )
     vm = vehicle_matrices(vehicle)
     mech = vehicle.mechanics
     nq, n = vehicle.n_coordinates, vehicle.n_axles
