@@ -2,18 +2,23 @@
 
 The tractor of ``examples/vehicles/tractor_6x4_tridem_semitrailer.toml``
 (tandem drive axles 2 and 3) with its tridem semitrailer (axles 4-6), built
-three ways (docs/model.md section 21):
+four ways (docs/model.md sections 21 and 23):
 
 * independent axles, as in the file;
 * the drive tandem on a walking beam (both axles rigid on the beam, the
   beam pivoted at its centre on the two axles' springs and dampers in one)
   and the trailer tridem on rocker-equalised leaf springs;
-* every group on rockers.
+* every group on rockers;
+* every group on air springs linked by a pipe (the axles' springs as the
+  sealed air springs' stiffnesses, 300 mm effective diameter, a 6 mm pipe
+  of about 1.8 m between neighbours).
 
 For each: the static load sharing of each axle set, the bounce-test verdict
 (pull-down), and on an ISO 8608 class B road at 80 km/h the DLC, the
 RMS deviation of the dynamic load sharing and the fourth-power road damage
-per axle; then the DLC simulated on a sampled class B profile.
+per axle and per group; then the DLC simulated on a sampled class B
+profile. The bounce test and the time domain do not take linked air springs
+yet (section 23): that build shows the random response only.
 
 Run ``python examples/axle_groups.py``.
 """
@@ -57,7 +62,10 @@ def variants():
         **{**parts, "axles": beam_axles}, groups=[beam, rocker_tridem], name="walking beam + rocker"
     )
     rockers = vs.build_vehicle(**parts, groups=[vs.AxleGroup("rocker", DRIVE), rocker_tridem], name="rockers")
-    return independent, walking, rockers
+    # 0.07 m^2: a 300 mm rolling lobe; 1.8e-6 m^3/(s Pa): pi d^4 / (128 mu l), laminar, d = 6 mm, l = 1.8 m.
+    air = [vs.AxleGroup("linked_air", members, area=0.07, conductance=1.8e-6) for members in (DRIVE, TRIDEM)]
+    linked = vs.build_vehicle(**parts, groups=air, name="linked air springs")
+    return independent, walking, rockers, linked
 
 
 def main():
@@ -70,19 +78,28 @@ def main():
             lsc = static_load_sharing(loads, [j - 1 for j in members])
             shares = ", ".join(f"{value:.3f}" for value in lsc)
             print(f"static load sharing, {label} (axles {members}): {shares}  (spread {np.ptp(lsc):.3f})")
+        air = any(group.kind == "linked_air" for group in vehicle.groups)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
-            verdict = vs.road_friendliness(vehicle, road, SPEED, procedure="pull_down")
+            verdict = None if air else vs.road_friendliness(vehicle, road, SPEED, procedure="pull_down")
             response = vs.random_response(vehicle, road, SPEED)
-        failed = sorted({f"{row.part}: {row.quantity}" for row in verdict.criteria if row.passed is False})
-        print(f"road friendly (pull-down, Annex II and VSB 11): {'yes' if verdict.passed else 'no'}")
-        for item in failed:
-            print(f"  fails {item}")
+        if verdict is None:
+            print("road friendly: the bounce test does not take linked air springs yet (docs/model.md section 23)")
+        else:
+            failed = sorted({f"{row.part}: {row.quantity}" for row in verdict.criteria if row.passed is False})
+            print(f"road friendly (pull-down, Annex II and VSB 11): {'yes' if verdict.passed else 'no'}")
+            for item in failed:
+                print(f"  fails {item}")
         print("class B, 80 km/h:")
         print("  DLC per axle:          " + " ".join(f"{d:.3f}" for d in response.dlc))
         print("  road damage per axle:  " + " ".join(f"{d:.3f}" for d in response.road_damage(4.0)))
-        for name, values in (verdict.dynamic_load_sharing or {}).items():
+        for name, members in response.group_road_damage(4.0).items():
+            print(f"  {name} road damage (sum P^4 D / sum P^4): {members:.3f}")
+        for name, _, members in vehicle.mechanics.groups:
+            values = [response.rms[f"{name}_load_sharing_{i + 1}"] for i in members]
             print(f"  {name} dynamic load sharing, RMS deviation: " + " ".join(f"{v:.3f}" for v in values))
+        if air:
+            continue
         run = vs.simulate(vehicle, profile, SPEED)
         simulated = [run.rms[f"tyre_force_{j + 1}"] / loads[j] for j in range(vehicle.n_axles)]
         print("  DLC simulated on a class B profile (2 km): " + " ".join(f"{d:.3f}" for d in simulated))

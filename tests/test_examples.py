@@ -125,9 +125,12 @@ def test_coherence_study_runs(tmp_path, capsys, monkeypatch):
 def test_axle_groups_runs(capsys, monkeypatch):
     out = run_example("axle_groups.py", capsys=capsys, monkeypatch=monkeypatch)
     # Both groups share their static load equally (pivot at the beam's centre, equal drive axle masses; rockers).
-    assert out.count("(spread 0.000)") == 4
+    assert out.count("(spread 0.000)") == 6  # linked air springs too: the pipe equalises at rest
     dlc = [[float(v) for v in line.split()] for line in re.findall(r"DLC per axle:\s+([0-9. ]+)", out)]
-    assert len(dlc) == 3
+    assert len(dlc) == 4
+    # The linked air springs lie between their sealed limit (independent axles) and their open one (rockers).
+    assert all(a < b < c for a, b, c in zip(dlc[0][1:], dlc[3][1:], dlc[2][1:], strict=True))
+    assert "group_2 road damage" in out
     # The walking beam's pitch is damped by the tyres only: its drive axles' DLC is far above the others'.
     assert min(dlc[1][1:3]) > 2 * max(dlc[0][1:3] + dlc[2][1:3])
     assert "group_1 dynamic load sharing, RMS deviation" in out
