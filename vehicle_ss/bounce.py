@@ -579,16 +579,15 @@ def bounce_test(
     the suspension's dry friction is integrated (smoothed, as in
     :func:`~vehicle_ss.simulate`), bump stops act when given.
 
-    A group (``"group_g"``, a bogie) is tested as one (point 2.1: "the
-    sprung mass above a driving axle or bogie"): all its axles excited
-    together (the pull-down to 1.5 times the group's static load, the lift
-    by 80 mm of the mean extension over its axles, the step: the decay
-    from the moment its last axle has left the step), the decay recorded
-    above each of its axles (point 4: "for twin-drive bogies, vertical
-    displacement transducers must be fitted between each driving axle and
-    the chassis directly above it"), and ``F``, ``D`` and ``D_r`` the means
-    over its axles (point 2.3's "mean damping ratio"; docs/model.md section
-    21).
+    A group (``"group_g"``, a bogie) is tested as one (point 2.1 judges the
+    sprung mass above a driving axle or an axle group): all its axles
+    excited together (the pull-down to 1.5 times the group's static load,
+    the lift by 80 mm of the mean extension over its axles, the step: the
+    decay from the moment its last axle has left the step), the decay
+    recorded above each of its axles (point 4 has a transducer above each
+    driving axle of a twin-drive bogie), and ``F``, ``D`` and ``D_r`` the
+    means over its axles (point 2.3's mean damping ratio; docs/model.md
+    section 21).
 
     Parameters
     ----------
