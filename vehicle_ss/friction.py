@@ -33,6 +33,7 @@ reported as ``diverging`` for the caller to check against the rigid model.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -109,6 +110,85 @@ def _residual(mapped, point, has_friction):
     return np.max(np.where(has_friction, relative, 0.0), axis=-1)
 
 
+# The fixed point's quasi-Newton model: the RMS deflection rate falls as a
+# power of the total damping, sigma ~ c^-p. Measured on the Table 1
+# tractor-semitrailer at 90 km/h on the paper's road (both load cases,
+# friction 0.5 to 8 kN on axles 1 and 2): p = 0.43 to 0.48 between the
+# friction-free damping and the fixed point, so the first Jacobian takes
+# p = 0.5; Broyden's updates then learn the actual slopes and the coupling
+# between suspensions (docs/model.md, "The friction fixed point's acceleration").
+_RATE_DAMPING_EXPONENT = 0.5
+
+
+def _log_total(total, has_friction):
+    """``ln c`` of the suspensions with friction (0 for the others, which do not move)."""
+    return np.where(has_friction, np.log(np.where(has_friction, total, 1.0)), 0.0)
+
+
+def _log_residual(mapped, total, has_friction):
+    """The fixed point's residual in logarithms, ``ln G(c) - ln c`` (0 without friction)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = np.log(np.where(has_friction, mapped, 1.0)) - np.log(np.where(has_friction, total, 1.0))
+    return np.where(has_friction, value, 0.0)
+
+
+def _initial_jacobian(total, mapped, damping, has_friction):
+    """``d(ln G - ln c) / d(ln c)`` for ``sigma ~ c^-p`` and Coulomb friction, ``(..., n, n)``.
+
+    With ``k = a F / sigma`` and ``sigma_i ~ c_i^-p``, ``d ln G_i / d ln c_i
+    = p k_i / G_i``; the suspensions are taken as independent to start with.
+    """
+    n = total.shape[-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(has_friction, (mapped - damping) / mapped, 0.0)
+    diagonal = np.where(has_friction, _RATE_DAMPING_EXPONENT * np.nan_to_num(share) - 1.0, -1.0)
+    return diagonal[..., None] * np.eye(n)
+
+
+def _power_law_root(total, mapped, damping, has_friction):
+    """The fixed point of ``c = c0 + k0 (c / c1)^p`` per suspension (``k0``: the friction's damping at ``c1``).
+
+    The model of :func:`_initial_jacobian` solved exactly by Newton's method
+    in ``ln c`` (convex, so it converges from ``c = G(c1)``), N s/m.
+    """
+    k0 = np.where(has_friction, mapped - damping, 0.0)
+    scale = np.where(has_friction, total, 1.0)
+    c = np.where(has_friction, mapped, total)
+    p = _RATE_DAMPING_EXPONENT
+    for _ in range(8):
+        # g(y) = c0 + k0 e^{p (y - y1)} - e^y at y = ln c; g' = p k0 (c/c1)^p - c.
+        pull = k0 * (c / scale) ** p
+        g = damping + pull - c
+        slope = p * pull - c
+        c = np.where(has_friction, c * np.exp(-g / np.where(slope < 0.0, slope, -c)), c)
+    return c
+
+
+def _solve_rows(jacobian, residual, free):
+    """``J^-1 f`` per design, with the rows and columns of suspensions without friction as identity."""
+    n = residual.shape[-1]
+    mask = free[..., :, None] | free[..., None, :]
+    system = np.where(mask, np.eye(n, dtype=bool), jacobian)
+    system = np.where(mask & np.eye(n, dtype=bool), 1.0, system)
+    rhs = np.where(free, 0.0, residual)
+    try:
+        return np.linalg.solve(system, rhs[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        # A singular model (should not happen): no quasi-Newton step anywhere;
+        # NaN makes the candidate the plain step.
+        return np.full(residual.shape, np.nan)
+
+
+def _broyden_update(jacobian, step, change, active):
+    """Broyden's ("good") rank-one update ``J + (df - J s) s^T / (s^T s)`` where a design moved."""
+    size = np.sum(step * step, axis=-1)
+    moved = active & (size > 0.0) & np.all(np.isfinite(change), axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        miss = change - (jacobian @ step[..., None])[..., 0]
+        update = miss[..., :, None] * step[..., None, :] / np.where(moved, size, 1.0)[..., None, None]
+    return np.where(moved[..., None, None], jacobian + update, jacobian)
+
+
 def solve_fixed_point(
     rate_rms, damping, friction, friction_velocity=None, may_lock=True, tolerance=1e-10, max_iterations=500, start=None
 ):
@@ -166,12 +246,16 @@ def solve_fixed_point(
     accepted = damping + start
     mapped = total_map(start)
     first = mapped.copy()
-    previous = None  # (c, h) of the point kept before, for the secant
+    previous = None  # (c, h) of the point kept before, for the divergence test
     iterations = np.ones(batch, dtype=int)
     active = np.ones(batch, dtype=bool)
     diverging = np.zeros(damping.shape, dtype=bool)
     picard_only = np.zeros(batch, dtype=bool)
-    reach = np.ones(batch)  # share of the secant step taken, per design
+    reach = np.ones(batch)  # share of the quasi-Newton step taken, per design
+    # Suspensions without friction keep their damping: their unknowns are
+    # left out of the quasi-Newton system (an identity row, zero residual).
+    free = ~has_friction
+    jacobian = _initial_jacobian(accepted, mapped, damping, has_friction)
     while True:
         change = np.abs(mapped - accepted) <= tolerance * np.abs(mapped)
         done = np.all(change | ~has_friction, axis=-1)
@@ -184,37 +268,51 @@ def solve_fixed_point(
                 "(relative change of the equivalent damping still above "
                 f"{tolerance:g}); this should not happen: please report the design"
             )
-        # Candidate: the plain step, or the secant root of h(c) = G(c) - c
-        # where that lies beyond it (a share ``reach`` of the way, which
-        # halves after each secant step that failed and grows back after
-        # each that worked).
-        candidate = mapped.copy()
         h = mapped - accepted
-        if previous is not None:
-            c_prev, h_prev = previous
-            with np.errstate(divide="ignore", invalid="ignore"):
+        y = _log_total(accepted, has_friction)
+        f = _log_residual(mapped, accepted, has_friction)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if previous is None:
+                # The first step: the root of the power-law model itself,
+                # where it lies less than 3 times the plain step ahead;
+                # beyond, friction dominates the damping and the suspension
+                # may be heading for a lock: the plain step.
+                root = _power_law_root(accepted, mapped, damping, has_friction)
+                step = np.where(root <= 3.0 * mapped, root, mapped)
+            else:
+                c_prev, h_prev = previous
                 slope = (h - h_prev) / (accepted - c_prev)
-                root = accepted - h / slope
-            # h rising or flat: no root ahead, the damping heads for infinity.
-            heading_off = (slope >= 0.0) & has_friction & may_lock & (accepted > 100.0 * first)
-            if friction_velocity is None:
-                diverging |= heading_off & active[..., None]
-            rising = h > 0.0
-            step = np.where(
-                slope < 0.0, mapped + reach[..., None] * (root - mapped), np.where(rising, 4.0 * mapped, mapped)
-            )
+                # h rising or flat: no root ahead, the damping heads for infinity.
+                heading_off = (slope >= 0.0) & has_friction & may_lock & (accepted > 100.0 * first)
+                if friction_velocity is None:
+                    diverging |= heading_off & active[..., None]
+                # The quasi-Newton (Broyden) root of f(y) = ln G(c) - ln c
+                # in y = ln c, a share ``reach`` of the way (which halves
+                # after each step that failed and grows back after each
+                # that worked), where h falls (a root ahead); where it
+                # rises, 4 times the plain step.
+                newton = -_solve_rows(jacobian, f, free)
+                step = np.where(slope < 0.0, accepted * np.exp(reach[..., None] * newton), 4.0 * mapped)
+                step = np.where((slope < 0.0) | (h > 0.0), step, mapped)
             step = np.clip(step, 0.01 * mapped, 100.0 * mapped)
-            # Only a step beyond the plain one, in the direction it moves.
-            use = has_friction & np.isfinite(step) & ((step - mapped) * h > 0.0) & ~picard_only[..., None]
-            candidate = np.where(use, step, candidate)
         stop = np.any(diverging, axis=-1)
         active &= ~stop
         if not np.any(active):
             break
+        use = has_friction & np.isfinite(step) & ~picard_only[..., None]
+        candidate = np.where(use, step, mapped)
         trial = np.where(active[..., None], candidate, accepted)
         trial_mapped = total_map(trial - damping)
         iterations += active
-        # A secant step is kept where it lowers the largest relative
+        # Broyden's update of the Jacobian from the step just made, kept or
+        # not (it is information about f either way).
+        jacobian = _broyden_update(
+            jacobian,
+            _log_total(trial, has_friction) - y,
+            _log_residual(trial_mapped, trial, has_friction) - f,
+            active,
+        )
+        # A quasi-Newton step is kept where it lowers the largest relative
         # residual |G(c) - c| / G(c); a plain step is always kept.
         plain = np.all(candidate == mapped, axis=-1)
         kept = (
@@ -227,8 +325,7 @@ def solve_fixed_point(
         )
         accepted = np.where(kept[..., None], trial, accepted)
         mapped = np.where(kept[..., None], trial_mapped, mapped)
-        # After a rejected secant step, one plain step, and shorter secant
-        # steps from then on.
+        # After a rejected step, one plain step, and shorter steps from then on.
         picard_only = rejected
         reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
     iterations = np.where(np.any(has_friction, axis=-1), iterations, 0)
@@ -293,16 +390,21 @@ class RateSystems:
         self.C, self.D_u, self.D_du = (np.asarray(x)[..., rows, :] for x in (base.C, base.D_u, base.D_du))
         self.rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)], axis=-2)
 
-    def arrays(self, extra):
-        """The state-space arrays (deflection rate outputs only) with ``extra`` damping, N s/m per suspension."""
+    def state_matrix(self, extra):
+        """The state matrix with ``extra`` damping, N s/m per suspension (the only array that depends on it)."""
         mech, base = self.mech, self.base
         nq = mech.mass.shape[-1]
         # The same damping matrix as damped_arrays.
         damping = mech.damping + np.einsum("...j,...jq,...jp->...qp", extra, self.rows, self.rows)
         A = np.array(np.broadcast_to(base.A, damping.shape[:-2] + base.A.shape[-2:]))
         A[..., nq:, nq:] = np.linalg.solve(mech.mass, -damping)
+        return A
+
+    def arrays(self, extra):
+        """The state-space arrays (deflection rate outputs only) with ``extra`` damping, N s/m per suspension."""
+        base = self.base
         return VehicleMatrices(
-            A=A,
+            A=self.state_matrix(extra),
             B_u=base.B_u,
             B_du=base.B_du,
             C=self.C,
@@ -320,6 +422,41 @@ def _rms(vm, names, road_filter, tau, variances, vehicle_name):
     infinite = _augmented.infinite_rows(aug)
     eig = check_stable(vm.A, vehicle_name)
     return np.where(infinite, np.inf, np.sqrt(np.maximum(variances(aug, eig), 0.0)))
+
+
+class RateVariances:
+    """RMS suspension deflection rates of designs with ``extra`` damping: the fixed point's map.
+
+    Of the augmented system of the deflection rate outputs only the vehicle
+    block ``Av`` depends on the damping (the road inputs, the filters, the
+    delays and the output rows do not, nor so which rows are infinite): it
+    is built once, and each iterate replaces ``Av`` and solves. The same
+    numbers bitwise as augmenting :meth:`RateSystems.arrays` afresh.
+
+    Parameters
+    ----------
+    systems : RateSystems
+    road_filter : RoadFilter-like
+        As for :func:`linearise`.
+    tau : ndarray, (..., n)
+        Axle delays, s.
+    variances : callable
+        As for :func:`linearise`.
+    vehicle_name : str
+        For error messages.
+    """
+
+    def __init__(self, systems, road_filter, tau, variances, vehicle_name):
+        self.systems, self.variances, self.vehicle_name = systems, variances, vehicle_name
+        vm = systems.arrays(np.zeros(systems.rows.shape[:-1]))
+        self.aug = _augmented.augment(vm, road_filter, tau)
+        self.infinite = _augmented.infinite_rows(self.aug)
+
+    def __call__(self, extra):
+        A = self.systems.state_matrix(extra)
+        eig = check_stable(A, self.vehicle_name)
+        aug = replace(self.aug, Av=A)
+        return np.where(self.infinite, np.inf, np.sqrt(np.maximum(self.variances(aug, eig), 0.0)))
 
 
 def linearise(
@@ -359,14 +496,8 @@ def linearise(
     """
     damping = np.asarray(mech.suspension_damping, dtype=float)
     friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
-    n = damping.shape[-1]
-    rate_names = [f"susp_defl_rate_{j + 1}" for j in range(n)]
-
     systems = RateSystems(mech, body_names) if systems is None else systems
-
-    def rate_rms(extra):
-        return _rms(systems.arrays(extra), rate_names, road_filter, tau, variances, vehicle_name)
-
+    rate_rms = RateVariances(systems, road_filter, tau, variances, vehicle_name)
     extra, iterations, diverging = solve_fixed_point(
         rate_rms, damping, friction, friction_velocity, start=starting_damping(damping, friction)
     )
