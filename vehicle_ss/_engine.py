@@ -23,7 +23,7 @@ warns: it returns what a public entry point needs to warn about
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -179,6 +179,10 @@ class Designs:
     undamped : ndarray or None
         ``(D, nq)`` undamped natural angular frequencies, rad/s, for the
         body-mode check (None for a system).
+    modes_per_chunk : bool
+        ``undamped`` is left to each chunk to find from its own
+        ``mechanics`` (a sweep's: so that the eigenvalue problems of all its
+        designs run in the workers, not before them in the calling thread).
     """
 
     count: int
@@ -192,6 +196,7 @@ class Designs:
     damping: np.ndarray | None = None
     undamped: np.ndarray | None = None
     contact: np.ndarray | None = None
+    modes_per_chunk: bool = False
 
     @property
     def contact_length(self):
@@ -230,7 +235,14 @@ class Designs:
             design_name=OffsetName(self.design_name, start),
             undamped=None if self.undamped is None else self.undamped[start:stop],
             contact=None if self.contact is None else self.contact[start:stop],
+            modes_per_chunk=self.modes_per_chunk,
         )
+
+    def with_body_modes(self):
+        """These designs with their ``undamped`` modes found, where left to the chunk (``modes_per_chunk``)."""
+        if not self.modes_per_chunk:
+            return self
+        return replace(self, undamped=undamped_modes(self.mechanics), modes_per_chunk=False)
 
     def take_cases(self, design):
         """The designs at the indices ``design`` (repeated as cases), for the checks only."""
@@ -569,6 +581,7 @@ def solve(
 def _solve_piece(piece, road, speeds, settings):
     """One chunk of designs at every speed: a plain dict of arrays (picklable, for any executor)."""
     designs, friction = piece
+    designs = designs.with_body_modes()
     if np.any(friction > 0.0):
         return _solve_with_friction(designs, road, speeds, settings, friction)
     if designs.arrays is not None and speeds.size == 1 and settings.method == "exact" and settings.full_covariance:

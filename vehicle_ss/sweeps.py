@@ -176,7 +176,7 @@ def designs_of_parts(vehicle, parts, design_name=None):
         static_tyre_loads=loads,
         name=vehicle.name,
         design_name=design_name,
-        undamped=_engine.undamped_modes(mech),
+        modes_per_chunk=True,  # the body-mode check's eigenvalues, found in the workers
     )
 
 
