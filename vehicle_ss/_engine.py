@@ -39,9 +39,15 @@ __all__ = []  # private
 
 METHODS = ("exact", "pade", "frequency")
 
-# Designs x speeds per batch: large enough to amortise numpy's per-call cost,
-# small enough that the complex work arrays stay in cache (about 2 MB each).
-CHUNK = 256
+# Designs x speeds per batch: large enough to amortise numpy's per-call cost
+# (a chunk's fixed cost is about 1.3 ms, 4 % of a chunk of 256 on the
+# tractor-semitrailer), small enough that a chunk's complex work arrays stay
+# in one core's 2 MB L2 cache, so that workers on neighbouring cores do not
+# evict each other's. Measured on one thread (benchmarks/bench_sweep.py's
+# machine), us per design for chunks of 16/32/64/128/256: 150/112/93/103/110
+# (3 axles), 227/176/153/189/201 (5 axles). The numbers are the same bitwise
+# for any chunk size (each design's arithmetic is its own).
+CHUNK = 64
 
 PADE_TOLERANCE = 0.01
 """Largest relative RMS error of ``method="pade"`` (against exact) before a warning."""
