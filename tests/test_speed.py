@@ -1,5 +1,6 @@
 """The shortcuts of issue 27 give the numbers of the long way."""
 
+import pathlib
 import warnings
 
 import numpy as np
@@ -8,6 +9,7 @@ import pytest
 import vehicle_ss as vs
 from vehicle_ss import _engine
 from vehicle_ss.friction import RateSystems, damped_arrays
+from vehicle_ss.systems import linear_model
 
 
 def _mechanics(truck, designs=None):
@@ -127,3 +129,39 @@ def test_a_kept_modal_basis_gives_the_same_covariance():
         _augmented.exact_covariance(finite, diagonal_only=True, basis=basis),
         _augmented.exact_covariance(finite, diagonal_only=True),
     )
+
+
+FILES = pathlib.Path(__file__).resolve().parents[1] / "examples" / "vehicles"
+
+
+@pytest.mark.parametrize(
+    "name", ["table1_loaded", "tractor_6x4_tridem_semitrailer", "b_double", "truck_drawbar_trailer"]
+)
+def test_the_damped_vehicle_arrays_match_a_new_assembly(name):
+    """One vehicle's arrays plus the kept damping directions equal a new assembly (1e-12 of each array's size:
+    the rounding of two assemblies' difference, scaled by the extra damping over the step)."""
+    vehicle = vs.load_vehicle(FILES / f"{name}.toml")
+    designs = _engine.single_design(linear_model(vehicle), with_mechanics=True)
+    extra = np.linspace(800.0, 60e3, vehicle.n_axles)  # up to twice a heavy damper, as 8 kN friction gives
+    fast = _engine._damped_vehicle_arrays(designs, extra)
+    full = damped_arrays(designs.mechanics, list(designs.body_names), extra[None])
+    assert fast.output_names == full.output_names
+    for field in ("A", "C"):
+        a, b = getattr(fast, field), getattr(full, field)
+        assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(b)), field
+    for field in ("B_u", "B_du", "D_u", "D_du"):  # these do not depend on the damping at all
+        np.testing.assert_array_equal(getattr(fast, field), getattr(full, field))
+
+
+@pytest.mark.parametrize(("load", "most"), [("loaded", (5, 6, 7)), ("unloaded", (4, 5, 8))])
+def test_the_accelerated_fixed_point_needs_few_solves(load, most):
+    """The quasi-Newton fixed point's solves at 0.5, 2 and 8 kN on axles 1 and 2 (docs/model.md): before the
+    acceleration they were 5, 7, 9 (loaded) and 5, 6, 10 (unloaded)."""
+    truck = vs.tractor_semitrailer(load)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.FrictionLinearisationWarning)
+        solves = [
+            vs.random_response(truck, vs.paper_road(), 25.0, suspension_friction=[F, F, 0.0]).friction_iterations
+            for F in (500.0, 2000.0, 8000.0)
+        ]
+    assert all(s <= m for s, m in zip(solves, most)), solves

@@ -90,6 +90,9 @@ def _stacked_filters_at(road, speeds):
         }
     )
     eig = (np.stack([e[0] for _, e in pairs]), np.stack([e[1] for _, e in pairs]))
+    # Kept and shared by every later call: read-only (so that the solver may keep what it derives from them).
+    for array in (*vars(stacked).values(), *eig):
+        array.setflags(write=False)
     return stacked, eig
 
 
@@ -637,6 +640,74 @@ def _solve_piece(piece, road, speeds, settings):
     }
 
 
+@dataclass(frozen=True, eq=False)
+class _ArraysKey:
+    """A vehicle's cached arrays, and its equations of motion, as a cache key (the arrays' identity)."""
+
+    arrays: object
+    mechanics: object
+    body_names: tuple
+
+    def __hash__(self):
+        return id(self.arrays)
+
+    def __eq__(self, other):
+        return isinstance(other, _ArraysKey) and other.arrays is self.arrays
+
+
+@functools.lru_cache(maxsize=256)
+def _damping_directions(key):
+    """How one vehicle's ``A`` and ``C`` change per N s/m of extra damping in each suspension.
+
+    The assembly (``state_space_arrays``) is affine in the damping matrix
+    (``q'' = M^-1 (-K q - C q' + ...)``, and the outputs through the
+    acceleration are rows times ``q''``); the other arrays do not depend on
+    it. Each direction is the difference of two assemblies over the step
+    ``s_j``: the suspension's own damping (1e4 N s/m where it has none), so
+    that the difference loses no more than rounding of the arrays' size.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``dA`` ``(n, nx, nx)`` and ``dC`` ``(n, ny, nx)``, per N s/m.
+    """
+    mech = key.mechanics
+    damping = np.asarray(mech.suspension_damping, dtype=float).reshape(-1)
+    base = damped_arrays(mech, key.body_names, np.zeros((1, damping.size)))
+    dA, dC = [], []
+    for j, c in enumerate(damping):
+        step = np.zeros((1, damping.size))
+        step[0, j] = c if c > 0.0 else 1e4
+        moved = damped_arrays(mech, key.body_names, step)
+        dA.append((moved.A[0] - base.A[0]) / step[0, j])
+        dC.append((moved.C[0] - base.C[0]) / step[0, j])
+    dA, dC = np.stack(dA), np.stack(dC)
+    for array in (dA, dC):
+        array.setflags(write=False)
+    return dA, dC
+
+
+def _damped_vehicle_arrays(designs, extra):
+    """``damped_arrays`` of one vehicle design (its kept arrays) with ``extra`` N s/m per suspension, batched as one.
+
+    The same arrays as a new assembly to rounding (tests/test_speed.py).
+    """
+    vm = designs.arrays
+    dA, dC = _damping_directions(_ArraysKey(vm, designs.mechanics, tuple(designs.body_names)))
+    A = vm.A + np.tensordot(extra, dA, axes=1)
+    C = vm.C + np.tensordot(extra, dC, axes=1)
+    return SimpleNamespace(
+        A=A[None],
+        B_u=vm.B_u[None],
+        B_du=vm.B_du[None],
+        C=C[None],
+        D_u=vm.D_u[None],
+        D_du=vm.D_du[None],
+        state_names=vm.state_names,
+        output_names=vm.output_names,
+    )
+
+
 def _solve_one(designs, road, speed, settings):
     """:func:`_solve_piece` for one design at one speed, exact: the same steps on unbatched arrays.
 
@@ -867,7 +938,13 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
         designs.name,
         systems=systems,
     )
-    vm = damped_arrays(batch, body_names, np.where(stuck, 0.0, extra))
+    if base is not None:
+        # One vehicle design: its kept arrays plus the friction's damping
+        # along each suspension's kept direction (the assembly is affine in
+        # the damping), instead of a new assembly.
+        vm = _damped_vehicle_arrays(designs, np.where(stuck, 0.0, extra)[0])
+    else:
+        vm = damped_arrays(batch, body_names, np.where(stuck, 0.0, extra))
     vm = with_ride_weighting(vm) if ride_weighting else vm
     aug, names = with_tyre_force_rates(_augmented.augment(vm, case_filters, tau), vm.output_names, n)
     locked_cases = []
