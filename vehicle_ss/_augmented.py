@@ -26,6 +26,7 @@ This module trusts its inputs; the public functions check them.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -358,7 +359,7 @@ def modal_basis(aug, vehicle_eig=None, filter_eig=None):
     else:
         mu, Vf = np.linalg.eig(aug.Af) if filter_eig is None else filter_eig
     Vv_inv, singular_v = _inverse(Vv)
-    Vf_inv, singular_f = _inverse(Vf)
+    Vf_inv, singular_f = _kept_inverse(Vf)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         CV, g, L, condition = _modal_parts(aug, lam, Vv, Vv_inv, mu, Vf, Vf_inv)
     return ModalBasis(CV=CV, g=g, L=L, condition=condition, singular=singular_v | singular_f)
@@ -375,12 +376,52 @@ def _inverse(V):
         return np.linalg.inv(safe), singular
 
 
+@dataclass(frozen=True, eq=False)
+class _Identity:
+    """An array as a cache key by identity (the key holds it, so its id cannot be reused meanwhile)."""
+
+    array: np.ndarray
+
+    def __hash__(self):
+        return id(self.array)
+
+    def __eq__(self, other):
+        return isinstance(other, _Identity) and other.array is self.array
+
+
+@functools.lru_cache(maxsize=256)
+def _kept_inverse_of(key):
+    inverse, singular = _inverse(key.array)
+    inverse.setflags(write=False)
+    singular.setflags(write=False)
+    return inverse, singular
+
+
+def _kept_inverse(V):
+    """:func:`_inverse`, kept for a read-only ``V`` (a road filter's cached eigenvectors, the same each call)."""
+    if isinstance(V, np.ndarray) and not V.flags.writeable:
+        return _kept_inverse_of(_Identity(V))
+    return _inverse(V)
+
+
+def _broadcast_batch(*shapes):
+    """``np.broadcast_shapes`` of batch shapes (the same result, without its arrays)."""
+    ndim = max(len(shape) for shape in shapes)
+    out = []
+    for axis in range(ndim):
+        sizes = {shape[axis - ndim + len(shape)] for shape in shapes if axis - ndim + len(shape) >= 0} - {1}
+        if len(sizes) > 1:
+            raise ValueError(f"batch shapes {shapes} do not broadcast")
+        out.append(sizes.pop() if sizes else 1)
+    return tuple(out)
+
+
 def _modal_parts(aug, lam, Vv, Vv_inv, mu, Vf, Vf_inv):
     """The modal output rows, noise inputs and eigenvalues, and the basis's condition estimate."""
     n = aug.F.shape[-3]
     m = aug.Af.shape[-1]
     nx = lam.shape[-1]
-    batch = np.broadcast_shapes(lam.shape[:-1], mu.shape[:-1], aug.tau.shape[:-1], aug.Cv.shape[:-2])
+    batch = _broadcast_batch(lam.shape[:-1], mu.shape[:-1], aug.tau.shape[:-1], aug.Cv.shape[:-2])
 
     # Vehicle inputs in modal coordinates: Vv^-1 F_j and Vv^-1 bv_j at once.
     inputs = np.concatenate(
@@ -400,7 +441,7 @@ def _modal_parts(aug, lam, Vv, Vv_inv, mu, Vf, Vf_inv):
         # Parts may be shared by all designs (a common road, say).
         mu = np.broadcast_to(mu, batch + (m,))
         lam = np.broadcast_to(lam, batch + (nx,))
-    L = np.concatenate([lam, np.tile(mu, n)], axis=-1)
+    L = np.concatenate([lam] + [mu] * n, axis=-1)  # the filter's eigenvalues once per axle
     # Output rows in the modal basis, CV = C V, written block by block:
     # vehicle part Cv Vv, filter block j Cv Vv Zhat_j + Cf_j Vf.
     CV = np.empty(batch + (ny, N), dtype=complex)
