@@ -21,6 +21,21 @@ import vehicle_ss as vs
 warnings.simplefilter("ignore", vs.FrictionLinearisationWarning)
 
 
+# Covariance solves of the fixed point before its quasi-Newton steps (the
+# per-suspension secant of commit 5813854), measured with this benchmark:
+# (load, F in N, friction_velocity) -> solves.
+SOLVES_BEFORE = {
+    ("loaded", 500.0, None): 5,
+    ("loaded", 2000.0, None): 7,
+    ("loaded", 8000.0, None): 9,
+    ("loaded", 2000.0, 0.01): 7,
+    ("unloaded", 500.0, None): 5,
+    ("unloaded", 2000.0, None): 6,
+    ("unloaded", 8000.0, None): 10,
+    ("unloaded", 2000.0, 0.01): 6,
+}
+
+
 def main():
     road, speed = vs.paper_road(), vs.kmh(90)
     print("tractor-semitrailer, paper road, 90 km/h; friction F on suspensions 1 and 2")
@@ -41,7 +56,8 @@ def main():
             # Issue 27's bound: at most (solves + 1) friction-free calls.
             print(
                 f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:7.2f} ms  "
-                f"{solves:3d} solves  ratio to friction-free {seconds / linear:5.1f}x, "
+                f"{solves:3d} solves (before: {SOLVES_BEFORE[(load, friction, eps)]:2d})  "
+                f"ratio to friction-free {seconds / linear:5.1f}x, "
                 f"to (solves + 1) friction-free calls {seconds / ((solves + 1) * linear):4.2f}"
             )
 
