@@ -120,73 +120,62 @@ def _residual(mapped, point, has_friction):
 _RATE_DAMPING_EXPONENT = 0.5
 
 
-def _log_total(total, has_friction):
-    """``ln c`` of the suspensions with friction (0 for the others, which do not move)."""
-    return np.where(has_friction, np.log(np.where(has_friction, total, 1.0)), 0.0)
+def _log_point(total, mapped, has_friction):
+    """``y = ln c`` and the residual ``f = ln G(c) - ln c`` of the suspensions with friction (0 for the others).
+
+    Both ``c`` and ``G(c)`` are positive where there is friction (its
+    equivalent damping is), so no logarithm here meets a zero.
+    """
+    y = np.log(np.where(has_friction, total, 1.0))
+    return y, np.log(np.where(has_friction, mapped, 1.0)) - y
 
 
-def _log_residual(mapped, total, has_friction):
-    """The fixed point's residual in logarithms, ``ln G(c) - ln c`` (0 without friction)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        value = np.log(np.where(has_friction, mapped, 1.0)) - np.log(np.where(has_friction, total, 1.0))
-    return np.where(has_friction, value, 0.0)
-
-
-def _initial_jacobian(total, mapped, damping, has_friction):
-    """``d(ln G - ln c) / d(ln c)`` for ``sigma ~ c^-p`` and Coulomb friction, ``(..., n, n)``.
+def _initial_inverse_jacobian(mapped, damping, has_friction):
+    """The inverse of ``d(ln G - ln c) / d(ln c)`` for ``sigma ~ c^-p`` and Coulomb friction, ``(..., n, n)``.
 
     With ``k = a F / sigma`` and ``sigma_i ~ c_i^-p``, ``d ln G_i / d ln c_i
-    = p k_i / G_i``; the suspensions are taken as independent to start with.
+    = p k_i / G_i``; the suspensions are taken as independent to start
+    with, so the Jacobian is diagonal, ``p k_i / G_i - 1`` (-1 without
+    friction), always below 0 (``k_i < G_i``, ``p < 1``).
     """
-    n = total.shape[-1]
     with np.errstate(divide="ignore", invalid="ignore"):
         share = np.where(has_friction, (mapped - damping) / mapped, 0.0)
     diagonal = np.where(has_friction, _RATE_DAMPING_EXPONENT * np.nan_to_num(share) - 1.0, -1.0)
-    return diagonal[..., None] * np.eye(n)
+    return (1.0 / diagonal)[..., None] * np.eye(diagonal.shape[-1])
 
 
 def _power_law_root(total, mapped, damping, has_friction):
     """The fixed point of ``c = c0 + k0 (c / c1)^p`` per suspension (``k0``: the friction's damping at ``c1``).
 
-    The model of :func:`_initial_jacobian` solved exactly by Newton's method
-    in ``ln c`` (convex, so it converges from ``c = G(c1)``), N s/m.
+    The model of :func:`_initial_inverse_jacobian` solved exactly by
+    Newton's method in ``ln c`` (convex, so it converges from ``c = G(c1)``),
+    N s/m.
     """
     k0 = np.where(has_friction, mapped - damping, 0.0)
     scale = np.where(has_friction, total, 1.0)
     c = np.where(has_friction, mapped, total)
     p = _RATE_DAMPING_EXPONENT
     for _ in range(8):
-        # g(y) = c0 + k0 e^{p (y - y1)} - e^y at y = ln c; g' = p k0 (c/c1)^p - c.
+        # g(y) = c0 + k0 e^{p (y - y1)} - e^y at y = ln c; g' = p k0 (c/c1)^p - c < 0.
         pull = k0 * (c / scale) ** p
-        g = damping + pull - c
         slope = p * pull - c
-        c = np.where(has_friction, c * np.exp(-g / np.where(slope < 0.0, slope, -c)), c)
-    return c
+        c = c * np.exp(-(damping + pull - c) / np.where(slope < 0.0, slope, -c))
+    return np.where(has_friction, c, total)
 
 
-def _solve_rows(jacobian, residual, free):
-    """``J^-1 f`` per design, with the rows and columns of suspensions without friction as identity."""
-    n = residual.shape[-1]
-    mask = free[..., :, None] | free[..., None, :]
-    system = np.where(mask, np.eye(n, dtype=bool), jacobian)
-    system = np.where(mask & np.eye(n, dtype=bool), 1.0, system)
-    rhs = np.where(free, 0.0, residual)
-    try:
-        return np.linalg.solve(system, rhs[..., None])[..., 0]
-    except np.linalg.LinAlgError:
-        # A singular model (should not happen): no quasi-Newton step anywhere;
-        # NaN makes the candidate the plain step.
-        return np.full(residual.shape, np.nan)
+def _broyden_update(inverse, step, change, moved):
+    """Broyden's ("good") update of the inverse Jacobian ``H`` by Sherman-Morrison, where a design ``moved``.
 
-
-def _broyden_update(jacobian, step, change, active):
-    """Broyden's ("good") rank-one update ``J + (df - J s) s^T / (s^T s)`` where a design moved."""
-    size = np.sum(step * step, axis=-1)
-    moved = active & (size > 0.0) & np.all(np.isfinite(change), axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        miss = change - (jacobian @ step[..., None])[..., 0]
-        update = miss[..., :, None] * step[..., None, :] / np.where(moved, size, 1.0)[..., None, None]
-    return np.where(moved[..., None, None], jacobian + update, jacobian)
+    ``J+ = J + (df - J s) s^T / (s^T s)`` gives
+    ``H+ = H + (s - H df) s^T H / (s^T H df)``.
+    """
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        h_change = (inverse @ change[..., None])[..., 0]
+        s_h = (step[..., None, :] @ inverse)[..., 0, :]
+        denominator = np.sum(step * h_change, axis=-1)
+        update = (step - h_change)[..., :, None] * s_h[..., None, :] / denominator[..., None, None]
+    good = moved & (np.abs(denominator) > 0.0) & np.all(np.isfinite(update), axis=(-2, -1))
+    return np.where(good[..., None, None], inverse + update, inverse)
 
 
 def solve_fixed_point(
@@ -252,25 +241,23 @@ def solve_fixed_point(
     diverging = np.zeros(damping.shape, dtype=bool)
     picard_only = np.zeros(batch, dtype=bool)
     reach = np.ones(batch)  # share of the quasi-Newton step taken, per design
-    # Suspensions without friction keep their damping: their unknowns are
-    # left out of the quasi-Newton system (an identity row, zero residual).
-    free = ~has_friction
-    jacobian = _initial_jacobian(accepted, mapped, damping, has_friction)
+    inverse = _initial_inverse_jacobian(mapped, damping, has_friction)
+    # ln c, the residual in logarithms and the largest relative residual
+    # |G(c) - c| / G(c) of the point kept, found once per point.
+    y, f = _log_point(accepted, mapped, has_friction)
+    residual = _residual(mapped, accepted, has_friction)
     while True:
         change = np.abs(mapped - accepted) <= tolerance * np.abs(mapped)
-        done = np.all(change | ~has_friction, axis=-1)
-        active &= ~done
-        if not np.any(active):
+        active &= ~np.all(change | ~has_friction, axis=-1)
+        if not active.any():
             break
-        if np.any(iterations[active] >= max_iterations):
+        if iterations.max(initial=0, where=active) >= max_iterations:
             raise RuntimeError(
                 f"the friction linearisation did not converge in {max_iterations} covariance solves "
                 "(relative change of the equivalent damping still above "
                 f"{tolerance:g}); this should not happen: please report the design"
             )
         h = mapped - accepted
-        y = _log_total(accepted, has_friction)
-        f = _log_residual(mapped, accepted, has_friction)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if previous is None:
                 # The first step: the root of the power-law model itself,
@@ -283,48 +270,44 @@ def solve_fixed_point(
                 c_prev, h_prev = previous
                 slope = (h - h_prev) / (accepted - c_prev)
                 # h rising or flat: no root ahead, the damping heads for infinity.
-                heading_off = (slope >= 0.0) & has_friction & may_lock & (accepted > 100.0 * first)
                 if friction_velocity is None:
+                    heading_off = (slope >= 0.0) & has_friction & may_lock & (accepted > 100.0 * first)
                     diverging |= heading_off & active[..., None]
                 # The quasi-Newton (Broyden) root of f(y) = ln G(c) - ln c
                 # in y = ln c, a share ``reach`` of the way (which halves
                 # after each step that failed and grows back after each
                 # that worked), where h falls (a root ahead); where it
                 # rises, 4 times the plain step.
-                newton = -_solve_rows(jacobian, f, free)
+                newton = -(inverse @ f[..., None])[..., 0]
                 step = np.where(slope < 0.0, accepted * np.exp(reach[..., None] * newton), 4.0 * mapped)
                 step = np.where((slope < 0.0) | (h > 0.0), step, mapped)
             step = np.clip(step, 0.01 * mapped, 100.0 * mapped)
-        stop = np.any(diverging, axis=-1)
-        active &= ~stop
-        if not np.any(active):
-            break
-        use = has_friction & np.isfinite(step) & ~picard_only[..., None]
-        candidate = np.where(use, step, mapped)
+        if diverging.any():
+            active &= ~np.any(diverging, axis=-1)
+            if not active.any():
+                break
+        candidate = np.where(has_friction & np.isfinite(step) & ~picard_only[..., None], step, mapped)
         trial = np.where(active[..., None], candidate, accepted)
         trial_mapped = total_map(trial - damping)
         iterations += active
-        # Broyden's update of the Jacobian from the step just made, kept or
-        # not (it is information about f either way).
-        jacobian = _broyden_update(
-            jacobian,
-            _log_total(trial, has_friction) - y,
-            _log_residual(trial_mapped, trial, has_friction) - f,
-            active,
-        )
+        trial_y, trial_f = _log_point(trial, trial_mapped, has_friction)
+        trial_residual = _residual(trial_mapped, trial, has_friction)
+        # Broyden's update from the step just made, kept or not (it is
+        # information about f either way).
+        inverse = _broyden_update(inverse, trial_y - y, trial_f - f, active)
         # A quasi-Newton step is kept where it lowers the largest relative
-        # residual |G(c) - c| / G(c); a plain step is always kept.
-        plain = np.all(candidate == mapped, axis=-1)
-        kept = (
-            (_residual(trial_mapped, trial, has_friction) < _residual(mapped, accepted, has_friction)) | plain
-        ) & active
+        # residual; a plain step is always kept.
+        kept = ((trial_residual < residual) | np.all(candidate == mapped, axis=-1)) & active
         rejected = active & ~kept
+        keep = kept[..., None]
         previous = (
-            np.where(kept[..., None], accepted, previous[0] if previous is not None else accepted),
-            np.where(kept[..., None], h, previous[1] if previous is not None else h),
+            np.where(keep, accepted, previous[0] if previous is not None else accepted),
+            np.where(keep, h, previous[1] if previous is not None else h),
         )
-        accepted = np.where(kept[..., None], trial, accepted)
-        mapped = np.where(kept[..., None], trial_mapped, mapped)
+        accepted = np.where(keep, trial, accepted)
+        mapped = np.where(keep, trial_mapped, mapped)
+        y, f = np.where(keep, trial_y, y), np.where(keep, trial_f, f)
+        residual = np.where(kept, trial_residual, residual)
         # After a rejected step, one plain step, and shorter steps from then on.
         picard_only = rejected
         reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
