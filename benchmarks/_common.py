@@ -24,3 +24,38 @@ def best_time(function, repeat=5, number=None, budget=0.3):
             function()
         best = min(best, (time.perf_counter() - start) / number)
     return best
+
+
+def interleaved_best(functions, rounds=7, budget=0.2):
+    """Best wall time per call of each function, s, timed in alternating rounds.
+
+    On a shared machine a burst of other work then falls on every function
+    alike, so their ratios move far less than with one function timed after
+    the other.
+
+    Parameters
+    ----------
+    functions : dict
+        Name -> callable without arguments.
+    rounds : int
+    budget : float
+        About this many seconds per function per round, s.
+
+    Returns
+    -------
+    dict
+        Name -> best seconds per call.
+    """
+    numbers = {}
+    for name, function in functions.items():
+        start = time.perf_counter()
+        function()
+        numbers[name] = max(1, int(budget / max(time.perf_counter() - start, 1e-7)))
+    best = dict.fromkeys(functions, float("inf"))
+    for _ in range(rounds):
+        for name, function in functions.items():
+            start = time.perf_counter()
+            for _ in range(numbers[name]):
+                function()
+            best[name] = min(best[name], (time.perf_counter() - start) / numbers[name])
+    return best

@@ -41,23 +41,24 @@ def main():
     print("tractor-semitrailer, paper road, 90 km/h; friction F on suspensions 1 and 2")
     for load in ("loaded", "unloaded"):
         truck = vs.tractor_semitrailer(load)
-        linear = _common.best_time(lambda: vs.random_response(truck, road, speed))
-        print(f"{load}: friction-free random_response {linear * 1e3:.2f} ms")
+        print(f"{load}:")
         for friction, eps in ((500.0, None), (2000.0, None), (8000.0, None), (2000.0, 0.01)):
 
-            def call():
+            def call(friction=friction, eps=eps):
                 return vs.random_response(
                     truck, road, speed, suspension_friction=[friction, friction, 0.0], friction_velocity=eps
                 )
 
-            seconds = _common.best_time(call, repeat=5)
+            # The friction-free call timed in the same rounds as the friction one.
+            times = _common.interleaved_best({"free": lambda: vs.random_response(truck, road, speed), "friction": call})
+            linear, seconds = times["free"], times["friction"]
             law = "Coulomb" if eps is None else f"tanh eps={eps} m/s"
             solves = call().friction_iterations
             # Issue 27's bound: at most (solves + 1) friction-free calls.
             print(
-                f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:7.2f} ms  "
+                f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:6.2f} ms  "
                 f"{solves:3d} solves (before: {SOLVES_BEFORE[(load, friction, eps)]:2d})  "
-                f"ratio to friction-free {seconds / linear:5.1f}x, "
+                f"friction-free {linear * 1e3:5.3f} ms, ratio {seconds / linear:5.1f}x, "
                 f"to (solves + 1) friction-free calls {seconds / ((solves + 1) * linear):4.2f}"
             )
 
