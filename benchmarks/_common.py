@@ -26,7 +26,7 @@ def best_time(function, repeat=5, number=None, budget=0.3):
     return best
 
 
-def interleaved_best(functions, rounds=7, budget=0.2):
+def interleaved_best(functions, rounds=7, budget=0.2, numbers=None):
     """Best wall time per call of each function, s, timed in alternating rounds.
 
     On a shared machine a burst of other work then falls on every function
@@ -40,14 +40,19 @@ def interleaved_best(functions, rounds=7, budget=0.2):
     rounds : int
     budget : float
         About this many seconds per function per round, s.
+    numbers : dict, optional
+        Name -> calls per round, for functions that must not be called more
+        often (the others' follow from ``budget``).
 
     Returns
     -------
     dict
         Name -> best seconds per call.
     """
-    numbers = {}
+    numbers = dict(numbers or {})
     for name, function in functions.items():
+        if name in numbers:
+            continue
         start = time.perf_counter()
         function()
         numbers[name] = max(1, int(budget / max(time.perf_counter() - start, 1e-7)))

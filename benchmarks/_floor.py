@@ -9,7 +9,6 @@ in the same run, on one thread.
 import _common  # noqa: F401  (pins BLAS threads)
 
 import itertools
-import time
 
 import numpy as np
 
@@ -64,18 +63,29 @@ def floor_ratios(vehicle, road, speed, grid, small_grid, sample=100):
     size = int(np.prod([len(v) for v in grid.values()]))
     small_size = int(np.prod([len(v) for v in small_grid.values()]))
     vs.sweep(vehicle, road, speed, {k: v[:2] for k, v in grid.items()}, workers=1)  # warm up
-    sweep = _common.best_time(lambda: vs.sweep(vehicle, road, speed, grid, workers=1), repeat=3, number=1) / size
     stacked = augmented_state_matrices(grid_designs(vehicle, grid, sample), road, speed)
-    eig = _common.best_time(lambda: np.linalg.eig(stacked), repeat=5) / stacked.shape[0]
-    small_sweep = (
-        _common.best_time(lambda: vs.sweep(vehicle, road, speed, small_grid, workers=1), repeat=5, number=1)
-        / small_size
+    # New vehicles for every run of the loop (built outside the timing): a
+    # vehicle analysed before would find its arrays and preparation kept.
+    fresh = [grid_designs(vehicle, small_grid) for _ in range(3)]
+
+    def loop():
+        for design in fresh.pop():
+            vs.random_response(design, road, speed)
+
+    # Alternating rounds: a burst of other users' work falls on all alike.
+    times = _common.interleaved_best(
+        {
+            "sweep": lambda: vs.sweep(vehicle, road, speed, grid, workers=1),
+            "eig": lambda: np.linalg.eig(stacked),
+            "small_sweep": lambda: vs.sweep(vehicle, road, speed, small_grid, workers=1),
+            # Each call analyses a new vehicle (with_parameters), as a user's loop would.
+            "loop": loop,
+        },
+        rounds=3,
+        numbers={"loop": 1},
     )
-    designs = grid_designs(vehicle, small_grid)
-    start = time.perf_counter()
-    for design in designs:
-        vs.random_response(design, road, speed)
-    looped = (time.perf_counter() - start) / len(designs)
+    sweep, eig = times["sweep"] / size, times["eig"] / stacked.shape[0]
+    small_sweep, looped = times["small_sweep"] / small_size, times["loop"] / small_size
     return {
         "sweep": sweep,
         "eig": eig,

@@ -10,10 +10,18 @@ tractor-semitrailer designs, measured in one run:
    the vehicle, one road filter per axle, ``interconnect``, then a Sylvester
    ``lyap`` and an ``expm`` per axle pair.
 
+Then issue 27's floors, single thread, timed in alternating rounds
+(``_floor.py``): the sweep on one worker against a batched
+eigendecomposition of the same designs' augmented state matrices, and a
+sweep of 60 designs against a loop of ``random_response`` over them, for
+the preset and for a built 5-axle truck (``_five_axle.py``).
+
 Run: python benchmarks/bench_sweep.py
 """
 
 import _common  # noqa: F401  (pins BLAS threads)
+import _five_axle
+import _floor
 
 import pathlib
 import time
@@ -24,10 +32,19 @@ import numpy as np
 import scipy.linalg
 
 import vehicle_ss as vs
-from vehicle_ss import _augmented, _engine
-from vehicle_ss.statespace import vehicle_matrices
 
 warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
+
+# The built 5-axle truck's grids: three dampers (2,000 designs) and two (60 designs).
+FIVE_AXLE_GRID = {
+    "axle_2.suspension_damping": np.linspace(10e3, 60e3, 20),
+    "axle_4.suspension_damping": np.linspace(10e3, 60e3, 20),
+    "axle_5.suspension_damping": np.linspace(10e3, 60e3, 5),
+}
+FIVE_AXLE_SMALL = {
+    "axle_2.suspension_damping": np.linspace(10e3, 60e3, 6),
+    "axle_4.suspension_damping": np.linspace(10e3, 60e3, 10),
+}
 
 
 def control_pipeline(vehicle, road, speed):
@@ -101,22 +118,22 @@ def main():
     b_time = _common.best_time(lambda: vs.sweep(b_double, road, speed, b_grid), repeat=3, number=1)
 
     per_design = sweep_time / size
-    # Issue 27's floor: a batched eigendecomposition (values and vectors) of
-    # the same designs' augmented state matrices, on one thread, against the
-    # sweep on one worker; 100 designs of the grid, built outside the timing.
-    one_worker = _common.best_time(lambda: vs.sweep(truck, road, speed, **grid, workers=1), repeat=1, number=1) / size
-    stacked = np.stack(
-        [
-            _augmented.full_arrays(_engine.augmented_system(vehicle_matrices(d), road, speed, d.axle_positions)[0])[0]
-            for d in (
-                truck.with_parameters(c1=a, c2=b, c3=c)
-                for a in grid["c1"][:4]
-                for b in grid["c2"][:5]
-                for c in grid["c3"][:5]
-            )
-        ]
-    )
-    eig_time = _common.best_time(lambda: np.linalg.eig(stacked), repeat=5) / stacked.shape[0]
+    # Issue 27's floors, on one thread: the sweep on one worker against a
+    # batched eigendecomposition (values and vectors) of the same designs'
+    # augmented state matrices, and a sweep of 60 designs against a loop of
+    # random_response over them; for the preset and a built 5-axle truck.
+    floors = {
+        "3-axle tractor-semitrailer (preset)": _floor.floor_ratios(
+            truck,
+            road,
+            speed,
+            part_grid,
+            {k: part_grid[k][:v] for k, v in (("axle_2.suspension_damping", 6), ("axle_3.suspension_damping", 10))},
+        ),
+        "5-axle 4x2 tractor, tridem semitrailer (built)": _floor.floor_ratios(
+            _five_axle.five_axle_truck(), road, speed, FIVE_AXLE_GRID, FIVE_AXLE_SMALL
+        ),
+    }
     print(f"tractor-semitrailer, paper road; workers: every core ({vs._workers.available_cores()})")
     print(
         f"  sweep of the built Table 1 truck (file, part names, {size} designs) {size / built_time:10.0f} designs/s  "
@@ -126,10 +143,16 @@ def main():
     print(
         f"  sweep, general grid ({size} designs)        {size / sweep_time:10.0f} designs/s  ({per_design * 1e6:.1f} us each)"
     )
-    print(
-        f"  sweep on one worker {one_worker * 1e6:.1f} us/design; batched eig of the augmented state matrices "
-        f"({stacked.shape[-1]}x{stacked.shape[-1]}) {eig_time * 1e6:.1f} us/design; ratio {one_worker / eig_time:.2f}"
-    )
+    for label, f in floors.items():
+        print(
+            f"  {label}: sweep on one worker {f['sweep'] * 1e6:.1f} us/design ({f['size']} designs); batched eig of "
+            f"the augmented state matrices ({f['states']}x{f['states']}) {f['eig'] * 1e6:.1f} us/design; "
+            f"ratio {f['sweep'] / f['eig']:.2f} (issue 27: at most 1.5)"
+        )
+        print(
+            f"    {f['small_size']} designs: sweep {f['small_sweep'] * 1e6:.0f} us/design, loop of random_response "
+            f"{f['loop'] * 1e6:.0f} us/design; sweep {f['loop'] / f['small_sweep']:.1f}x faster (issue 27: at least 10x)"
+        )
     print(f"  sweep with a speed axis ({25 * 20 * 20} designs)  {25 * 20 * 20 / speed_time:10.0f} designs/s")
     print(
         f"  loop of random_response(exact)             {1 / loop_time:10.0f} designs/s   sweep is {loop_time / per_design:6.1f}x faster"
