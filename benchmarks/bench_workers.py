@@ -29,7 +29,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 import vehicle_ss as vs
-from vehicle_ss import _workers
+from vehicle_ss import _engine, _workers, sweeps
 from vehicle_ss._workers import available_cores, one_blas_thread
 
 warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
@@ -121,10 +121,77 @@ def same(a, b):
     return all(np.array_equal(a.rms[name], b.rms[name]) for name in a.names)
 
 
+def sweep_on_one_thread(function, repeat):
+    """A sweep's one-worker cost split: per design, the share outside its chunks, a chunk's fixed cost.
+
+    What limits a sweep on several workers, measured on one: the work in the
+    calling thread before and after the chunks (checking the grid,
+    assembling the designs, the result) does not run in parallel, and a
+    chunk's fixed cost (the Python and numpy call overhead of one chunk,
+    measured as a chunk of one design) holds the GIL. The rest of a chunk is
+    numpy's and LAPACK's batched work, which releases the GIL.
+
+    Returns
+    -------
+    dict
+        ``per_design`` (s), ``outside`` (share of the wall time outside the
+        chunks), ``fixed`` (a chunk of one design's time, s) and
+        ``fixed_share`` (its share of a full chunk's time).
+    """
+    inside = []
+    run_chunks = _engine.run_chunks
+
+    def timed(*arguments, **keywords):
+        start = time.perf_counter()
+        out = run_chunks(*arguments, **keywords)
+        inside.append(time.perf_counter() - start)
+        return out
+
+    _engine.run_chunks = timed
+    try:
+        best = (float("inf"), 0.0)
+        for _ in range(repeat):
+            inside.clear()
+            start = time.perf_counter()
+            result = function({"workers": 1})
+            total = time.perf_counter() - start
+            best = min(best, (total, sum(inside)))
+    finally:
+        _engine.run_chunks = run_chunks
+    total, chunks = best
+    # One full chunk and a chunk of one design of the same sweep.
+    axes, shape, parts = sweeps._parameter_designs(TRUCK, dict(DAMPERS))
+    designs = sweeps.designs_of_parts(TRUCK, parts)
+    speeds = np.array([SPEED])
+    settings = _engine.Settings()
+    full = (designs.take(0, _engine.CHUNK), np.zeros((_engine.CHUNK, designs.n_axles)))
+    one = (designs.take(0, 1), np.zeros((1, designs.n_axles)))
+    times = _common.interleaved_best(
+        {
+            "full": lambda: _engine._solve_piece(full, ROAD, speeds, settings),
+            "one": lambda: _engine._solve_piece(one, ROAD, speeds, settings),
+        },
+        rounds=repeat + 3,
+    )
+    return {
+        "per_design": total / np.prod(result.shape),
+        "outside": 1.0 - chunks / total,
+        "fixed": times["one"],
+        "fixed_share": times["one"] / times["full"],
+    }
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeat", type=int, default=4)
     repeat = parser.parse_args().repeat
+    split = sweep_on_one_thread(sweep, repeat)
+    print(
+        f"exact sweep on one thread: {split['per_design'] * 1e6:.1f} us/design; {split['outside']:.1%} of its time "
+        f"outside the chunks (in the calling thread); a chunk's fixed cost {split['fixed'] * 1e3:.2f} ms, "
+        f"{split['fixed_share']:.1%} of a chunk of {_engine.CHUNK} (the GIL-holding part of a chunk, at most "
+        "about this plus numpy's small-array calls)"
+    )
     print(
         f"cores available: {available_cores()}; load average (1, 5, 15 min) before: "
         + ", ".join(f"{x:.2f}" for x in os.getloadavg())
