@@ -165,3 +165,17 @@ def test_the_accelerated_fixed_point_needs_few_solves(load, most):
             for F in (500.0, 2000.0, 8000.0)
         ]
     assert all(s <= m for s, m in zip(solves, most)), solves
+
+
+def test_friction_with_the_ride_weighting_adds_only_the_weighted_outputs():
+    """The kept damping directions feed the ride weighting too (a regression: the CLI's friction path)."""
+    truck = vs.load_vehicle(FILES / "truck_drawbar_trailer.toml")
+    road = vs.paper_road()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.FrictionLinearisationWarning)
+        plain = vs.random_response(truck, road, 20.0, suspension_friction=1500.0)
+        weighted = vs.random_response(truck, road, 20.0, suspension_friction=1500.0, ride_weighting=True)
+    assert weighted.rms["driver_acc_wk"] > 0.0
+    np.testing.assert_array_equal(weighted.equivalent_damping, plain.equivalent_damping)
+    for name in plain.names:  # one modal solve with more output rows: rounding only
+        assert weighted.rms[name] == pytest.approx(plain.rms[name], rel=1e-12, abs=1e-300), name

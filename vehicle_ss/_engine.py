@@ -32,7 +32,7 @@ from . import _augmented, plausibility
 from ._lti import with_ride_weighting
 from .friction import RateSystems, damped_arrays, linearise, starting_damping
 from .stability import check_body_modes_against_road, check_speed_range, check_stable, infinite_variance_causes
-from .statespace import state_space_arrays
+from .statespace import VehicleMatrices, state_space_arrays
 from .systems import _vehicle_model
 
 __all__ = []  # private
@@ -696,7 +696,7 @@ def _damped_vehicle_arrays(designs, extra):
     dA, dC = _damping_directions(_ArraysKey(vm, designs.mechanics, tuple(designs.body_names)))
     A = vm.A + np.tensordot(extra, dA, axes=1)
     C = vm.C + np.tensordot(extra, dC, axes=1)
-    return SimpleNamespace(
+    return VehicleMatrices(
         A=A[None],
         B_u=vm.B_u[None],
         B_du=vm.B_du[None],
