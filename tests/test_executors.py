@@ -25,8 +25,8 @@ from vehicle_ss._workers import (
 )
 
 ROAD = vs.paper_road()
-# 130 designs at two speeds: chunks of 32 designs (64 design-speeds), so five
-# pieces of unequal size, the last one short.
+# 130 designs at two speeds: chunks of 128 designs (256 design-speeds), so two
+# pieces of unequal size, the last one short (and the first solved in parts).
 C2 = np.linspace(10e3, 60e3, 130)
 SPEEDS = [20.0, 25.0]
 
@@ -95,7 +95,7 @@ def process_pool():
 def test_the_reference_is_not_trivial(serial):
     # Pieces of unequal size, wheels that lift off, friction that iterates:
     # the bitwise comparisons below compare something.
-    assert _engine.chunk_count(C2.size, len(SPEEDS)) == 5 and _engine.chunk_count(2 * C2.size, 1) == 5
+    assert _engine.chunk_count(C2.size, len(SPEEDS)) == 2 and _engine.chunk_count(2 * C2.size, 1) == 2
     assert np.any(serial["ensemble"].lift_off_fraction > 0.0)
     assert np.unique(serial["friction"].friction.friction_iterations).size > 1
     assert np.ptp(serial["ensemble"].records["tyre_force_2"][:, 0]) > 0.0  # realisations differ

@@ -39,15 +39,21 @@ __all__ = []  # private
 
 METHODS = ("exact", "pade", "frequency")
 
-# Designs x speeds per batch: large enough to amortise numpy's per-call cost
-# (a chunk's fixed cost is about 1.3 ms, 4 % of a chunk of 256 on the
-# tractor-semitrailer), small enough that a chunk's complex work arrays stay
-# in one core's 2 MB L2 cache, so that workers on neighbouring cores do not
-# evict each other's. Measured on one thread (benchmarks/bench_sweep.py's
-# machine), us per design for chunks of 16/32/64/128/256: 150/112/93/103/110
-# (3 axles), 227/176/153/189/201 (5 axles). The numbers are the same bitwise
-# for any chunk size (each design's arithmetic is its own).
-CHUNK = 64
+# Designs x speeds per batch (the pieces an executor runs): large enough to
+# amortise numpy's per-call cost (a chunk's fixed cost is about 1.3 ms, 4 %
+# of a chunk of 256 on the tractor-semitrailer, 20 % of one of 64) and a
+# process pool's or cluster's per-task cost. Measured on one thread
+# (benchmarks/bench_sweep.py's machine), us per design for chunks of
+# 16/32/64/128/256 solved whole: 150/112/93/103/110 (3 axles),
+# 227/176/153/189/201 (5 axles); hence the parts below. The numbers are the
+# same bitwise for any chunk or part size (each design's arithmetic is its own).
+CHUNK = 256
+# Designs x speeds solved at once within a chunk after its assembly: the
+# covariance solve's complex work arrays (the largest) then stay in one
+# core's 2 MB L2 cache, so that workers on neighbouring cores do not evict
+# each other's, while the assembly's per-call cost is spread over the whole
+# chunk.
+SOLVE_PART = 64
 
 PADE_TOLERANCE = 0.01
 """Largest relative RMS error of ``method="pade"`` (against exact) before a warning."""
@@ -595,10 +601,47 @@ def _solve_piece(piece, road, speeds, settings):
         return _solve_with_friction(designs, road, speeds, settings, friction)
     if designs.arrays is not None and speeds.size == 1 and settings.method == "exact" and settings.full_covariance:
         return _solve_one(designs, road, float(speeds[0]), settings)
+    D = designs.count
+    vm = designs.vehicle_arrays(slice(0, D), settings.ride_weighting, speed_axis=True)
+    step = max(1, SOLVE_PART // speeds.size)
+    if settings.full_covariance or D <= step:
+        return _solve_assembled(designs, vm, road, speeds, settings)
+    # The chunk's assembly at once (its per-call cost spread over many
+    # designs), the rest in parts whose complex work arrays stay in cache.
+    parts = [
+        _solve_assembled(
+            designs.take(start, min(start + step, D)),
+            _take_designs(vm, slice(start, start + step), D),
+            road,
+            speeds,
+            settings,
+        )
+        for start in range(0, D, step)
+    ]
+    joined = {key: np.concatenate([part[key] for part in parts]) for key in _PER_DESIGN}
+    feedthrough = tuple(np.max([part["feedthrough"][k] for part in parts], axis=0) for k in (0, 1))
+    return {**parts[0], **joined, "feedthrough": feedthrough}
+
+
+# What _solve_assembled returns per design (the rest is the same for every part).
+_PER_DESIGN = ("variance", "infinite", "equivalent_damping", "locked", "friction_iterations")
+
+
+def _take_designs(vm, part, count):
+    """The designs ``part`` of batched vehicle arrays (those with a leading axis of ``count``; the rest shared)."""
+    return SimpleNamespace(
+        **{
+            k: (v[part] if isinstance(v, np.ndarray) and v.ndim > 0 and v.shape[0] == count else v)
+            for k, v in vars(vm).items()
+        }
+    )
+
+
+def _solve_assembled(designs, vm, road, speeds, settings):
+    """:func:`_solve_piece` of friction-free designs whose (batched) vehicle arrays ``vm`` are built."""
     D, S, n = designs.count, speeds.size, designs.n_axles
     filters, filter_eig = _stacked_filters(road, speeds)
     ride_weighting = settings.ride_weighting
-    vm = designs.vehicle_arrays(slice(0, D), ride_weighting, speed_axis=True)
     names = tuple(vm.output_names) + tuple(
         f"tyre_force_rate_{j + 1}" for j in range(n) if f"tyre_force_{j + 1}" in vm.output_names
     )
