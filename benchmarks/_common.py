@@ -26,7 +26,7 @@ def best_time(function, repeat=5, number=None, budget=0.3):
     return best
 
 
-def interleaved_best(functions, rounds=7, budget=0.2, numbers=None):
+def interleaved_best(functions, rounds=7, budget=0.2, numbers=None, clock=time.perf_counter):
     """Best wall time per call of each function, s, timed in alternating rounds.
 
     On a shared machine a burst of other work then falls on every function
@@ -43,6 +43,10 @@ def interleaved_best(functions, rounds=7, budget=0.2, numbers=None):
     numbers : dict, optional
         Name -> calls per round, for functions that must not be called more
         often (the others' follow from ``budget``).
+    clock : callable
+        ``time.perf_counter`` (wall time, the default) or ``time.process_time``
+        (this process's CPU time: for work on one thread, what other users
+        of a shared machine change least).
 
     Returns
     -------
@@ -59,8 +63,8 @@ def interleaved_best(functions, rounds=7, budget=0.2, numbers=None):
     best = dict.fromkeys(functions, float("inf"))
     for _ in range(rounds):
         for name, function in functions.items():
-            start = time.perf_counter()
+            start = clock()
             for _ in range(numbers[name]):
                 function()
-            best[name] = min(best[name], (time.perf_counter() - start) / numbers[name])
+            best[name] = min(best[name], (clock() - start) / numbers[name])
     return best

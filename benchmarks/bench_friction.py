@@ -11,6 +11,7 @@ Run: python benchmarks/bench_friction.py
 
 import _common  # noqa: F401  (pins BLAS threads)
 
+import time
 import warnings
 
 import numpy as np
@@ -50,15 +51,18 @@ def main():
                 )
 
             # The friction-free call timed in the same rounds as the friction one.
-            times = _common.interleaved_best({"free": lambda: vs.random_response(truck, road, speed), "friction": call})
+            # CPU time of this (one-threaded) process: what other users of the machine change least.
+            times = _common.interleaved_best(
+                {"free": lambda: vs.random_response(truck, road, speed), "friction": call}, clock=time.process_time
+            )
             linear, seconds = times["free"], times["friction"]
             law = "Coulomb" if eps is None else f"tanh eps={eps} m/s"
             solves = call().friction_iterations
             # Issue 27's bound: at most (solves + 1) friction-free calls.
             print(
-                f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:6.2f} ms  "
+                f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:6.2f} ms (CPU)  "
                 f"{solves:3d} solves (before: {SOLVES_BEFORE[(load, friction, eps)]:2d})  "
-                f"friction-free {linear * 1e3:5.3f} ms, ratio {seconds / linear:5.1f}x, "
+                f"friction-free {linear * 1e3:5.3f} ms (CPU), ratio {seconds / linear:5.1f}x, "
                 f"to (solves + 1) friction-free calls {seconds / ((solves + 1) * linear):4.2f}"
             )
 
