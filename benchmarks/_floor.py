@@ -9,6 +9,7 @@ in the same run, on one thread.
 import _common  # noqa: F401  (pins BLAS threads)
 
 import itertools
+import time
 
 import numpy as np
 
@@ -83,6 +84,9 @@ def floor_ratios(vehicle, road, speed, grid, small_grid, sample=100):
         },
         rounds=3,
         numbers={"loop": 1},
+        # CPU time of this process (everything here runs on one thread):
+        # what other users of a shared machine change least.
+        clock=time.process_time,
     )
     sweep, eig = times["sweep"] / size, times["eig"] / stacked.shape[0]
     small_sweep, looped = times["small_sweep"] / small_size, times["loop"] / small_size
