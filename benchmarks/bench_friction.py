@@ -11,6 +11,7 @@ Run: python benchmarks/bench_friction.py
 
 import _common  # noqa: F401  (pins BLAS threads)
 
+import time
 import warnings
 
 import numpy as np
@@ -21,27 +22,47 @@ import vehicle_ss as vs
 warnings.simplefilter("ignore", vs.FrictionLinearisationWarning)
 
 
+# Covariance solves of the fixed point before its quasi-Newton steps (the
+# per-suspension secant of commit 5813854), measured with this benchmark:
+# (load, F in N, friction_velocity) -> solves.
+SOLVES_BEFORE = {
+    ("loaded", 500.0, None): 5,
+    ("loaded", 2000.0, None): 7,
+    ("loaded", 8000.0, None): 9,
+    ("loaded", 2000.0, 0.01): 7,
+    ("unloaded", 500.0, None): 5,
+    ("unloaded", 2000.0, None): 6,
+    ("unloaded", 8000.0, None): 10,
+    ("unloaded", 2000.0, 0.01): 6,
+}
+
+
 def main():
     road, speed = vs.paper_road(), vs.kmh(90)
     print("tractor-semitrailer, paper road, 90 km/h; friction F on suspensions 1 and 2")
     for load in ("loaded", "unloaded"):
         truck = vs.tractor_semitrailer(load)
-        linear = _common.best_time(lambda: vs.random_response(truck, road, speed))
-        print(f"{load}: friction-free random_response {linear * 1e3:.2f} ms")
+        print(f"{load}:")
         for friction, eps in ((500.0, None), (2000.0, None), (8000.0, None), (2000.0, 0.01)):
 
-            def call():
+            def call(friction=friction, eps=eps):
                 return vs.random_response(
                     truck, road, speed, suspension_friction=[friction, friction, 0.0], friction_velocity=eps
                 )
 
-            seconds = _common.best_time(call, repeat=5)
+            # The friction-free call timed in the same rounds as the friction one.
+            # CPU time of this (one-threaded) process: what other users of the machine change least.
+            times = _common.interleaved_best(
+                {"free": lambda: vs.random_response(truck, road, speed), "friction": call}, clock=time.process_time
+            )
+            linear, seconds = times["free"], times["friction"]
             law = "Coulomb" if eps is None else f"tanh eps={eps} m/s"
             solves = call().friction_iterations
             # Issue 27's bound: at most (solves + 1) friction-free calls.
             print(
-                f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:7.2f} ms  "
-                f"{solves:3d} solves  ratio to friction-free {seconds / linear:5.1f}x, "
+                f"  F = {friction / 1e3:4.1f} kN, {law:<18s} {seconds * 1e3:6.2f} ms (CPU)  "
+                f"{solves:3d} solves (before: {SOLVES_BEFORE[(load, friction, eps)]:2d})  "
+                f"friction-free {linear * 1e3:5.3f} ms (CPU), ratio {seconds / linear:5.1f}x, "
                 f"to (solves + 1) friction-free calls {seconds / ((solves + 1) * linear):4.2f}"
             )
 

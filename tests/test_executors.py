@@ -26,7 +26,7 @@ from vehicle_ss._workers import (
 
 ROAD = vs.paper_road()
 # 130 designs at two speeds: chunks of 128 designs (256 design-speeds), so two
-# pieces of unequal size, the last one short.
+# pieces of unequal size, the last one short (and the first solved in parts).
 C2 = np.linspace(10e3, 60e3, 130)
 SPEEDS = [20.0, 25.0]
 

@@ -23,7 +23,7 @@ warns: it returns what a public entry point needs to warn about
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -32,16 +32,28 @@ from . import _augmented, plausibility
 from ._lti import with_ride_weighting
 from .friction import RateSystems, damped_arrays, linearise, starting_damping
 from .stability import check_body_modes_against_road, check_speed_range, check_stable, infinite_variance_causes
-from .statespace import state_space_arrays
+from .statespace import VehicleMatrices, state_space_arrays
 from .systems import _vehicle_model
 
 __all__ = []  # private
 
 METHODS = ("exact", "pade", "frequency")
 
-# Designs x speeds per batch: large enough to amortise numpy's per-call cost,
-# small enough that the complex work arrays stay in cache (about 2 MB each).
+# Designs x speeds per batch (the pieces an executor runs): large enough to
+# amortise numpy's per-call cost (a chunk's fixed cost is about 1.3 ms, 4 %
+# of a chunk of 256 on the tractor-semitrailer, 20 % of one of 64) and a
+# process pool's or cluster's per-task cost. Measured on one thread
+# (benchmarks/bench_sweep.py's machine), us per design for chunks of
+# 16/32/64/128/256 solved whole: 150/112/93/103/110 (3 axles),
+# 227/176/153/189/201 (5 axles); hence the parts below. The numbers are the
+# same bitwise for any chunk or part size (each design's arithmetic is its own).
 CHUNK = 256
+# Designs x speeds solved at once within a chunk after its assembly: the
+# covariance solve's complex work arrays (the largest) then stay in one
+# core's 2 MB L2 cache, so that workers on neighbouring cores do not evict
+# each other's, while the assembly's per-call cost is spread over the whole
+# chunk.
+SOLVE_PART = 64
 
 PADE_TOLERANCE = 0.01
 """Largest relative RMS error of ``method="pade"`` (against exact) before a warning."""
@@ -84,6 +96,9 @@ def _stacked_filters_at(road, speeds):
         }
     )
     eig = (np.stack([e[0] for _, e in pairs]), np.stack([e[1] for _, e in pairs]))
+    # Kept and shared by every later call: read-only (so that the solver may keep what it derives from them).
+    for array in (*vars(stacked).values(), *eig):
+        array.setflags(write=False)
     return stacked, eig
 
 
@@ -186,6 +201,10 @@ class Designs:
     undamped : ndarray or None
         ``(D, nq)`` undamped natural angular frequencies, rad/s, for the
         body-mode check (None for a system).
+    modes_per_chunk : bool
+        ``undamped`` is left to each chunk to find from its own
+        ``mechanics`` (a sweep's: so that the eigenvalue problems of all its
+        designs run in the workers, not before them in the calling thread).
     """
 
     count: int
@@ -199,6 +218,7 @@ class Designs:
     damping: np.ndarray | None = None
     undamped: np.ndarray | None = None
     contact: np.ndarray | None = None
+    modes_per_chunk: bool = False
 
     @property
     def contact_length(self):
@@ -237,7 +257,14 @@ class Designs:
             design_name=OffsetName(self.design_name, start),
             undamped=None if self.undamped is None else self.undamped[start:stop],
             contact=None if self.contact is None else self.contact[start:stop],
+            modes_per_chunk=self.modes_per_chunk,
         )
+
+    def with_body_modes(self):
+        """These designs with their ``undamped`` modes found, where left to the chunk (``modes_per_chunk``)."""
+        if not self.modes_per_chunk:
+            return self
+        return replace(self, undamped=undamped_modes(self.mechanics), modes_per_chunk=False)
 
     def take_cases(self, design):
         """The designs at the indices ``design`` (repeated as cases), for the checks only."""
@@ -576,14 +603,52 @@ def solve(
 def _solve_piece(piece, road, speeds, settings):
     """One chunk of designs at every speed: a plain dict of arrays (picklable, for any executor)."""
     designs, friction = piece
+    designs = designs.with_body_modes()
     if np.any(friction > 0.0):
         return _solve_with_friction(designs, road, speeds, settings, friction)
     if designs.arrays is not None and speeds.size == 1 and settings.method == "exact" and settings.full_covariance:
         return _solve_one(designs, road, float(speeds[0]), settings)
+    D = designs.count
+    vm = designs.vehicle_arrays(slice(0, D), settings.ride_weighting, speed_axis=True)
+    step = max(1, SOLVE_PART // speeds.size)
+    if settings.full_covariance or D <= step:
+        return _solve_assembled(designs, vm, road, speeds, settings)
+    # The chunk's assembly at once (its per-call cost spread over many
+    # designs), the rest in parts whose complex work arrays stay in cache.
+    parts = [
+        _solve_assembled(
+            designs.take(start, min(start + step, D)),
+            _take_designs(vm, slice(start, start + step), D),
+            road,
+            speeds,
+            settings,
+        )
+        for start in range(0, D, step)
+    ]
+    joined = {key: np.concatenate([part[key] for part in parts]) for key in _PER_DESIGN}
+    feedthrough = tuple(np.max([part["feedthrough"][k] for part in parts], axis=0) for k in (0, 1))
+    return {**parts[0], **joined, "feedthrough": feedthrough}
+
+
+# What _solve_assembled returns per design (the rest is the same for every part).
+_PER_DESIGN = ("variance", "infinite", "equivalent_damping", "locked", "friction_iterations")
+
+
+def _take_designs(vm, part, count):
+    """The designs ``part`` of batched vehicle arrays (those with a leading axis of ``count``; the rest shared)."""
+    return SimpleNamespace(
+        **{
+            k: (v[part] if isinstance(v, np.ndarray) and v.ndim > 0 and v.shape[0] == count else v)
+            for k, v in vars(vm).items()
+        }
+    )
+
+
+def _solve_assembled(designs, vm, road, speeds, settings):
+    """:func:`_solve_piece` of friction-free designs whose (batched) vehicle arrays ``vm`` are built."""
     D, S, n = designs.count, speeds.size, designs.n_axles
     filters, filter_eig = _stacked_filters(road, speeds)
     ride_weighting = settings.ride_weighting
-    vm = designs.vehicle_arrays(slice(0, D), ride_weighting, speed_axis=True)
     tau = designs.axle_positions[:, None, :] / speeds[None, :, None]
     contact = designs.contact_length
     filters = with_windows(filters, None if contact is None else contact[:, None, :], speeds[None, :])
@@ -620,6 +685,74 @@ def _solve_piece(piece, road, speeds, settings):
         "locked": np.zeros((D, S, n), dtype=bool),
         "friction_iterations": np.zeros((D, S), dtype=int),
     }
+
+
+@dataclass(frozen=True, eq=False)
+class _ArraysKey:
+    """A vehicle's cached arrays, and its equations of motion, as a cache key (the arrays' identity)."""
+
+    arrays: object
+    mechanics: object
+    body_names: tuple
+
+    def __hash__(self):
+        return id(self.arrays)
+
+    def __eq__(self, other):
+        return isinstance(other, _ArraysKey) and other.arrays is self.arrays
+
+
+@functools.lru_cache(maxsize=256)
+def _damping_directions(key):
+    """How one vehicle's ``A`` and ``C`` change per N s/m of extra damping in each suspension.
+
+    The assembly (``state_space_arrays``) is affine in the damping matrix
+    (``q'' = M^-1 (-K q - C q' + ...)``, and the outputs through the
+    acceleration are rows times ``q''``); the other arrays do not depend on
+    it. Each direction is the difference of two assemblies over the step
+    ``s_j``: the suspension's own damping (1e4 N s/m where it has none), so
+    that the difference loses no more than rounding of the arrays' size.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``dA`` ``(n, nx, nx)`` and ``dC`` ``(n, ny, nx)``, per N s/m.
+    """
+    mech = key.mechanics
+    damping = np.asarray(mech.suspension_damping, dtype=float).reshape(-1)
+    base = damped_arrays(mech, key.body_names, np.zeros((1, damping.size)))
+    dA, dC = [], []
+    for j, c in enumerate(damping):
+        step = np.zeros((1, damping.size))
+        step[0, j] = c if c > 0.0 else 1e4
+        moved = damped_arrays(mech, key.body_names, step)
+        dA.append((moved.A[0] - base.A[0]) / step[0, j])
+        dC.append((moved.C[0] - base.C[0]) / step[0, j])
+    dA, dC = np.stack(dA), np.stack(dC)
+    for array in (dA, dC):
+        array.setflags(write=False)
+    return dA, dC
+
+
+def _damped_vehicle_arrays(designs, extra):
+    """``damped_arrays`` of one vehicle design (its kept arrays) with ``extra`` N s/m per suspension, batched as one.
+
+    The same arrays as a new assembly to rounding (tests/test_speed.py).
+    """
+    vm = designs.arrays
+    dA, dC = _damping_directions(_ArraysKey(vm, designs.mechanics, tuple(designs.body_names)))
+    A = vm.A + np.tensordot(extra, dA, axes=1)
+    C = vm.C + np.tensordot(extra, dC, axes=1)
+    return VehicleMatrices(
+        A=A[None],
+        B_u=vm.B_u[None],
+        B_du=vm.B_du[None],
+        C=C[None],
+        D_u=vm.D_u[None],
+        D_du=vm.D_du[None],
+        state_names=vm.state_names,
+        output_names=vm.output_names,
+    )
 
 
 def _solve_one(designs, road, speed, settings):
@@ -852,7 +985,13 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
         designs.name,
         systems=systems,
     )
-    vm = damped_arrays(batch, body_names, np.where(stuck, 0.0, extra))
+    if base is not None:
+        # One vehicle design: its kept arrays plus the friction's damping
+        # along each suspension's kept direction (the assembly is affine in
+        # the damping), instead of a new assembly.
+        vm = _damped_vehicle_arrays(designs, np.where(stuck, 0.0, extra)[0])
+    else:
+        vm = damped_arrays(batch, body_names, np.where(stuck, 0.0, extra))
     vm = with_ride_weighting(vm) if ride_weighting else vm
     aug, names = with_tyre_force_rates(_augmented.augment(vm, case_filters, tau), vm.output_names, n)
     locked_cases = []

@@ -33,6 +33,7 @@ reported as ``diverging`` for the caller to check against the rigid model.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -109,6 +110,74 @@ def _residual(mapped, point, has_friction):
     return np.max(np.where(has_friction, relative, 0.0), axis=-1)
 
 
+# The fixed point's quasi-Newton model: the RMS deflection rate falls as a
+# power of the total damping, sigma ~ c^-p. Measured on the Table 1
+# tractor-semitrailer at 90 km/h on the paper's road (both load cases,
+# friction 0.5 to 8 kN on axles 1 and 2): p = 0.43 to 0.48 between the
+# friction-free damping and the fixed point, so the first Jacobian takes
+# p = 0.5; Broyden's updates then learn the actual slopes and the coupling
+# between suspensions (docs/model.md, "The friction fixed point's acceleration").
+_RATE_DAMPING_EXPONENT = 0.5
+
+
+def _log_point(total, mapped, has_friction):
+    """``y = ln c`` and the residual ``f = ln G(c) - ln c`` of the suspensions with friction (0 for the others).
+
+    Both ``c`` and ``G(c)`` are positive where there is friction (its
+    equivalent damping is), so no logarithm here meets a zero.
+    """
+    y = np.log(np.where(has_friction, total, 1.0))
+    return y, np.log(np.where(has_friction, mapped, 1.0)) - y
+
+
+def _initial_inverse_jacobian(mapped, damping, has_friction):
+    """The inverse of ``d(ln G - ln c) / d(ln c)`` for ``sigma ~ c^-p`` and Coulomb friction, ``(..., n, n)``.
+
+    With ``k = a F / sigma`` and ``sigma_i ~ c_i^-p``, ``d ln G_i / d ln c_i
+    = p k_i / G_i``; the suspensions are taken as independent to start
+    with, so the Jacobian is diagonal, ``p k_i / G_i - 1`` (-1 without
+    friction), always below 0 (``k_i < G_i``, ``p < 1``).
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(has_friction, (mapped - damping) / mapped, 0.0)
+    diagonal = np.where(has_friction, _RATE_DAMPING_EXPONENT * np.nan_to_num(share) - 1.0, -1.0)
+    return (1.0 / diagonal)[..., None] * np.eye(diagonal.shape[-1])
+
+
+def _power_law_root(total, mapped, damping, has_friction):
+    """The fixed point of ``c = c0 + k0 (c / c1)^p`` per suspension (``k0``: the friction's damping at ``c1``).
+
+    The model of :func:`_initial_inverse_jacobian` solved exactly by
+    Newton's method in ``ln c`` (convex, so it converges from ``c = G(c1)``),
+    N s/m.
+    """
+    k0 = np.where(has_friction, mapped - damping, 0.0)
+    scale = np.where(has_friction, total, 1.0)
+    c = np.where(has_friction, mapped, total)
+    p = _RATE_DAMPING_EXPONENT
+    for _ in range(8):
+        # g(y) = c0 + k0 e^{p (y - y1)} - e^y at y = ln c; g' = p k0 (c/c1)^p - c < 0.
+        pull = k0 * (c / scale) ** p
+        slope = p * pull - c
+        c = c * np.exp(-(damping + pull - c) / np.where(slope < 0.0, slope, -c))
+    return np.where(has_friction, c, total)
+
+
+def _broyden_update(inverse, step, change, moved):
+    """Broyden's ("good") update of the inverse Jacobian ``H`` by Sherman-Morrison, where a design ``moved``.
+
+    ``J+ = J + (df - J s) s^T / (s^T s)`` gives
+    ``H+ = H + (s - H df) s^T H / (s^T H df)``.
+    """
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        h_change = (inverse @ change[..., None])[..., 0]
+        s_h = (step[..., None, :] @ inverse)[..., 0, :]
+        denominator = np.sum(step * h_change, axis=-1)
+        update = (step - h_change)[..., :, None] * s_h[..., None, :] / denominator[..., None, None]
+    good = moved & (np.abs(denominator) > 0.0) & np.all(np.isfinite(update), axis=(-2, -1))
+    return np.where(good[..., None, None], inverse + update, inverse)
+
+
 def solve_fixed_point(
     rate_rms, damping, friction, friction_velocity=None, may_lock=True, tolerance=1e-10, max_iterations=500, start=None
 ):
@@ -166,69 +235,80 @@ def solve_fixed_point(
     accepted = damping + start
     mapped = total_map(start)
     first = mapped.copy()
-    previous = None  # (c, h) of the point kept before, for the secant
+    previous = None  # (c, h) of the point kept before, for the divergence test
     iterations = np.ones(batch, dtype=int)
     active = np.ones(batch, dtype=bool)
     diverging = np.zeros(damping.shape, dtype=bool)
     picard_only = np.zeros(batch, dtype=bool)
-    reach = np.ones(batch)  # share of the secant step taken, per design
+    reach = np.ones(batch)  # share of the quasi-Newton step taken, per design
+    inverse = _initial_inverse_jacobian(mapped, damping, has_friction)
+    # ln c, the residual in logarithms and the largest relative residual
+    # |G(c) - c| / G(c) of the point kept, found once per point.
+    y, f = _log_point(accepted, mapped, has_friction)
+    residual = _residual(mapped, accepted, has_friction)
     while True:
         change = np.abs(mapped - accepted) <= tolerance * np.abs(mapped)
-        done = np.all(change | ~has_friction, axis=-1)
-        active &= ~done
-        if not np.any(active):
+        active &= ~np.all(change | ~has_friction, axis=-1)
+        if not active.any():
             break
-        if np.any(iterations[active] >= max_iterations):
+        if iterations.max(initial=0, where=active) >= max_iterations:
             raise RuntimeError(
                 f"the friction linearisation did not converge in {max_iterations} covariance solves "
                 "(relative change of the equivalent damping still above "
                 f"{tolerance:g}); this should not happen: please report the design"
             )
-        # Candidate: the plain step, or the secant root of h(c) = G(c) - c
-        # where that lies beyond it (a share ``reach`` of the way, which
-        # halves after each secant step that failed and grows back after
-        # each that worked).
-        candidate = mapped.copy()
         h = mapped - accepted
-        if previous is not None:
-            c_prev, h_prev = previous
-            with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if previous is None:
+                # The first step: the root of the power-law model itself,
+                # where it lies less than 3 times the plain step ahead;
+                # beyond, friction dominates the damping and the suspension
+                # may be heading for a lock: the plain step.
+                root = _power_law_root(accepted, mapped, damping, has_friction)
+                step = np.where(root <= 3.0 * mapped, root, mapped)
+            else:
+                c_prev, h_prev = previous
                 slope = (h - h_prev) / (accepted - c_prev)
-                root = accepted - h / slope
-            # h rising or flat: no root ahead, the damping heads for infinity.
-            heading_off = (slope >= 0.0) & has_friction & may_lock & (accepted > 100.0 * first)
-            if friction_velocity is None:
-                diverging |= heading_off & active[..., None]
-            rising = h > 0.0
-            step = np.where(
-                slope < 0.0, mapped + reach[..., None] * (root - mapped), np.where(rising, 4.0 * mapped, mapped)
-            )
+                # h rising or flat: no root ahead, the damping heads for infinity.
+                if friction_velocity is None:
+                    heading_off = (slope >= 0.0) & has_friction & may_lock & (accepted > 100.0 * first)
+                    diverging |= heading_off & active[..., None]
+                # The quasi-Newton (Broyden) root of f(y) = ln G(c) - ln c
+                # in y = ln c, a share ``reach`` of the way (which halves
+                # after each step that failed and grows back after each
+                # that worked), where h falls (a root ahead); where it
+                # rises, 4 times the plain step.
+                newton = -(inverse @ f[..., None])[..., 0]
+                step = np.where(slope < 0.0, accepted * np.exp(reach[..., None] * newton), 4.0 * mapped)
+                step = np.where((slope < 0.0) | (h > 0.0), step, mapped)
             step = np.clip(step, 0.01 * mapped, 100.0 * mapped)
-            # Only a step beyond the plain one, in the direction it moves.
-            use = has_friction & np.isfinite(step) & ((step - mapped) * h > 0.0) & ~picard_only[..., None]
-            candidate = np.where(use, step, candidate)
-        stop = np.any(diverging, axis=-1)
-        active &= ~stop
-        if not np.any(active):
-            break
+        if diverging.any():
+            active &= ~np.any(diverging, axis=-1)
+            if not active.any():
+                break
+        candidate = np.where(has_friction & np.isfinite(step) & ~picard_only[..., None], step, mapped)
         trial = np.where(active[..., None], candidate, accepted)
         trial_mapped = total_map(trial - damping)
         iterations += active
-        # A secant step is kept where it lowers the largest relative
-        # residual |G(c) - c| / G(c); a plain step is always kept.
-        plain = np.all(candidate == mapped, axis=-1)
-        kept = (
-            (_residual(trial_mapped, trial, has_friction) < _residual(mapped, accepted, has_friction)) | plain
-        ) & active
+        trial_y, trial_f = _log_point(trial, trial_mapped, has_friction)
+        trial_residual = _residual(trial_mapped, trial, has_friction)
+        # Broyden's update from the step just made, kept or not (it is
+        # information about f either way).
+        inverse = _broyden_update(inverse, trial_y - y, trial_f - f, active)
+        # A quasi-Newton step is kept where it lowers the largest relative
+        # residual; a plain step is always kept.
+        kept = ((trial_residual < residual) | np.all(candidate == mapped, axis=-1)) & active
         rejected = active & ~kept
+        keep = kept[..., None]
         previous = (
-            np.where(kept[..., None], accepted, previous[0] if previous is not None else accepted),
-            np.where(kept[..., None], h, previous[1] if previous is not None else h),
+            np.where(keep, accepted, previous[0] if previous is not None else accepted),
+            np.where(keep, h, previous[1] if previous is not None else h),
         )
-        accepted = np.where(kept[..., None], trial, accepted)
-        mapped = np.where(kept[..., None], trial_mapped, mapped)
-        # After a rejected secant step, one plain step, and shorter secant
-        # steps from then on.
+        accepted = np.where(keep, trial, accepted)
+        mapped = np.where(keep, trial_mapped, mapped)
+        y, f = np.where(keep, trial_y, y), np.where(keep, trial_f, f)
+        residual = np.where(kept, trial_residual, residual)
+        # After a rejected step, one plain step, and shorter steps from then on.
         picard_only = rejected
         reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
     iterations = np.where(np.any(has_friction, axis=-1), iterations, 0)
@@ -293,16 +373,21 @@ class RateSystems:
         self.C, self.D_u, self.D_du = (np.asarray(x)[..., rows, :] for x in (base.C, base.D_u, base.D_du))
         self.rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)], axis=-2)
 
-    def arrays(self, extra):
-        """The state-space arrays (deflection rate outputs only) with ``extra`` damping, N s/m per suspension."""
+    def state_matrix(self, extra):
+        """The state matrix with ``extra`` damping, N s/m per suspension (the only array that depends on it)."""
         mech, base = self.mech, self.base
         nq = mech.mass.shape[-1]
         # The same damping matrix as damped_arrays.
         damping = mech.damping + np.einsum("...j,...jq,...jp->...qp", extra, self.rows, self.rows)
         A = np.array(np.broadcast_to(base.A, damping.shape[:-2] + base.A.shape[-2:]))
         A[..., nq : 2 * nq, nq : 2 * nq] = np.linalg.solve(mech.mass, -damping)  # internal states (if any) after
+        return A
+
+    def arrays(self, extra):
+        """The state-space arrays (deflection rate outputs only) with ``extra`` damping, N s/m per suspension."""
+        base = self.base
         return VehicleMatrices(
-            A=A,
+            A=self.state_matrix(extra),
             B_u=base.B_u,
             B_du=base.B_du,
             C=self.C,
@@ -320,6 +405,41 @@ def _rms(vm, names, road_filter, tau, variances, vehicle_name):
     infinite = _augmented.infinite_rows(aug)
     eig = check_stable(vm.A, vehicle_name)
     return np.where(infinite, np.inf, np.sqrt(np.maximum(variances(aug, eig), 0.0)))
+
+
+class RateVariances:
+    """RMS suspension deflection rates of designs with ``extra`` damping: the fixed point's map.
+
+    Of the augmented system of the deflection rate outputs only the vehicle
+    block ``Av`` depends on the damping (the road inputs, the filters, the
+    delays and the output rows do not, nor so which rows are infinite): it
+    is built once, and each iterate replaces ``Av`` and solves. The same
+    numbers bitwise as augmenting :meth:`RateSystems.arrays` afresh.
+
+    Parameters
+    ----------
+    systems : RateSystems
+    road_filter : RoadFilter-like
+        As for :func:`linearise`.
+    tau : ndarray, (..., n)
+        Axle delays, s.
+    variances : callable
+        As for :func:`linearise`.
+    vehicle_name : str
+        For error messages.
+    """
+
+    def __init__(self, systems, road_filter, tau, variances, vehicle_name):
+        self.systems, self.variances, self.vehicle_name = systems, variances, vehicle_name
+        vm = systems.arrays(np.zeros(systems.rows.shape[:-1]))
+        self.aug = _augmented.augment(vm, road_filter, tau)
+        self.infinite = _augmented.infinite_rows(self.aug)
+
+    def __call__(self, extra):
+        A = self.systems.state_matrix(extra)
+        eig = check_stable(A, self.vehicle_name)
+        aug = replace(self.aug, Av=A)
+        return np.where(self.infinite, np.inf, np.sqrt(np.maximum(self.variances(aug, eig), 0.0)))
 
 
 def linearise(
@@ -359,14 +479,8 @@ def linearise(
     """
     damping = np.asarray(mech.suspension_damping, dtype=float)
     friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
-    n = damping.shape[-1]
-    rate_names = [f"susp_defl_rate_{j + 1}" for j in range(n)]
-
     systems = RateSystems(mech, body_names) if systems is None else systems
-
-    def rate_rms(extra):
-        return _rms(systems.arrays(extra), rate_names, road_filter, tau, variances, vehicle_name)
-
+    rate_rms = RateVariances(systems, road_filter, tau, variances, vehicle_name)
     extra, iterations, diverging = solve_fixed_point(
         rate_rms, damping, friction, friction_velocity, start=starting_damping(damping, friction)
     )
