@@ -103,7 +103,11 @@ def _forces(
     tyre,
     suspension,
 ):
-    """Tyre contact forces (dynamic part, N) and suspension nonlinear forces (N, resisting extension)."""
+    """Tyre contact forces (dynamic part, N) and the elements' nonlinear forces (N, resisting extension).
+
+    The elements are the rows of ``deflection``: the suspensions (one per
+    tyre, first), then any mounts and the seat (docs/model.md section 19).
+    """
     n = slots.shape[0]
     nq = q.shape[0]
     for j in range(n):
@@ -112,6 +116,7 @@ def _forces(
         if lift_off and f < -loads[j]:
             f = -loads[j]
         tyre[j] = f
+    for j in range(deflection.shape[0]):
         d = 0.0
         rate = 0.0
         for i in range(nq):
@@ -180,6 +185,10 @@ def _derivative(
             total -= MK[i, j] * q[j] + MC[i, j] * qd[j]
         for j in range(n):
             total += MT[i, j] * tyre[j] - MD[i, j] * suspension[j]
+        # Mounts and the seat after the suspensions (none on most vehicles:
+        # the loop above is then the whole sum, as it always was).
+        for j in range(n, MD.shape[1]):
+            total -= MD[i, j] * suspension[j]
         dx[nq + i] = total
 
 
@@ -216,8 +225,11 @@ def nonlinear_steps(
     ``u``, ``du`` are ``(n_axles, K + 1)`` road heights and rates, linear in
     time between samples ``step`` s apart; ``state`` is the state at the
     first sample. Writes ``outputs[:, k] = Cx x + Cacc q'' + Cf F + Du u +
-    Ddu du`` (``F`` the dynamic contact forces) for all ``K + 1`` samples and
-    returns the state at the last.
+    Ddu du`` (``F`` the dynamic contact forces, followed by every element's
+    nonlinear force where ``Cf`` has more columns than there are tyres) for
+    all ``K + 1`` samples and returns the state at the last. The elements
+    (rows of ``deflection``, columns of ``MD``) are the suspensions, one per
+    tyre, then any mounts and the seat.
     """
     nx = state.shape[0]
     nq = nx // 2
@@ -230,7 +242,7 @@ def nonlinear_steps(
     k4 = np.empty(nx)
     trial = np.empty(nx)
     tyre = np.empty(n)
-    suspension = np.empty(n)
+    suspension = np.empty(deflection.shape[0])
     u_a = np.empty(n)
     du_a = np.empty(n)
     u_b = np.empty(n)
@@ -382,5 +394,10 @@ def nonlinear_steps(
                 total += Cacc[i, j] * k1[nq + j]
             for j in range(n):
                 total += Cf[i, j] * tyre[j] + Du[i, j] * u_a[j] + Ddu[i, j] * du_a[j]
+            # A mount's force output owes its friction and stop forces too:
+            # Cf's columns beyond the tyres are the elements (none without
+            # mounts or a seat).
+            for j in range(n, Cf.shape[1]):
+                total += Cf[i, j] * suspension[j - n]
             outputs[i, k] = total
     return x

@@ -514,9 +514,95 @@ def _bump_travel(vehicle, bump_stop):
     return travel
 
 
-def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
+@dataclass(frozen=True, eq=False)
+class _Elements:
+    """A pitch-plane vehicle's nonlinear mounts and seat, each an element after the suspensions.
+
+    Attributes
+    ----------
+    names : tuple of str
+        ``mount_j`` and ``seat``, those with friction or end stops only.
+    rows : ndarray, (n_elements, nq)
+        Each element's deflection (extension positive) over ``q``.
+    friction, travel, stiffness : ndarray, (n_elements,)
+        Friction force (N), travel each way (m, inf for no stop) and stop
+        stiffness (N/m, 0 for no stop).
+    """
+
+    names: tuple = ()
+    rows: np.ndarray = None
+    friction: np.ndarray = None
+    travel: np.ndarray = None
+    stiffness: np.ndarray = None
+
+    @property
+    def nonlinear(self):
+        return bool(self.names)
+
+
+def _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops):
+    """The mounts and the seat that friction or end stops make nonlinear (docs/model.md section 19).
+
+    ``mount_friction`` (N, one value or one per mount) and ``seat_friction``
+    (N) default to the parts' ``friction``; ``seat_end_stops`` engages
+    stops of :data:`BUMP_STOP_STIFFNESS_RATIO` times the seat's stiffness
+    beyond ``Seat.travel``.
+    """
+    mounts = tuple(getattr(vehicle, "mounts", ()) or ())
+    seat = getattr(vehicle, "seat", None)
+    if mount_friction is None:
+        mount_values = np.array([m.friction for m in mounts], dtype=float)
+    elif not mounts:
+        raise ValueError("mount_friction: the vehicle has no mounts (give mount_friction=None)")
+    else:
+        size = np.atleast_1d(np.asarray(mount_friction, dtype=object)).size
+        if np.ndim(mount_friction) > 1 or size not in (1, len(mounts)):
+            raise ValueError(
+                f"mount_friction must be one value or one per mount ({len(mounts)}), got {mount_friction!r}"
+            )
+        mount_values = check.per_axle("mount_friction", mount_friction, len(mounts), "N")
+    if seat_friction is not None and seat is None:
+        raise ValueError("seat_friction: the vehicle has no suspended seat (give seat_friction=None)")
+    seat_value = float(seat.friction) if seat_friction is None and seat is not None else 0.0
+    if seat_friction is not None:
+        seat_value = check.non_negative("seat_friction", seat_friction, "N")
+    if not isinstance(seat_end_stops, (bool, np.bool_)):
+        raise TypeError(f"seat_end_stops must be True or False, got {seat_end_stops!r}")
+    if seat_end_stops and (seat is None or seat.travel is None):
+        raise ValueError(
+            "seat_end_stops=True needs a suspended seat with a travel (Seat(..., travel=...), m to either end stop)"
+            + ("" if seat is not None else "; the vehicle has no seat")
+        )
+    rows_of = vehicle.mechanics.point_rows
+    names, rows, friction, travel, stiffness = [], [], [], [], []
+    for j, value in enumerate(mount_values):
+        if value > 0.0:
+            names.append(f"mount_{j + 1}")
+            rows.append(rows_of[f"mount_defl_{j + 1}"])
+            friction.append(value)
+            travel.append(np.inf)
+            stiffness.append(0.0)
+    if seat is not None and (seat_value > 0.0 or seat_end_stops):
+        names.append("seat")
+        rows.append(rows_of["seat_defl"])
+        friction.append(seat_value)
+        travel.append(float(seat.travel) if seat_end_stops else np.inf)
+        stiffness.append(BUMP_STOP_STIFFNESS_RATIO * float(seat.stiffness) if seat_end_stops else 0.0)
+    if not names:
+        return _Elements()
+    return _Elements(
+        names=tuple(names),
+        rows=np.array(rows, dtype=float),
+        friction=np.array(friction),
+        travel=np.array(travel),
+        stiffness=np.array(stiffness),
+    )
+
+
+def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps, elements=None):
     if vehicle.three_dimensional:
         return _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
+    elements = _Elements() if elements is None else elements
     vm = vehicle_matrices(vehicle)
     mech = vehicle.mechanics
     nq, n = vehicle.n_coordinates, vehicle.n_axles
@@ -526,7 +612,7 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
     static_shape = np.linalg.solve(mech.stiffness, mech.road_stiffness)
     names = vm.output_names
     tyre_rows = tuple(names.index(f"tyre_force_{j + 1}") for j in range(n))
-    nonlinear = bool(lift_off or np.any(friction > 0.0) or np.any(np.isfinite(travel)))
+    nonlinear = bool(lift_off or np.any(friction > 0.0) or np.any(np.isfinite(travel)) or elements.nonlinear)
     linear = None
     nonlinear_arrays = ()
     if nonlinear:
@@ -548,6 +634,23 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
             Cx[i], Du[i], Ddu[i], Cf[i, j] = 0.0, 0.0, 0.0, 1.0
         suspension_stiffness = bump_stop_reference_stiffness(vehicle)  # a rigid beam axle: its beam's spring
         bump_stiffness = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * suspension_stiffness, 0.0)
+        friction = np.asarray(friction, dtype=float)
+        stop_travel = np.where(np.isfinite(travel), travel, np.inf)
+        if elements.nonlinear:
+            # Mounts and the seat are elements after the suspensions; a
+            # mount's force output owes its friction and stop force
+            # (mount_force_j pushes the upper body up: minus the element's
+            # force resisting extension).
+            deflection = np.vstack([deflection, elements.rows])
+            friction = np.concatenate([friction, elements.friction])
+            stop_travel = np.concatenate([stop_travel, elements.travel])
+            bump_stiffness = np.concatenate([bump_stiffness, elements.stiffness])
+            # Cf's columns: the n tyres, then every element (the n
+            # suspensions, then these) as the kernel reads them.
+            Cf = np.hstack([Cf, np.zeros((len(names), n + len(elements.names)))])
+            for e, element in enumerate(elements.names):
+                if element.startswith("mount_"):
+                    Cf[names.index(f"mount_force_{element[6:]}"), 2 * n + e] = -1.0
         arrays = (
             M_inv @ K,
             M_inv @ C,
@@ -559,9 +662,9 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
             loads,
             bool(lift_off),
             deflection,
-            np.asarray(friction, dtype=float),
+            friction,
             float(friction_velocity),
-            np.where(np.isfinite(travel), travel, np.inf),
+            stop_travel,
             bump_stiffness,
             Cx,
             Cacc,
@@ -772,7 +875,7 @@ def _warn_if_rate_content_missing(vehicle, road, speed, spacing):
         warnings.warn("; ".join(parts), ProfileBandwidthWarning, stacklevel=3)
 
 
-def required_substeps(vehicle, step, friction, friction_velocity, travel):
+def required_substeps(vehicle, step, friction, friction_velocity, travel, elements=None):
     """Runge-Kutta steps per sample that resolve the vehicle's fastest dynamics.
 
     The fastest rate is that of the linear model with the nonlinear parts at
@@ -792,6 +895,9 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
         Per axle: friction force (N), bump-stop travel (m, inf for none).
     friction_velocity : float
         m/s.
+    elements : optional
+        A pitch-plane vehicle's mounts and seat with friction or end stops
+        (internal; their friction slopes and stop stiffnesses count alike).
 
     Returns
     -------
@@ -820,6 +926,10 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     extra_c = np.asarray(friction, dtype=float) / friction_velocity
     stiffness = bump_stop_reference_stiffness(vehicle)
     extra_k = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * stiffness, 0.0)
+    if elements is not None and elements.nonlinear:
+        rows = np.vstack([rows, elements.rows])
+        extra_c = np.concatenate([extra_c, elements.friction / friction_velocity])
+        extra_k = np.concatenate([extra_k, elements.stiffness])
     K = mech.stiffness + rows.T @ (extra_k[:, None] * rows)
     C = mech.damping + rows.T @ (extra_c[:, None] * rows)
     nq = vehicle.n_coordinates
@@ -828,9 +938,9 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     return max(2, int(math.ceil(step * fastest / 0.25)))
 
 
-def _check_substeps(substeps, vehicle, step, friction, friction_velocity, travel):
+def _check_substeps(substeps, vehicle, step, friction, friction_velocity, travel, elements=None):
     if substeps is None:
-        return required_substeps(vehicle, step, friction, friction_velocity, travel)
+        return required_substeps(vehicle, step, friction, friction_velocity, travel, elements)
     return check.whole("substeps", substeps, what="Runge-Kutta steps per time step")
 
 
@@ -912,6 +1022,9 @@ def simulate(
     bump_stop=None,
     *,
     outputs=None,
+    mount_friction=None,
+    seat_friction=None,
+    seat_end_stops=False,
 ):
     """Drive a vehicle over a road profile at constant speed.
 
@@ -958,6 +1071,17 @@ def simulate(
         :func:`~vehicle_ss.output_names`); default all. Each output costs a
         row of products per step, so a few of them run faster; the others
         are not computed (``SimulationResult.outputs`` holds only these).
+    mount_friction : float or sequence of float, optional
+        Coulomb friction force of each mount, N (one value for all, or one
+        per mount), smoothed as the suspensions' with ``friction_velocity``;
+        default: the mounts' ``friction`` (docs/model.md section 19).
+    seat_friction : float, optional
+        Coulomb friction force of the seat's suspension, N; default: the
+        seat's ``friction``.
+    seat_end_stops : bool
+        Engage the seat's end stops: beyond ``Seat.travel`` (m, either way
+        from the static position) a stop of
+        :data:`BUMP_STOP_STIFFNESS_RATIO` times the seat's stiffness.
 
     Returns
     -------
@@ -969,6 +1093,7 @@ def simulate(
         raise TypeError(
             f"profile must be a RoadProfile or a TwoTrackProfile (see road_profile), got {type(profile).__name__}"
         )
+    elements = _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops)
     if vehicle.three_dimensional:
         return _simulate_wheels(
             vehicle, profile, speed, lift_off, suspension_friction, friction_velocity, bump_stop, substeps, wanted
@@ -980,7 +1105,7 @@ def simulate(
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
     spacing = profile.spacing
-    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel, elements)
     offsets = _axle_offsets(vehicle, spacing)
     length = profile.position[-1] - profile.position[0]
     count = int(np.floor((length - np.max(vehicle.axle_positions)) / spacing + 1e-9)) + 1
@@ -1008,7 +1133,7 @@ def simulate(
         elevation = np.pad(profile.elevation, pad, mode="edge")
         slope = np.pad(profile.slope, pad, mode="edge")
         u, du = _road_under_axles(elevation, slope, index + pad, counts, speed)
-    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps)
+    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps, elements)
     if wanted is not None:
         # Lift-off needs the tyre forces for the contact record, asked for or not.
         tyre = [dynamics.names[i] for i in dynamics.tyre_rows] if lift_off else []
@@ -1343,6 +1468,10 @@ def simulate_ensemble(
     progress=None,
     workers=None,
     executor=None,
+    *,
+    mount_friction=None,
+    seat_friction=None,
+    seat_end_stops=False,
 ):
     """Statistics of independent time-domain realisations on a random road.
 
@@ -1405,6 +1534,16 @@ def simulate_ensemble(
         Runs the realisations instead (a ``ProcessPoolExecutor``, best with
         ``initializer=one_blas_thread``; a dask cluster's
         ``Client.get_executor()``); not together with ``workers``.
+    mount_friction : float or sequence of float, optional
+        Coulomb friction force of each mount, N (default: the mounts'
+        ``friction``); not linearised in ``EnsembleResult.linear``, which
+        leaves it out (docs/model.md section 19).
+    seat_friction : float, optional
+        Coulomb friction force of the seat's suspension, N (default: the
+        seat's ``friction``); left out of ``linear`` likewise.
+    seat_end_stops : bool
+        Engage the seat's end stops beyond ``Seat.travel`` (stiffness
+        :data:`BUMP_STOP_STIFFNESS_RATIO` times the seat's).
 
     Returns
     -------
@@ -1426,11 +1565,12 @@ def simulate_ensemble(
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
     _refuse_three_dimensional_nonlinear(vehicle, friction, travel)
-    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
+    elements = _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops)
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel, elements)
     if isinstance(record, str):
         record = (record,)
     step = spacing / speed
-    dynamics = _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
+    dynamics = _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps, elements)
     unknown = [name for name in record if name not in dynamics.names]
     if unknown:
         raise ValueError(f"record names unknown output(s) {unknown}; known outputs: {list(dynamics.names)}")
