@@ -9,9 +9,13 @@
     the time each wheel is off against the Gaussian ``Phi(-1/DLC_wheel)``.
 (c) Generated profiles: the coherence estimated back from 5 km of each
     two-track road, its scatter against the estimator's standard error.
+(d) Suspension friction per side: 6 kN on each trailer and drive axle (half
+    each side), coherence 0.5, the nonlinear ensemble against the per-side
+    equivalent linearisation of ``random_response``
+    (``twotrack.side_friction_fixed_point``) and the frictionless answer.
 
 Prints the tables in Markdown (``--write`` puts them into
-docs/two-track-time-domain.md). About a minute and a half of one core.
+docs/two-track-time-domain.md). About two and a half minutes of one core.
 
 Run: python benchmarks/validate_two_track_time_domain.py [--write] [--realisations R] [--duration S]
 """
@@ -141,6 +145,52 @@ def coherence_table(seed):
     return lines
 
 
+FRICTION = (0.0, 6000.0, 6000.0)  # N per axle (half each side): the drive and trailer axles, as in friction-validity
+FRICTION_OUTPUTS = (
+    "tyre_force_2_left",
+    "tyre_force_3_right",
+    "susp_defl_rate_2_left",
+    "susp_defl_rate_3_right",
+    "load_transfer_3",
+    "trailer_roll",
+    "driver_acc",
+)
+
+
+def friction_table(realisations, duration, seed):
+    lines = [
+        "| load | output | ensemble | linearised per side | frictionless |",
+        "|---|---|---|---|---|",
+    ]
+    ratios, worst = [], {"tyre_force": 0.0, "susp_defl_rate": 0.0}
+    for k, load in enumerate(("unloaded", "loaded")):
+        truck = vs.tractor_semitrailer(load, roll=True)
+        road = roads()["gamma = 0.5"]
+        e = vs.simulate_ensemble(
+            truck, road, SPEED, duration, realisations, seed=seed + k, spacing=SPACING, suspension_friction=FRICTION
+        )
+        linear, free = e.linear, vs.random_response(truck, road, SPEED)
+        for name in FRICTION_OUTPUTS:
+            for kind in worst:
+                if name.startswith(kind):
+                    worst[kind] = max(worst[kind], abs(e.rms[name] / linear.rms[name] - 1.0))
+            lines.append(
+                f"| {load} | `{name}` [{unit(name)}] | {e.rms[name]:.4g} +- {e.rms_standard_error[name]:.2g} | "
+                f"{linear.rms[name]:.4g} ({100 * (e.rms[name] / linear.rms[name] - 1):+.1f} %) | "
+                f"{free.rms[name]:.4g} ({100 * (e.rms[name] / free.rms[name] - 1):+.1f} %) |"
+            )
+        # The friction's force ratio per side (docs/friction-validity.md):
+        # sqrt(2/pi) (F/2) over the RMS of the side's linearised force.
+        for j in (1, 2):
+            axle = truck.axles[j]
+            sd, sv = linear.rms[f"susp_defl_{j + 1}_left"], linear.rms[f"susp_defl_rate_{j + 1}_left"]
+            c_eq = float(np.asarray(linear.equivalent_damping)[j])
+            ratio = np.sqrt(2.0 / np.pi) * FRICTION[j] / np.hypot(axle.suspension_stiffness * sd, c_eq * sv)
+            share = 1.0 - axle.suspension_damping / c_eq  # the friction's share of the equivalent damping
+            ratios.append(f"{load} axle {j + 1}: {ratio:.2f} (share {share:.2f})")
+    return lines, ratios, worst
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write", action="store_true", help="write docs/two-track-time-domain.md")
@@ -153,6 +203,7 @@ def main():
     linear_lines, worst = linear_table(args.realisations, args.duration, args.seed)
     lift_lines = lift_off_table(args.realisations, args.duration, args.seed + 999)
     coherence_lines = coherence_table(args.seed + 555)
+    friction_lines, ratios, worst_friction = friction_table(args.realisations, args.duration, args.seed + 777)
     seconds = time.perf_counter() - start
     text = "\n".join(
         [
@@ -188,6 +239,23 @@ def main():
             "`w = 2`, `a = 1`) over 0.02-5 cycles/m; `Omega_p` and `p` trade off, the curve is what is pinned.",
             "",
             *coherence_lines,
+            "",
+            "## (d) Suspension friction per side against the per-side linearisation",
+            "",
+            f"{FRICTION[1]:g} N of friction on each of axles 2 and 3 (half each side, the law `F tanh(v / 0.01)`), "
+            "coherence 0.5; the linearised answer is `random_response` with the friction linearised per side "
+            "(docs/model.md section 20: each side's Gaussian equivalent damping from its own deflection rate), "
+            "the run's smoothed law. The percentages are the ensemble's difference from each answer.",
+            "",
+            *friction_lines,
+            "",
+            "The friction's force ratio per side (`sqrt(2/pi) F/2` over the RMS of the side's linearised force, "
+            "docs/friction-validity.md) and the friction's share of the equivalent damping: "
+            + ", ".join(ratios)
+            + ". In that band (force ratio 0.25-0.75, share below 0.9) docs/friction-validity.md measured the "
+            "pitch-plane linearisation's tyre forces 2.5 to 5.0 % low and its suspension rates up to 12.4 % low; "
+            f"per side here the largest differences are {100 * worst_friction['tyre_force']:.1f} % on the tyre "
+            f"forces and {100 * worst_friction['susp_defl_rate']:.1f} % on the suspension rates shown.",
             "",
         ]
     )

@@ -221,7 +221,46 @@ def test_friction_on_two_paths_lowers_the_roll(truck3d, two_track):
     assert rubbing.rms_after("trailer_roll", 2.0) < 0.95 * free.rms_after("trailer_roll", 2.0)
 
 
-@pytest.mark.parametrize("kwargs", [dict(suspension_friction=1000.0), dict(bump_stop=0.05)])
-def test_ensembles_refuse_friction_and_bump_stops_per_side_clearly(truck3d, kwargs):
-    with pytest.raises(NotImplementedError, match="no friction per side"):
-        vs.simulate_ensemble(truck3d, vs.paper_road(), SPEED, duration=1.0, realisations=2, **kwargs)
+def test_ensembles_take_friction_and_bump_stops_per_side(truck3d):
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5, path_spacing=1.8)
+    options = dict(duration=2.0, realisations=2, seed=8, spacing=0.05, progress=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.ProfileBandwidthWarning)  # a coarse, quick run
+        free = vs.simulate_ensemble(truck3d, road, SPEED, **options)
+        stopped = vs.simulate_ensemble(truck3d, road, SPEED, bump_stop=0.003, **options)
+        rubbing = vs.simulate_ensemble(truck3d, road, SPEED, suspension_friction=[0.0, 4000.0, 4000.0], **options)
+    # The same roads (same seed): stops at 3 mm (under half the free RMS) hold the travel.
+    assert stopped.rms["susp_defl_2_left"] < 0.9 * free.rms["susp_defl_2_left"]
+    assert stopped.wheel_lift_off_fraction.shape == (3, 2)
+    # The linear reference linearises the friction per side: damping added on axles 2 and 3 only
+    # (tens of kN s/m: far above the 1 kN s/m margin).
+    damping = np.asarray(rubbing.linear.equivalent_damping)  # the axles' total, N s/m
+    dampers = np.array([axle.suspension_damping for axle in truck3d.axles])
+    assert damping[0] == dampers[0] and np.all(damping[1:] > dampers[1:] + 1e3)
+    assert rubbing.rms["susp_defl_rate_3_right"] < free.rms["susp_defl_rate_3_right"]
+
+
+@pytest.mark.slow  # 5 s: eight realisations with friction
+def test_friction_per_side_ensemble_agrees_with_the_per_side_linearisation(truck3d):
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5, path_spacing=1.8)
+    friction = [0.0, 6000.0, 6000.0]  # N per axle, half each side
+    e = vs.simulate_ensemble(
+        truck3d, road, SPEED, 20.0, 8, seed=7, spacing=0.02, suspension_friction=friction, progress=False
+    )
+    free = vs.random_response(truck3d, road, SPEED)
+    # The friction's force ratio is 0.35 on axles 2 and 3, its share of the
+    # damping 0.37 (benchmark (d) of docs/two-track-time-domain.md): in that
+    # band docs/friction-validity.md measured the pitch-plane linearisation
+    # within 5.0 % on tyre forces and 12.4 % on suspension rates; two
+    # standard errors on top (8 realisations: about 1 % each).
+    for name, bound in (
+        ("tyre_force_2_left", 0.05),
+        ("tyre_force_3_right", 0.05),
+        ("susp_defl_rate_2_left", 0.124),
+        ("susp_defl_rate_3_right", 0.124),
+    ):
+        error = abs(e.rms[name] / e.linear.rms[name] - 1.0)
+        assert error < bound + 2.0 * e.rms_standard_error[name] / e.rms[name], (name, error)
+    # ... and the friction matters: the rates are 19 % below the frictionless ones.
+    for name in ("susp_defl_rate_2_left", "susp_defl_rate_3_right"):
+        assert e.rms[name] < 0.9 * free.rms[name], name

@@ -747,17 +747,6 @@ def _state_matrix(vehicle):
     return wheel_system(vehicle).linear.A if vehicle.three_dimensional else vehicle_matrices(vehicle).A
 
 
-def _refuse_three_dimensional_nonlinear(vehicle, friction, travel):
-    """An ensemble's linear reference has no friction per side yet: refuse friction and bump stops, saying so."""
-    if vehicle.three_dimensional and (np.any(friction > 0.0) or np.any(np.isfinite(travel))):
-        raise NotImplementedError(
-            "simulate_ensemble: suspension friction and bump stops on a three-dimensional vehicle are not supported "
-            "yet (its linear reference, the two-track random response, has no friction per side); set "
-            "suspension_friction to 0 and bump_stop to None (lift_off works per wheel), or run simulate, which "
-            "takes them per side"
-        )
-
-
 def _first_order_hold(vm, step):
     """Exact discretisation for input linear between samples (as ``scipy.signal.lsim``)."""
     B = np.hstack([vm.B_u, vm.B_du])
@@ -1511,8 +1500,8 @@ def simulate_ensemble(
         Let wheels leave the road (a three-dimensional vehicle's each by
         itself, docs/model.md section 24).
     suspension_friction : float or sequence of float, optional
-        Coulomb friction force per suspension, N (default: the axles'; not
-        on a three-dimensional vehicle yet).
+        Coulomb friction force per suspension, N (default: the axles'; a
+        three-dimensional vehicle's axle total, half of it on each side).
     friction_velocity : float
         ``eps`` of the friction law ``F tanh(v / eps)``, m/s.
     bump_stop : float or sequence of float, optional
@@ -1564,7 +1553,6 @@ def simulate_ensemble(
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
-    _refuse_three_dimensional_nonlinear(vehicle, friction, travel)
     elements = _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops)
     substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel, elements)
     if isinstance(record, str):
@@ -1670,9 +1658,18 @@ def simulate_ensemble(
 def _linear_reference(vehicle, road, speed, friction, friction_velocity):
     """The linear-theory response with the friction linearised by the same law."""
     if vehicle.three_dimensional:
-        from .covariance import two_track_response  # no friction here (refused before)
+        from .covariance import two_track_response
 
-        return two_track_response(vehicle, road, speed)
+        # Friction per side, linearised per side (docs/model.md section 20);
+        # the run's smoothed law, as for a pitch-plane vehicle.
+        with_friction = bool(np.any(friction > 0.0))
+        return two_track_response(
+            vehicle,
+            road,
+            speed,
+            friction=np.asarray(friction, dtype=float) if with_friction else 0.0 * friction,
+            friction_velocity=friction_velocity if with_friction else None,
+        )
     # Infinite variances are stated in the result (its infinite_variance).
     with_friction = bool(np.any(friction > 0.0))
     return response_of_model(
