@@ -138,6 +138,26 @@ def test_iri_per_path_and_their_mean(constant):
     assert segments.mean.shape == (3,)  # complete 500 m segments of 2000 m less the 0.25 m moving-average base
 
 
+def test_classify_road_per_path_and_the_lane(constant):
+    road, profile = constant
+    result = vs.classify_road(profile)
+    assert isinstance(result, vs.TwoTrackClassification)
+    assert result.left.gd0_w2 == vs.classify_road(profile.left).gd0_w2
+    assert result.right.w == vs.classify_road(profile.right).w
+    # With w held, Gd(n0) is linear in the band averages: the lane's is the
+    # mean of the paths' (to rounding, 1e-12 relative).
+    assert result.lane.gd0_w2 == pytest.approx(0.5 * (result.left.gd0_w2 + result.right.gd0_w2), rel=1e-12)
+    assert result.lane.bands == result.left.bands
+    assert "mean of the two paths" in result.lane.note
+    # The paper's road is class C (Gd(n0) = 256e-6 m^3 at the class's
+    # geometric mean, its bounds a factor 2 either way): every fit says C.
+    assert result.iso_class == ("C", "C", "C")
+    assert pickle.loads(pickle.dumps(result)).lane.gd0 == result.lane.gd0
+    # Identical paths: the lane is the path.
+    same = vs.TwoTrackProfile(profile.left, profile.left)
+    assert vs.classify_road(same).lane.gd0_w2 == pytest.approx(result.left.gd0_w2, rel=1e-14)
+
+
 def _erd(path, left, right, spacing):
     lines = ["ERDFILEV2.00", f"2, {left.size}, 1, 1, 0, {spacing}, 0", "TITLE two paths", "UNITSNAM mm mm", "END"]
     lines += [f"{a:.6f} {b:.6f}" for a, b in zip(left * 1e3, right * 1e3)]

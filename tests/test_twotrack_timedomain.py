@@ -264,3 +264,27 @@ def test_friction_per_side_ensemble_agrees_with_the_per_side_linearisation(truck
     # ... and the friction matters: the rates are 19 % below the frictionless ones.
     for name in ("susp_defl_rate_2_left", "susp_defl_rate_3_right"):
         assert e.rms[name] < 0.9 * free.rms[name], name
+
+
+def test_the_lift_off_rate_warning_judges_each_wheel(truck3d):
+    # Three real poles: the tyre-force rate has a finite variance on this road
+    # (point contacts), so the share of it inside the band is a number.
+    road = vs.RationalRoad(1e-3, (0.01, 1.0, 5.0))
+    flat = vs.tractor_semitrailer("unloaded")
+    axle_share, axle_needed = vs.timedomain.rate_content_share(flat, road, SPEED, 0.3)
+    share, needed = vs.timedomain.rate_content_share(truck3d, road, SPEED, 0.3)
+    # One path: each wheel's rate is half its axle's, so its share is the
+    # axle's (the same integrals: rounding, 1e-12).
+    assert share.shape == needed.shape == (3, 2)
+    np.testing.assert_allclose(share, np.repeat(axle_share[:, None], 2, axis=1), rtol=1e-12)
+    np.testing.assert_allclose(needed, np.repeat(axle_needed[:, None], 2, axis=1), rtol=1e-12)
+    # Two paths of coherence 0.5: the roll half's rate lies lower in
+    # frequency, so each wheel's share differs from its axle's total's; the
+    # sides are alike (a symmetric vehicle).
+    two = vs.TwoTrackRoad(road, 0.5, path_spacing=1.8)
+    share, _ = vs.timedomain.rate_content_share(truck3d, two, SPEED, 0.3)
+    np.testing.assert_allclose(share[:, 0], share[:, 1], rtol=1e-12)
+    assert np.all((0.0 < share) & (share < vs.timedomain.RATE_CONTENT_SHARE))
+    assert np.all(np.abs(share[:, 0] - axle_share) > 1e-3)
+    with pytest.warns(vs.ProfileBandwidthWarning, match=r"of wheel 1 left's tyre-force rate RMS"):
+        vs.simulate_ensemble(truck3d, two, SPEED, 1.0, 2, seed=1, spacing=0.3, lift_off=True, progress=False)

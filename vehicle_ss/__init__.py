@@ -98,6 +98,7 @@ from .profiles import (
     RoadClassification,
     RoadProfile,
     RoadProfileStream,
+    TwoTrackClassification,
     TwoTrackIRI,
     TwoTrackProfile,
     classify_road,
@@ -299,4 +300,6 @@ __all__ = [
     "TwoTrackProfile",
     "fit_coherence",
     "profile_coherence",
+    # classify_road of two wheel paths (time2)
+    "TwoTrackClassification",
 ]

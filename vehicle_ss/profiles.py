@@ -31,7 +31,7 @@ from . import _validation as check
 from ._arguments import check_vehicle_and_road
 from ._immutable import ReadOnlyArrays, read_only
 from .road import N0, iso8608_class
-from .spectrum import Spectrum, band_estimate, band_expectation, detrend, psd_unit, spatial_psd_estimate
+from .spectrum import BandEstimate, Spectrum, band_estimate, band_expectation, detrend, psd_unit, spatial_psd_estimate
 
 __all__ = [
     "ProfileBandwidthWarning",
@@ -54,6 +54,7 @@ __all__ = [
     "CoherenceFit",
     "fit_coherence",
     "TwoTrackIRI",
+    "TwoTrackClassification",
 ]
 
 
@@ -1117,7 +1118,7 @@ def _power_law_fit(estimate, w=None):
 
 
 def classify_road(profile):
-    """ISO 8608 roughness, waviness and class of a profile.
+    """ISO 8608 roughness, waviness and class of a profile (of each wheel path and the lane for two).
 
     The octave-band averages of a Hann-windowed Welch estimate (mean and
     linear trend removed; per band the shortest segment, down from the whole
@@ -1134,21 +1135,47 @@ def classify_road(profile):
     is biased by the log of few-bin band averages. ``Gd(n0)`` with ``w``
     fixed at 2 gives the class.
 
+    A :class:`TwoTrackProfile` is classified path by path and as a lane:
+    the lane's fit takes the mean of the two paths' band averages (both
+    paths of a road have one PSD, docs/model.md section 15, so the mean
+    estimates it with less scatter than either path where the paths are
+    less than fully coherent), as the lane's Mean Roughness Index averages
+    the paths' IRI.
+
     Parameters
     ----------
-    profile : RoadProfile
+    profile : RoadProfile or TwoTrackProfile
 
     Returns
     -------
-    RoadClassification
+    RoadClassification or TwoTrackClassification
 
     Raises
     ------
     ValueError
         Where the profile resolves fewer than three of ISO 8608's octave bands.
     """
+    if isinstance(profile, TwoTrackProfile):
+        left, right = (_band_estimate_of(path) for path in (profile.left, profile.right))
+        lane = BandEstimate(
+            centres=left.centres,
+            psd=0.5 * (left.psd + right.psd),
+            bins=left.bins,
+            resolution=left.resolution,
+            left_out=left.left_out,
+        )
+        return TwoTrackClassification(
+            left=_classification(left),
+            right=_classification(right),
+            lane=_classification(lane, "the mean of the two paths' band averages; "),
+        )
     if not isinstance(profile, RoadProfile):
-        raise TypeError(f"profile must be a RoadProfile, got {type(profile).__name__}")
+        raise TypeError(f"profile must be a RoadProfile or a TwoTrackProfile, got {type(profile).__name__}")
+    return _classification(_band_estimate_of(profile))
+
+
+def _band_estimate_of(profile):
+    """The octave-band estimate ``classify_road`` fits, refusing a profile that resolves fewer than three bands."""
     estimate = band_estimate(profile.position, profile.elevation, bands="octave")
     length = profile.position[-1] - profile.position[0] + profile.spacing
     if estimate.centres.size < 3:
@@ -1157,9 +1184,14 @@ def classify_road(profile):
             f"bands without bias (it needs wavelengths of 8 times the band's longest within its length); "
             f"a longer or finer profile is needed"
         )
+    return estimate
+
+
+def _classification(estimate, what=""):
+    """The :class:`RoadClassification` of a band estimate (``what`` prefixes the note)."""
     gd0, w = _power_law_fit(estimate)
     gd0_w2, _ = _power_law_fit(estimate, w=2.0)
-    note = "mean and linear trend removed; octave bands of a Hann-windowed Welch estimate, a segment per band"
+    note = what + "mean and linear trend removed; octave bands of a Hann-windowed Welch estimate, a segment per band"
     if estimate.left_out:
         note += "; left out: " + "; ".join(f"the {c:.3g} cycles/m band ({why})" for c, why in estimate.left_out)
     spectrum = Spectrum(
@@ -1178,6 +1210,30 @@ def classify_road(profile):
         note=note,
         spectrum=spectrum,
     )
+
+
+@dataclass(frozen=True)
+class TwoTrackClassification:
+    """ISO 8608 classification of both wheel paths of a :class:`TwoTrackProfile` and of the lane.
+
+    Attributes
+    ----------
+    left, right : RoadClassification
+        Each path's, as :func:`classify_road` gives it for one path.
+    lane : RoadClassification
+        The fit to the mean of the two paths' octave-band averages (both
+        paths of a road have one PSD): the lane's roughness, waviness and
+        class.
+    """
+
+    left: RoadClassification
+    right: RoadClassification
+    lane: RoadClassification
+
+    @property
+    def iso_class(self):
+        """``(left, right, lane)`` ISO 8608 classes."""
+        return (self.left.iso_class, self.right.iso_class, self.lane.iso_class)
 
 
 # -------------------------------------------------------- road models compared

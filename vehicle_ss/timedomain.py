@@ -804,15 +804,19 @@ def rate_content_share(vehicle, road, speed, spacing):
 
     Returns
     -------
-    share : ndarray, (n_axles,)
+    share : ndarray, (n_axles,) or (n_axles, 2)
         Dimensionless, in [0, 1]; 0 where ``rms(F')`` is infinite (a point
         contact on a road whose ``u''`` has infinite variance: the rate then
-        grows without limit as the spacing shrinks).
-    needed : ndarray, (n_axles,)
+        grows without limit as the spacing shrinks). A three-dimensional
+        vehicle's per wheel (left, right), ``tyre_force_rate_j_left`` and
+        ``_right``, each wheel lifting off by itself.
+    needed : ndarray, (n_axles,) or (n_axles, 2)
         The spacing, m, at which the share would reach
         :data:`RATE_CONTENT_SHARE` (NaN where it is infinite, or beyond 1e4
         times the band).
     """
+    if vehicle.three_dimensional:
+        return _wheel_rate_content_share(vehicle, road, speed, spacing)
     from .covariance import psd  # a call-time import: covariance does not import timedomain
 
     linear = response_of_model(linear_model(vehicle), road, speed)
@@ -838,27 +842,99 @@ def rate_content_share(vehicle, road, speed, spacing):
     return share, needed
 
 
+def _wheel_rate_content_share(vehicle, road, speed, spacing):
+    """:func:`rate_content_share` per wheel of a three-dimensional vehicle, ``(n_axles, 2)`` each.
+
+    A wheel's tyre-force rate is ``w_s F_s' + w_d F_d'`` of the pitch-plane
+    system's (on the half-sum profile) and the roll system's (on the
+    half-difference), uncorrelated for a real coherence (docs/model.md
+    section 15), so its PSD is ``w_s^2 S_s + w_d^2 S_d``, each from its
+    system's delayed transfer function on its profile's filter.
+    """
+    from . import _augmented, _engine
+    from .covariance import two_track_response
+    from .twotrack import roll_model
+
+    two = road if isinstance(road, TwoTrackRoad) else TwoTrackRoad(road, 1.0)
+    n = vehicle.n_axles
+    names = [f"tyre_force_rate_{j + 1}_{side}" for j in range(n) for side in ("left", "right")]
+    linear = two_track_response(vehicle, two, speed)
+    total = np.array([linear.rms[name] for name in names])
+    band = speed / (2.0 * spacing)
+    share, needed = np.zeros(2 * n), np.full(2 * n, np.nan)
+    finite = np.isfinite(total) & (total > 0.0)
+    if not np.any(finite):
+        return share.reshape(n, 2), needed.reshape(n, 2)
+    f = np.geomspace(1e-3, 1e4 * band, 4000)  # as for a pitch-plane vehicle
+    sum_model = linear_model(vehicle)
+    difference_model, _ = roll_model(vehicle)
+    rates = tuple(f"tyre_force_rate_{j + 1}" for j in range(n))  # added by the analysis to both systems
+    combos = _wheel_combinations(
+        tuple(vehicle_matrices(vehicle).output_names) + rates,
+        tuple(difference_model.arrays.output_names) + rates,
+        n,
+    )
+    density = np.zeros((2 * n, f.size))
+    halves = ((sum_model, two.half_sum, 0), (difference_model, two.half_difference, 1))
+    for model, half_road, which in halves:
+        if which == 1 and not callable(two.coherence) and float(two.coherence) == 1.0:
+            continue  # identical paths: no half-difference
+        aug, aug_names = _engine.augmented_system(
+            model.arrays, half_road, speed, model.axle_positions, _engine.contact_lengths(model)
+        )
+        for k, name in enumerate(names):
+            term = combos[name][which]
+            if term is None or not finite[k]:
+                continue
+            rate = f"tyre_force_rate_{name.split('_')[3]}"
+            H = _augmented.delayed_transfer(aug.select([aug_names.index(rate)]), 2.0 * np.pi * f)[:, 0]
+            density[k] += term[1] ** 2 * 2.0 * np.abs(H) ** 2  # one-sided per Hz (covariance.psd)
+    for k in np.flatnonzero(finite):
+        integrand = density[k] * f
+        cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(np.log(f)))])
+        share[k] = min(1.0, math.sqrt(np.interp(band, f, cumulative) / total[k] ** 2))
+        reached = np.flatnonzero(np.sqrt(cumulative / total[k] ** 2) >= RATE_CONTENT_SHARE)
+        if reached.size:
+            needed[k] = speed / (2.0 * f[reached[0]])
+    return share.reshape(n, 2), needed.reshape(n, 2)
+
+
 def _warn_if_rate_content_missing(vehicle, road, speed, spacing):
-    """Warn where a lift-off ensemble's lift-off rate depends on road content beyond the profile's band."""
+    """Warn where a lift-off ensemble's lift-off rate depends on road content beyond the profile's band.
+
+    Judged per axle, or per wheel on a three-dimensional vehicle (each wheel
+    lifts off by itself, so each wheel's own tyre-force rate counts).
+    """
     share, needed = rate_content_share(vehicle, road, speed, spacing)
     band = speed / (2.0 * spacing)
-    infinite = [j + 1 for j in range(vehicle.n_axles) if share[j] == 0.0]
-    short = [j for j in range(vehicle.n_axles) if 0.0 < share[j] < RATE_CONTENT_SHARE]
-    parts = []  # one warning per call, every axle named
-    if infinite:
-        axles = ", ".join(str(j) for j in infinite)
-        parts.append(
-            f"the tyre-force rate of axle(s) {axles} has infinite variance on this road (a point contact and a road "
-            "whose curvature has no finite variance), so their lift-off rate and mean lift-off duration are set "
-            f"by the spacing {spacing:g} m itself and grow as it shrinks; give the axles a contact_length "
-            "(the tyre's enveloping, docs/model.md section 10) or use a road with a steeper roll-off"
+    wheels = share.ndim == 2
+    if wheels:
+        labels = [f"{j + 1} {side}" for j in range(vehicle.n_axles) for side in ("left", "right")]
+        share, needed = share.ravel(), needed.ravel()
+        what, whose = "wheel(s) of axle", "wheel"
+        remedy = "use a road with a steeper roll-off (tyre enveloping is not in the three-dimensional model)"
+    else:
+        labels = [str(j + 1) for j in range(vehicle.n_axles)]
+        what, whose = "axle(s)", "axle"
+        remedy = (
+            "give the axles a contact_length (the tyre's enveloping, docs/model.md section 10) or use a road with "
+            "a steeper roll-off"
         )
-    for j in short:
-        hint = f"use spacing <= {needed[j]:.3g} m" if np.isfinite(needed[j]) else "use a much finer spacing"
+    infinite = [labels[k] for k in range(share.size) if share[k] == 0.0]
+    short = [k for k in range(share.size) if 0.0 < share[k] < RATE_CONTENT_SHARE]
+    parts = []  # one warning per call, every axle (wheel) named
+    if infinite:
         parts.append(
-            f"the profile's bandwidth v/(2 spacing) = {band:.4g} Hz holds {100 * share[j]:.1f} % of axle "
-            f"{j + 1}'s tyre-force rate RMS (linear theory): its lift-off rate will be biased low by about "
-            f"{100 * (1 - share[j]):.0f} % and the mean lift-off duration high ({hint})"
+            f"the tyre-force rate of {what} {', '.join(infinite)} has infinite variance on this road (a point "
+            "contact and a road whose curvature has no finite variance), so their lift-off rate and mean lift-off "
+            f"duration are set by the spacing {spacing:g} m itself and grow as it shrinks; {remedy}"
+        )
+    for k in short:
+        hint = f"use spacing <= {needed[k]:.3g} m" if np.isfinite(needed[k]) else "use a much finer spacing"
+        parts.append(
+            f"the profile's bandwidth v/(2 spacing) = {band:.4g} Hz holds {100 * share[k]:.1f} % of {whose} "
+            f"{labels[k]}'s tyre-force rate RMS (linear theory): its lift-off rate will be biased low by about "
+            f"{100 * (1 - share[k]):.0f} % and the mean lift-off duration high ({hint})"
         )
     if parts:
         warnings.warn("; ".join(parts), ProfileBandwidthWarning, stacklevel=3)
