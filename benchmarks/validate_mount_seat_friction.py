@@ -44,7 +44,7 @@ def main():
     for seat, mount in CASES:
         start = time.perf_counter()
         with warnings.catch_warnings():
-            # The occupant's overdamped 214 Hz pole is no resonance the band must hold.
+            # 0.05 m resolves 10 cycles/m, the paper road's roll-off: road_profile says so; the cab and seat do not respond there.
             warnings.simplefilter("ignore", ProfileBandwidthWarning)
             e = vs.simulate_ensemble(
                 vehicle,

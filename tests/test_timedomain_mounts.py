@@ -21,12 +21,24 @@ def profile():
 
 
 def _quiet(function, *args, **kwargs):
-    # The occupant model's overdamped pole (214 Hz, a real eigenvalue) sets
-    # the bandwidth warning's "highest natural frequency"; the seat responds
-    # far below it, and the ensemble test below shows the RMS unbiased.
+    # The paper's road at 0.05 m: its roll-off at 10 cycles/m lies above the
+    # 10 cycles/m the profile resolves (road_profile warns; the vehicle does
+    # not respond there).
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ProfileBandwidthWarning)
         return function(*args, **kwargs)
+
+
+def test_the_bandwidth_warning_ignores_the_occupants_overdamped_pole(cab, profile):
+    # The occupant's real eigenvalue (214 Hz) is no resonance: the cab
+    # vehicle's highest mode is at 41 Hz, so a 250 Hz band (0.05 m at 25 m/s)
+    # holds five times it and the run does not warn; 0.1 m (125 Hz) does.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ProfileBandwidthWarning)
+        vs.simulate(cab, profile, 25.0)
+    coarse = _quiet(vs.road_profile, vs.paper_road(), 400.0, 0.1, seed=11)
+    with pytest.warns(ProfileBandwidthWarning, match=r"highest natural frequency \(41.1 Hz\)"):
+        vs.simulate(cab, coarse, 25.0)
 
 
 def test_cab_and_seat_run_linear_and_stops_out_of_reach_change_nothing(cab, profile):

@@ -771,8 +771,19 @@ def _warn_if_coarse_for_vehicle(vehicle, spacing, speed):
     on the paper's road: spacing 0.5 m (a band 2.3 times the wheel hop)
     leaves the RMS tyre force of axle 2 28 % low. The road's own roll-off is
     checked by :func:`road_profile` (at 0.2 m it already costs 8 %).
+
+    The natural frequencies are those of the oscillatory modes (``|lambda|
+    / 2 pi`` of the complex pairs): an overdamped mode's real eigenvalue is
+    a time constant, not a resonance the road must reach (the seated
+    occupant's, docs/model.md section 19, is a real pole at 214 Hz while
+    the cab vehicle's highest mode is at 41 Hz, and its ensembles at a 250
+    Hz band agree with the Lyapunov RMS). Without complex pairs, the largest
+    ``|lambda|``.
     """
-    highest = float(np.max(np.abs(np.linalg.eigvals(_state_matrix(vehicle))))) / (2.0 * np.pi)
+    eigenvalues = np.linalg.eigvals(_state_matrix(vehicle))
+    oscillatory = eigenvalues[np.abs(eigenvalues.imag) > 1e-9 * np.abs(eigenvalues)]
+    modes = oscillatory if oscillatory.size else eigenvalues
+    highest = float(np.max(np.abs(modes))) / (2.0 * np.pi)
     band = speed / (2.0 * spacing)
     if band < 5.0 * highest:
         warnings.warn(
