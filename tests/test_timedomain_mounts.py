@@ -47,7 +47,7 @@ def test_cab_and_seat_run_linear_and_stops_out_of_reach_change_nothing(cab, prof
         assert name in free.outputs and np.all(np.isfinite(free.outputs[name])), name
     # Stops at 0.25 m (never reached: the seat moves under 4 cm) run the Runge-Kutta
     # loop; they equal the exact linear run to the integrator's accuracy
-    # (required_substeps keeps h |lambda| <= 0.25: measured 1e-9 of the peak).
+    # (required_substeps keeps h |lambda| <= 0.25: measured 4.8e-10 of the peak).
     far = cab.with_parameters({"seat.travel": 0.25})
     stopped = _quiet(vs.simulate, far, profile, 25.0, seat_end_stops=True)
     for name in ("seat_acc", "seat_defl", "mount_force_1", "tyre_force_2", "driver_acc"):
