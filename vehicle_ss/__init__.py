@@ -108,6 +108,7 @@ from .profiles import (
     RoadClassification,
     RoadProfile,
     RoadProfileStream,
+    TwoTrackClassification,
     TwoTrackIRI,
     TwoTrackProfile,
     classify_road,
@@ -315,4 +316,6 @@ __all__ = [
     # ISO 2631-1 comfort at the seat surface in every modelled axis (issue 24, item 3)
     "SeatComfort",
     "seat_comfort",
+    # classify_road of two wheel paths (time2)
+    "TwoTrackClassification",
 ]

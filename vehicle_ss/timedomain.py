@@ -514,7 +514,92 @@ def _bump_travel(vehicle, bump_stop):
     return travel
 
 
-def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
+@dataclass(frozen=True, eq=False)
+class _Elements:
+    """A pitch-plane vehicle's nonlinear mounts and seat, each an element after the suspensions.
+
+    Attributes
+    ----------
+    names : tuple of str
+        ``mount_j`` and ``seat``, those with friction or end stops only.
+    rows : ndarray, (n_elements, nq)
+        Each element's deflection (extension positive) over ``q``.
+    friction, travel, stiffness : ndarray, (n_elements,)
+        Friction force (N), travel each way (m, inf for no stop) and stop
+        stiffness (N/m, 0 for no stop).
+    """
+
+    names: tuple = ()
+    rows: np.ndarray = None
+    friction: np.ndarray = None
+    travel: np.ndarray = None
+    stiffness: np.ndarray = None
+
+    @property
+    def nonlinear(self):
+        return bool(self.names)
+
+
+def _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops):
+    """The mounts and the seat that friction or end stops make nonlinear (docs/model.md section 19).
+
+    ``mount_friction`` (N, one value or one per mount) and ``seat_friction``
+    (N) default to the parts' ``friction``; ``seat_end_stops`` engages
+    stops of :data:`BUMP_STOP_STIFFNESS_RATIO` times the seat's stiffness
+    beyond ``Seat.travel``.
+    """
+    mounts = tuple(getattr(vehicle, "mounts", ()) or ())
+    seat = getattr(vehicle, "seat", None)
+    if mount_friction is None:
+        mount_values = np.array([m.friction for m in mounts], dtype=float)
+    elif not mounts:
+        raise ValueError("mount_friction: the vehicle has no mounts (give mount_friction=None)")
+    else:
+        size = np.atleast_1d(np.asarray(mount_friction, dtype=object)).size
+        if np.ndim(mount_friction) > 1 or size not in (1, len(mounts)):
+            raise ValueError(
+                f"mount_friction must be one value or one per mount ({len(mounts)}), got {mount_friction!r}"
+            )
+        mount_values = check.per_axle("mount_friction", mount_friction, len(mounts), "N")
+    if seat_friction is not None and seat is None:
+        raise ValueError("seat_friction: the vehicle has no suspended seat (give seat_friction=None)")
+    seat_value = float(seat.friction) if seat_friction is None and seat is not None else 0.0
+    if seat_friction is not None:
+        seat_value = check.non_negative("seat_friction", seat_friction, "N")
+    if not isinstance(seat_end_stops, (bool, np.bool_)):
+        raise TypeError(f"seat_end_stops must be True or False, got {seat_end_stops!r}")
+    if seat_end_stops and (seat is None or seat.travel is None):
+        raise ValueError(
+            "seat_end_stops=True needs a suspended seat with a travel (Seat(..., travel=...), m to either end stop)"
+            + ("" if seat is not None else "; the vehicle has no seat")
+        )
+    rows_of = vehicle.mechanics.point_rows
+    names, rows, friction, travel, stiffness = [], [], [], [], []
+    for j, value in enumerate(mount_values):
+        if value > 0.0:
+            names.append(f"mount_{j + 1}")
+            rows.append(rows_of[f"mount_defl_{j + 1}"])
+            friction.append(value)
+            travel.append(np.inf)
+            stiffness.append(0.0)
+    if seat is not None and (seat_value > 0.0 or seat_end_stops):
+        names.append("seat")
+        rows.append(rows_of["seat_defl"])
+        friction.append(seat_value)
+        travel.append(float(seat.travel) if seat_end_stops else np.inf)
+        stiffness.append(BUMP_STOP_STIFFNESS_RATIO * float(seat.stiffness) if seat_end_stops else 0.0)
+    if not names:
+        return _Elements()
+    return _Elements(
+        names=tuple(names),
+        rows=np.array(rows, dtype=float),
+        friction=np.array(friction),
+        travel=np.array(travel),
+        stiffness=np.array(stiffness),
+    )
+
+
+def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps, elements=None):
     if getattr(vehicle.mechanics, "internal_force", None) is not None:
         raise NotImplementedError(
             "the time domain (and so the bounce test) of linked air springs is not built yet: their air forces are "
@@ -523,6 +608,7 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
         )
     if vehicle.three_dimensional:
         return _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
+    elements = _Elements() if elements is None else elements
     vm = vehicle_matrices(vehicle)
     mech = vehicle.mechanics
     nq, n = vehicle.n_coordinates, vehicle.n_axles
@@ -532,7 +618,7 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
     static_shape = np.linalg.solve(mech.stiffness, mech.road_stiffness)
     names = vm.output_names
     tyre_rows = tuple(names.index(f"tyre_force_{j + 1}") for j in range(n))
-    nonlinear = bool(lift_off or np.any(friction > 0.0) or np.any(np.isfinite(travel)))
+    nonlinear = bool(lift_off or np.any(friction > 0.0) or np.any(np.isfinite(travel)) or elements.nonlinear)
     linear = None
     nonlinear_arrays = ()
     if nonlinear:
@@ -554,6 +640,23 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
             Cx[i], Du[i], Ddu[i], Cf[i, j] = 0.0, 0.0, 0.0, 1.0
         suspension_stiffness = bump_stop_reference_stiffness(vehicle)  # a rigid beam axle: its beam's spring
         bump_stiffness = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * suspension_stiffness, 0.0)
+        friction = np.asarray(friction, dtype=float)
+        stop_travel = np.where(np.isfinite(travel), travel, np.inf)
+        if elements.nonlinear:
+            # Mounts and the seat are elements after the suspensions; a
+            # mount's force output owes its friction and stop force
+            # (mount_force_j pushes the upper body up: minus the element's
+            # force resisting extension).
+            deflection = np.vstack([deflection, elements.rows])
+            friction = np.concatenate([friction, elements.friction])
+            stop_travel = np.concatenate([stop_travel, elements.travel])
+            bump_stiffness = np.concatenate([bump_stiffness, elements.stiffness])
+            # Cf's columns: the n tyres, then every element (the n
+            # suspensions, then these) as the kernel reads them.
+            Cf = np.hstack([Cf, np.zeros((len(names), n + len(elements.names)))])
+            for e, element in enumerate(elements.names):
+                if element.startswith("mount_"):
+                    Cf[names.index(f"mount_force_{element[6:]}"), 2 * n + e] = -1.0
         arrays = (
             M_inv @ K,
             M_inv @ C,
@@ -565,9 +668,9 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
             loads,
             bool(lift_off),
             deflection,
-            np.asarray(friction, dtype=float),
+            friction,
             float(friction_velocity),
-            np.where(np.isfinite(travel), travel, np.inf),
+            stop_travel,
             bump_stiffness,
             Cx,
             Cacc,
@@ -650,17 +753,6 @@ def _state_matrix(vehicle):
     return wheel_system(vehicle).linear.A if vehicle.three_dimensional else vehicle_matrices(vehicle).A
 
 
-def _refuse_three_dimensional_nonlinear(vehicle, friction, travel):
-    """An ensemble's linear reference has no friction per side yet: refuse friction and bump stops, saying so."""
-    if vehicle.three_dimensional and (np.any(friction > 0.0) or np.any(np.isfinite(travel))):
-        raise NotImplementedError(
-            "simulate_ensemble: suspension friction and bump stops on a three-dimensional vehicle are not supported "
-            "yet (its linear reference, the two-track random response, has no friction per side); set "
-            "suspension_friction to 0 and bump_stop to None (lift_off works per wheel), or run simulate, which "
-            "takes them per side"
-        )
-
-
 def _first_order_hold(vm, step):
     """Exact discretisation for input linear between samples (as ``scipy.signal.lsim``)."""
     B = np.hstack([vm.B_u, vm.B_du])
@@ -685,8 +777,19 @@ def _warn_if_coarse_for_vehicle(vehicle, spacing, speed):
     on the paper's road: spacing 0.5 m (a band 2.3 times the wheel hop)
     leaves the RMS tyre force of axle 2 28 % low. The road's own roll-off is
     checked by :func:`road_profile` (at 0.2 m it already costs 8 %).
+
+    The natural frequencies are those of the oscillatory modes (``|lambda|
+    / 2 pi`` of the complex pairs): an overdamped mode's real eigenvalue is
+    a time constant, not a resonance the road must reach (the seated
+    occupant's, docs/model.md section 19, is a real pole at 214 Hz while
+    the cab vehicle's highest mode is at 41 Hz, and its ensembles at a 250
+    Hz band agree with the Lyapunov RMS). Without complex pairs, the largest
+    ``|lambda|``.
     """
-    highest = float(np.max(np.abs(np.linalg.eigvals(_state_matrix(vehicle))))) / (2.0 * np.pi)
+    eigenvalues = np.linalg.eigvals(_state_matrix(vehicle))
+    oscillatory = eigenvalues[np.abs(eigenvalues.imag) > 1e-9 * np.abs(eigenvalues)]
+    modes = oscillatory if oscillatory.size else eigenvalues
+    highest = float(np.max(np.abs(modes))) / (2.0 * np.pi)
     band = speed / (2.0 * spacing)
     if band < 5.0 * highest:
         warnings.warn(
@@ -718,15 +821,19 @@ def rate_content_share(vehicle, road, speed, spacing):
 
     Returns
     -------
-    share : ndarray, (n_axles,)
+    share : ndarray, (n_axles,) or (n_axles, 2)
         Dimensionless, in [0, 1]; 0 where ``rms(F')`` is infinite (a point
         contact on a road whose ``u''`` has infinite variance: the rate then
-        grows without limit as the spacing shrinks).
-    needed : ndarray, (n_axles,)
+        grows without limit as the spacing shrinks). A three-dimensional
+        vehicle's per wheel (left, right), ``tyre_force_rate_j_left`` and
+        ``_right``, each wheel lifting off by itself.
+    needed : ndarray, (n_axles,) or (n_axles, 2)
         The spacing, m, at which the share would reach
         :data:`RATE_CONTENT_SHARE` (NaN where it is infinite, or beyond 1e4
         times the band).
     """
+    if vehicle.three_dimensional:
+        return _wheel_rate_content_share(vehicle, road, speed, spacing)
     from .covariance import psd  # a call-time import: covariance does not import timedomain
 
     linear = response_of_model(linear_model(vehicle), road, speed)
@@ -752,33 +859,105 @@ def rate_content_share(vehicle, road, speed, spacing):
     return share, needed
 
 
+def _wheel_rate_content_share(vehicle, road, speed, spacing):
+    """:func:`rate_content_share` per wheel of a three-dimensional vehicle, ``(n_axles, 2)`` each.
+
+    A wheel's tyre-force rate is ``w_s F_s' + w_d F_d'`` of the pitch-plane
+    system's (on the half-sum profile) and the roll system's (on the
+    half-difference), uncorrelated for a real coherence (docs/model.md
+    section 15), so its PSD is ``w_s^2 S_s + w_d^2 S_d``, each from its
+    system's delayed transfer function on its profile's filter.
+    """
+    from . import _augmented, _engine
+    from .covariance import two_track_response
+    from .twotrack import roll_model
+
+    two = road if isinstance(road, TwoTrackRoad) else TwoTrackRoad(road, 1.0)
+    n = vehicle.n_axles
+    names = [f"tyre_force_rate_{j + 1}_{side}" for j in range(n) for side in ("left", "right")]
+    linear = two_track_response(vehicle, two, speed)
+    total = np.array([linear.rms[name] for name in names])
+    band = speed / (2.0 * spacing)
+    share, needed = np.zeros(2 * n), np.full(2 * n, np.nan)
+    finite = np.isfinite(total) & (total > 0.0)
+    if not np.any(finite):
+        return share.reshape(n, 2), needed.reshape(n, 2)
+    f = np.geomspace(1e-3, 1e4 * band, 4000)  # as for a pitch-plane vehicle
+    sum_model = linear_model(vehicle)
+    difference_model, _ = roll_model(vehicle)
+    rates = tuple(f"tyre_force_rate_{j + 1}" for j in range(n))  # added by the analysis to both systems
+    combos = _wheel_combinations(
+        tuple(vehicle_matrices(vehicle).output_names) + rates,
+        tuple(difference_model.arrays.output_names) + rates,
+        n,
+    )
+    density = np.zeros((2 * n, f.size))
+    halves = ((sum_model, two.half_sum, 0), (difference_model, two.half_difference, 1))
+    for model, half_road, which in halves:
+        if which == 1 and not callable(two.coherence) and float(two.coherence) == 1.0:
+            continue  # identical paths: no half-difference
+        aug, aug_names = _engine.augmented_system(
+            model.arrays, half_road, speed, model.axle_positions, _engine.contact_lengths(model)
+        )
+        for k, name in enumerate(names):
+            term = combos[name][which]
+            if term is None or not finite[k]:
+                continue
+            rate = f"tyre_force_rate_{name.split('_')[3]}"
+            H = _augmented.delayed_transfer(aug.select([aug_names.index(rate)]), 2.0 * np.pi * f)[:, 0]
+            density[k] += term[1] ** 2 * 2.0 * np.abs(H) ** 2  # one-sided per Hz (covariance.psd)
+    for k in np.flatnonzero(finite):
+        integrand = density[k] * f
+        cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(np.log(f)))])
+        share[k] = min(1.0, math.sqrt(np.interp(band, f, cumulative) / total[k] ** 2))
+        reached = np.flatnonzero(np.sqrt(cumulative / total[k] ** 2) >= RATE_CONTENT_SHARE)
+        if reached.size:
+            needed[k] = speed / (2.0 * f[reached[0]])
+    return share.reshape(n, 2), needed.reshape(n, 2)
+
+
 def _warn_if_rate_content_missing(vehicle, road, speed, spacing):
-    """Warn where a lift-off ensemble's lift-off rate depends on road content beyond the profile's band."""
+    """Warn where a lift-off ensemble's lift-off rate depends on road content beyond the profile's band.
+
+    Judged per axle, or per wheel on a three-dimensional vehicle (each wheel
+    lifts off by itself, so each wheel's own tyre-force rate counts).
+    """
     share, needed = rate_content_share(vehicle, road, speed, spacing)
     band = speed / (2.0 * spacing)
-    infinite = [j + 1 for j in range(vehicle.n_axles) if share[j] == 0.0]
-    short = [j for j in range(vehicle.n_axles) if 0.0 < share[j] < RATE_CONTENT_SHARE]
-    parts = []  # one warning per call, every axle named
-    if infinite:
-        axles = ", ".join(str(j) for j in infinite)
-        parts.append(
-            f"the tyre-force rate of axle(s) {axles} has infinite variance on this road (a point contact and a road "
-            "whose curvature has no finite variance), so their lift-off rate and mean lift-off duration are set "
-            f"by the spacing {spacing:g} m itself and grow as it shrinks; give the axles a contact_length "
-            "(the tyre's enveloping, docs/model.md section 10) or use a road with a steeper roll-off"
+    wheels = share.ndim == 2
+    if wheels:
+        labels = [f"{j + 1} {side}" for j in range(vehicle.n_axles) for side in ("left", "right")]
+        share, needed = share.ravel(), needed.ravel()
+        what, whose = "wheel(s) of axle", "wheel"
+        remedy = "use a road with a steeper roll-off (tyre enveloping is not in the three-dimensional model)"
+    else:
+        labels = [str(j + 1) for j in range(vehicle.n_axles)]
+        what, whose = "axle(s)", "axle"
+        remedy = (
+            "give the axles a contact_length (the tyre's enveloping, docs/model.md section 10) or use a road with "
+            "a steeper roll-off"
         )
-    for j in short:
-        hint = f"use spacing <= {needed[j]:.3g} m" if np.isfinite(needed[j]) else "use a much finer spacing"
+    infinite = [labels[k] for k in range(share.size) if share[k] == 0.0]
+    short = [k for k in range(share.size) if 0.0 < share[k] < RATE_CONTENT_SHARE]
+    parts = []  # one warning per call, every axle (wheel) named
+    if infinite:
         parts.append(
-            f"the profile's bandwidth v/(2 spacing) = {band:.4g} Hz holds {100 * share[j]:.1f} % of axle "
-            f"{j + 1}'s tyre-force rate RMS (linear theory): its lift-off rate will be biased low by about "
-            f"{100 * (1 - share[j]):.0f} % and the mean lift-off duration high ({hint})"
+            f"the tyre-force rate of {what} {', '.join(infinite)} has infinite variance on this road (a point "
+            "contact and a road whose curvature has no finite variance), so their lift-off rate and mean lift-off "
+            f"duration are set by the spacing {spacing:g} m itself and grow as it shrinks; {remedy}"
+        )
+    for k in short:
+        hint = f"use spacing <= {needed[k]:.3g} m" if np.isfinite(needed[k]) else "use a much finer spacing"
+        parts.append(
+            f"the profile's bandwidth v/(2 spacing) = {band:.4g} Hz holds {100 * share[k]:.1f} % of {whose} "
+            f"{labels[k]}'s tyre-force rate RMS (linear theory): its lift-off rate will be biased low by about "
+            f"{100 * (1 - share[k]):.0f} % and the mean lift-off duration high ({hint})"
         )
     if parts:
         warnings.warn("; ".join(parts), ProfileBandwidthWarning, stacklevel=3)
 
 
-def required_substeps(vehicle, step, friction, friction_velocity, travel):
+def required_substeps(vehicle, step, friction, friction_velocity, travel, elements=None):
     """Runge-Kutta steps per sample that resolve the vehicle's fastest dynamics.
 
     The fastest rate is that of the linear model with the nonlinear parts at
@@ -798,6 +977,9 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
         Per axle: friction force (N), bump-stop travel (m, inf for none).
     friction_velocity : float
         m/s.
+    elements : optional
+        A pitch-plane vehicle's mounts and seat with friction or end stops
+        (internal; their friction slopes and stop stiffnesses count alike).
 
     Returns
     -------
@@ -826,6 +1008,10 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     extra_c = np.asarray(friction, dtype=float) / friction_velocity
     stiffness = bump_stop_reference_stiffness(vehicle)
     extra_k = np.where(np.isfinite(travel), BUMP_STOP_STIFFNESS_RATIO * stiffness, 0.0)
+    if elements is not None and elements.nonlinear:
+        rows = np.vstack([rows, elements.rows])
+        extra_c = np.concatenate([extra_c, elements.friction / friction_velocity])
+        extra_k = np.concatenate([extra_k, elements.stiffness])
     K = mech.stiffness + rows.T @ (extra_k[:, None] * rows)
     C = mech.damping + rows.T @ (extra_c[:, None] * rows)
     nq = vehicle.n_coordinates
@@ -834,9 +1020,9 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel):
     return max(2, int(math.ceil(step * fastest / 0.25)))
 
 
-def _check_substeps(substeps, vehicle, step, friction, friction_velocity, travel):
+def _check_substeps(substeps, vehicle, step, friction, friction_velocity, travel, elements=None):
     if substeps is None:
-        return required_substeps(vehicle, step, friction, friction_velocity, travel)
+        return required_substeps(vehicle, step, friction, friction_velocity, travel, elements)
     return check.whole("substeps", substeps, what="Runge-Kutta steps per time step")
 
 
@@ -918,6 +1104,9 @@ def simulate(
     bump_stop=None,
     *,
     outputs=None,
+    mount_friction=None,
+    seat_friction=None,
+    seat_end_stops=False,
 ):
     """Drive a vehicle over a road profile at constant speed.
 
@@ -964,6 +1153,17 @@ def simulate(
         :func:`~vehicle_ss.output_names`); default all. Each output costs a
         row of products per step, so a few of them run faster; the others
         are not computed (``SimulationResult.outputs`` holds only these).
+    mount_friction : float or sequence of float, optional
+        Coulomb friction force of each mount, N (one value for all, or one
+        per mount), smoothed as the suspensions' with ``friction_velocity``;
+        default: the mounts' ``friction`` (docs/model.md section 19).
+    seat_friction : float, optional
+        Coulomb friction force of the seat's suspension, N; default: the
+        seat's ``friction``.
+    seat_end_stops : bool
+        Engage the seat's end stops: beyond ``Seat.travel`` (m, either way
+        from the static position) a stop of
+        :data:`BUMP_STOP_STIFFNESS_RATIO` times the seat's stiffness.
 
     Returns
     -------
@@ -975,6 +1175,7 @@ def simulate(
         raise TypeError(
             f"profile must be a RoadProfile or a TwoTrackProfile (see road_profile), got {type(profile).__name__}"
         )
+    elements = _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops)
     if vehicle.three_dimensional:
         return _simulate_wheels(
             vehicle, profile, speed, lift_off, suspension_friction, friction_velocity, bump_stop, substeps, wanted
@@ -986,7 +1187,7 @@ def simulate(
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
     spacing = profile.spacing
-    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel, elements)
     offsets = _axle_offsets(vehicle, spacing)
     length = profile.position[-1] - profile.position[0]
     count = int(np.floor((length - np.max(vehicle.axle_positions)) / spacing + 1e-9)) + 1
@@ -1014,7 +1215,7 @@ def simulate(
         elevation = np.pad(profile.elevation, pad, mode="edge")
         slope = np.pad(profile.slope, pad, mode="edge")
         u, du = _road_under_axles(elevation, slope, index + pad, counts, speed)
-    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps)
+    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps, elements)
     if wanted is not None:
         # Lift-off needs the tyre forces for the contact record, asked for or not.
         tyre = [dynamics.names[i] for i in dynamics.tyre_rows] if lift_off else []
@@ -1349,6 +1550,10 @@ def simulate_ensemble(
     progress=None,
     workers=None,
     executor=None,
+    *,
+    mount_friction=None,
+    seat_friction=None,
+    seat_end_stops=False,
 ):
     """Statistics of independent time-domain realisations on a random road.
 
@@ -1388,8 +1593,8 @@ def simulate_ensemble(
         Let wheels leave the road (a three-dimensional vehicle's each by
         itself, docs/model.md section 24).
     suspension_friction : float or sequence of float, optional
-        Coulomb friction force per suspension, N (default: the axles'; not
-        on a three-dimensional vehicle yet).
+        Coulomb friction force per suspension, N (default: the axles'; a
+        three-dimensional vehicle's axle total, half of it on each side).
     friction_velocity : float
         ``eps`` of the friction law ``F tanh(v / eps)``, m/s.
     bump_stop : float or sequence of float, optional
@@ -1411,6 +1616,16 @@ def simulate_ensemble(
         Runs the realisations instead (a ``ProcessPoolExecutor``, best with
         ``initializer=one_blas_thread``; a dask cluster's
         ``Client.get_executor()``); not together with ``workers``.
+    mount_friction : float or sequence of float, optional
+        Coulomb friction force of each mount, N (default: the mounts'
+        ``friction``); not linearised in ``EnsembleResult.linear``, which
+        leaves it out (docs/model.md section 19).
+    seat_friction : float, optional
+        Coulomb friction force of the seat's suspension, N (default: the
+        seat's ``friction``); left out of ``linear`` likewise.
+    seat_end_stops : bool
+        Engage the seat's end stops beyond ``Seat.travel`` (stiffness
+        :data:`BUMP_STOP_STIFFNESS_RATIO` times the seat's).
 
     Returns
     -------
@@ -1431,12 +1646,12 @@ def simulate_ensemble(
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
-    _refuse_three_dimensional_nonlinear(vehicle, friction, travel)
-    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel)
+    elements = _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops)
+    substeps = _check_substeps(substeps, vehicle, spacing / speed, friction, friction_velocity, travel, elements)
     if isinstance(record, str):
         record = (record,)
     step = spacing / speed
-    dynamics = _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
+    dynamics = _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps, elements)
     unknown = [name for name in record if name not in dynamics.names]
     if unknown:
         raise ValueError(f"record names unknown output(s) {unknown}; known outputs: {list(dynamics.names)}")
@@ -1536,9 +1751,18 @@ def simulate_ensemble(
 def _linear_reference(vehicle, road, speed, friction, friction_velocity):
     """The linear-theory response with the friction linearised by the same law."""
     if vehicle.three_dimensional:
-        from .covariance import two_track_response  # no friction here (refused before)
+        from .covariance import two_track_response
 
-        return two_track_response(vehicle, road, speed)
+        # Friction per side, linearised per side (docs/model.md section 20);
+        # the run's smoothed law, as for a pitch-plane vehicle.
+        with_friction = bool(np.any(friction > 0.0))
+        return two_track_response(
+            vehicle,
+            road,
+            speed,
+            friction=np.asarray(friction, dtype=float) if with_friction else 0.0 * friction,
+            friction_velocity=friction_velocity if with_friction else None,
+        )
     # Infinite variances are stated in the result (its infinite_variance).
     with_friction = bool(np.any(friction > 0.0))
     return response_of_model(
