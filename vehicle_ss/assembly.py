@@ -456,11 +456,6 @@ def check_three_dimensional(bodies, axles, hitches):
         for attribute in ("track", "roll_inertia"):
             if getattr(axle, attribute) is None:
                 missing.append(f"axle_{j + 1}: {attribute}")
-        if axle.contact_length > 0.0:
-            raise ValueError(
-                f"axle_{j + 1}: contact_length > 0 is not supported on a three-dimensional vehicle yet (the roll "
-                "system has no contact-patch window); set it to 0"
-            )
     if missing:
         raise ValueError(
             "a three-dimensional vehicle (a body has a roll_inertia) needs every body and axle to give what roll "

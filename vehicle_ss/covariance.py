@@ -18,6 +18,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -689,14 +690,24 @@ def _half_responses(
         top = float(weight(np.array([n_top]))[0])
         # The roll model's arrays carry its weightings already; the half-sum's are added by the engine.
         weighted = ride_weighting and sign > 0.0
-        base = response_of_model(model, _ScaledRoad(road.path_road, np.sqrt(top)), speed, "frequency", 64, weighted)
+        scaled = _ScaledRoad(road.path_road, np.sqrt(top))
+        # A vehicle's roll model has no vehicle of its own: its designs carry the contact lengths.
+        roll = sign < 0.0 and difference_designs is not None
+        if roll:
+            base = half_solution(difference_designs, scaled, speed, "frequency", 64)
+            contact = difference_designs.contact_length[0]
+        else:
+            base = response_of_model(model, scaled, speed, "frequency", 64, weighted)
+            contact = _engine.contact_lengths(model)
         arrays = _engine._weighted(model.arrays) if weighted else model.arrays
-        aug, names = _engine.augmented_system(
-            arrays, road.path_road, speed, model.axle_positions, _engine.contact_lengths(model)
-        )
+        aug, names = _engine.augmented_system(arrays, road.path_road, speed, model.axle_positions, contact)
         rows = [names.index(name) for name in base.covariance_names]
         cov = base.covariance + coherence_remainder_covariance(aug.select(rows), speed, weight, n_top)
         cov.setflags(write=False)
+        if roll:
+            # The combination reads the covariance alone (as for the fitted filters).
+            out.append(replace_namespace(base, covariance=cov))
+            continue
         rms = dict(base.rms)
         rms.update(zip(base.covariance_names, np.sqrt(np.maximum(np.diag(cov), 0.0)).tolist()))
         holding, note = road_holding_of(model.static_tyre_loads, rms, model.n_axles, speed)
@@ -706,6 +717,11 @@ def _half_responses(
             )
         )
     return tuple(out)
+
+
+def replace_namespace(namespace, **changes):
+    """A copy of a SimpleNamespace with some attributes changed."""
+    return SimpleNamespace(**{**vars(namespace), **changes})
 
 
 def _two_track_result(source, road, method, total, difference, combos, static_tyre_loads):

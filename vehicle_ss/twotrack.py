@@ -195,8 +195,10 @@ def roll_model(vehicle, ride_weighting=False):
     with it the engine's preparation of it on a road at a speed) is built
     once per vehicle rather than once per call: the cost of a repeated
     ``random_response`` is then the covariance solves alone (issue 23's
-    speed target). The roll system's tyres are point contacts, as the
-    half-difference profile's filter carries no contact window.
+    speed target). The roll system's tyres see the half-difference profile
+    averaged over their contact lengths, as the pitch plane's see the
+    half-sum (the window is linear: the half-difference of the two wheels'
+    averages is the average of the half-difference).
 
     Parameters
     ----------
@@ -223,6 +225,7 @@ def roll_model(vehicle, ride_weighting=False):
         source=vehicle,
     )
     damping = np.array(vehicle.mechanics.suspension_damping, dtype=float)[None]
+    contact = np.array(vehicle.mechanics.contact_length, dtype=float)[None]
     designs = Designs(
         count=1,
         mechanics=None,
@@ -235,9 +238,9 @@ def roll_model(vehicle, ride_weighting=False):
         # Given (a vehicle's arrays, the same object each call): the engine keeps the preparation.
         damping=damping,
         undamped=None,
-        contact=None,
+        contact=contact,
     )
-    for array in (positions, damping):
+    for array in (positions, damping, contact):
         array.setflags(write=False)
     return model, designs
 
@@ -612,8 +615,13 @@ def coherence_remainder_covariance(aug, speed, weight, n_top):
     """
     from . import _augmented
 
-    A, _, _ = _augmented.full_arrays(aug)
-    poles = np.linalg.eigvals(A)
+    if aug.integrator:
+        # Contact windows: the integrators' poles at 0 cancel between a window's two copies (as in
+        # _augmented.frequency_covariance); panels fitted to them would shrink to nothing at 0.
+        poles = np.concatenate([np.linalg.eigvals(aug.Av), np.linalg.eigvals(aug.Af[:-1, :-1])])
+    else:
+        A, _, _ = _augmented.full_arrays(aug)
+        poles = np.linalg.eigvals(A)
     d = np.asarray(aug.tau)[:, None] - np.asarray(aug.tau)[None, :]
     longest = float(np.max(np.abs(d)))
     oscillation_width = 4.0 * math.pi / longest if longest > 0 else np.inf
@@ -1000,12 +1008,16 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     )
 
 
-def _roll_variances(roll, road, speeds, positions, name, design_name):
-    """Variances ``(D, S, ny)`` of batched roll systems on the half-difference profile, exact, and their names."""
+def _roll_variances(roll, road, speeds, positions, name, design_name, contact=None):
+    """Variances ``(D, S, ny)`` of batched roll systems on the half-difference profile, exact, and their names.
+
+    ``contact``: ``(D, n)`` tyre contact lengths, m (None: point contact).
+    """
     from . import _augmented, _engine
     from .stability import check_stable, infinite_variance_causes
 
     filters, filter_eig = _engine._stacked_filters(road, speeds)
+    filters = _engine.with_windows(filters, None if contact is None else contact[:, None, :], speeds[None, :])
     vm = SimpleNamespace(**{k: (v[:, None] if isinstance(v, np.ndarray) else v) for k, v in vars(roll).items()})
     tau = positions[:, None, :] / speeds[None, :, None]
     aug, names = _engine.with_tyre_force_rates(
@@ -1084,6 +1096,7 @@ def three_dimensional_sweep(
     designs = designs_of_parts(vehicle, parts, design_name=design_name)
     roll = batched_roll_matrices(parts, designs.static_tyre_loads, design_name)
     D, S, n = designs.count, speeds.size, designs.n_axles
+    contact = designs.contact_length
     pieces = _engine.chunk_count(D, S)
     with (
         Progress(2 * D * S, "sweep: designs x speeds", progress) as meter,
@@ -1105,6 +1118,7 @@ def three_dimensional_sweep(
                     designs.axle_positions[start:stop],
                     f"{vehicle.name} (roll)",
                     lambda k, start=start: design_name(start + k),
+                    None if contact is None else contact[start:stop],
                 )
             )
             meter.advance((stop - start) * S)
