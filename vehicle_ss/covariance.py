@@ -526,18 +526,20 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
     Spectrum
         One-sided PSD of each output on ``f`` (Hz), in its SI unit squared
         per Hz (e.g. N^2/Hz for ``tyre_force_j``), so that its integral over
-        ``f >= 0`` is the variance; ``spectrum[name]`` is the array.
+        ``f >= 0`` is the variance; ``spectrum[name]`` is the array. For a
+        three-dimensional vehicle or a system with per-wheel road inputs,
+        every output of its two-track response (per-wheel and roll ones
+        included): the half-sum part plus the half-difference part, the
+        coherence applied at each frequency (docs/model.md section 24).
     """
     check_vehicle_and_road(road=road)
     model = linear_model(vehicle, axle_positions, None, road_inputs)
-    if model.difference is not None:
-        raise NotImplementedError(
-            "psd of a system with per-wheel road inputs is not supported yet; random_response analyses it"
-        )
     speed = check.speed(speed)
     if f is None:
         raise ValueError("f (frequencies in Hz) is required")
     f = check.frequencies("f", f)
+    if model.difference is not None or (model.vehicle is not None and model.vehicle.three_dimensional):
+        return two_track_psd(model, road, speed, outputs, f)
     aug, names = _engine.augmented_system(
         model.arrays, road, speed, model.axle_positions, _engine.contact_lengths(model)
     )
@@ -563,6 +565,75 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
 
 
 # Section 15: three-dimensional vehicles, the pitch-plane system plus the roll system.
+def two_track_psd(model, road, speed, outputs, f):
+    """One-sided output PSDs of a three-dimensional vehicle or a per-wheel system on a (two-track) road.
+
+    Each half runs on one wheel path's filter (PSD ``S``) with the factor
+    ``(1 +- gamma(n))/2`` at ``n = f / speed`` (the coherence applied
+    directly, exact for any real coherence); the two halves are
+    uncorrelated, so an output ``w_s y_s + w_d y_d`` has the PSD ``w_s^2
+    S_s + w_d^2 S_d`` (docs/model.md section 24).
+
+    Parameters
+    ----------
+    model : LinearModel
+        A three-dimensional vehicle's, or a system's with ``difference`` arrays.
+    road : RoadModel or TwoTrackRoad
+        A one-track road is a two-track road of coherence 1.
+    speed : float
+        m/s, checked.
+    outputs : sequence of str or str or None
+        Output names (default: every output of the two-track response).
+    f : ndarray
+        Frequencies, Hz, checked.
+
+    Returns
+    -------
+    Spectrum
+    """
+    from .twotrack import roll_matrices
+
+    if not isinstance(road, TwoTrackRoad):
+        road = TwoTrackRoad(road, 1.0)
+    if model.difference is not None:
+        halves = ((model.arrays, None), (model.difference, None))
+    else:
+        vehicle = model.vehicle
+        lengths = np.asarray(vehicle.mechanics.contact_length, dtype=float)
+        halves = ((model.arrays, _engine.contact_lengths(model)), (roll_matrices(vehicle), lengths))
+    gamma = road.coherence_at(f / speed)
+    parts = []
+    for (arrays, contact), sign in zip(halves, (1.0, -1.0)):
+        aug, names = _engine.augmented_system(arrays, road.path_road, speed, model.axle_positions, contact)
+        check_stable(aug.Av, model.name)
+        # Unit-intensity noise: the one-sided PSD per Hz is 2 |H|^2 (as psd), times the half's PSD factor.
+        spectra = 2.0 * np.abs(_augmented.delayed_transfer(aug, 2.0 * np.pi * f)) ** 2
+        parts.append((names, spectra * ((1.0 + sign * gamma) / 2.0)[:, None]))
+    (sum_names, sum_spectra), (difference_names, difference_spectra) = parts
+    if model.difference is not None:
+        combos = {name: ((name, 1.0), (name, 1.0)) for name in sum_names}
+    else:
+        combos = wheel_combinations(sum_names, difference_names, model.n_axles)
+    if outputs is None:
+        outputs = tuple(combos)
+    elif isinstance(outputs, str):
+        outputs = [outputs]
+    result = {}
+    for name in outputs:
+        if name not in combos:
+            raise ValueError(f"unknown output {name!r}; known outputs: {list(combos)}")
+        total = np.zeros(f.shape)
+        for term, (names, spectra) in zip(combos[name], parts):
+            if term is not None:
+                total = total + term[1] ** 2 * spectra[:, names.index(term[0])]
+        result[name] = total
+    return Spectrum(
+        frequency=f,
+        psd=result,
+        units={name: psd_unit(output_unit(name)) for name in outputs},
+    )
+
+
 def two_track_response(
     vehicle, road, speed, method="exact", pade_order=64, friction=None, friction_velocity=None, ride_weighting=False
 ):

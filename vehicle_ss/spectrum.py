@@ -15,7 +15,11 @@ __all__ = ["Spectrum"]
 
 def psd_unit(unit, frequency_unit="Hz"):
     """Unit of a PSD of a signal in ``unit``: ``"N^2/Hz"``, ``"(m/s^2)^2/Hz"``, ``"m^2/(cycles/m)"``."""
-    squared = f"({unit})^2" if any(c in unit for c in "/^ ") else f"{unit}^2"
+    if unit == "1":
+        # A ratio (load_transfer_j): its square is a ratio too, so the PSD is per Hz alone.
+        squared = "1"
+    else:
+        squared = f"({unit})^2" if any(c in unit for c in "/^ ") else f"{unit}^2"
     per = f"({frequency_unit})" if "/" in frequency_unit else frequency_unit
     return f"{squared}/{per}"
 
