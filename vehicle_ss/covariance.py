@@ -337,7 +337,9 @@ def warn_friction_validity(result, damping, stiffness, design_name=None, stackle
 
     See :mod:`vehicle_ss._friction_validity` and docs/friction-validity.md.
     For a sweep, the design with the largest friction force ratio is the
-    one checked (and named).
+    one checked (and named). A three-dimensional vehicle's suspensions are
+    judged per side (``axle_j left``, ``axle_j right``): half the axle's
+    friction, stiffness and damping at the side's own deflection and rate.
 
     Parameters
     ----------
@@ -361,12 +363,27 @@ def warn_friction_validity(result, damping, stiffness, design_name=None, stackle
     equivalent = np.asarray(result.equivalent_damping, dtype=float).reshape(-1, n)
     locked = np.asarray(result.locked).reshape(-1, n)
     friction = friction.reshape(-1, n)
+    names = [f"axle_{j + 1}" for j in range(n)]
+    if all(f"susp_defl_rate_{j + 1}_left" in result.rms for j in range(n)):
+        # A three-dimensional vehicle: each side carries half the axle's friction, spring and damping at its
+        # own deflection and rate (docs/model.md section 24), so each side is judged on its own numbers.
+        def sides(stem):
+            return np.stack(
+                [np.asarray(result.rms[f"{stem}_{j + 1}_{side}"]) for j in range(n) for side in ("left", "right")],
+                axis=-1,
+            ).reshape(-1, 2 * n)
+
+        deflection, rate = sides("susp_defl"), sides("susp_defl_rate")
+        friction, damping, stiffness, equivalent = (
+            np.repeat(a, 2, axis=-1) / 2.0 for a in (friction, damping, stiffness, equivalent)
+        )
+        locked = np.repeat(locked, 2, axis=-1)
+        names = [f"axle_{j + 1} {side}" for j in range(n) for side in ("left", "right")]
     ratios = [
         friction_force_ratio(friction[k], stiffness[k], equivalent[k], deflection[k], rate[k], locked[k])
         for k in range(friction.shape[0])
     ]
     worst = int(np.argmax([np.max(r) for r in ratios]))
-    names = [f"axle_{j + 1}" for j in range(n)]
     if friction.shape[0] > 1 and design_name is not None:
         names = [f"{name} (at {design_name(worst)})" for name in names]
     check_friction_linearisation(
