@@ -18,6 +18,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -339,7 +340,9 @@ def warn_friction_validity(result, damping, stiffness, design_name=None, stackle
 
     See :mod:`vehicle_ss._friction_validity` and docs/friction-validity.md.
     For a sweep, the design with the largest friction force ratio is the
-    one checked (and named).
+    one checked (and named). A three-dimensional vehicle's suspensions are
+    judged per side (``axle_j left``, ``axle_j right``): half the axle's
+    friction, stiffness and damping at the side's own deflection and rate.
 
     Parameters
     ----------
@@ -363,12 +366,27 @@ def warn_friction_validity(result, damping, stiffness, design_name=None, stackle
     equivalent = np.asarray(result.equivalent_damping, dtype=float).reshape(-1, n)
     locked = np.asarray(result.locked).reshape(-1, n)
     friction = friction.reshape(-1, n)
+    names = [f"axle_{j + 1}" for j in range(n)]
+    if all(f"susp_defl_rate_{j + 1}_left" in result.rms for j in range(n)):
+        # A three-dimensional vehicle: each side carries half the axle's friction, spring and damping at its
+        # own deflection and rate (docs/model.md section 27), so each side is judged on its own numbers.
+        def sides(stem):
+            return np.stack(
+                [np.asarray(result.rms[f"{stem}_{j + 1}_{side}"]) for j in range(n) for side in ("left", "right")],
+                axis=-1,
+            ).reshape(-1, 2 * n)
+
+        deflection, rate = sides("susp_defl"), sides("susp_defl_rate")
+        friction, damping, stiffness, equivalent = (
+            np.repeat(a, 2, axis=-1) / 2.0 for a in (friction, damping, stiffness, equivalent)
+        )
+        locked = np.repeat(locked, 2, axis=-1)
+        names = [f"axle_{j + 1} {side}" for j in range(n) for side in ("left", "right")]
     ratios = [
         friction_force_ratio(friction[k], stiffness[k], equivalent[k], deflection[k], rate[k], locked[k])
         for k in range(friction.shape[0])
     ]
     worst = int(np.argmax([np.max(r) for r in ratios]))
-    names = [f"axle_{j + 1}" for j in range(n)]
     if friction.shape[0] > 1 and design_name is not None:
         names = [f"{name} (at {design_name(worst)})" for name in names]
     check_friction_linearisation(
@@ -528,18 +546,20 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
     Spectrum
         One-sided PSD of each output on ``f`` (Hz), in its SI unit squared
         per Hz (e.g. N^2/Hz for ``tyre_force_j``), so that its integral over
-        ``f >= 0`` is the variance; ``spectrum[name]`` is the array.
+        ``f >= 0`` is the variance; ``spectrum[name]`` is the array. For a
+        three-dimensional vehicle or a system with per-wheel road inputs,
+        every output of its two-track response (per-wheel and roll ones
+        included): the half-sum part plus the half-difference part, the
+        coherence applied at each frequency (docs/model.md section 27).
     """
     check_vehicle_and_road(road=road)
     model = linear_model(vehicle, axle_positions, None, road_inputs)
-    if model.difference is not None:
-        raise NotImplementedError(
-            "psd of a system with per-wheel road inputs is not supported yet; random_response analyses it"
-        )
     speed = check.speed(speed)
     if f is None:
         raise ValueError("f (frequencies in Hz) is required")
     f = check.frequencies("f", f)
+    if model.difference is not None or (model.vehicle is not None and model.vehicle.three_dimensional):
+        return two_track_psd(model, road, speed, outputs, f)
     aug, names = _engine.augmented_system(
         model.arrays, road, speed, model.axle_positions, _engine.contact_lengths(model)
     )
@@ -565,6 +585,75 @@ def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road
 
 
 # Section 15: three-dimensional vehicles, the pitch-plane system plus the roll system.
+def two_track_psd(model, road, speed, outputs, f):
+    """One-sided output PSDs of a three-dimensional vehicle or a per-wheel system on a (two-track) road.
+
+    Each half runs on one wheel path's filter (PSD ``S``) with the factor
+    ``(1 +- gamma(n))/2`` at ``n = f / speed`` (the coherence applied
+    directly, exact for any real coherence); the two halves are
+    uncorrelated, so an output ``w_s y_s + w_d y_d`` has the PSD ``w_s^2
+    S_s + w_d^2 S_d`` (docs/model.md section 27).
+
+    Parameters
+    ----------
+    model : LinearModel
+        A three-dimensional vehicle's, or a system's with ``difference`` arrays.
+    road : RoadModel or TwoTrackRoad
+        A one-track road is a two-track road of coherence 1.
+    speed : float
+        m/s, checked.
+    outputs : sequence of str or str or None
+        Output names (default: every output of the two-track response).
+    f : ndarray
+        Frequencies, Hz, checked.
+
+    Returns
+    -------
+    Spectrum
+    """
+    from .twotrack import roll_matrices
+
+    if not isinstance(road, TwoTrackRoad):
+        road = TwoTrackRoad(road, 1.0)
+    if model.difference is not None:
+        halves = ((model.arrays, None), (model.difference, None))
+    else:
+        vehicle = model.vehicle
+        lengths = np.asarray(vehicle.mechanics.contact_length, dtype=float)
+        halves = ((model.arrays, _engine.contact_lengths(model)), (roll_matrices(vehicle), lengths))
+    gamma = road.coherence_at(f / speed)
+    parts = []
+    for (arrays, contact), sign in zip(halves, (1.0, -1.0)):
+        aug, names = _engine.augmented_system(arrays, road.path_road, speed, model.axle_positions, contact)
+        check_stable(aug.Av, model.name)
+        # Unit-intensity noise: the one-sided PSD per Hz is 2 |H|^2 (as psd), times the half's PSD factor.
+        spectra = 2.0 * np.abs(_augmented.delayed_transfer(aug, 2.0 * np.pi * f)) ** 2
+        parts.append((names, spectra * ((1.0 + sign * gamma) / 2.0)[:, None]))
+    (sum_names, sum_spectra), (difference_names, difference_spectra) = parts
+    if model.difference is not None:
+        combos = {name: ((name, 1.0), (name, 1.0)) for name in sum_names}
+    else:
+        combos = wheel_combinations(sum_names, difference_names, model.n_axles)
+    if outputs is None:
+        outputs = tuple(combos)
+    elif isinstance(outputs, str):
+        outputs = [outputs]
+    result = {}
+    for name in outputs:
+        if name not in combos:
+            raise ValueError(f"unknown output {name!r}; known outputs: {list(combos)}")
+        total = np.zeros(f.shape)
+        for term, (names, spectra) in zip(combos[name], parts):
+            if term is not None:
+                total = total + term[1] ** 2 * spectra[:, names.index(term[0])]
+        result[name] = total
+    return Spectrum(
+        frequency=f,
+        psd=result,
+        units={name: psd_unit(output_unit(name)) for name in outputs},
+    )
+
+
 def two_track_response(
     vehicle, road, speed, method="exact", pade_order=64, friction=None, friction_velocity=None, ride_weighting=False
 ):
@@ -692,14 +781,24 @@ def _half_responses(
         top = float(weight(np.array([n_top]))[0])
         # The roll model's arrays carry its weightings already; the half-sum's are added by the engine.
         weighted = ride_weighting and sign > 0.0
-        base = response_of_model(model, _ScaledRoad(road.path_road, np.sqrt(top)), speed, "frequency", 64, weighted)
+        scaled = _ScaledRoad(road.path_road, np.sqrt(top))
+        # A vehicle's roll model has no vehicle of its own: its designs carry the contact lengths.
+        roll = sign < 0.0 and difference_designs is not None
+        if roll:
+            base = half_solution(difference_designs, scaled, speed, "frequency", 64)
+            contact = difference_designs.contact_length[0]
+        else:
+            base = response_of_model(model, scaled, speed, "frequency", 64, weighted)
+            contact = _engine.contact_lengths(model)
         arrays = _engine._weighted(model.arrays) if weighted else model.arrays
-        aug, names = _engine.augmented_system(
-            arrays, road.path_road, speed, model.axle_positions, _engine.contact_lengths(model)
-        )
+        aug, names = _engine.augmented_system(arrays, road.path_road, speed, model.axle_positions, contact)
         rows = [names.index(name) for name in base.covariance_names]
         cov = base.covariance + coherence_remainder_covariance(aug.select(rows), speed, weight, n_top)
         cov.setflags(write=False)
+        if roll:
+            # The combination reads the covariance alone (as for the fitted filters).
+            out.append(replace_namespace(base, covariance=cov))
+            continue
         rms = dict(base.rms)
         rms.update(zip(base.covariance_names, np.sqrt(np.maximum(np.diag(cov), 0.0)).tolist()))
         holding, note = road_holding_of(model.static_tyre_loads, rms, model.n_axles, speed)
@@ -709,6 +808,11 @@ def _half_responses(
             )
         )
     return tuple(out)
+
+
+def replace_namespace(namespace, **changes):
+    """A copy of a SimpleNamespace with some attributes changed."""
+    return SimpleNamespace(**{**vars(namespace), **changes})
 
 
 def _two_track_result(source, road, method, total, difference, combos, static_tyre_loads):
