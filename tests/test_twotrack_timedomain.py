@@ -288,3 +288,27 @@ def test_the_lift_off_rate_warning_judges_each_wheel(truck3d):
     assert np.all(np.abs(share[:, 0] - axle_share) > 1e-3)
     with pytest.warns(vs.ProfileBandwidthWarning, match=r"of wheel 1 left's tyre-force rate RMS"):
         vs.simulate_ensemble(truck3d, two, SPEED, 1.0, 2, seed=1, spacing=0.3, lift_off=True, progress=False)
+
+
+def test_contact_windows_apply_in_each_path_as_in_the_pitch_plane():
+    # A three-dimensional vehicle takes tyre contact lengths (docs/model.md section 27); the time domain averages
+    # each path over each tyre's window as the pitch plane does. On one path it must then run as the pitch-plane
+    # vehicle with the same windows (the same similarity transform as above: 1e-12 of the peak), and on two
+    # paths each wheel's road is its own path's running mean.
+    lengths = {"axle_1.contact_length": 0.2, "axle_2.contact_length": 0.3, "axle_3.contact_length": 0.3}
+    flat = vs.tractor_semitrailer("unloaded").with_parameters(lengths)
+    rolling = vs.tractor_semitrailer("unloaded", roll=True).with_parameters(lengths)
+    profile = vs.road_profile(vs.paper_road(), 60.0, 0.01, seed=3)
+    plain, windowed = vs.simulate(flat, profile, SPEED), vs.simulate(rolling, profile, SPEED)
+    for name, values in plain.outputs.items():
+        np.testing.assert_allclose(windowed.outputs[name], values, atol=1e-12 * np.max(np.abs(values)), err_msg=name)
+    np.testing.assert_allclose(windowed.wheel_road[:, 0], plain.road, atol=1e-15)
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5, path_spacing=1.8)
+    paths = vs.road_profile(road, 60.0, 0.01, seed=5)
+    left = vs.simulate(flat, paths.left, SPEED)
+    both = vs.simulate(rolling, paths, SPEED)
+    np.testing.assert_allclose(both.wheel_road[:, 0], left.road, atol=1e-15)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.ProfileBandwidthWarning)
+        e = vs.simulate_ensemble(rolling, road, SPEED, duration=2.0, realisations=2, seed=3, spacing=0.05)
+    assert np.all(np.isfinite(list(e.rms.values())))

@@ -929,7 +929,10 @@ def _warn_if_rate_content_missing(vehicle, road, speed, spacing):
         labels = [f"{j + 1} {side}" for j in range(vehicle.n_axles) for side in ("left", "right")]
         share, needed = share.ravel(), needed.ravel()
         what, whose = "wheel(s) of axle", "wheel"
-        remedy = "use a road with a steeper roll-off (tyre enveloping is not in the three-dimensional model)"
+        remedy = (
+            "give the axles a contact_length (the tyre's enveloping, docs/model.md sections 10 and 27) or use a road "
+            "with a steeper roll-off"
+        )
     else:
         labels = [str(j + 1) for j in range(vehicle.n_axles)]
         what, whose = "axle(s)", "axle"
@@ -1254,7 +1257,9 @@ def _simulate_wheels(
     _warn_if_coarse_for_vehicle(vehicle, spacing, speed)
     time = dt * np.arange(count)
     index = np.arange(count)[None, :] + (np.max(offsets) - offsets)[:, None]
-    u, du = _wheel_inputs([p.elevation for p in paths], [p.slope for p in paths], index, speed)
+    _warn_if_window_unresolved(vehicle, spacing)
+    counts = contact_samples(vehicle, spacing)
+    u, du = _wheel_inputs([p.elevation for p in paths], [p.slope for p in paths], index, speed, counts)
     dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps)
     if wanted is not None:
         # Lift-off needs the wheel forces for the contact record, asked for or not.
@@ -1281,18 +1286,30 @@ def _simulate_wheels(
     )
 
 
-def _wheel_inputs(elevations, slopes, index, speed):
+def _wheel_inputs(elevations, slopes, index, speed, counts=None):
     """Road heights (m) and rates (m/s) under every wheel, ``(2 n_axles, K)``: rows left, right of each axle.
 
     ``elevations`` and ``slopes`` are the (left, right) paths' samples;
-    ``index`` the fractional sample under each axle, ``(n_axles, K)``.
+    ``index`` the fractional sample under each axle, ``(n_axles, K)``;
+    ``counts`` each axle's contact window in samples (:func:`contact_samples`;
+    None or all 1: point contact), applied in each path as in the pitch
+    plane (docs/model.md sections 10 and 27).
     """
     n, count = index.shape
     u, du = np.empty((2 * n, count)), np.empty((2 * n, count))
+    enveloping = counts is not None and np.any(np.asarray(counts) > 1)
     for side, (elevation, slope) in enumerate(zip(elevations, slopes)):
-        grid = np.arange(len(elevation))
-        u[side::2] = np.interp(index, grid, elevation)
-        du[side::2] = speed * np.interp(index, grid, slope)
+        if enveloping:
+            # As the pitch plane: the window reaches half its length beyond the profile's ends, where the
+            # profile is continued by its end values (inside the transient the statistics skip).
+            pad = int(np.max(counts))
+            u[side::2], du[side::2] = _road_under_axles(
+                np.pad(elevation, pad, mode="edge"), np.pad(slope, pad, mode="edge"), index + pad, counts, speed
+            )
+        else:
+            grid = np.arange(len(elevation))
+            u[side::2] = np.interp(index, grid, elevation)
+            du[side::2] = speed * np.interp(index, grid, slope)
     return np.ascontiguousarray(u), np.ascontiguousarray(du)
 
 
@@ -1486,7 +1503,9 @@ def _one_realisation(dynamics, road, speed, spacing, offsets, steps, skip, seed,
             elevation, slope = np.concatenate([elevation, piece_e], axis=-1), np.concatenate([slope, piece_s], axis=-1)
         index = np.arange(start, stop + 1)[None, :] + lag[:, None] - base
         if two:
-            u, du = _wheel_inputs(elevation, slope, index, speed)
+            # The contact windows per path, as the pitch plane's (the stream keeps `reach` samples either side;
+            # before the first sample a window sees that sample, a start-up effect inside the transient).
+            u, du = _wheel_inputs(elevation, slope, index, speed, windows if pad else None)
         elif pad:
             u, du = _road_under_axles(elevation, slope, index, windows, speed)
             u, du = np.ascontiguousarray(u), np.ascontiguousarray(du)
