@@ -201,8 +201,6 @@ def test_the_chain_rule_names_the_body():
         )
     with pytest.raises(ValueError, match="seat is on unknown body 'sleeper'"):
         _frame_and_cab([front, rear], seat=vs.Seat("sleeper", 0.0, 1.0, 20.0, 6e3, 500.0))
-    with pytest.raises(ValueError, match="friction in mounts is not analysed yet"):
-        _frame_and_cab([front, vs.Mount("cab", "frame", -0.8, 0.9, 5e4, 3e3, friction=50.0)])
     with pytest.raises(ValueError, match="may not be named 'seat'"):
         vs.build_vehicle([vs.Body("seat", 400.0)], [vs.Axle("seat", 0.0, 40.0, 2e4, 1.5e3, 2e5)])
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from . import _augmented, plausibility
 from ._lti import with_ride_weighting
-from .friction import RateSystems, damped_arrays, linearise, starting_damping
+from .friction import RateSystems, damped_arrays, element_damping, linearise, starting_damping
 from .stability import check_body_modes_against_road, check_speed_range, check_stable, infinite_variance_causes
 from .statespace import VehicleMatrices, state_space_arrays
 from .systems import _vehicle_model
@@ -219,6 +219,24 @@ class Designs:
     undamped: np.ndarray | None = None
     contact: np.ndarray | None = None
     modes_per_chunk: bool = False
+    # Section 9: the friction elements beyond the suspensions (mounts, the seat) where ``mechanics`` is left out.
+    elements: tuple = ()
+    elements_damping: np.ndarray | None = None
+
+    @property
+    def friction_elements(self):
+        """Names of the friction elements beyond the suspensions (``mount_j``, ``seat``; docs/model.md section 9)."""
+        return tuple(self.mechanics.friction_elements) if self.mechanics is not None else self.elements
+
+    @property
+    def element_damping(self):
+        """``(D, n_elements)`` viscous damping of the mounts and the seat, N s/m."""
+        if self.mechanics is not None and self.mechanics.friction_elements:
+            shape = (self.count, len(self.mechanics.friction_elements))
+            return np.broadcast_to(np.asarray(self.mechanics.element_damping, dtype=float), shape)
+        if self.elements_damping is not None:
+            return self.elements_damping
+        return np.zeros((self.count, 0))
 
     @property
     def contact_length(self):
@@ -348,7 +366,13 @@ def single_design(model, with_mechanics=True):
 @functools.lru_cache(maxsize=256)
 def _vehicle_designs(vehicle):
     designs = _single_design(_vehicle_model(vehicle), False)
-    for value in (designs.axle_positions, designs.static_tyre_loads, designs.damping, designs.contact):
+    for value in (
+        designs.axle_positions,
+        designs.static_tyre_loads,
+        designs.damping,
+        designs.contact,
+        designs.elements_damping,
+    ):
         if isinstance(value, np.ndarray):
             value.setflags(write=False)
     return designs
@@ -356,9 +380,13 @@ def _vehicle_designs(vehicle):
 
 def _single_design(model, with_mechanics):
     vehicle = model.vehicle
-    mech = damping = None
+    mech = damping = elements_damping = None
+    elements = ()
     if vehicle is not None:
         damping = np.asarray(vehicle.mechanics.suspension_damping, dtype=float)[None]
+        elements = tuple(vehicle.mechanics.friction_elements)
+        if elements:
+            elements_damping = np.asarray(vehicle.mechanics.element_damping, dtype=float)[None]
         if with_mechanics:
             mech = vehicle.mechanics.map(lambda v: np.asarray(v)[None])
     loads = None if model.static_tyre_loads is None else np.asarray(model.static_tyre_loads, dtype=float)[None]
@@ -374,6 +402,8 @@ def _single_design(model, with_mechanics):
         damping=damping,
         undamped=_vehicle_undamped_modes(vehicle) if vehicle is not None else None,
         contact=None if vehicle is None else contact_lengths(model)[None],
+        elements=elements,
+        elements_damping=elements_damping,
     )
 
 
@@ -401,6 +431,11 @@ class Solution:
     pade_error : (float, str) or None
         For ``method="pade"`` on a batch of one: the largest relative RMS
         error against the exact method, and its output.
+    friction_elements : tuple of str
+        The friction elements beyond the suspensions (``mount_j``, ``seat``).
+    element_friction, element_equivalent_damping : ndarray, (D, S, n_elements)
+        Their friction force, N, and damper plus the friction's equivalent
+        damping, N s/m (docs/model.md section 9).
     """
 
     names: tuple
@@ -414,6 +449,9 @@ class Solution:
     locked: np.ndarray
     friction_iterations: np.ndarray
     pade_error: tuple | None
+    friction_elements: tuple = ()
+    element_friction: np.ndarray | None = None
+    element_equivalent_damping: np.ndarray | None = None
 
 
 def chunk_count(designs, speeds):
@@ -513,6 +551,7 @@ def solve(
     full_covariance=False,
     meter=None,
     executor=None,
+    element_friction=None,
 ):
     """The random response of every design at every speed.
 
@@ -539,6 +578,10 @@ def solve(
         Runs the chunks of designs (fixed by the input, never by the
         workers, so the results do not depend on the schedule); default: in
         the calling thread.
+    element_friction : ndarray, (D, n_elements), optional
+        Coulomb friction force of each friction element beyond the
+        suspensions (``designs.friction_elements``: mounts, the seat), N
+        (default none); linearised jointly with ``friction``.
 
     Returns
     -------
@@ -554,10 +597,15 @@ def solve(
     speeds = np.asarray(speeds, dtype=float)
     D, S, n = designs.count, speeds.size, designs.n_axles
     friction = np.zeros((D, n)) if friction is None else np.broadcast_to(np.asarray(friction, dtype=float), (D, n))
+    m = len(designs.friction_elements)
+    element_friction = np.zeros((D, m)) if element_friction is None else np.asarray(element_friction, dtype=float)
+    element_friction = np.broadcast_to(element_friction, (D, m))
     settings = Settings(method, pade_order, bool(ride_weighting), friction_velocity, bool(full_covariance))
     chunk = max(1, CHUNK // S)
+    # Section 9: the suspensions' friction, then the mounts' and the seat's, one vector per design.
+    every = np.concatenate([friction, element_friction], axis=-1)
     pieces = [
-        (designs.take(start, min(start + chunk, D)), friction[start : start + chunk]) for start in range(0, D, chunk)
+        (designs.take(start, min(start + chunk, D)), every[start : start + chunk]) for start in range(0, D, chunk)
     ]
     task = functools.partial(_solve_piece, road=road, speeds=speeds, settings=settings)
     parts = run_chunks(task, pieces, executor, meter, [piece.count * S for piece, _ in pieces])
@@ -597,7 +645,24 @@ def solve(
         locked=joined("locked"),
         friction_iterations=joined("friction_iterations"),
         pade_error=parts[0]["pade_error"],
+        friction_elements=designs.friction_elements,
+        element_friction=np.repeat(element_friction[:, None, :], S, axis=1),
+        element_equivalent_damping=_element_damping_joined(parts, pieces, S),
     )
+
+
+def _element_damping_joined(parts, pieces, S):
+    """``(D, S, n_elements)`` damper plus friction damping of the mounts and the seat, N s/m, over the pieces.
+
+    A piece without friction solved no fixed point: its elements keep their dampers.
+    """
+    joined = [
+        part["element_equivalent_damping"]
+        if "element_equivalent_damping" in part
+        else np.repeat(np.asarray(designs.element_damping, dtype=float)[:, None, :], S, axis=1)
+        for part, (designs, _) in zip(parts, pieces)
+    ]
+    return joined[0] if len(joined) == 1 else np.concatenate(joined)
 
 
 def _solve_piece(piece, road, speeds, settings):
@@ -719,7 +784,7 @@ def _damping_directions(key):
         ``dA`` ``(n, nx, nx)`` and ``dC`` ``(n, ny, nx)``, per N s/m.
     """
     mech = key.mechanics
-    damping = np.asarray(mech.suspension_damping, dtype=float).reshape(-1)
+    damping = element_damping(mech).reshape(-1)  # section 9: mounts and seat after the suspensions
     base = damped_arrays(mech, key.body_names, np.zeros((1, damping.size)))
     dA, dC = [], []
     for j, c in enumerate(damping):
@@ -949,7 +1014,7 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
     contact = designs.contact_length
     case_filters = with_windows(case_filters, None if contact is None else contact[design], speeds[speed_index])
     case_friction = friction[design]
-    guess = starting_damping(batch.suspension_damping, case_friction)
+    guess = starting_damping(element_damping(batch), case_friction)
     # One assembly for the fixed point's state matrices (the first check's too).
     # A vehicle's own arrays (cached with it) are that assembly for one case.
     base = _batched(designs.arrays, False) if designs.arrays is not None and D * S == 1 else None
@@ -1027,7 +1092,8 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
             rows_infinite[k] = _augmented.infinite_rows(aug_k)
         values = values.reshape(D, S, -1)
         rows_infinite = rows_infinite.reshape(D, S, -1)
-    damping = designs.suspension_damping[:, None, :]
+    m = case_friction.shape[-1] - n  # section 9: the mounts and the seat after the suspensions
+    total = np.where(stuck, np.inf, element_damping(batch) + extra).reshape(D, S, n + m)
     return {
         "names": names,
         "variance": values,
@@ -1036,7 +1102,8 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
         "covariance": covariance,
         "finite_rows": finite_rows,
         "pade_error": pade_error,
-        "equivalent_damping": np.where(stuck.reshape(D, S, n), np.inf, damping + extra.reshape(D, S, n)),
-        "locked": stuck.reshape(D, S, n),
+        "equivalent_damping": total[..., :n],
+        "element_equivalent_damping": total[..., n:],
+        "locked": stuck[..., :n].reshape(D, S, n),
         "friction_iterations": count.reshape(D, S),
     }

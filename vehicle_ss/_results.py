@@ -18,7 +18,16 @@ from .metrics import RoadHolding
 __all__ = []  # private: the result types re-export what users read
 
 ROAD_HOLDING_FIELDS = tuple(f.name for f in fields(RoadHolding))
-FRICTION_FIELDS = ("suspension_friction", "friction_velocity", "equivalent_damping", "locked", "friction_iterations")
+FRICTION_FIELDS = (
+    "suspension_friction",
+    "friction_velocity",
+    "equivalent_damping",
+    "locked",
+    "friction_iterations",
+    "friction_elements",
+    "element_friction",
+    "element_equivalent_damping",
+)
 
 
 def read_only(array, dtype=None):
@@ -47,6 +56,15 @@ class FrictionState:
         Suspensions held rigid by their friction.
     friction_iterations : int or ndarray of int
         Covariance solves of the fixed point (0 without friction).
+    friction_elements : tuple of str
+        The friction elements beyond the suspensions, every mount and the
+        seat (``"mount_1"``, ..., ``"seat"``), whether they have friction or
+        not; empty without mounts or a seat (docs/model.md section 9).
+    element_friction : ndarray, (..., n_elements)
+        Their Coulomb friction force, N (leading axes as ``equivalent_damping``'s).
+    element_equivalent_damping : ndarray, (..., n_elements)
+        Their damper plus the friction's equivalent damping, N s/m (a mount
+        or the seat never locks: that is refused).
     """
 
     suspension_friction: np.ndarray
@@ -54,10 +72,19 @@ class FrictionState:
     equivalent_damping: np.ndarray
     locked: np.ndarray
     friction_iterations: object
+    friction_elements: tuple = ()
+    element_friction: np.ndarray | None = None
+    element_equivalent_damping: np.ndarray | None = None
 
     def __post_init__(self):
-        for name in ("suspension_friction", "equivalent_damping", "locked"):
+        empty = np.zeros(np.shape(self.equivalent_damping)[:-1] + (0,))
+        for name in ("element_friction", "element_equivalent_damping"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, empty)
+        object.__setattr__(self, "friction_elements", tuple(self.friction_elements))
+        for name in ("suspension_friction", "equivalent_damping", "locked", "element_friction"):
             object.__setattr__(self, name, read_only(getattr(self, name)))
+        object.__setattr__(self, "element_equivalent_damping", read_only(self.element_equivalent_damping))
         iterations = self.friction_iterations
         object.__setattr__(
             self, "friction_iterations", int(iterations) if np.ndim(iterations) == 0 else read_only(iterations, int)

@@ -56,6 +56,11 @@ class Mechanics(NamedTuple):
     mount_stiffness: np.ndarray = None  # (..., n_mounts) N/m
     mount_damping: np.ndarray = None  # (..., n_mounts) N s/m
     groups: tuple = ()  # (name, kind, axle indices) of each load-sharing group (docs/model.md section 21)
+    # Section 9: friction elements beyond the suspensions ("mount_j", "seat"), each on its point row
+    # (mounts.FRICTION_ROWS), with its damper and friction force; None without mounts or a seat.
+    friction_elements: tuple = ()
+    element_damping: np.ndarray = None  # (..., n_elements) N s/m
+    element_friction: np.ndarray = None  # (..., n_elements) N
     # Section 23: first-order internal states (linked air springs' forces) beside x = [q, q'], None without any:
     # M q'' + C q' + K q = ... + internal_force z,  z' = internal_rate q' + internal_matrix z.
     internal_names: tuple = ()
@@ -283,6 +288,7 @@ def mechanics(
         contact_length=per_axle("contact_length"),
         **dict(zip(("mount_stiffness", "mount_damping"), _mounts.mount_arrays(mounts, batch))),
         groups=_groups.structure(groups),
+        **_mounts.friction_element_arrays(mounts, seat, batch),
         **internal,
     )
 

@@ -428,8 +428,14 @@ def response_of_model(
     if friction is None:
         friction = _friction_argument(model, None, None)[0]
     friction = np.asarray(friction, dtype=float)
+    # Section 9: the mounts' and the seat's friction (the vehicle's own), linearised with the suspensions'.
+    mech = model.vehicle.mechanics if model.vehicle is not None else None
+    element_friction = None if mech is None or not mech.friction_elements else np.asarray(mech.element_friction)
+    with_mechanics = bool(np.any(friction > 0.0)) or (
+        element_friction is not None and bool(np.any(element_friction > 0.0))
+    )
     solution = _engine.solve(
-        _engine.single_design(model, with_mechanics=bool(np.any(friction > 0.0))),
+        _engine.single_design(model, with_mechanics=with_mechanics),
         road,
         np.array([speed]),
         method,
@@ -438,6 +444,7 @@ def response_of_model(
         friction[None],
         friction_velocity,
         full_covariance=True,
+        element_friction=None if element_friction is None else element_friction[None],
     )
     names = solution.names
     rms = dict(zip(names, np.sqrt(solution.variance[0, 0]).tolist()))
@@ -461,6 +468,9 @@ def response_of_model(
             equivalent_damping=solution.equivalent_damping[0, 0],
             locked=solution.locked[0, 0],
             friction_iterations=int(solution.friction_iterations[0, 0]),
+            friction_elements=solution.friction_elements,
+            element_friction=solution.element_friction[0, 0],
+            element_equivalent_damping=solution.element_equivalent_damping[0, 0],
         ),
         road_holding_note=note,
         pade_error=solution.pade_error,

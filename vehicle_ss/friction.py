@@ -40,6 +40,7 @@ import numpy as np
 
 from . import _augmented
 from ._friction_validity import FrictionLinearisationWarning
+from .mounts import friction_element_row
 from .stability import check_stable
 from .statespace import VehicleMatrices, state_space_arrays
 
@@ -324,22 +325,60 @@ def starting_damping(damping, friction):
     return np.where((damping == 0.0) & (friction > 0.0), COULOMB_GAIN * friction / 1.0, 0.0)
 
 
+def friction_rows(mech):
+    """The relative-displacement rows of every friction element, ``(..., n + n_elements, nq)``.
+
+    The suspensions first (``susp_defl_j``), then the mounts and the seat of
+    ``mech.friction_elements`` (docs/model.md section 9, "Friction elements
+    beyond the suspensions"); each element's friction acts on the rate of its row.
+    """
+    n = mech.road_stiffness.shape[-1]
+    names = [f"susp_defl_{j + 1}" for j in range(n)] + [friction_element_row(e) for e in mech.friction_elements]
+    return np.stack([mech.point_rows[name] for name in names], axis=-2)
+
+
+def element_damping(mech):
+    """Viscous damping of every friction element, N s/m: the suspensions', then the mounts' and the seat's."""
+    damping = np.asarray(mech.suspension_damping, dtype=float)
+    if not mech.friction_elements:
+        return damping
+    return np.concatenate(np.broadcast_arrays(damping, np.asarray(mech.element_damping, dtype=float)), axis=-1)
+
+
+def element_friction(mech, suspension_friction):
+    """Friction force of every friction element, N: ``suspension_friction`` (per axle), then the mounts' and seat's."""
+    suspension_friction = np.asarray(suspension_friction, dtype=float)
+    if not mech.friction_elements:
+        return suspension_friction
+    others = np.asarray(mech.element_friction, dtype=float)
+    return np.concatenate(np.broadcast_arrays(suspension_friction, others), axis=-1)
+
+
 def damped_arrays(mech, body_names, extra, locked=()):
-    """State-space arrays with ``extra`` viscous damping (N s/m) in each suspension.
+    """State-space arrays with ``extra`` viscous damping (N s/m) in each friction element.
 
     Parameters
     ----------
     mech : Mechanics
         Batched like ``extra`` without its last axis, or one design.
     body_names : sequence of str
-    extra : ndarray, (..., n)
+    extra : ndarray, (..., n) or (..., n + n_elements)
+        Per suspension, then (where given) per mount and for the seat
+        (:func:`friction_rows`); a mount's extra damping enters its
+        ``mount_force_j`` output too.
     locked : sequence of int
         Suspensions held rigid (one design only).
     """
-    n = extra.shape[-1]
-    rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)], axis=-2)  # (..., n, nq)
+    count = extra.shape[-1]
+    n = mech.road_stiffness.shape[-1]
+    rows = friction_rows(mech)[..., :count, :]  # (..., count, nq)
     damping = mech.damping + np.einsum("...j,...jq,...jp->...qp", extra, rows, rows)
-    return state_space_arrays(mech._replace(damping=damping), body_names, tuple(sorted(locked)))
+    changed = {"damping": damping}
+    mounts = [k for k, e in enumerate(mech.friction_elements[: count - n]) if e.startswith("mount_")]
+    if mounts:
+        # The mount's force output carries its damper and the friction's equivalent damping alike.
+        changed["mount_damping"] = mech.mount_damping + extra[..., [n + k for k in mounts]]
+    return state_space_arrays(mech._replace(**changed), body_names, tuple(sorted(locked)))
 
 
 class RateSystems:
@@ -371,7 +410,25 @@ class RateSystems:
         rows = [base.output_names.index(name) for name in self.names]
         self.base = base
         self.C, self.D_u, self.D_du = (np.asarray(x)[..., rows, :] for x in (base.C, base.D_u, base.D_du))
-        self.rows = np.stack([mech.point_rows[f"susp_defl_{j + 1}"] for j in range(n)], axis=-2)
+        self.rows = friction_rows(mech)
+        if mech.friction_elements:
+            # The mounts' and the seat's deflection rates have no output of their own: their rows are
+            # [0, d_e, 0] over the state [q, q', internal states], as a suspension's susp_defl_rate_j.
+            nq = mech.mass.shape[-1]
+            others = self.rows[..., n:, :]
+            C_e = np.zeros(others.shape[:-1] + (np.shape(self.C)[-1],))
+            C_e[..., nq : 2 * nq] = others
+            batch = np.broadcast_shapes(np.shape(self.C)[:-2], C_e.shape[:-2])
+            self.C = np.concatenate(
+                [np.broadcast_to(self.C, batch + np.shape(self.C)[-2:]), np.broadcast_to(C_e, batch + C_e.shape[-2:])],
+                axis=-2,
+            )
+            zero = np.zeros(batch + (len(mech.friction_elements), np.shape(self.D_u)[-1]))
+            self.D_u, self.D_du = (
+                np.concatenate([np.broadcast_to(D, batch + np.shape(D)[-2:]), zero], axis=-2)
+                for D in (self.D_u, self.D_du)
+            )
+            self.names += [f"{e}_defl_rate" for e in mech.friction_elements]
 
     def state_matrix(self, extra):
         """The state matrix with ``extra`` damping, N s/m per suspension (the only array that depends on it)."""
@@ -477,19 +534,23 @@ def linearise(
     iterations : ndarray of int, (...)
     locked : ndarray of bool, (..., n)
     """
-    damping = np.asarray(mech.suspension_damping, dtype=float)
+    damping = element_damping(mech)
     friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
     systems = RateSystems(mech, body_names) if systems is None else systems
     rate_rms = RateVariances(systems, road_filter, tau, variances, vehicle_name)
     extra, iterations, diverging = solve_fixed_point(
         rate_rms, damping, friction, friction_velocity, start=starting_damping(damping, friction)
     )
+    n = mech.road_stiffness.shape[-1]
+    _refuse_unmodelled_locks(mech.friction_elements, friction[..., n:], diverging, n, vehicle_name)
     locked = np.zeros(damping.shape, dtype=bool)
     if damping.ndim == 1:
         if np.any(diverging):
-            extra, more, locked = _lock(
-                mech, body_names, road_filter, tau, friction, variances, vehicle_name, extra, diverging
+            # Only suspensions lock here (the elements beyond them are refused above, and have no friction).
+            extra_n, more, locked[:n] = _lock(
+                mech, body_names, road_filter, tau, friction[:n], variances, vehicle_name, extra[:n], diverging[:n]
             )
+            extra = np.concatenate([extra_n, extra[n:]])
             iterations = iterations + more
         return extra, iterations, locked
     # Designs heading for a lock go one by one through the rigid check;
@@ -497,11 +558,43 @@ def linearise(
     for d in np.flatnonzero(np.any(diverging, axis=-1)):
         single = mech.map(lambda v: v[d])
         filter_d = design_filter(road_filter, d)
-        extra[d], more, locked[d] = _lock(
-            single, body_names, filter_d, tau[d], friction[d], variances, vehicle_name, extra[d], diverging[d]
+        extra[d, :n], more, locked[d, :n] = _lock(
+            single,
+            body_names,
+            filter_d,
+            tau[d],
+            friction[d, :n],
+            variances,
+            vehicle_name,
+            extra[d, :n],
+            diverging[d, :n],
         )
         iterations[d] += more
     return extra, iterations, locked
+
+
+def _refuse_unmodelled_locks(elements, element_friction, diverging, n, vehicle_name):
+    """Refuse a lock whose rigid limit is not modelled: a mount's or the seat's, or a suspension's beside their friction.
+
+    The rigid model (``state_space_arrays(locked=...)``) eliminates a
+    suspension's deflection only, and has no rate rows for the mounts and
+    the seat (docs/model.md section 9).
+    """
+    if not elements:
+        return
+    stuck = np.any(diverging[..., n:], axis=tuple(range(diverging.ndim - 1)))
+    for name, is_stuck in zip(elements, stuck):
+        if is_stuck:
+            raise NotImplementedError(
+                f"{vehicle_name}: the friction of {name} holds it locked on this road (its equivalent damping grows "
+                "without a fixed point); the rigid limit of a locked mount or seat is not modelled yet: give it less "
+                "friction (or more damping), or use the time domain (docs/model.md section 9)"
+            )
+    if np.any(diverging[..., :n] & np.any(element_friction > 0.0, axis=-1, keepdims=True)):
+        raise NotImplementedError(
+            f"{vehicle_name}: a suspension is locked by its friction while a mount or the seat has friction too; the "
+            "rigid limit with friction beyond the suspensions is not modelled yet (docs/model.md section 9)"
+        )
 
 
 def design_filter(road_filter, d):

@@ -114,9 +114,9 @@ class Mount:
     damping : float
         N s/m, on the rate of that deflection.
     friction : float
-        Coulomb (dry) friction force, N (0: none). Not yet analysed: a
-        vehicle with mount friction is refused by the builder (docs/model.md
-        section 19).
+        Coulomb (dry) friction force, N (0: none), on the rate of the
+        deflection; linearised with the suspensions' friction in the random
+        response (docs/model.md section 9).
     y : float
         Lateral position, m, left positive (three-dimensional vehicles; not
         yet analysed, docs/model.md section 19).
@@ -175,8 +175,9 @@ class Seat:
     damping : float
         N s/m, in parallel with the spring.
     friction : float
-        Coulomb (dry) friction force of the seat suspension, N (0: none).
-        Not yet analysed: the builder refuses a seat with friction.
+        Coulomb (dry) friction force of the seat suspension, N (0: none), on
+        the rate of ``seat_defl``; linearised with the suspensions' friction
+        in the random response (docs/model.md section 9).
     travel : float or None
         Travel from the static position to either end stop, m (None: no end
         stops). The random response gives ``seat_defl``, so
@@ -285,21 +286,11 @@ def check_mounts_and_seat(bodies, axles, hitches, mounts, seat):
                 f"mount_{j + 1}: the carrying (lower) body {mount.lower!r} must come before the carried (upper) body "
                 f"{mount.upper!r} in the list of bodies"
             )
-        if mount.friction > 0.0:
-            raise ValueError(
-                f"mount_{j + 1}: friction {mount.friction:g} N: dry friction in mounts is not analysed yet (the "
-                "equivalent linearisation covers suspensions only); give friction=0"
-            )
     if seat is not None:
         if not isinstance(seat, Seat):
             raise TypeError(f"seat must be a Seat, got {seat!r}")
         if seat.body not in index:
             raise ValueError(f"seat is on unknown body {seat.body!r}")
-        if seat.friction > 0.0:
-            raise ValueError(
-                f"seat: friction {seat.friction:g} N: dry friction in the seat is not analysed yet (the equivalent "
-                "linearisation covers suspensions only); give friction=0"
-            )
     if (mounts or seat is not None) and any(getattr(b, "roll_inertia", None) is not None for b in bodies):
         raise ValueError(
             "mounts and a suspended seat are pitch-plane parts for now: a three-dimensional vehicle (a body with a "
@@ -444,6 +435,35 @@ def mount_arrays(mounts, batch):
         np.stack([np.broadcast_to(np.asarray(getattr(m, a), dtype=float), batch) for m in mounts], axis=-1)
         for a in ("stiffness", "damping")
     )
+
+
+def friction_element_row(name):
+    """The point row a friction element acts on: ``mount_j`` on ``mount_defl_j``, ``seat`` on ``seat_defl``."""
+    return "seat_defl" if name == "seat" else f"mount_defl_{name[len('mount_') :]}"
+
+
+def friction_element_arrays(mounts, seat, batch):
+    """The friction elements beyond the suspensions (docs/model.md section 9): every mount, then the seat.
+
+    Returns
+    -------
+    dict
+        ``friction_elements`` (names), ``element_damping`` (N s/m) and
+        ``element_friction`` (N), each ``batch + (n_elements,)``; empty
+        without mounts or a seat (the Mechanics defaults).
+    """
+    parts = [(f"mount_{j + 1}", m) for j, m in enumerate(mounts)] + ([("seat", seat)] if seat is not None else [])
+    if not parts:
+        return {}
+
+    def stacked(field):
+        return np.stack([np.broadcast_to(np.asarray(getattr(p, field), dtype=float), batch) for _, p in parts], -1)
+
+    return {
+        "friction_elements": tuple(name for name, _ in parts),
+        "element_damping": stacked("damping"),
+        "element_friction": stacked("friction"),
+    }
 
 
 def energy_terms(vehicle):

@@ -329,6 +329,7 @@ def sweep(
                 friction_velocity=friction_velocity,
                 meter=meter,
                 executor=runner,
+                element_friction=designs.mechanics.element_friction,  # section 9: mounts and seat (None: none)
             )
     except UnstableDesignError as error:
         raise UnstableDesignError(f"in the sweep: {error}") from None
@@ -434,6 +435,9 @@ def sweep_result(solution, designs, axes, shape, speeds, speed_axis, friction_ve
         equivalent_damping=grid(solution.equivalent_damping),
         locked=grid(solution.locked),
         friction_iterations=grid(solution.friction_iterations),
+        friction_elements=solution.friction_elements,
+        element_friction=grid(solution.element_friction),
+        element_equivalent_damping=grid(solution.element_equivalent_damping),
     )
     return SweepResult(
         axes=FrozenMapping({name: read_only(axis) for name, axis in axes.items()}),
