@@ -141,3 +141,16 @@ def test_a_sweep_over_mount_and_seat_friction_matches_single_responses():
 def test_a_seat_locked_by_its_friction_is_refused_by_name():
     with pytest.raises(NotImplementedError, match="friction of seat holds it locked"):
         vs.random_response(seated_quarter_car(5000.0), ROAD, SPEED)
+
+
+def test_the_time_domain_refuses_mount_and_seat_friction_rather_than_dropping_it():
+    profile = vs.road_profile(ROAD, 50.0, spacing=0.05, seed=1)
+    with pytest.raises(NotImplementedError, match="friction in mounts or the seat"):
+        vs.simulate(seated_quarter_car(50.0), profile, SPEED)
+
+
+def test_the_record_names_each_element_with_friction():
+    record = vs.random_response(seated_quarter_car(50.0), ROAD, SPEED).to_dict()
+    seat = record["friction"]["elements"]["seat"]
+    assert seat["friction_N"] == 50.0 and seat["equivalent_damping_N_s_m"] > C_SEAT
+    assert "friction" not in vs.random_response(seated_quarter_car(), ROAD, SPEED).to_dict()

@@ -306,6 +306,17 @@ def result_record(result, header):
             "locked": json_value(friction.locked),
             "iterations": np.asarray(friction.friction_iterations).tolist(),
         }
+    if np.any(np.asarray(friction.element_friction) > 0.0):
+        # Section 9: the mounts' and the seat's friction, by element name.
+        record.setdefault("friction", {"friction_velocity_m_s": friction.friction_velocity})
+        record["friction"]["elements"] = {
+            name: {
+                "friction_N": json_value(np.asarray(friction.element_friction)[..., k]),
+                "equivalent_damping_N_s_m": json_value(np.asarray(friction.element_equivalent_damping)[..., k]),
+            }
+            for k, name in enumerate(friction.friction_elements)
+        }
+        record["friction"]["iterations"] = np.asarray(friction.friction_iterations).tolist()
     record["reasons"] = reasons
     return record
 

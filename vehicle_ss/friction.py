@@ -514,8 +514,9 @@ def linearise(
         array leads with the design axis.
     tau : ndarray, (..., n)
         Axle delays, s (leading with the designs when batched).
-    friction : ndarray, (..., n)
-        Friction force per suspension, N.
+    friction : ndarray, (..., n + n_elements)
+        Friction force per suspension, then per mount and for the seat
+        (``mech.friction_elements``), N.
     friction_velocity : float or None
         ``eps`` of the smoothed law, m/s; None for ideal Coulomb.
     variances : callable
@@ -528,11 +529,18 @@ def linearise(
 
     Returns
     -------
-    extra : ndarray, (..., n)
+    extra : ndarray, (..., n + n_elements)
         The friction's equivalent damping, N s/m (that of the last solve
         where ``locked``; it does not act there).
     iterations : ndarray of int, (...)
-    locked : ndarray of bool, (..., n)
+    locked : ndarray of bool, (..., n + n_elements)
+        Suspensions locked (a mount or the seat never is: that is refused).
+
+    Raises
+    ------
+    NotImplementedError
+        Where a mount or the seat locks, or a suspension locks beside
+        friction in them (their rigid limit is not modelled).
     """
     damping = element_damping(mech)
     friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)

@@ -241,7 +241,9 @@ def check_groups(bodies, axles, groups):
         if group is not None and axle.suspension_friction != 0.0:
             raise ValueError(
                 f"axle {j + 1} is in {name} and has suspension_friction {axle.suspension_friction!r}: friction in a "
-                "load-sharing group is not modelled yet (docs/model.md section 21); set it to 0"
+                "load-sharing group is not modelled yet (a walking beam's friction sits in its spring and pivot, a "
+                "rocker's in leaves in series through the equaliser: neither is a damping along the axle's row; "
+                "docs/model.md section 21); set it to 0"
             )
     for g, group in enumerate(groups):
         if group.kind == "walking_beam":

@@ -499,6 +499,13 @@ def wheel_system(vehicle):
 
 
 def _friction_values(vehicle, suspension_friction):
+    # Section 9's friction in mounts and the seat is linearised in the random response only so far: refused
+    # here rather than dropped silently.
+    if np.any(np.asarray(vehicle.mechanics.element_friction if vehicle.mechanics.friction_elements else 0.0) > 0.0):
+        raise NotImplementedError(
+            "the time domain does not simulate dry friction in mounts or the seat yet (random_response and sweep "
+            "linearise it: docs/model.md section 9); give Mount/Seat friction=0 to simulate"
+        )
     if suspension_friction is None:
         return np.array(vehicle.mechanics.suspension_friction, dtype=float)
     return check.per_axle("suspension_friction", suspension_friction, vehicle.n_axles, "N")
