@@ -596,7 +596,7 @@ def _refuse_unmodelled_locks(elements, element_friction, diverging, n, vehicle_n
             raise NotImplementedError(
                 f"{vehicle_name}: the friction of {name} holds it locked on this road (its equivalent damping grows "
                 "without a fixed point); the rigid limit of a locked mount or seat is not modelled yet: give it less "
-                "friction (or more damping), or use the time domain (docs/model.md section 9)"
+                "friction (or more damping) (docs/model.md section 9)"
             )
     if np.any(diverging[..., :n] & np.any(element_friction > 0.0, axis=-1, keepdims=True)):
         raise NotImplementedError(
