@@ -617,6 +617,13 @@ def bounce_test(
     members = _members(vehicle, part)
     if procedure not in PROCEDURES:
         raise ValueError(f"procedure must be one of {PROCEDURES} (Annex II point 4(a)-(c)), got {procedure!r}")
+    mechanics = vehicle.mechanics
+    if mechanics.friction_elements and np.any(np.asarray(mechanics.element_friction) > 0.0):
+        # The test's runs integrate the suspensions' friction only: refused rather than dropped silently.
+        raise NotImplementedError(
+            "the bounce test does not take dry friction in mounts or the seat yet (docs/model.md section 19); "
+            "give Mount/Seat friction=0 for the test"
+        )
     friction = _friction_values(vehicle, suspension_friction)
     friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     travel = _bump_travel(vehicle, bump_stop)
