@@ -755,32 +755,60 @@ def _damped_vehicle_arrays(designs, extra):
     )
 
 
-def _solve_one(designs, road, speed, settings):
-    """:func:`_solve_piece` for one design at one speed, exact: the same steps on unbatched arrays.
+def prepared_one(designs, road, speed, ride_weighting):
+    """One design at one speed up to its covariance solve: a vehicle's kept preparation, a system's new one.
 
-    A batch of one pays numpy's broadcasting on every small array; the
-    unbatched arrays give the same numbers for less (random_response's path).
     Everything before the covariance solve (augmentation, checks, infinite
     rows and their causes) depends only on the vehicle, the road and the
     speed: for a vehicle (whose arrays are the same object each call) it is
     kept, for a system (new arrays each call) it is rebuilt.
     """
-    n = designs.n_axles
-    if designs.damping is not None:
+    if designs.damping is None:
+        return _prepare_one(designs, road, speed, ride_weighting)
+    key = _vehicle_key(designs)
+    return _prepared_vehicle(designs.arrays, road, speed, ride_weighting, *key)
+
+
+def _vehicle_key(designs):
+    """The parts of a vehicle's :class:`Designs` that key its kept preparation (kept with the designs)."""
+    key = designs.__dict__.get("_prepared_key")
+    if key is None:
         contact = designs.contact_length
-        prepared = _prepared_vehicle(
-            designs.arrays,
-            road,
-            speed,
-            settings.ride_weighting,
+        key = (
             tuple(designs.axle_positions[0].tolist()),
             None if contact is None else tuple(contact[0].tolist()),
             designs.name,
             designs.undamped is not None and _UndampedKey(designs.undamped),
         )
-    else:
-        prepared = _prepare_one(designs, road, speed, settings.ride_weighting)
-    cov = _augmented.exact_covariance(prepared.finite, basis=prepared.basis)
+        if designs.axle_positions.flags.writeable is False:
+            # A vehicle's own designs (read-only, kept with it): so is the key.
+            object.__setattr__(designs, "_prepared_key", key)
+    return key
+
+
+def exact_one(designs, road, speed, ride_weighting):
+    """One friction-free design at one speed by the exact method: its preparation and finite rows' covariance.
+
+    random_response's path: no batch, no chunks, no :class:`Solution`; the
+    same arithmetic as :func:`_solve_one` (which calls it).
+
+    Returns
+    -------
+    (_Prepared, ndarray)
+        The covariance over ``prepared.finite_rows``, SI units squared.
+    """
+    prepared = prepared_one(designs, road, speed, ride_weighting)
+    return prepared, _augmented.exact_covariance(prepared.finite, basis=prepared.basis)
+
+
+def _solve_one(designs, road, speed, settings):
+    """:func:`_solve_piece` for one design at one speed, exact: the same steps on unbatched arrays.
+
+    A batch of one pays numpy's broadcasting on every small array; the
+    unbatched arrays give the same numbers for less (random_response's path).
+    """
+    n = designs.n_axles
+    prepared, cov = exact_one(designs, road, speed, settings.ride_weighting)
     values = np.full(len(prepared.names), np.inf)
     values[prepared.finite_index] = np.diag(cov)
     return {

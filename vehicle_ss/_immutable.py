@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 
 import numpy as np
@@ -86,15 +87,21 @@ class ReadOnlyArrays:
     """
 
     def __post_init__(self):
-        import dataclasses
-
-        for item in dataclasses.fields(self):
-            value = getattr(self, item.name)
+        for name in _field_names(type(self)):
+            value = getattr(self, name)
             if isinstance(value, np.ndarray) and value.flags.writeable:
-                object.__setattr__(self, item.name, read_only(value))
+                object.__setattr__(self, name, read_only(value))
             elif isinstance(value, dict) and any(
                 isinstance(v, np.ndarray) and v.flags.writeable for v in value.values()
             ):
                 object.__setattr__(
-                    self, item.name, {k: read_only(v) if isinstance(v, np.ndarray) else v for k, v in value.items()}
+                    self, name, {k: read_only(v) if isinstance(v, np.ndarray) else v for k, v in value.items()}
                 )
+
+
+@functools.cache
+def _field_names(cls):
+    """A dataclass's field names (kept per class: ``dataclasses.fields`` costs microseconds per result)."""
+    import dataclasses
+
+    return tuple(item.name for item in dataclasses.fields(cls))

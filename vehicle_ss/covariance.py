@@ -15,6 +15,7 @@ one of three methods (docs/model.md section 7):
 
 from __future__ import annotations
 
+import functools
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
@@ -428,6 +429,8 @@ def response_of_model(
     if friction is None:
         friction = _friction_argument(model, None, None)[0]
     friction = np.asarray(friction, dtype=float)
+    if method == "exact" and model.vehicle is not None and not np.any(friction > 0.0):
+        return _exact_vehicle_response(model, road, speed, ride_weighting, friction, friction_velocity)
     solution = _engine.solve(
         _engine.single_design(model, with_mechanics=bool(np.any(friction > 0.0))),
         road,
@@ -466,6 +469,88 @@ def response_of_model(
         pade_error=solution.pade_error,
     )
     return response
+
+
+def _exact_vehicle_response(model, road, speed, ride_weighting, friction, friction_velocity):
+    """:func:`response_of_model` of a friction-free vehicle by the exact method: the same values for less.
+
+    The engine's one-design path (``_engine.exact_one``) without its batch
+    and chunk bookkeeping; what does not change between calls with the same
+    vehicle, road and speed (names, causes, the rows of the tyre forces, the
+    friction state) is kept with the engine's kept preparation.
+    """
+    designs = _engine.single_design(model, with_mechanics=False)
+    prepared, cov = _engine.exact_one(designs, road, speed, ride_weighting)
+    static = _static_parts(prepared, model.n_axles)
+    values = np.full(len(prepared.names), np.inf)
+    # As _engine.solve: negative rounding clipped to 0, infinite rows inf.
+    values[prepared.finite_index] = np.maximum(np.diag(cov), 0.0)
+    rms_values = np.sqrt(values)
+    if static.force_rows is None or model.static_tyre_loads is None:
+        rms = dict(zip(prepared.names, rms_values.tolist()))
+        holding, note = road_holding_of(model.static_tyre_loads, rms, model.n_axles, speed)
+    else:
+        rms = dict(zip(prepared.names, rms_values.tolist()))
+        rate = np.full(model.n_axles, np.inf)
+        rate[static.rate_axles] = rms_values[static.rate_rows]
+        force = rms_values[static.force_rows]
+        holding, note = metrics.road_holding(force, rate, model.static_tyre_loads, speed), None
+    cov.setflags(write=False)
+    return RandomResponse(
+        vehicle=model.source,
+        road=road,
+        speed=speed,
+        method="exact",
+        names=prepared.names,
+        rms=FrozenMapping(rms),
+        covariance=cov,
+        covariance_names=static.covariance_names,
+        infinite_variance=static.causes,
+        road_holding=holding,
+        friction=_free_friction_state(designs, friction_velocity, friction.tobytes()),
+        road_holding_note=note,
+        pade_error=None,
+    )
+
+
+@dataclass(frozen=True)
+class _StaticParts:
+    """What a response reads from its kept preparation alone (the same for every call)."""
+
+    covariance_names: tuple
+    causes: FrozenMapping
+    force_rows: np.ndarray | None
+    rate_rows: np.ndarray
+    rate_axles: np.ndarray
+
+
+@functools.lru_cache(maxsize=256)
+def _static_parts(prepared, n_axles):
+    names = prepared.names
+    index = {name: k for k, name in enumerate(names)}
+    forces = [index.get(f"tyre_force_{j + 1}") for j in range(n_axles)]
+    rates = [(j, index[f"tyre_force_rate_{j + 1}"]) for j in range(n_axles) if f"tyre_force_rate_{j + 1}" in index]
+    return _StaticParts(
+        covariance_names=tuple(names[i] for i in prepared.finite_rows),
+        causes=FrozenMapping(prepared.causes),
+        force_rows=None if None in forces else np.array(forces, dtype=int),
+        rate_rows=np.array([row for _, row in rates], dtype=int),
+        rate_axles=np.array([j for j, _ in rates], dtype=int),
+    )
+
+
+@functools.lru_cache(maxsize=256)
+def _free_friction_state(designs, friction_velocity, friction):
+    # Immutable (read-only arrays), so one state serves every friction-free
+    # response of a vehicle's kept designs.
+    n = designs.n_axles
+    return FrictionState(
+        suspension_friction=np.frombuffer(friction, dtype=float).copy(),
+        friction_velocity=friction_velocity,
+        equivalent_damping=designs.suspension_damping[0].copy(),
+        locked=np.zeros(n, dtype=bool),
+        friction_iterations=0,
+    )
 
 
 def road_holding_of(static_tyre_loads, rms, n_axles, speed):

@@ -318,13 +318,17 @@ class RoadHolding:
     mean_lift_off_duration: np.ndarray
 
     def __post_init__(self):
-        for item in fields(self):
-            array = np.asarray(getattr(self, item.name))
+        for name in _ROAD_HOLDING_NAMES:
+            array = np.asarray(getattr(self, name))
             if array.flags.writeable:
                 # A copy unless the arrays are the result's own (fresh from road_holding).
                 array = array if array.flags.owndata else array.copy()
                 array.setflags(write=False)
-            object.__setattr__(self, item.name, array)
+            object.__setattr__(self, name, array)
+
+
+# Kept once: dataclasses.fields costs microseconds per random_response.
+_ROAD_HOLDING_NAMES = tuple(item.name for item in fields(RoadHolding))
 
 
 def road_holding(rms_tyre_force, rms_tyre_force_rate, static_tyre_load, speed):
