@@ -179,3 +179,77 @@ def test_friction_with_the_ride_weighting_adds_only_the_weighted_outputs():
     np.testing.assert_array_equal(weighted.equivalent_damping, plain.equivalent_damping)
     for name in plain.names:  # one modal solve with more output rows: rounding only
         assert weighted.rms[name] == pytest.approx(plain.rms[name], rel=1e-12, abs=1e-300), name
+
+
+def _engine_response(truck, road, speed, ride_weighting):
+    """What response_of_model built before its exact shortcut: the engine's general one-design solve."""
+    model = linear_model(truck)
+    return _engine.solve(
+        _engine.single_design(model, with_mechanics=False),
+        road,
+        np.array([speed]),
+        ride_weighting=ride_weighting,
+        full_covariance=True,
+    )
+
+
+@pytest.mark.parametrize(
+    "build, road, ride_weighting",
+    [
+        (lambda: vs.tractor_semitrailer(), vs.paper_road(), False),
+        (lambda: vs.tractor_semitrailer("unloaded"), vs.FirstOrderRoad(vs.iso8608("B"), 0.05), True),
+        (lambda: vs.tractor_semitrailer(cab=True), vs.paper_road(), True),
+    ],
+)
+def test_the_exact_shortcut_gives_the_engines_numbers(build, road, ride_weighting):
+    """random_response's exact path is the engine's general solve, bitwise, with read-only picklable parts."""
+    import pickle
+
+    truck = build()
+    speed = vs.kmh(77.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
+        response = vs.random_response(truck, road, speed, ride_weighting=ride_weighting)
+    solution = _engine_response(truck, road, speed, ride_weighting)
+    assert response.names == tuple(solution.names)
+    np.testing.assert_array_equal([response.rms[name] for name in response.names], np.sqrt(solution.variance[0, 0]))
+    np.testing.assert_array_equal(response.covariance, solution.covariance)
+    assert response.covariance_names == tuple(solution.names[i] for i in solution.finite_rows)
+    assert dict(response.infinite_variance) == solution.causes
+    np.testing.assert_array_equal(response.equivalent_damping, solution.equivalent_damping[0, 0])
+    assert response.friction_iterations == 0 and type(response.friction_iterations) is int
+    assert all(type(response.rms[name]) is float for name in response.names)
+    for array in (response.covariance, response.dlc, response.equivalent_damping, response.locked):
+        assert not array.flags.writeable
+    copy = pickle.loads(pickle.dumps(response))
+    np.testing.assert_array_equal(copy.covariance, response.covariance)
+    assert dict(copy.rms) == dict(response.rms)
+
+
+@pytest.mark.parametrize("build", [lambda: vs.tractor_semitrailer(cab=True), lambda: _linked_air_truck()])
+def test_a_batch_assembles_as_its_designs_do(build):
+    """The vectorised assembly of a batch of designs equals each design's own assembly, bitwise."""
+    from vehicle_ss.statespace import state_space_arrays
+
+    truck = build()
+    body_names = [body.name for body in truck.bodies]
+    mech = _mechanics(truck, 3)
+    scale = np.array([1.0, 0.5, 2.0])
+    mech = mech._replace(
+        damping=mech.damping * scale[:, None, None],
+        tyre_stiffness=mech.tyre_stiffness * scale[:, None],
+        tyre_damping=mech.tyre_damping + 100.0 * scale[:, None],
+    )
+    batch = state_space_arrays(mech, body_names)
+    for k in range(3):
+        one = state_space_arrays(mech.map(lambda v, k=k: np.asarray(v)[k]), body_names)
+        assert one.output_names == batch.output_names
+        for name in ("A", "B_u", "B_du", "C", "D_u", "D_du"):
+            np.testing.assert_array_equal(getattr(batch, name)[k], getattr(one, name))
+
+
+def _linked_air_truck():
+    """A steer axle and a linked-air tandem: internal states, grouped outputs (docs/model.md sections 21, 25)."""
+    from tests.test_linked_air import truck
+
+    return truck(2)

@@ -131,6 +131,8 @@ def state_space_arrays(mech, body_names, locked=()):
     acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n : 2 * nr + 2 * n]
     acc_z = acc[..., 2 * nr + 2 * n :]  # (..., nq, ni): empty without internal states
 
+    if basis is None:
+        return _free_arrays(mech, body_names, acc, batch, nq, n, ni)
     nx = 2 * nr + ni
     A = np.zeros(batch + (nx, nx))
     A[..., :nr, nr : 2 * nr] = np.eye(nr)
@@ -244,6 +246,124 @@ def state_space_arrays(mech, body_names, locked=()):
         D_du=np.stack(Ddu_rows, axis=-2),
         state_names=states,
         output_names=tuple(names),
+    )
+
+
+def _free_arrays(mech, body_names, acc, batch, nq, n, ni):
+    """:func:`state_space_arrays` without locked suspensions, each kind of output row built for all at once.
+
+    The same rows, in the same order, as the locked path's one-by-one
+    assembly: each output is a row over the position, a row over the rate
+    and a row over the acceleration ``q''`` (plus the tyre forces' road
+    terms), stacked per kind and multiplied by the accelerations once per
+    batch, so that a chunk of designs costs a few dozen numpy calls rather
+    than several per output (tests/test_statespace.py compares the two).
+    """
+    nx = 2 * nq + ni
+    A = np.zeros(batch + (nx, nx))
+    A[..., :nq, nq : 2 * nq] = np.eye(nq)
+    A[..., nq : 2 * nq, : 2 * nq] = acc[..., : 2 * nq]
+    if ni:
+        A[..., nq : 2 * nq, 2 * nq :] = acc[..., 2 * nq + 2 * n :]
+        A[..., 2 * nq :, nq : 2 * nq] = mech.internal_rate
+        A[..., 2 * nq :, 2 * nq :] = mech.internal_matrix
+    zero_z = np.zeros(batch + (ni, n))
+    B_u = np.concatenate([np.zeros(batch + (nq, n)), acc[..., 2 * nq : 2 * nq + n], zero_z], axis=-2)
+    B_du = np.concatenate([np.zeros(batch + (nq, n)), acc[..., 2 * nq + n : 2 * nq + 2 * n], zero_z], axis=-2)
+
+    rows = mech.point_rows
+    names = []
+    # Rows over q of each output's position, rate and acceleration parts (None: zero), after the axles' block.
+    position, rate, through, state_rows = [], [], [], []
+
+    def add(name, p=None, v=None, a=None, c=None):
+        names.append(name)
+        position.append(p)
+        rate.append(v)
+        through.append(a)
+        state_rows.append(c)
+
+    for j in range(n):
+        for name in ("tyre_force", "tyre_defl", "susp_defl", "susp_defl_rate"):
+            add(f"{name}_{j + 1}")
+    for j in range(0 if mech.mount_stiffness is None else mech.mount_stiffness.shape[-1]):
+        row = rows[f"mount_defl_{j + 1}"]
+        k, c = mech.mount_stiffness[..., j, None], mech.mount_damping[..., j, None]
+        add(f"mount_defl_{j + 1}", row)
+        add(f"mount_force_{j + 1}", -k * row, -c * row)
+    if "seat_defl" in rows:
+        add("seat_defl", rows["seat_defl"])
+    for k, name in enumerate(mech.internal_output_names):  # section 25: each air spring's dynamic force, N
+        q_part = mech.internal_output_q[..., k, :]
+        add(name, c=np.concatenate([q_part, np.zeros(batch + (nq,)), mech.internal_output_z[..., k, :]], axis=-1))
+    group_start = len(names)
+    for name, rate_name, acc_name, row in kinematic_rows(mech, body_names):
+        if name is not None:
+            add(name, row)
+            add(rate_name, v=row)
+        add(acc_name, a=row)
+
+    ny = len(names)
+    C = np.zeros(batch + (ny, nx))
+    D_u, D_du = np.zeros(batch + (ny, n)), np.zeros(batch + (ny, n))
+    # Per axle j the rows 4j..4j+3: tyre_force_j, tyre_defl_j, susp_defl_j, susp_defl_rate_j.
+    axle = np.zeros((n, nq))
+    axle[np.arange(n), list(mech.axle_slots)] = 1.0
+    kt, ct = mech.tyre_stiffness[..., :, None], mech.tyre_damping[..., :, None]
+    eye_n = np.eye(n)
+    C[..., 0 : 4 * n : 4, :nq] = -kt * axle
+    C[..., 0 : 4 * n : 4, nq : 2 * nq] = -ct * axle
+    D_u[..., 0 : 4 * n : 4, :] = kt * eye_n
+    D_du[..., 0 : 4 * n : 4, :] = ct * eye_n
+    C[..., 1 : 4 * n : 4, :nq] = axle
+    D_u[..., 1 : 4 * n : 4, :] = -eye_n
+    deflection = np.stack([np.broadcast_to(rows[f"susp_defl_{j + 1}"], batch + (nq,)) for j in range(n)], axis=-2)
+    C[..., 2 : 4 * n : 4, :nq] = deflection
+    C[..., 3 : 4 * n : 4, nq : 2 * nq] = deflection
+    for k in range(4 * n, ny):
+        if position[k] is not None:
+            C[..., k, :nq] = position[k]
+        if rate[k] is not None:
+            C[..., k, nq : 2 * nq] = rate[k]
+        if state_rows[k] is not None:
+            C[..., k, :] = state_rows[k]
+    # The acceleration outputs (nothing else in their rows) in one product over q''.
+    moving = [k for k, a in enumerate(through) if a is not None]
+    if moving:
+        R = np.empty(batch + (len(moving), nq))
+        for i, k in enumerate(moving):
+            R[..., i, :] = through[k]
+        moved = np.einsum("...kq,...qx->...kx", R, acc)
+        C[..., moving, : 2 * nq] = moved[..., : 2 * nq]
+        C[..., moving, 2 * nq :] = moved[..., 2 * nq + 2 * n :]
+        D_u[..., moving, :] = moved[..., 2 * nq : 2 * nq + n]
+        D_du[..., moving, :] = moved[..., 2 * nq + n : 2 * nq + 2 * n]
+    if mech.groups:
+        # Section 19: each group's linearised dynamic load-sharing deviation, a combination of the tyre forces.
+        from .assembly import static_tyre_loads
+        from .groups import load_sharing_weights
+
+        force = [names.index(f"tyre_force_{j + 1}") for j in range(n)]
+        extra = [
+            (name, *(np.einsum("...j,...jx->...x", weights, array[..., force, :]) for array in (C, D_u, D_du)))
+            for name, weights in load_sharing_weights(mech, static_tyre_loads(mech))
+        ]
+        names[group_start:group_start] = [item[0] for item in extra]
+        C, D_u, D_du = (
+            np.concatenate(
+                [
+                    array[..., :group_start, :],
+                    np.stack([np.broadcast_to(item[m], batch + array.shape[-1:]) for item in extra], axis=-2),
+                    array[..., group_start:, :],
+                ],
+                axis=-2,
+            )
+            for m, array in ((1, C), (2, D_u), (3, D_du))
+        )
+    coordinates = tuple(mech.coordinate_names)
+    states = coordinates + tuple(f"{c}_rate" for c in coordinates) + tuple(mech.internal_names)
+    return VehicleMatrices(
+        A=A, B_u=B_u, B_du=B_du, C=C, D_u=D_u, D_du=D_du, state_names=states, output_names=tuple(names)
     )
 
 
