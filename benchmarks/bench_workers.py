@@ -15,7 +15,8 @@ after: on a shared machine the ratios are only as good as the cores left.
 
 BLAS is pinned to one thread (``_common``); about 3 minutes of CPU.
 
-Run: python benchmarks/bench_workers.py [--repeat N]
+Run: python benchmarks/bench_workers.py [--repeat N] [--split-only]
+(``--split-only``: the one-thread split alone, about 20 s of CPU)
 """
 
 import _common  # noqa: F401  (pins BLAS threads)
@@ -170,6 +171,9 @@ def sweep_on_one_thread(function, repeat):
         {
             "full": lambda: _engine._solve_piece(full, ROAD, speeds, settings),
             "one": lambda: _engine._solve_piece(one, ROAD, speeds, settings),
+            # The Python assembly of the chunk's state-space arrays, the fixed cost's largest part.
+            "assembly": lambda: full[0].vehicle_arrays(slice(0, _engine.CHUNK), False, speed_axis=True),
+            "assembly_one": lambda: one[0].vehicle_arrays(slice(0, 1), False, speed_axis=True),
         },
         rounds=repeat + 3,
     )
@@ -178,13 +182,18 @@ def sweep_on_one_thread(function, repeat):
         "outside": 1.0 - chunks / total,
         "fixed": times["one"],
         "fixed_share": times["one"] / times["full"],
+        "full": times["full"],
+        "assembly": times["assembly"],
+        "assembly_one": times["assembly_one"],
     }
 
 
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeat", type=int, default=4)
-    repeat = parser.parse_args().repeat
+    parser.add_argument("--split-only", action="store_true", help="print the one-thread split and stop")
+    arguments = parser.parse_args()
+    repeat = arguments.repeat
     split = sweep_on_one_thread(sweep, repeat)
     print(
         f"exact sweep on one thread: {split['per_design'] * 1e6:.1f} us/design; {split['outside']:.1%} of its time "
@@ -192,6 +201,13 @@ def main():
         f"{split['fixed_share']:.1%} of a chunk of {_engine.CHUNK} (the GIL-holding part of a chunk, at most "
         "about this plus numpy's small-array calls)"
     )
+    print(
+        f"  of a chunk of {_engine.CHUNK}: the assembly (state_space_arrays) {split['assembly'] * 1e3:.2f} ms, "
+        f"{split['assembly'] / split['full']:.1%}; a chunk of one design's assembly {split['assembly_one'] * 1e3:.2f} ms, "
+        f"{split['assembly_one'] / split['fixed']:.1%} of its fixed cost"
+    )
+    if arguments.split_only:
+        return
     print(
         f"cores available: {available_cores()}; load average (1, 5, 15 min) before: "
         + ", ".join(f"{x:.2f}" for x in os.getloadavg())

@@ -40,8 +40,8 @@ __all__ = []  # private
 METHODS = ("exact", "pade", "frequency")
 
 # Designs x speeds per batch (the pieces an executor runs): large enough to
-# amortise numpy's per-call cost (a chunk's fixed cost is about 1.3 ms, 4 %
-# of a chunk of 256 on the tractor-semitrailer, 20 % of one of 64) and a
+# amortise numpy's per-call cost (a chunk's fixed cost is about 0.7 ms, 3 %
+# of a chunk of 256 on the tractor-semitrailer, docs/scale.md) and a
 # process pool's or cluster's per-task cost. Measured on one thread
 # (benchmarks/bench_sweep.py's machine), us per design for chunks of
 # 16/32/64/128/256 solved whole: 150/112/93/103/110 (3 axles),
