@@ -257,7 +257,9 @@ def _free_arrays(mech, body_names, acc, batch, nq, n, ni):
     and a row over the acceleration ``q''`` (plus the tyre forces' road
     terms), stacked per kind and multiplied by the accelerations once per
     batch, so that a chunk of designs costs a few dozen numpy calls rather
-    than several per output (tests/test_statespace.py compares the two).
+    than several per output. Bitwise the arrays of the one-by-one assembly
+    it replaced (compared on nine vehicles when it was written); a batch
+    gives each design's own arrays bitwise (tests/test_speed.py).
     """
     nx = 2 * nq + ni
     A = np.zeros(batch + (nx, nx))
