@@ -572,12 +572,17 @@ def _free_friction_state(designs, friction_velocity, friction):
     # Immutable (read-only arrays), so one state serves every friction-free
     # response of a vehicle's kept designs.
     n = designs.n_axles
+    elements = designs.friction_elements
+    # The mounts and the seat keep their dampers (no friction here: a friction element goes the engine's way).
     return FrictionState(
         suspension_friction=np.frombuffer(friction, dtype=float).copy(),
         friction_velocity=friction_velocity,
         equivalent_damping=designs.suspension_damping[0].copy(),
         locked=np.zeros(n, dtype=bool),
         friction_iterations=0,
+        friction_elements=elements,
+        element_friction=np.zeros(len(elements)) if elements else None,
+        element_equivalent_damping=np.array(designs.element_damping[0], dtype=float) if elements else None,
     )
 
 
