@@ -467,7 +467,7 @@ def three_dimensional(bodies):
     return any(getattr(body, "roll_inertia", None) is not None for body in bodies)
 
 
-def check_three_dimensional(bodies, axles, hitches):
+def check_three_dimensional(bodies, axles, hitches, mounts=(), seat=None):
     """Refuse a three-dimensional description that lacks what roll needs, naming every missing field."""
     missing = [f"body {b.name!r}: roll_inertia" for b in bodies if b.roll_inertia is None]
     for j, axle in enumerate(axles):
@@ -479,19 +479,20 @@ def check_three_dimensional(bodies, axles, hitches):
             "a three-dimensional vehicle (a body has a roll_inertia) needs every body and axle to give what roll "
             "needs; missing: " + "; ".join(missing)
         )
-    model = _roll_mechanics(bodies, axles, hitches, None)
+    model = _roll_mechanics(bodies, axles, hitches, None, mounts, seat)
     for _group, (members, net, gravity) in model["groups"].items():
         if not net > gravity:
             names = " and ".join(repr(b) for b in members)
             raise ValueError(
-                f"body {names}: the net roll stiffness is at or below zero: its suspensions, anti-roll bars and tyres "
+                f"body {names}: the net roll stiffness is at or below zero: its suspensions, anti-roll bars, tyres "
+                "and mounts (k y^2) "
                 f"give {net:.6g} N m/rad, gravity takes m g h = {gravity:.6g} N m/rad (lower cg_above_roll_axis or "
                 "stiffen the roll)"
             )
 
 
-def _roll_mechanics(bodies, axles, hitches, seat):
-    """The roll system's ``M, C, K, Kf, Cf`` and rows (docs/model.md section 15)."""
+def _roll_mechanics(bodies, axles, hitches, driver_seat=None, mounts=(), seat=None):
+    """The roll system's ``M, C, K, Kf, Cf`` and rows (docs/model.md section 15; mounts and seat: section 19)."""
     index = {b.name: i for i, b in enumerate(bodies)}
     towing = {index[h.rear]: h for h in hitches}
     group = {}
@@ -508,10 +509,13 @@ def _roll_mechanics(bodies, axles, hitches, seat):
             spring_hitches.append((index[hitch.front], i, hitch.roll_stiffness))
     n_groups = len(names)
     names += [f"axle_{j + 1}_roll" for j in range(len(axles))]
+    seat_names = _mounts.roll_seat_coordinates(seat)  # section 19: the seat's response to its floor's roll
+    names += seat_names
     nr = len(names)
     eye = np.eye(nr)
     body_row = [eye[group[i]] for i in range(len(bodies))]
     axle_row = [eye[n_groups + j] for j in range(len(axles))]
+    seat_rows = {name: eye[n_groups + len(axles) + k] for k, name in enumerate(seat_names)}
     M, K, C = np.zeros((nr, nr)), np.zeros((nr, nr)), np.zeros((nr, nr))
     Kf, Cf = np.zeros((nr, len(axles))), np.zeros((nr, len(axles)))
     gravity = [0.0] * n_groups
@@ -520,7 +524,7 @@ def _roll_mechanics(bodies, axles, hitches, seat):
         M += (b.roll_inertia + b.mass * h**2) * np.outer(body_row[i], body_row[i])
         K += -b.mass * GRAVITY * h * np.outer(body_row[i], body_row[i])
         gravity[group[i]] += b.mass * GRAVITY * h
-    net = [0.0] * n_groups
+    net = np.zeros(n_groups)
     for j, a in enumerate(axles):
         e, d = axle_row[j], body_row[index[a.body]] - axle_row[j]
         s, t = a.effective_spring_track, a.track
@@ -537,6 +541,11 @@ def _roll_mechanics(bodies, axles, hitches, seat):
         K += k * np.outer(d, d)
         net[group[rear]] += k
         net[group[front]] += k
+    terms = {"M": M, "K": K, "C": C, "net": net}
+    _mounts.add_roll_terms(
+        terms, bodies, body_row, group, mounts, seat, seat_rows, float, lambda k, a, b: k * np.outer(a, b)
+    )
+    M, K, C = terms["M"], terms["K"], terms["C"]
     members = {g: [b.name for i, b in enumerate(bodies) if group[i] == g] for g in range(n_groups)}
     return {
         "names": tuple(names),
@@ -547,5 +556,6 @@ def _roll_mechanics(bodies, axles, hitches, seat):
         "Cf": Cf,
         "body_row": body_row,
         "axle_row": axle_row,
+        "seat_rows": seat_rows,
         "groups": {g: (members[g], net[g], gravity[g]) for g in range(n_groups)},
     }

@@ -159,6 +159,15 @@ def _energy_terms(vehicle):
         terms.append((f"{_label(body.name)} roll", [inertia], [padded(roll["body_row"][i], nq)]))
     for j, axle in enumerate(vehicle.axles):
         terms.append((f"axle {j + 1} roll", [float(axle.roll_inertia)], [padded(roll["axle_row"][j], nq)]))
+    # Section 19: the seat's (and occupant's) response to its floor's roll is the same part as in the pitch plane.
+    masses = {name: weights[0] for name, weights, _ in energy_terms(vehicle)}
+    for coordinate, row in roll.get("seat_rows", {}).items():
+        stem = coordinate[: -len("_from_roll")]
+        part = "seat" if stem == "seat" else "occupant " + stem[len("occupant_") :].replace("_", " ")
+        for name, weights, rows in terms:
+            if name == part:
+                weights.append(masses[part])
+                rows.append(padded(row, nq))
     return terms
 
 
@@ -166,7 +175,9 @@ def _roll_system(vehicle):
     """The roll system's arrays and rows of a three-dimensional vehicle (docs/model.md section 15)."""
     from .assembly import _roll_mechanics
 
-    return _roll_mechanics(vehicle.bodies, vehicle.axles, vehicle.hitches, vehicle.driver_seat)
+    return _roll_mechanics(
+        vehicle.bodies, vehicle.axles, vehicle.hitches, vehicle.driver_seat, vehicle.mounts, vehicle.seat
+    )
 
 
 def _all_coordinates(vehicle):

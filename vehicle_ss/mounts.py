@@ -291,11 +291,8 @@ def check_mounts_and_seat(bodies, axles, hitches, mounts, seat):
             raise TypeError(f"seat must be a Seat, got {seat!r}")
         if seat.body not in index:
             raise ValueError(f"seat is on unknown body {seat.body!r}")
-    if (mounts or seat is not None) and any(getattr(b, "roll_inertia", None) is not None for b in bodies):
-        raise ValueError(
-            "mounts and a suspended seat are pitch-plane parts for now: a three-dimensional vehicle (a body with a "
-            "roll_inertia) cannot take them yet"
-        )
+    if any(getattr(b, "roll_inertia", None) is not None for b in bodies):
+        check_three_dimensional_mounts(mounts, seat)
     for body in bodies:
         if body.pitch_inertia is not None:
             continue
@@ -310,6 +307,56 @@ def check_mounts_and_seat(bodies, axles, hitches, mounts, seat):
                 f"body {body.name!r} has no pitch inertia (bounce only), but {what} sits at x={x:g} m from its CG: "
                 "a body that cannot pitch cannot balance the moment (put it at x = 0 or give the body a pitch_inertia)"
             )
+
+
+def check_three_dimensional_mounts(mounts, seat):
+    """Refuse what the exact split of a three-dimensional vehicle cannot take (docs/model.md section 19).
+
+    Every mount with ``y != 0`` needs a mirror partner (same bodies, ``-y``,
+    same ``upper_x``, ``lower_x``, stiffness, damping and friction); dry
+    friction in mounts or the seat is not built for three dimensions yet.
+
+    Raises
+    ------
+    ValueError
+        Naming the mounts without a mirror partner.
+    NotImplementedError
+        For mount or seat friction.
+    """
+    unpaired = []
+    free = [j for j, m in enumerate(mounts) if float(m.y) != 0.0]
+    while free:
+        j = free.pop(0)
+        a = mounts[j]
+        partner = next(
+            (
+                k
+                for k in free
+                if (mounts[k].upper, mounts[k].lower) == (a.upper, a.lower)
+                and float(mounts[k].y) == -float(a.y)
+                and all(getattr(mounts[k], f) == getattr(a, f) for f in ("upper_x", "lower_x", "stiffness", "damping"))
+                and mounts[k].friction == a.friction
+            ),
+            None,
+        )
+        if partner is None:
+            unpaired.append(f"mount_{j + 1} (y = {float(a.y):g} m)")
+        else:
+            free.remove(partner)
+    if unpaired:
+        raise ValueError(
+            "the mounts of a three-dimensional vehicle must be symmetric (the exact split into the pitch-plane and "
+            "the roll systems needs it): every mount off the centre line needs a partner on the same bodies at -y "
+            "with the same upper_x, lower_x, stiffness, damping and friction; without one: " + ", ".join(unpaired)
+        )
+    rubbing = [f"mount_{j + 1}" for j, m in enumerate(mounts) if np.any(np.asarray(m.friction) != 0.0)]
+    if seat is not None and np.any(np.asarray(seat.friction) != 0.0):
+        rubbing.append("seat")
+    if rubbing:
+        raise NotImplementedError(
+            "dry friction in mounts or the seat of a three-dimensional vehicle is not built yet (docs/model.md "
+            "section 19): " + ", ".join(rubbing) + " (set friction=0 or use the pitch-plane vehicle)"
+        )
 
 
 def carriers(bodies, hitches, mounts):
@@ -500,3 +547,101 @@ def static_mount_loads(vehicle):
     mech = vehicle.mechanics
     q0 = np.linalg.solve(mech.stiffness, mech.gravity_force)
     return np.array([-m.stiffness * float(mech.point_rows[f"mount_defl_{j + 1}"] @ q0) for j, m in enumerate(mounts)])
+
+
+# ------------------------------------------- three dimensions: the roll system's part (docs/model.md section 19)
+
+
+def seat_rolls(seat):
+    """True when the seat sits off the centre line (any design): the roll system gets its roll-driven coordinates."""
+    return seat is not None and bool(np.any(np.asarray(seat.y, dtype=float) != 0.0))
+
+
+def roll_seat_coordinates(seat):
+    """The roll system's seat coordinates (``seat_from_roll``, ``occupant_<segment>_from_roll``), empty on the centre line."""
+    return [f"{name}_from_roll" for name in seat_coordinates(seat)] if seat_rolls(seat) else []
+
+
+def add_roll_terms(arrays, bodies, body_row, group, mounts, seat, seat_rows, value, outer):
+    """Add the mounts' and the seat's terms to the roll system's ``M``, ``K``, ``C`` (docs/model.md section 19).
+
+    ``arrays`` holds ``M``, ``K``, ``C`` (replaced by the sums) and ``net``,
+    the net roll stiffness of each roll group (N m/rad, in place);
+    ``body_row`` the roll row of each body, ``group`` its roll group,
+    ``seat_rows`` the row of each name of :func:`roll_seat_coordinates`;
+    ``value`` turns a field into a number (or one per design) and
+    ``outer(scale, a, b)`` makes ``scale a b^T``.
+    """
+    index = {body.name: i for i, body in enumerate(bodies)}
+    for mount in mounts:
+        up, low = index[mount.upper], index[mount.lower]
+        d = body_row[up] - body_row[low]
+        y2 = value(mount.y) ** 2
+        # A mount at y extends by y (phi_u - phi_l): its roll stiffness k y^2 between the two bodies.
+        arrays["K"] = arrays["K"] + outer(value(mount.stiffness) * y2, d, d)
+        arrays["C"] = arrays["C"] + outer(value(mount.damping) * y2, d, d)
+        arrays["net"][..., group[up]] += value(mount.stiffness) * y2
+    if not seat_rows:
+        return
+    floor = body_row[index[seat.body]]
+    y = value(seat.y)
+    moving = seat_rows["seat_from_roll"]
+    rigid = seat.occupant if not isinstance(seat.occupant, str) and seat.occupant is not None else 0.0
+
+    def spring(row_a, row_b, scale_b, k, c):
+        # The spring between row_a and scale_b * row_b: (a - s b) k (a - s b)^T, expanded for a batched scale.
+        for ka, kb in ((k, "K"), (c, "C")):
+            kv = value(ka)
+            arrays[kb] = (
+                arrays[kb]
+                + outer(kv, row_a, row_a)
+                - outer(kv * scale_b, row_a, row_b)
+                - outer(kv * scale_b, row_b, row_a)
+                + outer(kv * scale_b**2, row_b, row_b)
+            )
+
+    # The seat responds to its floor's roll part y phi_b; its reaction moment y F rolls the body.
+    spring(moving, floor, y, seat.stiffness, seat.damping)
+    arrays["M"] = arrays["M"] + outer(value(seat.mass) + value(rigid), moving, moving)
+    model = _occupant_model(seat.occupant)
+    if model is None:
+        return
+    below = moving
+    for segment, m, k, c in zip(model.segments, model.masses, model.stiffnesses, model.dampings):
+        row = seat_rows[f"occupant_{segment}_from_roll"]
+        spring(row, below, 1.0, k, c)
+        arrays["M"] = arrays["M"] + outer(m, row, row)
+        below = row
+
+
+def add_roll_outputs(add, position, rate, acceleration, bodies, body_row, mounts, seat, seat_rows, value, roll_arm):
+    """The roll system's parts of the mount and seat outputs (docs/model.md section 19), through ``add``.
+
+    ``position(row, scale)``, ``rate(row, scale)`` and ``acceleration(row,
+    scale)`` make output rows over the roll state (the last one ``(c, du,
+    ddu)``); ``roll_arm`` is the seat's body's ``cg_above_roll_axis`` (m).
+    """
+    index = {body.name: i for i, body in enumerate(bodies)}
+    for j, mount in enumerate(mounts):
+        d = body_row[index[mount.upper]] - body_row[index[mount.lower]]
+        y = value(mount.y)
+        add(f"mount_defl_{j + 1}", position(d, y))
+        # mount_force_j = -(k d + c d'), compression positive, as in the pitch plane.
+        add(f"mount_force_{j + 1}", position(d, -value(mount.stiffness) * y) + rate(d, -value(mount.damping) * y))
+    if seat is None:
+        return
+    floor = body_row[index[seat.body]]
+    arm = value(roll_arm) + value(seat.height)
+    c, du, ddu = acceleration(floor, -arm)
+    add("seat_lat_acc", c + position(floor, GRAVITY), du, ddu)
+    add("seat_lat_acc_kinematic", c, du, ddu)
+    if not seat_rows:
+        return
+    y = value(seat.y)
+    moving = seat_rows["seat_from_roll"]
+    add("seat_acc", *acceleration(moving))
+    add("seat_floor_acc", *acceleration(floor, y))
+    add("seat_defl", position(moving, 1.0) - position(floor, y))
+    for name, row in seat_rows.items():
+        if name.startswith("occupant_"):
+            add(name[: -len("_from_roll")] + "_acc", *acceleration(row))

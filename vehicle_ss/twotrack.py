@@ -19,6 +19,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import _validation as check
+from . import mounts as _mounts
 from .assembly import _roll_mechanics
 from .parts import GRAVITY
 from .road import RationalRoad, RoadFilter, RoadModel, fit_road
@@ -49,7 +50,7 @@ def roll_matrices(vehicle):
     VehicleMatrices
     """
     bodies, axles = vehicle.bodies, vehicle.axles
-    mech = _roll_mechanics(bodies, axles, vehicle.hitches, vehicle.driver_seat)
+    mech = _roll_mechanics(bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.mounts, vehicle.seat)
     nr, n = len(mech["names"]), len(axles)
     acc = np.linalg.solve(mech["M"], np.hstack([-mech["K"], -mech["C"], mech["Kf"], mech["Cf"]]))
     acc_x, acc_u, acc_du = acc[:, : 2 * nr], acc[:, 2 * nr : 2 * nr + n], acc[:, 2 * nr + n :]
@@ -116,6 +117,21 @@ def roll_matrices(vehicle):
         add("driver_lat_acc", c + GRAVITY * position(row), du, ddu)
         add("driver_lat_acc_kinematic", c, du, ddu)
         add("driver_acc", *acceleration(row, seat.y))
+    if vehicle.mounts or vehicle.seat is not None:  # section 19: the mounts' and the seat's roll parts
+        suspended = vehicle.seat
+        _mounts.add_roll_outputs(
+            add,
+            lambda row, scale=1.0: scale * position(row),
+            lambda row, scale=1.0: scale * rate(row),
+            acceleration,
+            bodies,
+            mech["body_row"],
+            vehicle.mounts,
+            suspended,
+            mech["seat_rows"],
+            float,
+            None if suspended is None else bodies[index[suspended.body]].cg_above_roll_axis,
+        )
     coordinates = mech["names"]
     return VehicleMatrices(
         A=A,
@@ -133,8 +149,10 @@ def _wheel_combinations(sum_names, diff_names, n_axles):
     combos = {}
     for name in sum_names:
         combos[name] = ((name, 1.0), None)
-    for both in ("driver_acc", "driver_acc_wk"):
-        if both in combos and both in diff_names:
+    for both in diff_names:
+        # An output of both halves (driver_acc, seat_acc, mount_force_j, ...; not the per-wheel ones below) is
+        # the sum of its two parts.
+        if both in combos and not both.startswith(("tyre_", "susp_")):
             combos[both] = ((both, 1.0), (both, 1.0))
     for j in range(1, n_axles + 1):
         for base, half in (
@@ -178,12 +196,20 @@ def weighted_roll_matrices(vehicle):
     """
     from ._lti import WD_PARAMETERS, WE_PARAMETERS, WK_PARAMETERS, append_weighting, weighting_arrays
 
-    if vehicle.driver_seat is None:
+    if vehicle.driver_seat is None and vehicle.seat is None:
         raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
     vm = roll_matrices(vehicle)
-    vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
-    vm = append_weighting(vm, "driver_lat_acc", weighting_arrays(WD_PARAMETERS), "driver_lat_acc_wd")
-    roll = f"{vehicle.driver_seat.body}_roll_acc"
+    if vehicle.driver_seat is not None:
+        vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
+        vm = append_weighting(vm, "driver_lat_acc", weighting_arrays(WD_PARAMETERS), "driver_lat_acc_wd")
+    if vehicle.seat is not None:  # section 19: the suspended seat's parts (seat_acc's only off the centre line)
+        if "seat_acc" in vm.output_names:
+            vm = append_weighting(vm, "seat_acc", weighting_arrays(WK_PARAMETERS), "seat_acc_wk")
+            vm = append_weighting(vm, "seat_floor_acc", weighting_arrays(WK_PARAMETERS), "seat_floor_acc_wk")
+        vm = append_weighting(vm, "seat_lat_acc", weighting_arrays(WD_PARAMETERS), "seat_lat_acc_wd")
+    # We on the roll of the body carrying the seat (the suspended seat's where there is one, as the pitch plane).
+    body = vehicle.seat.body if vehicle.seat is not None else vehicle.driver_seat.body
+    roll = f"{body}_roll_acc"
     return append_weighting(vm, roll, weighting_arrays(WE_PARAMETERS), f"{roll}_we")
 
 
@@ -869,6 +895,7 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     """
 
     bodies, axles, hitches, seat = parts["bodies"], parts["axles"], parts["hitches"], parts["driver_seat"]
+    mounts, suspended = parts.get("mounts", ()), parts.get("seat")
     loads = np.asarray(static_tyre_loads, dtype=float)
     D, n = loads.shape
     design_name = design_name or (lambda index: f"design {index}")
@@ -892,10 +919,12 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
         if hitch is not None and hitch.kind == "pin":
             spring_hitches.append((index[hitch.front], i, hitch.roll_stiffness))
     n_groups = len(names)
-    nr = n_groups + n
+    seat_names = _mounts.roll_seat_coordinates(suspended)  # section 19
+    nr = n_groups + n + len(seat_names)
     eye = np.eye(nr)
     body_row = [eye[group[i]] for i in range(len(bodies))]
     axle_row = [eye[n_groups + j] for j in range(n)]
+    seat_rows = {name: eye[n_groups + n + k] for k, name in enumerate(seat_names)}
     M, K, C = (np.zeros((D, nr, nr)) for _ in range(3))
     Kf, Cf = np.zeros((D, nr, n)), np.zeros((D, nr, n))
     gravity = np.zeros((D, n_groups))
@@ -922,6 +951,9 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
         K += outer(k, d, d)
         net[:, group[rear]] += value(k)
         net[:, group[front]] += value(k)
+    terms = {"M": M, "K": K, "C": C, "net": net}
+    _mounts.add_roll_terms(terms, bodies, body_row, group, mounts, suspended, seat_rows, value, outer)
+    M, K, C = terms["M"], terms["K"], terms["C"]
     bad = np.argwhere(~(net > gravity))
     if bad.size:
         k, g = bad[0]
@@ -997,6 +1029,20 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
         add("driver_lat_acc", c + GRAVITY * position(row), du, ddu)
         add("driver_lat_acc_kinematic", c, du, ddu)
         add("driver_acc", *acceleration(row, value(seat.y)))
+    if mounts or suspended is not None:  # section 19: the mounts' and the seat's roll parts, as roll_matrices
+        _mounts.add_roll_outputs(
+            add,
+            position,
+            rate,
+            acceleration,
+            bodies,
+            body_row,
+            mounts,
+            suspended,
+            seat_rows,
+            value,
+            None if suspended is None else bodies[index[suspended.body]].cg_above_roll_axis,
+        )
     return SimpleNamespace(
         A=A,
         B_u=B_u,
@@ -1090,6 +1136,14 @@ def three_dimensional_sweep(
 
     if not isinstance(road, TwoTrackRoad):
         road = TwoTrackRoad(road, 1.0)
+    one_mount = [name for name in grids if name.startswith("mount_") and "." in name]
+    if one_mount:
+        # Section 19: one mount of a symmetric pair changed alone makes the set asymmetric, which the split refuses.
+        raise ValueError(
+            f"sweep of a three-dimensional vehicle over {', '.join(one_mount)}: changing one mount of a symmetric "
+            "pair alone makes the mounts asymmetric, which the exact split into pitch-plane and roll systems cannot "
+            "take (docs/model.md section 19); build each design with both mounts of the pair changed instead"
+        )
     axes, shape, parts = _parameter_designs(vehicle, grids)
     design_name = GridDesignName(tuple(axes), tuple(axes.values()), shape)
     check_workers(workers, executor)
