@@ -188,3 +188,19 @@ def test_ride_weighting_exact_against_frequency(vehicles):
     assert comfort.outputs["y"] == "seat_lat_acc_wd"
     assert comfort.weighted_lateral == pytest.approx(exact.rms["seat_lat_acc_wd"], rel=1e-15)
     assert comfort.weighted_roll == pytest.approx(exact.rms["cab_roll_acc_we"], rel=1e-15)
+
+
+def test_preset_with_cab_and_roll():
+    solid = vs.tractor_semitrailer("loaded", roll=True, cab=True)
+    plane = vs.tractor_semitrailer("loaded", cab=True)
+    road = vs.paper_road()
+    a = vs.random_response(solid, vs.TwoTrackRoad(road, 1.0), 25.0)
+    b = vs.random_response(plane, road, 25.0)
+    for name in ("seat_acc", "cab_acc", "driver_acc", "tyre_force_2", "trailer_pitch_acc"):
+        # 1e-10: the same pitch plane (each mount a pair of half the stiffness), rounding only.
+        assert a.rms[name] == pytest.approx(b.rms[name], rel=1e-10), name
+    assert a.rms["mount_force_1"] == pytest.approx(b.rms["mount_force_1"] / 2, rel=1e-10)
+    comfort = vs.seat_comfort(vs.random_response(solid, vs.TwoTrackRoad(road, 0.5), 25.0, ride_weighting=True))
+    assert comfort.outputs["y"] == "seat_lat_acc_wd" and comfort.outputs["roll"] == "cab_roll_acc_we"
+    assert comfort.weighted_lateral > 0.0 and comfort.weighted_roll > 0.0
+    assert "cab roll" in vs.modes(solid).names

@@ -542,6 +542,127 @@ class TractorSemitrailerCabParameters(TractorSemitrailerParameters):
         )
 
 
+@dataclass(frozen=True)
+class TractorSemitrailerCabRollParameters(TractorSemitrailerCabParameters):
+    """The tractor-semitrailer with a cab on mounts and a suspended seat, in three dimensions (docs/model.md 19).
+
+    :class:`TractorSemitrailerCabParameters` in the pitch plane (each of its
+    two mounts becomes a pair at ``+-ym``, so ``kmf``, ``kmr``, ``cmf``,
+    ``cmr`` are per mount and their defaults half the pitch-plane preset's:
+    the same pitch plane), with the roll fields of
+    :class:`TractorSemitrailerRollParameters` and the cab's roll. Every roll
+    value is an estimate (docs/model.md sections 15 and 19 derive each).
+
+    Parameters
+    ----------
+    Ixt, Ixs : float
+        Roll inertias of the whole tractor (frame and cab; the frame takes
+        ``Ixt - Ixc``) and of the semitrailer, kg m^2.
+    ht, hs : float
+        Heights of the frame's and the semitrailer's CGs above their roll axes, m.
+    t1, t2, t3, s1, s2, s3 : float
+        Tyre and spring tracks, m.
+    Ix1, Ix2, Ix3 : float
+        Axle roll inertias, kg m^2.
+    kr1, kr2, kr3 : float
+        Auxiliary roll stiffnesses, N m/rad.
+    yd : float
+        Lateral position of the seat and the floor point under it, m, left positive.
+    kh : float or None
+        Fifth wheel's roll stiffness, N m/rad; None: rigid in roll.
+    Ixc : float
+        Cab's roll inertia about its CG, kg m^2 (seat and driver taken out as for ``Ic``).
+    hc : float
+        Height of the cab's CG above its mounts (its roll axis), m.
+    ym : float
+        Lateral position of each mount pair, m (the mounts at ``+-ym``).
+    """
+
+    kmf: float = 30e3
+    kmr: float = 30e3
+    cmf: float = 2e3
+    cmr: float = 2e3
+    Ixt: float = 4130.0
+    Ixs: float = 17900.0
+    ht: float = 0.25
+    hs: float = 1.5
+    t1: float = 2.05
+    t2: float = 1.83
+    t3: float = 1.83
+    s1: float = 0.9
+    s2: float = 1.0
+    s3: float = 1.0
+    Ix1: float = 230.0
+    Ix2: float = 780.0
+    Ix3: float = 780.0
+    kr1: float = 4.2e5
+    kr2: float = 1.04e6
+    kr3: float = 1.34e6
+    yd: float = 0.5
+    kh: float | None = None
+    Ixc: float = 930.0
+    hc: float = 0.9
+    ym: float = 0.75
+
+    _PRESET = "tractor-semitrailer, cab, roll"
+    SHORT_NAMES = MappingProxyType(
+        {
+            **TractorSemitrailerCabParameters.SHORT_NAMES,
+            **{k: v for k, v in TractorSemitrailerRollParameters.SHORT_NAMES.items() if k not in ("Ixt", "yd")},
+            "yd": "seat.y",
+            "Ixc": "cab.roll_inertia",
+            "hc": "cab.cg_above_roll_axis",
+            "ym": "mount_1.y",
+        }
+    )
+    _KINDS = {
+        **TractorSemitrailerCabParameters._KINDS,
+        **TractorSemitrailerRollParameters._KINDS,
+        **_kinds(inertia="Ixc", length="hc ym"),
+    }
+
+    @classmethod
+    def load_case(cls, load="loaded"):
+        """Table 1 parameters for ``load`` with the cab, mounts, seat and the roll values of that load."""
+        base = TractorSemitrailerRollParameters.load_case(load)
+        names = {f.name for f in fields(cls)} - {"kmf", "kmr", "cmf", "cmr"}
+        return cls(**{f.name: getattr(base, f.name) for f in fields(base) if f.name in names})
+
+    @staticmethod
+    def describe(p, parts):
+        """The cab preset's parts with their roll fields and each mount as a pair at ``+-ym``."""
+        plane = TractorSemitrailerCabParameters.describe(p, parts)
+        frame, trailer, cab = plane["bodies"]
+        bodies = (
+            _with(frame, roll_inertia=p.Ixt - p.Ixc, cg_above_roll_axis=p.ht),
+            _with(trailer, roll_inertia=p.Ixs, cg_above_roll_axis=p.hs),
+            _with(cab, roll_inertia=p.Ixc, cg_above_roll_axis=p.hc),
+        )
+        axles = tuple(
+            _with(axle, track=t, spring_track=s, roll_inertia=i, anti_roll_stiffness=k)
+            for axle, t, s, i, k in zip(
+                plane["axles"],
+                (p.t1, p.t2, p.t3),
+                (p.s1, p.s2, p.s3),
+                (p.Ix1, p.Ix2, p.Ix3),
+                (p.kr1, p.kr2, p.kr3),
+                strict=True,
+            )
+        )
+        front, rear = plane["mounts"]
+        # Left pair first (mount_1 front, mount_2 rear, as the pitch-plane preset's), then their mirror images.
+        mounts = tuple(_with(m, y=side * p.ym) for side in (1.0, -1.0) for m in (front, rear))
+        return {
+            **plane,
+            "bodies": bodies,
+            "axles": axles,
+            "hitches": (_with(plane["hitches"][0], roll_stiffness=p.kh),),
+            "mounts": mounts,
+            "seat": _with(plane["seat"], y=p.yd),
+            "driver_seat": _with(plane["driver_seat"], y=p.yd),
+        }
+
+
 def _occupant_models():
     from .mounts import OCCUPANT_MODELS
 
@@ -723,10 +844,9 @@ def tractor_semitrailer(load="loaded", roll=False, cab=False, **overrides):
         raise TypeError(f"roll must be True or False, got {roll!r}")
     if not isinstance(cab, bool):
         raise TypeError(f"cab must be True or False, got {cab!r}")
-    if cab and roll:
-        raise ValueError("cab=True is a pitch-plane preset for now: mounts and seats are not three-dimensional yet")
     preset = TractorSemitrailerRollParameters if roll else TractorSemitrailerParameters
     preset = TractorSemitrailerCabParameters if cab else preset
+    preset = TractorSemitrailerCabRollParameters if cab and roll else preset
     return preset.load_case(load).replace(**overrides).build()
 
 
