@@ -204,3 +204,11 @@ def test_preset_with_cab_and_roll():
     assert comfort.outputs["y"] == "seat_lat_acc_wd" and comfort.outputs["roll"] == "cab_roll_acc_we"
     assert comfort.weighted_lateral > 0.0 and comfort.weighted_roll > 0.0
     assert "cab roll" in vs.modes(solid).names
+
+
+def test_the_time_domain_refuses_a_three_dimensional_cab_rather_than_failing():
+    # The wheel-by-wheel system (docs/model.md section 24) joins bodies on axles and hitches only: a clear refusal.
+    cab = vs.tractor_semitrailer("loaded", roll=True, cab=True)
+    profile = vs.road_profile(vs.TwoTrackRoad(vs.paper_road(), 0.5, path_spacing=1.8), 30.0, 0.02, seed=1)
+    with pytest.raises(NotImplementedError, match="three-dimensional vehicle with mounts or a suspended seat"):
+        vs.simulate(cab, profile, 25.0)

@@ -355,6 +355,12 @@ class WheelSystem:
 @functools.lru_cache(maxsize=64)
 def wheel_system(vehicle):
     """The wheel-by-wheel system of a three-dimensional vehicle (see the module docstring)."""
+    if getattr(vehicle, "mounts", ()) or getattr(vehicle, "seat", None) is not None:
+        # The joined wheel-by-wheel system has the bodies on axles and hitches only so far: refused, not wrong.
+        raise NotImplementedError(
+            "the time domain of a three-dimensional vehicle with mounts or a suspended seat is not built yet "
+            "(random_response, sweep and psd take it: docs/model.md section 19)"
+        )
     vm, rm = vehicle_matrices(vehicle), roll_matrices(vehicle)
     mech = vehicle.mechanics
     roll = _roll_mechanics(vehicle.bodies, vehicle.axles, vehicle.hitches, vehicle.driver_seat)
