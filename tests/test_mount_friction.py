@@ -116,8 +116,10 @@ def test_the_converged_damping_reproduces_the_response_with_mount_and_seat_frict
     again = vs.random_response(linear, vs.paper_road(), vs.kmh(90))
     for name in ("mount_force_1", "mount_force_2", "seat_acc", "driver_acc", "tyre_force_2", "seat_defl"):
         # The same linear model, assembled once with damping and once as damping plus the friction's
-        # direction (affine in the damping): rounding, 1e-12.
-        assert r.rms[name] == pytest.approx(again.rms[name], rel=1e-12), name
+        # direction (affine in the damping): rounding. The seat's acceleration amplifies the arrays' rounding
+        # most (measured 3.7e-13 to 1.1e-12 as the converged damping moves by 3e-14 between fixed-point
+        # solvers of the same tolerance), so 3e-12.
+        assert r.rms[name] == pytest.approx(again.rms[name], rel=3e-12), name
     friction_free = vs.random_response(vs.tractor_semitrailer(cab=True), vs.paper_road(), vs.kmh(90))
     assert r.rms["seat_acc"] != pytest.approx(friction_free.rms["seat_acc"], rel=1e-3)
 

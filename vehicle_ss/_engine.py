@@ -1049,6 +1049,7 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
         variances,
         designs.name,
         systems=systems,
+        filter_eig=single_speed if method == "exact" else None,
     )
     if base is not None:
         # One vehicle design: its kept arrays plus the friction's damping

@@ -499,8 +499,125 @@ class RateVariances:
         return np.where(self.infinite, np.inf, np.sqrt(np.maximum(self.variances(aug, eig), 0.0)))
 
 
+class OneCaseRateVariances:
+    """:class:`RateVariances` of one design at one speed by the exact method, on unbatched arrays.
+
+    Each iterate's damping changes only the vehicle block ``Av``, so of the
+    modal solve (docs/model.md section 7) only the vehicle's
+    eigendecomposition, its inverse and the parts built from them change;
+    the road filter's decomposition, its inverse, the filter blocks of the
+    modal noise inputs and output rows, the axle pairs and their delays are
+    built once. The state matrix changes in the damping block only,
+    ``-M^-1 (C + sum_j k_j r_j r_j^T)``, which is ``-M^-1 C - sum_j k_j (M^-1
+    r_j) r_j^T`` with the solves ``M^-1 C`` and ``M^-1 r_j`` made once. The
+    same arithmetic as :func:`~vehicle_ss._augmented.exact_covariance`
+    without its batch broadcasting (the same numbers to rounding,
+    tests/test_friction_speed.py); a design whose modal basis is
+    ill-conditioned (or not finite) takes the batched map, and with it the
+    fallback solvers.
+
+    Parameters
+    ----------
+    general : RateVariances
+        Of one case (batch ``(1,)``), the exact method, no contact windows.
+    filter_eig : (ndarray, ndarray)
+        ``np.linalg.eig`` of the road filter's state matrix (rad/s).
+    """
+
+    def __init__(self, general, filter_eig):
+        self.general = general
+        aug, systems = general.aug, general.systems
+        mech = systems.mech
+        nq = mech.mass.shape[-1]
+        self.nq = nq
+        F = aug.F[0]
+        n, nx, m = F.shape
+        self.n, self.nx, self.m = n, nx, m
+        A = np.array(aug.Av[0])
+        mass = np.asarray(mech.mass).reshape(nq, nq)
+        rows = np.asarray(systems.rows).reshape(-1, nq)
+        self.rows = rows
+        self.rate_gain = np.linalg.solve(mass, rows.T)  # M^-1 r_j, (nq, n_elements)
+        self.block = np.linalg.solve(mass, -np.asarray(mech.damping).reshape(nq, nq))
+        self.A = A
+        mu, Vf = filter_eig
+        Vf_inv = np.linalg.inv(Vf)
+        self.mu, self.Vf = mu, Vf
+        bf = np.asarray(aug.bf).reshape(m)
+        self.phi = Vf_inv @ bf
+        self.inputs = np.concatenate([np.swapaxes(F, 0, 1).reshape(nx, n * m), aug.bv[0].T], axis=1)
+        self.Cv = aug.Cv[0]
+        ny = self.Cv.shape[0]
+        # The filter blocks' part of the modal output rows that does not depend on the vehicle: Cf_j Vf.
+        self.CfVf = np.swapaxes(np.swapaxes(aug.Cf[0], 0, 1) @ Vf, 0, 1).reshape(ny, n * m)
+        self.g = np.zeros((n, nx + n * m), dtype=complex)
+        for j in range(n):
+            self.g[j, nx + j * m : nx + (j + 1) * m] = self.phi
+        self.L = np.concatenate([np.zeros(nx, dtype=complex)] + [mu.astype(complex)] * n)
+        # The axle pairs (j, k), j > k: the later copy p and the earlier one r (see _augmented._modal_sum).
+        tau = np.asarray(aug.tau).reshape(n)
+        pairs = [(j, k) for j in range(n) for k in range(j)]
+        self.later = np.array([j if tau[j] - tau[k] >= 0.0 else k for j, k in pairs], dtype=int)
+        self.earlier = np.array([k if tau[j] - tau[k] >= 0.0 else j for j, k in pairs], dtype=int)
+        self.delay = np.array([abs(tau[j] - tau[k]) for j, k in pairs])[:, None]
+        self.filter_condition = math.sqrt(m * np.sum(np.abs(Vf_inv) ** 2))
+        self.infinite = general.infinite[0]
+        self.vehicle_name = general.vehicle_name
+
+    def state_matrix(self, extra):
+        """The state matrix of the design with ``extra`` damping, N s/m per friction element, ``(nx, nx)``."""
+        nq = self.nq
+        A = self.A.copy()
+        A[nq : 2 * nq, nq : 2 * nq] = self.block - (self.rate_gain * extra) @ self.rows
+        return A
+
+    def __call__(self, extra):
+        """RMS deflection rates, m/s, ``(1, n_elements)``, of the design with ``extra`` damping (N s/m), ``(1, n_elements)``."""
+        A = self.state_matrix(extra[0])
+        lam, Vv = np.linalg.eig(A)
+        size = np.max(np.abs(lam))
+        if not np.all(lam.real + 1e-9 * size < 0.0):
+            check_stable(A, self.vehicle_name)  # raises, naming the mode
+        try:
+            Vv_inv = np.linalg.inv(Vv)
+        except np.linalg.LinAlgError:
+            return self.general(extra)
+        n, nx, m = self.n, self.nx, self.m
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            modal = Vv_inv @ self.inputs
+            # Sylvester for the coupling block in modal coordinates (diagonal blocks), as _augmented._modal_parts.
+            Zhat = -(modal[:, : n * m].reshape(nx, n, m) @ self.Vf) / (lam[:, None, None] - self.mu)
+            g = self.g.copy()
+            g[:, :nx] = modal[:, n * m :].T - (Zhat @ self.phi).T
+            CVv = self.Cv @ Vv
+            CV = np.concatenate([CVv, CVv @ Zhat.reshape(nx, n * m) + self.CfVf], axis=1)
+            L = self.L.copy()
+            L[:nx] = lam
+            S = g.T @ g
+            if self.delay.size:
+                T = g[self.later].T @ (g[self.earlier] * np.exp(L * self.delay))
+                S = S + T + T.T
+            Y = -S / (L[:, None] + L[None, :])
+            variance = np.sum((CV @ Y) * CV, axis=-1).real
+            condition = (
+                math.sqrt(nx * np.sum(np.abs(Vv_inv) ** 2)) * self.filter_condition * (1.0 + np.max(np.abs(Zhat))) ** 2
+            )
+        if not (condition < _augmented._CONDITION_LIMIT) or not np.all(np.isfinite(variance)):
+            return self.general(extra)
+        return np.where(self.infinite, np.inf, np.sqrt(np.maximum(variance, 0.0)))[None]
+
+
 def linearise(
-    mech, body_names, road_filter, tau, friction, friction_velocity, variances, vehicle_name="vehicle", systems=None
+    mech,
+    body_names,
+    road_filter,
+    tau,
+    friction,
+    friction_velocity,
+    variances,
+    vehicle_name="vehicle",
+    systems=None,
+    filter_eig=None,
 ):
     """Equivalent friction damping, solve count and locked suspensions of one or many designs.
 
@@ -526,6 +643,11 @@ def linearise(
         For error messages.
     systems : RateSystems, optional
         Of ``mech`` and ``body_names``, if the caller has it already.
+    filter_eig : (ndarray, ndarray), optional
+        ``np.linalg.eig`` of the road filter's state matrix, given where
+        ``variances`` is the exact method and ``mech`` is one case (batch
+        ``(1,)``): the map is then :class:`OneCaseRateVariances` (without
+        contact windows; with them the batched map).
 
     Returns
     -------
@@ -546,6 +668,8 @@ def linearise(
     friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
     systems = RateSystems(mech, body_names) if systems is None else systems
     rate_rms = RateVariances(systems, road_filter, tau, variances, vehicle_name)
+    if filter_eig is not None and damping.shape[:-1] == (1,) and not rate_rms.aug.integrator:
+        rate_rms = OneCaseRateVariances(rate_rms, filter_eig)
     extra, iterations, diverging = solve_fixed_point(
         rate_rms, damping, friction, friction_velocity, start=starting_damping(damping, friction)
     )
