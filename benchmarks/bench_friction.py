@@ -17,6 +17,7 @@ import warnings
 import numpy as np
 
 import vehicle_ss as vs
+from vehicle_ss import friction as friction_module
 
 # Speed is measured here; the linearisation's validity is bench_friction_validity.py's subject.
 warnings.simplefilter("ignore", vs.FrictionLinearisationWarning)
@@ -35,6 +36,48 @@ SOLVES_BEFORE = {
     ("unloaded", 8000.0, None): 10,
     ("unloaded", 2000.0, 0.01): 6,
 }
+
+
+def where_the_time_goes(road, speed):
+    """One friction call of the loaded truck at 2 kN split into its map's solves, the fixed point's arithmetic and the rest."""
+    truck = vs.tractor_semitrailer("loaded")
+    recorded = {}
+    solve = friction_module.solve_fixed_point
+
+    def spy(rate_rms, *args, **kwargs):
+        recorded.update(rate_rms=rate_rms, args=args, kwargs=kwargs)
+        return solve(rate_rms, *args, **kwargs)
+
+    friction_module.solve_fixed_point = spy
+    try:
+        call = vs.random_response(truck, road, speed, suspension_friction=[2000.0, 2000.0, 0.0])
+    finally:
+        friction_module.solve_fixed_point = solve
+    rate_rms, args, kwargs = recorded["rate_rms"], recorded["args"], recorded["kwargs"]
+    values = []
+    solve(lambda extra: values.append(rate_rms(extra)) or values[-1], *args, **kwargs)
+    extra = np.zeros((1, 3))
+
+    def replay():
+        kept = iter(values)
+        return solve(lambda _: next(kept), *args, **kwargs)
+
+    times = _common.interleaved_best(
+        {
+            "call": lambda: vs.random_response(truck, road, speed, suspension_friction=[2000.0, 2000.0, 0.0]),
+            "map": lambda: rate_rms(extra),
+            "arithmetic": replay,
+        },
+        clock=time.process_time,
+    )
+    solves = call.friction_iterations
+    rest = times["call"] - solves * times["map"] - times["arithmetic"]
+    print(
+        f"loaded, 2 kN, one call {times['call'] * 1e3:.2f} ms (CPU): {solves} solves of the map "
+        f"({type(rate_rms).__name__}) {times['map'] * 1e3:.3f} ms each, the fixed point's own arithmetic "
+        f"{times['arithmetic'] * 1e3:.3f} ms, the rest (checks, the final solve of every output, the result) "
+        f"{rest * 1e3:.2f} ms"
+    )
 
 
 def main():
@@ -65,6 +108,8 @@ def main():
                 f"friction-free {linear * 1e3:5.3f} ms (CPU), ratio {seconds / linear:5.1f}x, "
                 f"to (solves + 1) friction-free calls {seconds / ((solves + 1) * linear):4.2f}"
             )
+
+    where_the_time_goes(road, speed)
 
     truck = vs.tractor_semitrailer()
     grid = np.linspace(0.0, 8000.0, 9)

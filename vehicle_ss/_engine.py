@@ -1000,6 +1000,15 @@ def _pade_error(aug, cov, eig, filter_eig, names):
     return float(error[worst]), names[worst]
 
 
+@functools.lru_cache(maxsize=256)
+def _kept_stability(key, name):
+    """``check_stable`` of one vehicle's kept state matrix, batched as one (a failed check raises and is not kept)."""
+    eig = check_stable(key.arrays.A[None], name)
+    for array in eig:
+        array.setflags(write=False)
+    return eig
+
+
 def _solve_with_friction(designs, road, speeds, settings, friction):
     """Designs x speeds as cases, each with its own friction fixed point; locked cases alone."""
     D, S, n = designs.count, speeds.size, designs.n_axles
@@ -1019,11 +1028,15 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
     # A vehicle's own arrays (cached with it) are that assembly for one case.
     base = _batched(designs.arrays, False) if designs.arrays is not None and D * S == 1 else None
     systems = RateSystems(batch, body_names, base=base)
-    guess_eig = check_stable(
-        systems.arrays(guess).A,
-        designs.name,
-        design_name=lambda index: designs.design_name(int(design[index[0]])),
-    )
+    if base is not None and not np.any(guess):
+        # Starting from the vehicle's own damping: its own state matrix, whose check is kept with it.
+        guess_eig = _kept_stability(_ArraysKey(designs.arrays, None, ()), designs.name)
+    else:
+        guess_eig = check_stable(
+            systems.arrays(guess).A,
+            designs.name,
+            design_name=lambda index: designs.design_name(int(design[index[0]])),
+        )
     _check_range(guess_eig[0], road, speeds[speed_index], designs.take_cases(design))
 
     single_speed = road_filter(road, float(speeds[0]))[1] if D * S == 1 else None
