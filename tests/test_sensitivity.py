@@ -323,8 +323,12 @@ def test_derivative_with_respect_to_friction_at_zero_is_the_one_sided_one(tight_
 def test_scaling_identity_with_friction():
     s = sensitivity(half_with_friction(), ROAD, 22.0)
     checked = 0
+    # An output the half car cannot excite (driver_fore_aft_acc_wd) is zero up to the eigendecomposition's
+    # rounding (1.2e-9 m/s^2 against RMS of order 1): its elasticities are rounding, not an identity to check.
+    # Every excited output's RMS is far above 1e-7 in SI units (the smallest here 2.6e-3).
+    floor = 1e-7
     for i, output in enumerate(s.outputs):
-        if not (np.isfinite(s.values[i]) and s.values[i] > 0.0) or np.isnan(s.derivative[i]).any():
+        if not (np.isfinite(s.values[i]) and s.values[i] > floor) or np.isnan(s.derivative[i]).any():
             continue
         total, largest = elasticity_sum(s, output, SCALED_FIELDS + ("suspension_friction",))
         expected = 1.0 if output.startswith(FORCES) else 0.0
