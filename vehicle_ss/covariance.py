@@ -28,6 +28,7 @@ from ._arguments import check_vehicle_and_road
 from ._friction_validity import check_friction_linearisation, friction_force_ratio
 from ._immutable import FrozenMapping, ReadOnlyArrays
 from ._results import FrictionState, ResultParts, RoadHolding, result_record
+from .groups import check_friction
 from .spectrum import Spectrum, psd_unit
 from .stability import InfiniteVarianceWarning, PadeAccuracyWarning, check_stable
 from .statespace import output_unit
@@ -173,6 +174,7 @@ def _friction_argument(model, suspension_friction, friction_velocity):
         friction = np.array(model.vehicle.mechanics.suspension_friction, dtype=float)
     else:
         friction = check.per_axle("suspension_friction", suspension_friction, model.n_axles, "N")
+        check_friction(getattr(model.vehicle, "groups", ()), friction, "suspension_friction")  # section 21
     if friction_velocity is not None:
         friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     return friction, friction_velocity
@@ -361,6 +363,8 @@ def warn_friction_validity(result, damping, stiffness, design_name=None, stackle
     n = friction.shape[-1]
     damping = np.broadcast_to(np.asarray(damping, dtype=float), friction.shape).reshape(-1, n)
     stiffness = np.broadcast_to(np.asarray(stiffness, dtype=float), friction.shape).reshape(-1, n)
+    # An axle rigid on its walking beam has no spring of its own (inf) and no friction (section 21): not judged.
+    stiffness = np.where(np.isfinite(stiffness), stiffness, 1.0)
     deflection = np.stack([np.asarray(result.rms[f"susp_defl_{j + 1}"]) for j in range(n)], axis=-1).reshape(-1, n)
     rate = np.stack([np.asarray(result.rms[f"susp_defl_rate_{j + 1}"]) for j in range(n)], axis=-1).reshape(-1, n)
     equivalent = np.asarray(result.equivalent_damping, dtype=float).reshape(-1, n)

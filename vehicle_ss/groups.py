@@ -210,7 +210,7 @@ def check_groups(bodies, axles, groups):
     member = {}
     for g, group in enumerate(groups):
         name = f"group_{g + 1}"
-        if not isinstance(group, AxleGroup):
+        if not isinstance(group, (AxleGroup, GroupValues)):  # GroupValues: a sweep's design
             raise TypeError(f"groups must hold AxleGroup values, got {group!r}")
         for number in group.axles:
             if number > len(axles):
@@ -238,16 +238,68 @@ def check_groups(bodies, axles, groups):
                 f"axle {j + 1} is rigid on its walking beam (suspension_stiffness None) but has suspension_damping "
                 f"{axle.suspension_damping!r}: a rigid axle has no damper (0), a bushing needs a stiffness"
             )
-        if group is not None and axle.suspension_friction != 0.0:
-            raise ValueError(
-                f"axle {j + 1} is in {name} and has suspension_friction {axle.suspension_friction!r}: friction in a "
-                "load-sharing group is not modelled yet (a walking beam's friction sits in its spring and pivot, a "
-                "rocker's in leaves in series through the equaliser: neither is a damping along the axle's row; "
-                "docs/model.md section 21); set it to 0"
-            )
+    check_friction(groups, [axle.suspension_friction for axle in axles], "suspension_friction")
     for g, group in enumerate(groups):
         if group.kind == "walking_beam":
             _check_beam(f"group_{g + 1}", group, [axles[n - 1] for n in group.axles])
+
+
+def check_friction(groups, friction, source):
+    """Refuse suspension friction on an axle of a load-sharing group, naming the axle, the group and the source.
+
+    The one rule every entry point applies (the builder, the random
+    response, sweeps, sensitivity and the time domain; docs/model.md
+    section 21): friction in a group is not modelled yet.
+
+    Parameters
+    ----------
+    groups : sequence of AxleGroup or GroupValues
+    friction : array_like, (..., n_axles)
+        Friction force per axle, N (batched: one row per design).
+    source : str
+        Where the values came from, for the message (``"suspension_friction"``,
+        ``"axle_2.suspension_friction"``).
+
+    Raises
+    ------
+    ValueError
+        If an axle of a group has friction other than 0.
+    """
+    friction = np.asarray(friction, dtype=float)
+    for g, group in enumerate(groups):
+        for number in group.axles:
+            values = friction[..., number - 1]
+            if np.any(values != 0.0):
+                value = float(np.ravel(values)[np.flatnonzero(np.ravel(values) != 0.0)[0]])
+                raise ValueError(
+                    f"{source}: axle {number} is in group_{g + 1} (a {group.kind}) and would have suspension_friction "
+                    f"{value:g} N: friction in a load-sharing group is not modelled yet (a walking beam's friction "
+                    "sits in its spring and pivot, a rocker's in leaves in series through the equaliser, an air "
+                    "spring's in its bellows: none is a damping along the axle's row; docs/model.md section 21); "
+                    "give 0 for the group's axles"
+                )
+
+
+def pinned_parameters(vehicle):
+    """The ``<part>.<field>`` names the builder pins to 0: no design parameters (sweeps and sensitivity refuse them).
+
+    An axle rigid on its walking beam has no damper (``suspension_damping``
+    0) and an axle of any group no friction (docs/model.md section 21).
+    """
+    pinned = []
+    for group in getattr(vehicle, "groups", ()):
+        for number in group.axles:
+            if rigid(vehicle.axles[number - 1]):
+                pinned.append(f"axle_{number}.suspension_damping")
+            pinned.append(f"axle_{number}.suspension_friction")
+    return tuple(pinned)
+
+
+def one_design(part, k, count):
+    """Design ``k``'s scalar values of a batched named tuple (a field of one value is every design's)."""
+    return part._replace(
+        **{f: v.reshape(-1)[k] for f, v in part._asdict().items() if isinstance(v, np.ndarray) and v.size == count}
+    )
 
 
 def _check_beam(name, group, members):

@@ -10,16 +10,20 @@ for :func:`~vehicle_ss.sweep`.
 from __future__ import annotations
 
 import dataclasses
+import warnings
+
+import numpy as np
 
 from . import mounts as _mounts
-from .groups import raw_group
+from .groups import check_groups, one_design, raw_group
 from .naming import part_fields, split_names
 from .parts import RAW_PARTS, Axle, Body, DriverSeat, Hitch
+from .plausibility import PlausibilityWarning
 
 __all__ = []  # the sweeps' internals; PRESET_NAMES lives with the presets
 
 
-def design_parts(vehicle, values):
+def design_parts(vehicle, values, check=True):
     """The vehicle's description with some parameters replaced by arrays.
 
     Parameters
@@ -28,6 +32,9 @@ def design_parts(vehicle, values):
     values : Mapping[str, ndarray]
         Parameter name -> one value per design (1-D arrays of one length),
         already checked.
+    check : bool
+        Run the builder's rules across parts on every design
+        (:func:`check_designs`); False for a derivative's perturbations.
 
     Returns
     -------
@@ -69,7 +76,51 @@ def design_parts(vehicle, values):
             parts[kind][index] = parts[kind][index]._replace(**{field: values[name]})
     for kind in ("bodies", "axles", "hitches", "mounts", "groups"):
         parts[kind] = tuple(parts[kind])
+    if check and values:
+        check_designs(parts, values)
     return parts
+
+
+def check_designs(parts, values):
+    """Run the builder's rules across parts on every design, so that a sweep refuses what the builder refuses.
+
+    The groups' rules (a rigid beam axle has no damper, no friction in a
+    group, a beam's inertia; docs/model.md section 21) and the mounts' and
+    seat's (section 19); each part's own rule on its values is
+    :func:`~vehicle_ss.naming.check_value`'s, already applied.
+
+    Parameters
+    ----------
+    parts : dict
+        Batched parts, as :func:`design_parts` returns them.
+    values : Mapping[str, ndarray]
+        Parameter name -> one value per design, to name a design that breaks a rule.
+
+    Raises
+    ------
+    ValueError
+        The builder's message, followed by the design's values.
+    """
+    groups, mounts, seat = parts["groups"], parts["mounts"], parts["seat"]
+    if not (groups or mounts or seat is not None):
+        return
+    count = max((np.size(v) for v in values.values()), default=1)
+    for k in range(count):
+        bodies = [one_design(b, k, count) for b in parts["bodies"]]
+        axles = [one_design(a, k, count) for a in parts["axles"]]
+        try:
+            if groups:
+                check_groups(bodies, axles, [one_design(g, k, count) for g in groups])
+            if mounts or seat is not None:
+                with warnings.catch_warnings():
+                    # Each value was checked for plausibility (and warned of) once, by the sweep.
+                    warnings.simplefilter("ignore", PlausibilityWarning)
+                    checked_mounts = [_mounts.Mount(**one_design(m, k, count)._asdict()) for m in mounts]
+                    checked_seat = None if seat is None else _mounts.Seat(**one_design(seat, k, count)._asdict())
+                _mounts.check_mounts_and_seat(bodies, axles, parts["hitches"], checked_mounts, checked_seat)
+        except ValueError as error:
+            design = ", ".join(f"{name}={np.ravel(v)[k if np.size(v) == count else 0]:g}" for name, v in values.items())
+            raise ValueError(f"{error} (in the design {design})") from None
 
 
 class _Namespace:

@@ -29,6 +29,7 @@ from ._results import json_value
 from .assembly import mechanics, static_tyre_loads
 from .covariance import DEFAULT_PADE_ORDER, quiet_response
 from .friction import COULOMB_GAIN, _expected_sech_squared
+from .groups import pinned_parameters
 from .naming import part_fields
 from .parameters import design_parts
 from .parts import pitches
@@ -215,13 +216,16 @@ def default_parameters(vehicle, road):
     """
     # A bounce-only body's points must sit at its CG (x = 0): no x to move.
     fixed = {body.name for body in vehicle.bodies if not pitches(body)}
+    pinned = pinned_parameters(vehicle)  # the builder holds them at 0 (docs/model.md section 21)
     names = []
     for part, (_, _, item, fields) in part_fields(vehicle).items():
         still = getattr(item, "body", None) in fixed
         names += [
             f"{part}.{field}"
             for field in fields
-            if field not in _NOT_YET and not (still and field in _POSITION_FIELDS and field != "height")
+            if field not in _NOT_YET
+            and not (still and field in _POSITION_FIELDS and field != "height")
+            and f"{part}.{field}" not in pinned
         ]
     return tuple(names) + _road_parameters(road) + ("speed",)
 
@@ -352,6 +356,11 @@ def sensitivity(
             raise ValueError(f"unknown parameter {name!r}; valid names: {', '.join(valid)}")
         if field in _NOT_YET:
             raise NotImplementedError(f"the derivative with respect to {name}: {_NOT_YET[field]}")
+        if name in pinned_parameters(vehicle):
+            raise ValueError(
+                f"parameter {name!r} is held at 0 by its load-sharing group (a rigid beam axle has no damper, a "
+                "group's axle no friction; docs/model.md section 21): it has no derivative to take"
+            )
         vehicle_params.append(name)
     if len(set(parameters)) != len(parameters):
         raise ValueError("parameters must not repeat a name")
@@ -656,7 +665,9 @@ def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values,
         column = np.full(4 * count + 1, values[name])
         column[4 * i : 4 * i + 4] += _step(name, values[name]) * _OFFSETS
         batch[name] = column
-    parts = design_parts(vehicle, batch) if batch else design_parts(vehicle, {})
+    # The perturbations are a derivative's, not designs: a pinned field (a rigid beam axle's damping in the friction
+    # fixed point's linear model) moves without effect, as it should (docs/model.md section 21).
+    parts = design_parts(vehicle, batch, check=False)
     mech = mechanics(**parts)
     if mech.mass.ndim == 2:
         mech = mech.map(lambda v: v[None])

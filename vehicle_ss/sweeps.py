@@ -25,6 +25,7 @@ from ._results import FrictionState, ResultParts, RoadHolding, read_only, result
 from ._workers import check_workers, executor_for
 from .assembly import mechanics, static_tyre_loads
 from .covariance import road_holding_of, warn_friction_validity, warn_infinite
+from .groups import check_friction
 from .naming import check_value, split_names
 from .parameters import design_parts
 from .stability import UnstableDesignError
@@ -314,6 +315,7 @@ def sweep(
         friction = np.broadcast_to(
             check.per_axle("suspension_friction", suspension_friction, designs.n_axles, "N"), friction.shape
         )
+        check_friction(vehicle.groups, friction, "suspension_friction")  # docs/model.md section 21
     try:
         pieces = _engine.chunk_count(designs.count, speeds.size)
         with (

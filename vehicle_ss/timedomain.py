@@ -40,7 +40,7 @@ from ._progress import Progress
 from ._workers import check_workers, executor_for
 from .assembly import _roll_mechanics
 from .covariance import response_of_model
-from .groups import bump_stop_reference_stiffness
+from .groups import bump_stop_reference_stiffness, check_friction
 from .profiles import ProfileBandwidthWarning, RoadProfile, RoadProfileStream, TwoTrackProfile, warn_if_coarse_for_road
 from .statespace import VehicleMatrices, kinematic_rows, vehicle_matrices
 from .systems import linear_model
@@ -501,7 +501,9 @@ def wheel_system(vehicle):
 def _friction_values(vehicle, suspension_friction):
     if suspension_friction is None:
         return np.array(vehicle.mechanics.suspension_friction, dtype=float)
-    return check.per_axle("suspension_friction", suspension_friction, vehicle.n_axles, "N")
+    friction = check.per_axle("suspension_friction", suspension_friction, vehicle.n_axles, "N")
+    check_friction(getattr(vehicle, "groups", ()), friction, "suspension_friction")  # docs/model.md section 21
+    return friction
 
 
 def _bump_travel(vehicle, bump_stop):
