@@ -17,8 +17,8 @@ For each: the static load sharing of each axle set, the bounce-test verdict
 (pull-down), and on an ISO 8608 class B road at 80 km/h the DLC, the
 RMS deviation of the dynamic load sharing and the fourth-power road damage
 per axle and per group; then the DLC simulated on a sampled class B
-profile. The bounce test and the time domain do not take linked air springs
-yet (section 25): that build shows the random response only.
+profile (the linked air springs' air states integrated with the
+mechanical ones, section 25).
 
 Run ``python examples/axle_groups.py``.
 """
@@ -78,18 +78,14 @@ def main():
             lsc = static_load_sharing(loads, [j - 1 for j in members])
             shares = ", ".join(f"{value:.3f}" for value in lsc)
             print(f"static load sharing, {label} (axles {members}): {shares}  (spread {np.ptp(lsc):.3f})")
-        air = any(group.kind == "linked_air" for group in vehicle.groups)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
-            verdict = None if air else vs.road_friendliness(vehicle, road, SPEED, procedure="pull_down")
+            verdict = vs.road_friendliness(vehicle, road, SPEED, procedure="pull_down")
             response = vs.random_response(vehicle, road, SPEED)
-        if verdict is None:
-            print("road friendly: the bounce test does not take linked air springs yet (docs/model.md section 25)")
-        else:
-            failed = sorted({f"{row.part}: {row.quantity}" for row in verdict.criteria if row.passed is False})
-            print(f"road friendly (pull-down, Annex II and VSB 11): {'yes' if verdict.passed else 'no'}")
-            for item in failed:
-                print(f"  fails {item}")
+        failed = sorted({f"{row.part}: {row.quantity}" for row in verdict.criteria if row.passed is False})
+        print(f"road friendly (pull-down, Annex II and VSB 11): {'yes' if verdict.passed else 'no'}")
+        for item in failed:
+            print(f"  fails {item}")
         print("class B, 80 km/h:")
         print("  DLC per axle:          " + " ".join(f"{d:.3f}" for d in response.dlc))
         print("  road damage per axle:  " + " ".join(f"{d:.3f}" for d in response.road_damage(4.0)))
@@ -98,8 +94,6 @@ def main():
         for name, _, members in vehicle.mechanics.groups:
             values = [response.rms[f"{name}_load_sharing_{i + 1}"] for i in members]
             print(f"  {name} dynamic load sharing, RMS deviation: " + " ".join(f"{v:.3f}" for v in values))
-        if air:
-            continue
         run = vs.simulate(vehicle, profile, SPEED)
         simulated = [run.rms[f"tyre_force_{j + 1}"] / loads[j] for j in range(vehicle.n_axles)]
         print("  DLC simulated on a class B profile (2 km): " + " ".join(f"{d:.3f}" for d in simulated))

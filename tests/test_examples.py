@@ -134,6 +134,12 @@ def test_axle_groups_runs(capsys, monkeypatch):
     # The walking beam's pitch is damped by the tyres only: its drive axles' DLC is far above the others'.
     assert min(dlc[1][1:3]) > 2 * max(dlc[0][1:3] + dlc[2][1:3])
     assert "group_1 dynamic load sharing, RMS deviation" in out
+    # Every build, linked air springs too (section 25), gets its bounce-test verdict and its simulated DLC.
+    assert out.count("road friendly (pull-down") == 4
+    simulated = [[float(v) for v in line.split()] for line in re.findall(r"DLC simulated[^:]*:\s+([0-9. ]+)", out)]
+    assert len(simulated) == 4
+    # 0.01: the 2 km profile's sampling error of an RMS (section 21's example: within 0.01 for every build).
+    assert all(abs(s - d) < 0.01 for s, d in zip(simulated[3], dlc[3], strict=True))
 
 
 def test_cab_and_seat_study_runs(capsys, monkeypatch):

@@ -143,9 +143,6 @@ def test_linked_air_outputs_modes_sweeps_and_files(tmp_path):
 
 
 def test_what_linked_air_does_not_do_yet_and_bad_input():
-    vehicle = truck(2)
-    with pytest.raises(NotImplementedError, match="time domain"):
-        vs.bounce_test(vehicle, "group_1", "pull_down")
     with pytest.raises(ValueError, match="conductance of the linked_air group of axles \\[2, 3\\] must be positive"):
         vs.AxleGroup("linked_air", axles=(2, 3), area=AREA, conductance=0.0)
     with pytest.raises(ValueError, match="area of the linked_air group .* is missing"):

@@ -141,6 +141,9 @@ def _derivative(
     MC,
     MT,
     MD,
+    MZ,
+    ZR,
+    ZZ,
     slots,
     kt,
     ct,
@@ -155,11 +158,17 @@ def _derivative(
     tyre,
     suspension,
 ):
-    """``dx = [q', q'']`` of the nonlinear vehicle; fills ``tyre`` and ``suspension`` too."""
+    """``dx = [q', q'', z']`` of the nonlinear vehicle; fills ``tyre`` and ``suspension`` too.
+
+    ``z`` are the first-order internal states after ``[q, q']`` (linked air
+    springs, docs/model.md section 25; none on most vehicles): ``q''`` owes
+    ``MZ z`` to them and ``z' = ZR q' + ZZ z``.
+    """
     nq = MK.shape[0]
     n = slots.shape[0]
+    ni = ZZ.shape[0]
     q = x[:nq]
-    qd = x[nq:]
+    qd = x[nq : 2 * nq]
     _forces(
         q,
         qd,
@@ -189,7 +198,17 @@ def _derivative(
         # the loop above is then the whole sum, as it always was).
         for j in range(n, MD.shape[1]):
             total -= MD[i, j] * suspension[j]
+        # The internal states' forces (none without linked air springs: no term, the sum as it always was).
+        for j in range(ni):
+            total += MZ[i, j] * x[2 * nq + j]
         dx[nq + i] = total
+    for i in range(ni):
+        total = 0.0
+        for j in range(nq):
+            total += ZR[i, j] * qd[j]
+        for j in range(ni):
+            total += ZZ[i, j] * x[2 * nq + j]
+        dx[2 * nq + i] = total
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST)
@@ -203,6 +222,9 @@ def nonlinear_steps(
     MC,
     MT,
     MD,
+    MZ,
+    ZR,
+    ZZ,
     slots,
     kt,
     ct,
@@ -229,10 +251,12 @@ def nonlinear_steps(
     nonlinear force where ``Cf`` has more columns than there are tyres) for
     all ``K + 1`` samples and returns the state at the last. The elements
     (rows of ``deflection``, columns of ``MD``) are the suspensions, one per
-    tyre, then any mounts and the seat.
+    tyre, then any mounts and the seat. The state is ``[q, q', z]``, ``z``
+    the internal states (``MZ``, ``ZR``, ``ZZ``: see ``_derivative``; empty
+    without linked air springs).
     """
     nx = state.shape[0]
-    nq = nx // 2
+    nq = MK.shape[0]
     n = slots.shape[0]
     ny = Cx.shape[0]
     x = state.copy()
@@ -273,6 +297,9 @@ def nonlinear_steps(
                     MC,
                     MT,
                     MD,
+                    MZ,
+                    ZR,
+                    ZZ,
                     slots,
                     kt,
                     ct,
@@ -297,6 +324,9 @@ def nonlinear_steps(
                     MC,
                     MT,
                     MD,
+                    MZ,
+                    ZR,
+                    ZZ,
                     slots,
                     kt,
                     ct,
@@ -321,6 +351,9 @@ def nonlinear_steps(
                     MC,
                     MT,
                     MD,
+                    MZ,
+                    ZR,
+                    ZZ,
                     slots,
                     kt,
                     ct,
@@ -345,6 +378,9 @@ def nonlinear_steps(
                     MC,
                     MT,
                     MD,
+                    MZ,
+                    ZR,
+                    ZZ,
                     slots,
                     kt,
                     ct,
@@ -372,6 +408,9 @@ def nonlinear_steps(
             MC,
             MT,
             MD,
+            MZ,
+            ZR,
+            ZZ,
             slots,
             kt,
             ct,

@@ -503,7 +503,9 @@ def _release_run(vehicle, members, procedure, friction, friction_velocity, trave
     count = int(math.ceil(duration / step)) + 1
     u = np.zeros((vehicle.n_axles, count))
     outputs = np.empty((len(dynamics.names), count))
-    state = np.concatenate([_held_equilibrium(vehicle, members, procedure), np.zeros(dynamics.nq)])
+    state = np.concatenate(
+        [_held_equilibrium(vehicle, members, procedure), np.zeros(dynamics.nq + dynamics.n_internal)]
+    )
     dynamics.run(state, u, u.copy(), outputs)
     equilibrium = 0.0 if len(members) == 1 else np.zeros(len(members))
     return step * np.arange(count), _records(dynamics, outputs, members), equilibrium

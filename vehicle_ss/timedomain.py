@@ -285,6 +285,7 @@ class _Dynamics:
     tyre_rows: tuple
     wheel_rows: tuple = ()  # a three-dimensional vehicle: tyre_force_j_left, _right, ... (wheel 2j, 2j + 1)
     wheel_loads: np.ndarray | None = None  # and each wheel's static load, N
+    n_internal: int = 0  # first-order internal states after [q, q'] (linked air springs: section 25)
 
     def run(self, state, u, du, outputs):
         """Advance ``state`` over the samples of ``u``, ``du``; write ``outputs``."""
@@ -294,8 +295,12 @@ class _Dynamics:
         return _kernels.linear_steps(state, inputs, *self.linear, outputs)
 
     def start(self, u0):
-        """At rest in the static shape on the road heights ``u0``: ``K q0 = Kf u0``."""
-        return np.concatenate([self.static_shape @ u0, np.zeros(self.nq)])
+        """At rest in the static shape on the road heights ``u0``: ``K q0 = Kf u0``.
+
+        Internal states start at 0: at rest the pipes have equalised the
+        air springs' pressures (docs/model.md section 25).
+        """
+        return np.concatenate([self.static_shape @ u0, np.zeros(self.nq + self.n_internal)])
 
 
 # ------------------------------------------- three-dimensional vehicles, wheel by wheel
@@ -602,12 +607,6 @@ def _mount_seat_elements(vehicle, mount_friction, seat_friction, seat_end_stops)
 
 
 def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps, elements=None):
-    if getattr(vehicle.mechanics, "internal_force", None) is not None:
-        raise NotImplementedError(
-            "the time domain (and so the bounce test) of linked air springs is not built yet: their air forces are "
-            "first-order states the compiled loops do not carry (docs/model.md section 25); random_response, psd "
-            "and frequency_response take them"
-        )
     if vehicle.three_dimensional:
         return _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps)
     elements = _Elements() if elements is None else elements
@@ -664,6 +663,7 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
             M_inv @ C,
             M_inv[:, slots],
             M_inv @ deflection.T,
+            *_internal_arrays(mech, M_inv),
             slots,
             kt,
             ct,
@@ -695,7 +695,25 @@ def _dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, subs
         nq=nq,
         loads=loads,
         tyre_rows=tyre_rows,
+        n_internal=_internal_count(mech),
     )
+
+
+def _internal_count(mech):
+    """How many first-order internal states follow ``[q, q']`` (docs/model.md section 25)."""
+    return 0 if getattr(mech, "internal_force", None) is None else int(mech.internal_force.shape[-1])
+
+
+def _internal_arrays(mech, M_inv):
+    """The kernel's ``MZ`` (``q''`` per ``z``), ``ZR`` (``z'`` per ``q'``) and ``ZZ`` (``z'`` per ``z``).
+
+    Linked air springs' air states (docs/model.md section 25); empty
+    arrays without them, so that the loop adds no term.
+    """
+    if _internal_count(mech) == 0:
+        nq = M_inv.shape[0]
+        return np.zeros((nq, 0)), np.zeros((0, nq)), np.zeros((0, 0))
+    return M_inv @ mech.internal_force, np.asarray(mech.internal_rate), np.asarray(mech.internal_matrix)
 
 
 def _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel, substeps):
@@ -718,6 +736,9 @@ def _wheel_dynamics(vehicle, step, lift_off, friction, friction_velocity, travel
             M_inv @ system.suspension_damping,
             M_inv[:, system.slots],
             M_inv @ system.suspension_rows.T,
+            np.zeros((M_inv.shape[0], 0)),  # no internal states (groups are pitch-plane only)
+            np.zeros((0, M_inv.shape[0])),
+            np.zeros((0, 0)),
             system.slots,
             system.tyre_stiffness,
             system.tyre_damping,
@@ -1021,6 +1042,11 @@ def required_substeps(vehicle, step, friction, friction_velocity, travel, elemen
     C = mech.damping + rows.T @ (extra_c[:, None] * rows)
     nq = vehicle.n_coordinates
     A = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-np.linalg.solve(mech.mass, K), -np.linalg.solve(mech.mass, C)]])
+    if _internal_count(mech):
+        # Linked air springs: the pipes' flow is a rate of its own (up to hundreds of Hz; section 25).
+        MZ, ZR, ZZ = _internal_arrays(mech, np.linalg.inv(mech.mass))
+        ni = ZZ.shape[0]
+        A = np.block([[A, np.vstack([np.zeros((nq, ni)), MZ])], [np.zeros((ni, nq)), ZR, ZZ]])
     fastest = float(np.max(np.abs(np.linalg.eigvals(A))))
     return max(2, int(math.ceil(step * fastest / 0.25)))
 
