@@ -41,13 +41,14 @@ CoherenceEstimate CoherenceFit TwoTrackIRI TwoTrackProfile fit_coherence profile
 SeatComfort seat_comfort
 MissionRoadDamage mission_road_damage
 TwoTrackClassification
+DynamicLoadSharing dynamic_load_sharing
 """.split()
 )
 
 
 def test_the_public_names_are_the_pinned_list():
     assert sorted(vs.__all__) == PUBLIC, "the public surface changed: update PUBLIC (and the README) on purpose"
-    assert len(PUBLIC) == 165
+    assert len(PUBLIC) == 167
     public = {name for name in dir(vs) if not name.startswith("_")}
     modules = {name for name in public if inspect.ismodule(getattr(vs, name))}
     assert public - modules == set(PUBLIC), "names reachable as vs.<name> that are not in __all__"

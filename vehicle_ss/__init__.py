@@ -54,7 +54,11 @@ from .exposure import EXPOSURE_LIMITS, DailyExposure, Leg, Mission, daily_exposu
 from .files import VehicleFileError, load_vehicle, save_vehicle
 from .frequency import FrequencyResponse, frequency_response
 from .friction import FrictionLinearisationWarning, equivalent_friction_damping
-from .groups import AxleGroup  # load-sharing axle groups (docs/model.md section 21)
+from .groups import (  # load-sharing axle groups (docs/model.md section 21)
+    AxleGroup,
+    DynamicLoadSharing,  # the dynamic load sharing from simulated tyre forces
+    dynamic_load_sharing,
+)
 from .metrics import (
     DLC_VALIDITY_LIMIT,
     dynamic_load_coefficient,
@@ -168,6 +172,9 @@ __all__ = [
     "AUTOMATIC_PADE_ORDERS",
     "Axle",
     "AxleGroup",
+    # Section 21: the dynamic load sharing estimated from simulated tyre forces.
+    "DynamicLoadSharing",
+    "dynamic_load_sharing",
     "BandLimitedRoad",
     "Body",
     "BUMP_STOP_STIFFNESS_RATIO",

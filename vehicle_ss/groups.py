@@ -18,9 +18,10 @@ import numpy as np
 
 from . import _validation as check
 from . import plausibility
+from ._immutable import FrozenMapping
 from .parts import GRAVITY
 
-__all__ = ["AxleGroup", "KINDS"]
+__all__ = ["AxleGroup", "KINDS", "DynamicLoadSharing", "dynamic_load_sharing"]
 
 KINDS = ("walking_beam", "rocker", "linked_air")
 """The kinds of load-sharing group (docs/model.md section 21)."""
@@ -576,6 +577,108 @@ def load_sharing_weights(mech, loads):
             weights[..., i] += count / total
             result.append((f"{name}_load_sharing_{i + 1}", weights))
     return result
+
+
+@dataclass(frozen=True)
+class DynamicLoadSharing:
+    """The dynamic load-sharing coefficients estimated from time histories, without linearising.
+
+    Attributes
+    ----------
+    rms : Mapping[str, float]
+        ``group_g_load_sharing_i`` -> the RMS deviation of ``LSC_i(t) = n
+        (P_i + F_i(t)) / sum_j (P_j + F_j(t))`` from the static ``LSC_i``
+        (dimensionless; from 1 where the group shares its static load
+        equally), the linearised output's counterpart.
+    standard_error : Mapping[str, float or None]
+        Of each RMS, from the spread of the realisations' mean squares (None
+        for one run).
+    off_road_fraction : Mapping[str, float]
+        ``group_g`` -> the fraction of the time every tyre of the group is
+        off the road, where ``LSC`` is undefined; those instants are left
+        out of ``rms``.
+    realisations : int
+        The runs the estimate pools (1 for a :class:`SimulationResult`).
+    """
+
+    rms: FrozenMapping
+    standard_error: FrozenMapping
+    off_road_fraction: FrozenMapping
+    realisations: int
+
+
+def dynamic_load_sharing(vehicle, run):
+    """Estimate each group axle's dynamic load-sharing coefficient from simulated tyre forces (docs/model.md section 21).
+
+    The instantaneous ``LSC_i = n (P_i + F_i) / sum_j (P_j + F_j)`` of the
+    issue's definition, taken as it is (no linearisation about the static
+    loads, lift-off included: ``P_j + F_j >= 0``), its RMS deviation from
+    the static coefficient per axle; compare the random response's
+    linearised ``group_g_load_sharing_i``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle simulated, with its groups and static tyre loads ``P_j``.
+    run : SimulationResult or EnsembleResult
+        A :func:`~vehicle_ss.simulate` result (its outputs after the
+        default skip of the start-up transient), or a
+        :func:`~vehicle_ss.simulate_ensemble` result that recorded the
+        dynamic tyre forces ``tyre_force_j`` (N) of the groups' axles
+        (``record=[...]``); its realisations give the standard error.
+
+    Returns
+    -------
+    DynamicLoadSharing
+
+    Raises
+    ------
+    ValueError
+        For a vehicle without groups, or a run without the tyre forces of
+        the groups' axles (naming the outputs to record).
+    """
+    structure = getattr(vehicle.mechanics, "groups", ())
+    if not structure:
+        raise ValueError("dynamic_load_sharing: the vehicle has no axle groups (build it with groups=[AxleGroup(...)])")
+    needed = [f"tyre_force_{i + 1}" for _, _, members in structure for i in members]
+    if hasattr(run, "records"):
+        histories, realisations = run.records, int(run.realisations)
+        missing = [name for name in needed if name not in histories]
+        if missing:
+            raise ValueError(
+                f"dynamic_load_sharing needs the ensemble's time histories of {missing}: give "
+                f"simulate_ensemble(..., record={needed!r})"
+            )
+        forces = {name: np.atleast_2d(np.asarray(histories[name], dtype=float)) for name in needed}
+    else:
+        keep = run.time >= run.time[0] + run.transient  # the default skip of SimulationResult.rms
+        missing = [name for name in needed if name not in run.outputs]
+        if missing:
+            raise ValueError(f"dynamic_load_sharing needs the run's outputs {missing} (simulate(..., outputs=None))")
+        forces = {name: np.asarray(run.outputs[name], dtype=float)[None, keep] for name in needed}
+        realisations = 1
+    loads = np.asarray(vehicle.static_tyre_loads, dtype=float)
+    rms, error, off_road = {}, {}, {}
+    for name, _kind, members in structure:
+        wheel = np.stack([loads[i] + forces[f"tyre_force_{i + 1}"][..., :] for i in members])  # (m, R, T): P + F
+        wheel = np.maximum(wheel, 0.0)  # a tyre off the road carries nothing (the loop's clip, to rounding)
+        total = wheel.sum(axis=0)
+        touching = total > 0.0
+        off_road[name] = float(1.0 - touching.mean())
+        static = static_load_sharing(loads, members)
+        count = np.maximum(touching.sum(axis=1), 1)
+        for k, i in enumerate(members):
+            share = np.divide(len(members) * wheel[k], total, out=np.zeros_like(total), where=touching)
+            deviation = np.where(touching, share - static[k], 0.0)
+            mean_square = (deviation**2).sum(axis=1) / count  # per realisation
+            key = f"{name}_load_sharing_{i + 1}"
+            rms[key] = float(np.sqrt(mean_square.mean()))
+            error[key] = (
+                None
+                if realisations < 2 or rms[key] == 0.0
+                else float(mean_square.std(ddof=1) / np.sqrt(realisations) / (2.0 * rms[key]))
+            )
+    return DynamicLoadSharing(FrozenMapping(rms), FrozenMapping(error), FrozenMapping(off_road), realisations)
 
 
 def energy_terms(vehicle):
