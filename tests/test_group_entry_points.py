@@ -86,3 +86,19 @@ def test_sensitivity_leaves_out_the_fields_the_builder_pins():
         assert pinned not in result.parameters
     assert "axle_1.suspension_friction" in result.parameters and "group_1.damping" in result.parameters
     assert np.all(np.isfinite(result.derivative))  # through the friction fixed point (steer axle's friction)
+
+
+def test_a_sweep_refuses_a_bushed_beam_without_the_inertia_the_builder_asks_for():
+    axles = [
+        vs.Axle("truck", 2.2, 500.0, 400e3, 15e3, 1.8e6, 500.0),
+        vs.Axle("truck", -1.6, 800.0, 5e6, 2e3, 3.5e6, 900.0),
+        vs.Axle("truck", -2.9, 800.0, 6e6, 3e3, 3.5e6, 900.0),
+    ]
+    group = vs.AxleGroup(
+        "walking_beam", (2, 3), pivot_x=-2.25, stiffness=900e3, damping=30e3, pitch_inertia=40.0, mass=120.0
+    )
+    bushed = vs.build_vehicle([vs.Body("truck", 9000.0, 30000.0)], axles, groups=[group])
+    with pytest.raises(ValueError, match="needs mass > 0 and pitch_inertia > 0"):
+        bushed.with_parameters({"group_1.mass": 0.0})
+    with pytest.raises(ValueError, match="needs mass > 0 and pitch_inertia > 0 .*\\(in the design group_1.mass=0\\)"):
+        vs.sweep(bushed, ROAD, SPEED, {"group_1.mass": [120.0, 0.0]})
