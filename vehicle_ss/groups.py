@@ -18,9 +18,10 @@ import numpy as np
 
 from . import _validation as check
 from . import plausibility
+from ._immutable import FrozenMapping
 from .parts import GRAVITY
 
-__all__ = ["AxleGroup", "KINDS"]
+__all__ = ["AxleGroup", "KINDS", "DynamicLoadSharing", "dynamic_load_sharing"]
 
 KINDS = ("walking_beam", "rocker", "linked_air")
 """The kinds of load-sharing group (docs/model.md section 21)."""
@@ -210,7 +211,7 @@ def check_groups(bodies, axles, groups):
     member = {}
     for g, group in enumerate(groups):
         name = f"group_{g + 1}"
-        if not isinstance(group, AxleGroup):
+        if not isinstance(group, (AxleGroup, GroupValues)):  # GroupValues: a sweep's design
             raise TypeError(f"groups must hold AxleGroup values, got {group!r}")
         for number in group.axles:
             if number > len(axles):
@@ -238,16 +239,68 @@ def check_groups(bodies, axles, groups):
                 f"axle {j + 1} is rigid on its walking beam (suspension_stiffness None) but has suspension_damping "
                 f"{axle.suspension_damping!r}: a rigid axle has no damper (0), a bushing needs a stiffness"
             )
-        if group is not None and axle.suspension_friction != 0.0:
-            raise ValueError(
-                f"axle {j + 1} is in {name} and has suspension_friction {axle.suspension_friction!r}: friction in a "
-                "load-sharing group is not modelled yet (a walking beam's friction sits in its spring and pivot, a "
-                "rocker's in leaves in series through the equaliser: neither is a damping along the axle's row; "
-                "docs/model.md section 21); set it to 0"
-            )
+    check_friction(groups, [axle.suspension_friction for axle in axles], "suspension_friction")
     for g, group in enumerate(groups):
         if group.kind == "walking_beam":
             _check_beam(f"group_{g + 1}", group, [axles[n - 1] for n in group.axles])
+
+
+def check_friction(groups, friction, source):
+    """Refuse suspension friction on an axle of a load-sharing group, naming the axle, the group and the source.
+
+    The one rule every entry point applies (the builder, the random
+    response, sweeps, sensitivity and the time domain; docs/model.md
+    section 21): friction in a group is not modelled yet.
+
+    Parameters
+    ----------
+    groups : sequence of AxleGroup or GroupValues
+    friction : array_like, (..., n_axles)
+        Friction force per axle, N (batched: one row per design).
+    source : str
+        Where the values came from, for the message (``"suspension_friction"``,
+        ``"axle_2.suspension_friction"``).
+
+    Raises
+    ------
+    ValueError
+        If an axle of a group has friction other than 0.
+    """
+    friction = np.asarray(friction, dtype=float)
+    for g, group in enumerate(groups):
+        for number in group.axles:
+            values = friction[..., number - 1]
+            if np.any(values != 0.0):
+                value = float(np.ravel(values)[np.flatnonzero(np.ravel(values) != 0.0)[0]])
+                raise ValueError(
+                    f"{source}: axle {number} is in group_{g + 1} (a {group.kind}) and would have suspension_friction "
+                    f"{value:g} N: friction in a load-sharing group is not modelled yet (a walking beam's friction "
+                    "sits in its spring and pivot, a rocker's in leaves in series through the equaliser, an air "
+                    "spring's in its bellows: none is a damping along the axle's row; docs/model.md section 21); "
+                    "give 0 for the group's axles"
+                )
+
+
+def pinned_parameters(vehicle):
+    """The ``<part>.<field>`` names the builder pins to 0: no design parameters (sweeps and sensitivity refuse them).
+
+    An axle rigid on its walking beam has no damper (``suspension_damping``
+    0) and an axle of any group no friction (docs/model.md section 21).
+    """
+    pinned = []
+    for group in getattr(vehicle, "groups", ()):
+        for number in group.axles:
+            if rigid(vehicle.axles[number - 1]):
+                pinned.append(f"axle_{number}.suspension_damping")
+            pinned.append(f"axle_{number}.suspension_friction")
+    return tuple(pinned)
+
+
+def one_design(part, k, count):
+    """Design ``k``'s scalar values of a batched named tuple (a field of one value is every design's)."""
+    return part._replace(
+        **{f: v.reshape(-1)[k] for f, v in part._asdict().items() if isinstance(v, np.ndarray) and v.size == count}
+    )
 
 
 def _check_beam(name, group, members):
@@ -524,6 +577,108 @@ def load_sharing_weights(mech, loads):
             weights[..., i] += count / total
             result.append((f"{name}_load_sharing_{i + 1}", weights))
     return result
+
+
+@dataclass(frozen=True)
+class DynamicLoadSharing:
+    """The dynamic load-sharing coefficients estimated from time histories, without linearising.
+
+    Attributes
+    ----------
+    rms : Mapping[str, float]
+        ``group_g_load_sharing_i`` -> the RMS deviation of ``LSC_i(t) = n
+        (P_i + F_i(t)) / sum_j (P_j + F_j(t))`` from the static ``LSC_i``
+        (dimensionless; from 1 where the group shares its static load
+        equally), the linearised output's counterpart.
+    standard_error : Mapping[str, float or None]
+        Of each RMS, from the spread of the realisations' mean squares (None
+        for one run).
+    off_road_fraction : Mapping[str, float]
+        ``group_g`` -> the fraction of the time every tyre of the group is
+        off the road, where ``LSC`` is undefined; those instants are left
+        out of ``rms``.
+    realisations : int
+        The runs the estimate pools (1 for a :class:`SimulationResult`).
+    """
+
+    rms: FrozenMapping
+    standard_error: FrozenMapping
+    off_road_fraction: FrozenMapping
+    realisations: int
+
+
+def dynamic_load_sharing(vehicle, run):
+    """Estimate each group axle's dynamic load-sharing coefficient from simulated tyre forces (docs/model.md section 21).
+
+    The instantaneous ``LSC_i = n (P_i + F_i) / sum_j (P_j + F_j)`` of the
+    issue's definition, taken as it is (no linearisation about the static
+    loads, lift-off included: ``P_j + F_j >= 0``), its RMS deviation from
+    the static coefficient per axle; compare the random response's
+    linearised ``group_g_load_sharing_i``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle simulated, with its groups and static tyre loads ``P_j``.
+    run : SimulationResult or EnsembleResult
+        A :func:`~vehicle_ss.simulate` result (its outputs after the
+        default skip of the start-up transient), or a
+        :func:`~vehicle_ss.simulate_ensemble` result that recorded the
+        dynamic tyre forces ``tyre_force_j`` (N) of the groups' axles
+        (``record=[...]``); its realisations give the standard error.
+
+    Returns
+    -------
+    DynamicLoadSharing
+
+    Raises
+    ------
+    ValueError
+        For a vehicle without groups, or a run without the tyre forces of
+        the groups' axles (naming the outputs to record).
+    """
+    structure = getattr(vehicle.mechanics, "groups", ())
+    if not structure:
+        raise ValueError("dynamic_load_sharing: the vehicle has no axle groups (build it with groups=[AxleGroup(...)])")
+    needed = [f"tyre_force_{i + 1}" for _, _, members in structure for i in members]
+    if hasattr(run, "records"):
+        histories, realisations = run.records, int(run.realisations)
+        missing = [name for name in needed if name not in histories]
+        if missing:
+            raise ValueError(
+                f"dynamic_load_sharing needs the ensemble's time histories of {missing}: give "
+                f"simulate_ensemble(..., record={needed!r})"
+            )
+        forces = {name: np.atleast_2d(np.asarray(histories[name], dtype=float)) for name in needed}
+    else:
+        keep = run.time >= run.time[0] + run.transient  # the default skip of SimulationResult.rms
+        missing = [name for name in needed if name not in run.outputs]
+        if missing:
+            raise ValueError(f"dynamic_load_sharing needs the run's outputs {missing} (simulate(..., outputs=None))")
+        forces = {name: np.asarray(run.outputs[name], dtype=float)[None, keep] for name in needed}
+        realisations = 1
+    loads = np.asarray(vehicle.static_tyre_loads, dtype=float)
+    rms, error, off_road = {}, {}, {}
+    for name, _kind, members in structure:
+        wheel = np.stack([loads[i] + forces[f"tyre_force_{i + 1}"][..., :] for i in members])  # (m, R, T): P + F
+        wheel = np.maximum(wheel, 0.0)  # a tyre off the road carries nothing (the loop's clip, to rounding)
+        total = wheel.sum(axis=0)
+        touching = total > 0.0
+        off_road[name] = float(1.0 - touching.mean())
+        static = static_load_sharing(loads, members)
+        count = np.maximum(touching.sum(axis=1), 1)
+        for k, i in enumerate(members):
+            share = np.divide(len(members) * wheel[k], total, out=np.zeros_like(total), where=touching)
+            deviation = np.where(touching, share - static[k], 0.0)
+            mean_square = (deviation**2).sum(axis=1) / count  # per realisation
+            key = f"{name}_load_sharing_{i + 1}"
+            rms[key] = float(np.sqrt(mean_square.mean()))
+            error[key] = (
+                None
+                if realisations < 2 or rms[key] == 0.0
+                else float(mean_square.std(ddof=1) / np.sqrt(realisations) / (2.0 * rms[key]))
+            )
+    return DynamicLoadSharing(FrozenMapping(rms), FrozenMapping(error), FrozenMapping(off_road), realisations)
 
 
 def energy_terms(vehicle):
