@@ -171,7 +171,9 @@ def test_sweep_matches_random_response(vehicles):
         for name in ("cab_roll", "seat_acc", "mount_force_1", "seat_lat_acc"):
             # 1e-10: batched against single solves of the same equations (rounding only).
             assert s.rms[name][k, k] == pytest.approx(one.rms[name], rel=1e-10), name
-    with pytest.raises(ValueError, match="mount_1.stiffness: changing one mount of a symmetric pair"):
+    # The sweep checks each design by the builder's rules (docs/model.md section 19): one mount of a pair changed
+    # breaks the symmetry, and the error names the design.
+    with pytest.raises(ValueError, match=r"must be symmetric.*in the design mount_1\.stiffness=40000"):
         vs.sweep(solid, road, 25.0, {"mount_1.stiffness": [40e3, 80e3]})
 
 
