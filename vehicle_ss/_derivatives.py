@@ -50,21 +50,49 @@ def _frechet_batch(M, D):
     Higham's scaling-and-squaring algorithm with the Pade approximant of
     degree 13 differentiated (Al-Mohy and Higham, SIAM J. Matrix Anal. Appl.
     30 (2009) 1639, Algorithm 6.4; scipy's ``expm_frechet``), with the powers
-    of ``M`` formed once and the directions carried as one stacked array.
+    of ``M`` formed once and the directions carried as one array.
+
+    The directions are held as ``(N, P, N)`` (row, direction, column): every
+    product of the algorithm has a matrix shared by all directions on one
+    side, and in that layout both ``X @ D_q`` (``X`` times the ``(N, P N)``
+    view) and ``D_q @ X`` (the ``(N P, N)`` view times ``X``) are one large
+    matrix product each, without copies, instead of ``P`` small ones (six
+    to eight times faster on the tractor-semitrailer's ``N = 32, P = 32``).
+
+    Parameters
+    ----------
+    M : ndarray, (N, N)
+    D : ndarray, (N, P, N)
+        ``D[:, q, :]`` is direction ``q``.
+
+    Returns
+    -------
+    R : ndarray, (N, N)
+        ``expm(M)``.
+    L : ndarray, (N, P, N)
+        ``L[:, q, :] = L(M, D[:, q, :])``.
     """
     N = M.shape[0]
+    P = D.shape[1]
     ident = np.identity(N)
+
+    def left(X, Y):  # X @ Y_q for every q
+        return (X @ Y.reshape(N, P * N)).reshape(N, P, N)
+
+    def right(Y, X):  # Y_q @ X for every q
+        return (Y.reshape(N * P, N) @ X).reshape(N, P, N)
+
     norm = np.linalg.norm(M, 1)
     # Algorithm 6.4's largest ||2^-s M||_1 for degree 13 (its Table 6.1).
     s = max(0, int(np.ceil(np.log2(norm / 4.74)))) if norm > 0 else 0
     A = M * 2.0**-s
     E = D * 2.0**-s
     A2 = A @ A
-    M2 = A @ E + E @ A
+    M2 = left(A, E) + right(E, A)
     A4 = A2 @ A2
-    M4 = A2 @ M2 + M2 @ A2
+    M4 = left(A2, M2) + right(M2, A2)
     A6 = A2 @ A4
-    M6 = A4 @ M2 + M4 @ A2
+    M6 = left(A4, M2) + right(M4, A2)
     b = _PADE13
     W1 = b[13] * A6 + b[11] * A4 + b[9] * A2
     W2 = b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * ident
@@ -77,18 +105,15 @@ def _frechet_batch(M, D):
     Lw2 = b[7] * M6 + b[5] * M4 + b[3] * M2
     Lz1 = b[12] * M6 + b[10] * M4 + b[8] * M2
     Lz2 = b[6] * M6 + b[4] * M4 + b[2] * M2
-    Lw = A6 @ Lw1 + M6 @ W1 + Lw2
-    Lu = A @ Lw + E @ W
-    Lv = A6 @ Lz1 + M6 @ Z1 + Lz2
-    lu = scipy.linalg.lu_factor(V - U)
-    R = scipy.linalg.lu_solve(lu, U + V)
-    rhs = Lu + Lv + (Lu - Lv) @ R  # (P, N, N): solve all columns of all directions at once
-    L = scipy.linalg.lu_solve(lu, np.moveaxis(rhs, 0, 1).reshape(N, -1)).reshape(N, -1, N).swapaxes(0, 1)
-    P = L.shape[0]
+    Lw = left(A6, Lw1) + right(M6, W1) + Lw2
+    Lu = left(A, Lw) + right(E, W)
+    Lv = left(A6, Lz1) + right(M6, Z1) + Lz2
+    lu = scipy.linalg.lu_factor(V - U, check_finite=False)
+    R = scipy.linalg.lu_solve(lu, U + V, check_finite=False)
+    rhs = Lu + Lv + right(Lu - Lv, R)
+    L = scipy.linalg.lu_solve(lu, rhs.reshape(N, P * N), check_finite=False).reshape(N, P, N)
     for _ in range(s):
-        # R @ L_q for every q as one product: (N, N) @ (N, P N).
-        left = (R @ np.moveaxis(L, 0, 1).reshape(N, P * N)).reshape(N, P, N)
-        L = np.moveaxis(left, 1, 0) + L @ R
+        L = left(R, L) + right(L, R)
         R = R @ R
     return R, L
 
@@ -142,9 +167,13 @@ def covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau):
     # Schur coordinates: x = U z.
     Bs = U.T @ B
     Cs = C @ U
-    dAs = U.T @ dA @ U
-    dBs = U.T @ dB
-    dCs = dC @ U
+    dAs = _congruence(U, dA)
+    # The directions that move A, in the Frechet derivatives' (N, P, N) layout
+    # (a road's gd0 moves only B: its Frechet derivative is zero).
+    moving = np.flatnonzero(np.any(dA != 0.0, axis=(1, 2)))
+    dAt = np.ascontiguousarray(dAs.transpose(1, 0, 2))
+    dBs = (U.T @ dB.transpose(1, 0, 2).reshape(N, P * n)).reshape(N, P, n).transpose(1, 0, 2)
+    dCs = (dC.reshape(-1, N) @ U).reshape(dC.shape)
     # The whole covariance solves one Lyapunov equation T P + P T^T + Q = 0:
     # each cross term Y = X_pr E_pr (E_pr = expm(T^T d), which commutes with
     # T^T) has T Y + Y T^T = -b_p b_r^T E_pr = -b_p g_pr^T, g_pr = expm(T d) b_r.
@@ -159,7 +188,11 @@ def covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau):
     gaps = []
     for k in range(1, n):
         gap = tau[order[k]] - tau[order[k - 1]]
-        gaps.append(_frechet_batch(T * gap, dAs * gap) if gap > 0.0 else (np.identity(N), np.zeros((P, N, N))))
+        if gap > 0.0:
+            G, H = _frechet_batch(T * gap, dAt[:, moving] * gap)
+        else:
+            G, H = np.identity(N), np.zeros((N, len(moving), N))
+        gaps.append((G, H))
     for i in range(n):
         r = order[i]
         g = Bs[:, r]
@@ -167,7 +200,9 @@ def covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau):
         for k in range(i + 1, n):
             p = order[k]
             G, H = gaps[k - 1]
-            dg = dg @ G.T + H @ g
+            dg = dg @ G.T
+            # H applied to g for every moving direction: the (N P', N) view times g.
+            dg[moving] += (H.reshape(-1, N) @ g).reshape(N, -1).T
             g = G @ g
             # The delay's own derivative: d/dd expm(T d) = T expm(T d).
             dfull = dg + (dtau[:, p] - dtau[:, r])[:, None] * (T @ g)[None]
@@ -177,11 +212,19 @@ def covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau):
     Ps = _sylvester(T, -Q)
     Ps = 0.5 * (Ps + Ps.T)
     # dP solves the same equation with dT P + P dT^T + dQ (+ its transpose) on the right.
-    rhs = dAs @ Ps + dQ
+    rhs = (dAs.reshape(P * N, N) @ Ps).reshape(P, N, N) + dQ
     rhs = rhs + np.swapaxes(rhs, -1, -2)
     dPs = np.stack([_sylvester(T, -rhs[q]) for q in range(P)]) if P else np.zeros((0, N, N))
     CP = Cs @ Ps
     variance = np.sum(CP * Cs, axis=-1)
     # Row-wise quadratic forms as products and sums (einsum's generic loops are slower here).
-    derivative = 2.0 * np.sum(dCs * CP[None], axis=-1) + np.sum((Cs[None] @ dPs) * Cs[None], axis=-1)
+    CdP = (Cs @ dPs.transpose(1, 0, 2).reshape(N, P * N)).reshape(-1, P, N).transpose(1, 0, 2)
+    derivative = 2.0 * np.sum(dCs * CP[None], axis=-1) + np.sum(CdP * Cs[None], axis=-1)
     return variance, derivative
+
+
+def _congruence(U, X):
+    """``U^T X_q U`` for every ``q`` of ``X`` (P, N, N), as two large matrix products."""
+    P, N, _ = X.shape
+    right = (X.reshape(P * N, N) @ U).reshape(P, N, N)
+    return (U.T @ right.transpose(1, 0, 2).reshape(N, P * N)).reshape(N, P, N).transpose(1, 0, 2)

@@ -53,10 +53,14 @@ _POSITION_FIELDS = frozenset({"x", "front_x", "rear_x", "front_height", "rear_he
 _NOT_YET = {
     "contact_length": "tyre contact length (the contact-window solver is not differentiated yet)",
 }
-# Relative step of the differences on the arrays. The arrays are rational in
-# each parameter of low degree: Richardson's error ~ h^4 ~ 1e-16, and the
-# rounding of a difference ~ eps / h ~ 1e-12 of the array's size.
-_STEP = 1e-4
+# Relative step of the central differences on the arrays. The arrays are
+# rational in each parameter of low degree (polynomial in stiffnesses,
+# dampings and positions, where a central difference is exact to its degree
+# 2; 1/m in masses): the truncation error ~ h^2 ~ 1e-10 and the rounding of
+# a difference ~ eps / h ~ 1e-11 of the array's size, both far below the
+# 1e-6 the derivatives are checked to, at half the designs of a
+# Richardson-extrapolated pair.
+_STEP = 1e-5
 
 
 @dataclass(frozen=True, eq=False)
@@ -471,7 +475,7 @@ def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_p
     for f in array_fields:
         stacked[f].append(getattr(base, f))
     vm = dataclasses.replace(base, **{f: np.stack(v) for f, v in stacked.items()})
-    count = 4 * len(moving) + 1
+    count = _K * len(moving) + 1
     positions = np.broadcast_to(model.axle_positions, (count, model.n_axles))
     static = np.broadcast_to(model.static_tyre_loads if n else np.zeros(0), (count, n))
     arrays = _derived(vm, static, positions, road, speed, columns, moving, steps, values, method, DEFAULT_PADE_ORDER)
@@ -593,14 +597,13 @@ def _scale(name, value):
     return abs(value) if value != 0.0 and np.isfinite(value) else 1.0
 
 
-_OFFSETS = np.array([1.0, -1.0, 0.5, -0.5])
+_OFFSETS = np.array([1.0, -1.0])
+_K = len(_OFFSETS)  # perturbed designs per parameter
 
 
-def _richardson(f, h):
-    """``df/dp`` from values at ``p + h * _OFFSETS`` (leading axis), to fourth order."""
-    wide = (f[0] - f[1]) / (2.0 * h)
-    narrow = (f[2] - f[3]) / h
-    return (4.0 * narrow - wide) / 3.0
+def _central(f, h):
+    """``df/dp`` from values at ``p + h * _OFFSETS`` (leading axis), to second order."""
+    return (f[0] - f[1]) / (2.0 * h)
 
 
 def _augmented_of(vm, filters, positions, speed):
@@ -650,11 +653,11 @@ def _plain(aug, method, pade_order):
 def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
     """The base arrays and their derivatives with respect to each parameter (in ``parameters`` order)."""
     count = len(vehicle_params)
-    # One batch: 4 perturbed designs per vehicle parameter, then the base design.
+    # One batch: K perturbed designs per vehicle parameter, then the base design.
     batch = {}
     for i, name in enumerate(vehicle_params):
-        column = np.full(4 * count + 1, values[name])
-        column[4 * i : 4 * i + 4] += _step(name, values[name]) * _OFFSETS
+        column = np.full(_K * count + 1, values[name])
+        column[_K * i : _K * i + _K] += _step(name, values[name]) * _OFFSETS
         batch[name] = column
     parts = design_parts(vehicle, batch) if batch else design_parts(vehicle, {})
     mech = mechanics(**parts)
@@ -669,16 +672,16 @@ def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values,
 
 
 def _derived(vm, loads, positions, road, speed, parameters, moving, steps, values, method, pade_order):
-    """The arrays' derivatives from a batch of ``4 len(moving) + 1`` designs' state-space arrays (the base last).
+    """The arrays' derivatives from a batch of ``K len(moving) + 1`` designs' state-space arrays (the base last).
 
-    ``moving[i]`` is moved by ``steps[i] * _OFFSETS`` in designs ``4 i .. 4 i + 3``;
+    ``moving[i]`` is moved by ``steps[i] * _OFFSETS`` in designs ``K i .. K i + K - 1`` (``K = len(_OFFSETS)``);
     the road's parameters and the speed among ``parameters`` move the filter and delays.
     """
-    with plausibility.quiet():  # perturbed values are checked values moved by 1e-4
+    with plausibility.quiet():  # perturbed values are checked values moved by 1e-5
         base_filter = road.filter_arrays(speed)
     P = len(parameters)
     count = len(moving)
-    designs = 4 * count + 1
+    designs = _K * count + 1
     aug = _augmented_of(vm, base_filter, positions, speed)
     stacked = _plain_batch(aug, designs, method, pade_order)
     A, B, C, Dw, tau = (x[-1] for x in stacked)
@@ -686,17 +689,17 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
     dA, dB, dC, dDw, dtau = (np.zeros((P,) + s) for s in shapes)
     dloads = np.zeros((P, loads.shape[-1]))
     if count:
-        # Every vehicle parameter's four perturbed designs at once: (count, 4, ...).
+        # Every vehicle parameter's perturbed designs at once: (count, K, ...).
         q = [parameters.index(name) for name in moving]
         h = np.asarray(steps, dtype=float)
         for target, x in zip((dA, dB, dC, dDw, dtau, dloads), stacked + (loads,)):
-            four = np.moveaxis(x[:-1].reshape((count, 4) + x.shape[1:]), 1, 0)
-            target[q] = _richardson(four, h.reshape((-1,) + (1,) * (x.ndim - 1)))
+            moved_designs = np.moveaxis(x[:-1].reshape((count, _K) + x.shape[1:]), 1, 0)
+            target[q] = _central(moved_designs, h.reshape((-1,) + (1,) * (x.ndim - 1)))
     # The road's parameters and the speed: the same vehicle, other filters and delays.
     vm_base = _single(vm, designs - 1)
     moved = [name for name in parameters if name in ROAD_PARAMETERS or name == "speed"]
     if moved:
-        # Every road parameter's and the speed's four perturbed filters as one batch.
+        # Every road parameter's and the speed's perturbed filters as one batch.
         filters, delays = [], []
         for name in moved:
             h = _step(name, values[name])
@@ -719,8 +722,8 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
         q = [parameters.index(name) for name in moved]
         h = np.array([_step(name, values[name]) for name in moved])
         for target, x in zip((dA, dB, dC, dDw, dtau), many):
-            four = np.moveaxis(x.reshape((len(moved), 4) + x.shape[1:]), 1, 0)
-            target[q] = _richardson(four, h.reshape((-1,) + (1,) * (x.ndim - 1)))
+            moved_designs = np.moveaxis(x.reshape((len(moved), _K) + x.shape[1:]), 1, 0)
+            target[q] = _central(moved_designs, h.reshape((-1,) + (1,) * (x.ndim - 1)))
     return {
         "A": A,
         "B": B,
