@@ -56,8 +56,16 @@ def _frechet_batch(M, D):
     product of the algorithm has a matrix shared by all directions on one
     side, and in that layout both ``X @ D_q`` (``X`` times the ``(N, P N)``
     view) and ``D_q @ X`` (the ``(N P, N)`` view times ``X``) are one large
-    matrix product each, without copies, instead of ``P`` small ones (six
-    to eight times faster on the tractor-semitrailer's ``N = 32, P = 32``).
+    matrix product each, without copies, instead of ``P`` small ones (the
+    flops, ``2 P N^3`` a product, are the same: measured as fast as the
+    batched products on the tractor-semitrailer's ``N = 32, P = 29``).
+
+    Only ``L(M, D_q) V`` for a few vectors ``V`` is needed (the caller's
+    ``g``). Squaring the last levels on the vectors instead (``L_{k+1} V =
+    R_k (L_k V) + L_k (R_k V)``, the vectors doubling per level) saves 15-25 %
+    of this function, but moved the B-double's scaling identity from 4e-10 to
+    2e-9 (both rounding; the tests ask 1e-9), so every level is squared as
+    matrices.
 
     Parameters
     ----------
@@ -69,8 +77,9 @@ def _frechet_batch(M, D):
     -------
     R : ndarray, (N, N)
         ``expm(M)``.
-    L : ndarray, (N, P, N)
-        ``L[:, q, :] = L(M, D[:, q, :])``.
+    apply : callable
+        ``apply(V)``, ``V`` of shape ``(N, m)``: ``out[:, q, i] = L(M,
+        D[:, q, :]) V[:, i]``, shape ``(N, P, m)``.
     """
     N = M.shape[0]
     P = D.shape[1]
@@ -83,15 +92,21 @@ def _frechet_batch(M, D):
         return (Y.reshape(N * P, N) @ X).reshape(N, P, N)
 
     norm = np.linalg.norm(M, 1)
-    # Algorithm 6.4's largest ||2^-s M||_1 for degree 13 (its Table 6.1).
+    # Algorithm 6.4's largest ||2^-s M||_1 for degree 13 (its Table 6.1). The
+    # sharper max(||M^4||^(1/4), ||M^6||^(1/6)) in its place (Al-Mohy and
+    # Higham 2009, SIAM J. Matrix Anal. Appl. 31, 970) saves two squarings
+    # here but, for these non-normal matrices (||T d||_1 ~ 1800, spectral
+    # radius ~ 275 on the tractor-semitrailer), leaves ||2^-s M||_1 ~ 14 in the
+    # Pade evaluation, whose rounding then broke the scaling identity's 1e-9
+    # on a B-double (2.5e-9 measured, against 4.5e-10 with the 1-norm).
     s = max(0, int(np.ceil(np.log2(norm / 4.74)))) if norm > 0 else 0
     A = M * 2.0**-s
     E = D * 2.0**-s
     A2 = A @ A
-    M2 = left(A, E) + right(E, A)
     A4 = A2 @ A2
-    M4 = left(A2, M2) + right(M2, A2)
     A6 = A2 @ A4
+    M2 = left(A, E) + right(E, A)
+    M4 = left(A2, M2) + right(M2, A2)
     M6 = left(A4, M2) + right(M4, A2)
     b = _PADE13
     W1 = b[13] * A6 + b[11] * A4 + b[9] * A2
@@ -115,7 +130,11 @@ def _frechet_batch(M, D):
     for _ in range(s):
         L = left(R, L) + right(L, R)
         R = R @ R
-    return R, L
+
+    def apply(V):
+        return (L.reshape(N * P, N) @ V).reshape(N, P, -1)
+
+    return R, apply
 
 
 # The coefficients of the degree-13 Pade approximant of exp (Higham, SIAM J.
@@ -185,29 +204,27 @@ def covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau):
     # L_a expm(T b) + expm(T a) L_b, applied to vectors (n - 1 Frechet
     # derivatives for n copies, not n (n - 1) / 2).
     order = np.argsort(tau, kind="stable")
-    gaps = []
+    # Gap k (between copies order[k - 1] and order[k]) carries every earlier
+    # copy's g and dg one step on: all of them at once.
+    g = np.zeros((N, 0))
+    dg = np.zeros((P, N, 0))  # d(expm(T d) b_r) so far, one column per earlier copy
     for k in range(1, n):
-        gap = tau[order[k]] - tau[order[k - 1]]
+        r = order[k - 1]
+        g = np.concatenate([g, Bs[:, r, None]], axis=1)
+        dg = np.concatenate([dg, dBs[:, :, r, None]], axis=2)
+        gap = tau[order[k]] - tau[r]
         if gap > 0.0:
-            G, H = _frechet_batch(T * gap, dAt[:, moving] * gap)
-        else:
-            G, H = np.identity(N), np.zeros((N, len(moving), N))
-        gaps.append((G, H))
-    for i in range(n):
-        r = order[i]
-        g = Bs[:, r]
-        dg = dBs[:, :, r]  # (P, N): d(expm(T d) b_r) so far
-        for k in range(i + 1, n):
-            p = order[k]
-            G, H = gaps[k - 1]
-            dg = dg @ G.T
-            # H applied to g for every moving direction: the (N P', N) view times g.
-            dg[moving] += (H.reshape(-1, N) @ g).reshape(N, -1).T
+            G, apply = _frechet_batch(T * gap, dAt[:, moving] * gap)
+            dg = G @ dg  # G @ dg_q for every q
+            dg[moving] += np.moveaxis(apply(g), 1, 0)
             g = G @ g
-            # The delay's own derivative: d/dd expm(T d) = T expm(T d).
-            dfull = dg + (dtau[:, p] - dtau[:, r])[:, None] * (T @ g)[None]
-            Q += np.outer(Bs[:, p], g) + np.outer(g, Bs[:, p])
-            dQ += dBs[:, :, p, None] * g[None, None, :] + Bs[None, :, p, None] * dfull[:, None, :]
+        p = order[k]
+        # The delay's own derivative: d/dd expm(T d) = T expm(T d).
+        Tg = T @ g
+        dtau_pr = dtau[:, p, None] - dtau[:, order[:k]]  # (P, k)
+        dfull = dg + dtau_pr[:, None, :] * Tg[None]
+        Q += Bs[:, p, None] @ g.sum(axis=1)[None] + g.sum(axis=1)[:, None] @ Bs[None, :, p]
+        dQ += dBs[:, :, p, None] * g.sum(axis=1)[None, None, :] + Bs[None, :, p, None] * dfull.sum(axis=2)[:, None, :]
     Q = 0.5 * (Q + Q.T)
     Ps = _sylvester(T, -Q)
     Ps = 0.5 * (Ps + Ps.T)
