@@ -24,7 +24,7 @@ from . import _augmented, _engine, plausibility
 from . import _validation as check
 from ._derivatives import covariance_derivatives
 from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
-from ._lti import with_ride_weighting
+from ._lti import WD_PARAMETERS, WE_PARAMETERS, WK_PARAMETERS, append_weighting, weighting_arrays, with_ride_weighting
 from ._results import json_value
 from .assembly import mechanics, static_tyre_loads
 from .covariance import DEFAULT_PADE_ORDER, quiet_response
@@ -32,9 +32,9 @@ from .friction import COULOMB_GAIN, _expected_sech_squared
 from .naming import part_fields
 from .parameters import design_parts
 from .parts import pitches
-from .statespace import state_space_arrays
+from .statespace import VehicleMatrices, state_space_arrays
 from .systems import linear_model
-from .twotrack import TwoTrackRoad
+from .twotrack import SIDES, TwoTrackRoad, batched_roll_matrices, wheel_combinations
 from .vehicle import Vehicle
 
 __all__ = ["Sensitivity", "sensitivity"]
@@ -47,11 +47,20 @@ ROAD_PARAMETERS = ("gd0", "nc", "nh")
 
 # Fields that are positions (m): their step and ranking scale are at least 1 m,
 # since a position of zero (a seat at CG height) is an ordinary value.
-_POSITION_FIELDS = frozenset({"x", "front_x", "rear_x", "front_height", "rear_height", "height"})
+_POSITION_FIELDS = frozenset(
+    {"x", "y", "front_x", "rear_x", "front_height", "rear_height", "height", "cg_above_roll_axis"}
+)
+# Positions that must stay at a bounce-only body's CG: not parameters there.
+_STILL_FIELDS = frozenset({"x", "front_x", "rear_x", "front_height", "rear_height"})
 # Fields not differentiated yet: a contact length needs the windowed
 # (integrator) solver's derivative.
 _NOT_YET = {
     "contact_length": "tyre contact length (the contact-window solver is not differentiated yet)",
+}
+# Fields not differentiated yet on a three-dimensional vehicle.
+_NOT_YET_3D = {
+    "suspension_friction": "suspension friction of a three-dimensional vehicle (the per-side fixed point is not "
+    "differentiated yet)",
 }
 # Relative step of the central differences on the arrays. The arrays are
 # rational in each parameter of low degree (polynomial in stiffnesses,
@@ -219,22 +228,76 @@ def default_parameters(vehicle, road):
     """
     # A bounce-only body's points must sit at its CG (x = 0): no x to move.
     fixed = {body.name for body in vehicle.bodies if not pitches(body)}
+    # A three-dimensional vehicle's friction is linearised per side: not differentiated yet.
+    skip = dict(_NOT_YET, **(_NOT_YET_3D if vehicle.three_dimensional else {}))
     names = []
     for part, (_, _, item, fields) in part_fields(vehicle).items():
         still = getattr(item, "body", None) in fixed
         names += [
             f"{part}.{field}"
             for field in fields
-            if field not in _NOT_YET and not (still and field in _POSITION_FIELDS and field != "height")
+            if field not in skip
+            and getattr(item, field) is not None  # a rigid fifth wheel's roll stiffness (None) is no number
+            and not (still and field in _STILL_FIELDS)
         ]
     return tuple(names) + _road_parameters(road) + ("speed",)
 
 
 def _road_parameters(road):
+    if isinstance(road, TwoTrackRoad):
+        road = _HalfProfile(road, 0)
+    if isinstance(road, _HalfProfile):
+        return road.parameters
     if not dataclasses.is_dataclass(road):
         return ()
     fields = {f.name for f in dataclasses.fields(road)}
     return tuple(name for name in ROAD_PARAMETERS if name in fields)
+
+
+def _road_value(road, name):
+    """A road parameter's value, SI units (a two-track road's: its paths')."""
+    if isinstance(road, TwoTrackRoad):
+        road = road.road
+    elif isinstance(road, _HalfProfile):
+        road = road.two_track.road
+    return float(getattr(road, name))
+
+
+def _moved_road(road, name, value):
+    """The road with one parameter moved."""
+    if isinstance(road, _HalfProfile):
+        return road.moved(name, value)
+    return dataclasses.replace(road, **{name: value})
+
+
+class _HalfProfile:
+    """One half of a :class:`~vehicle_ss.TwoTrackRoad` (0: the half-sum, 1: the half-difference) as a road to differentiate.
+
+    Its filter is the half's (docs/model.md section 15); its parameters are
+    those of the paths' road model for a constant coherence (each half is
+    the path road scaled by ``sqrt((1 +- gamma)/2)``, so moving ``gd0``,
+    ``nc`` or ``nh`` moves both halves exactly). A coherence that depends
+    on the spatial frequency is fitted: refitting at a moved parameter
+    would differentiate the fit, so there only the speed is a column.
+    """
+
+    def __init__(self, two_track, index):
+        self.two_track = two_track
+        self.index = index
+
+    @property
+    def parameters(self):
+        if callable(self.two_track.coherence):
+            return ()
+        return _road_parameters(self.two_track.road)
+
+    def filter_arrays(self, speed):
+        half = (self.two_track.half_sum, self.two_track.half_difference)[self.index]
+        return half.filter_arrays(speed)
+
+    def moved(self, name, value):
+        path = dataclasses.replace(self.two_track.road, **{name: value})
+        return _HalfProfile(dataclasses.replace(self.two_track, road=path), self.index)
 
 
 def sensitivity(
@@ -323,10 +386,6 @@ def sensitivity(
         )
     if any(value is not None for value in (axle_positions, static_tyre_loads, road_inputs)):
         raise ValueError("axle_positions, static_tyre_loads and road_inputs are for a control.StateSpace")
-    if vehicle.three_dimensional:
-        raise NotImplementedError("sensitivity of a three-dimensional vehicle is not supported yet")
-    if isinstance(road, TwoTrackRoad):
-        raise NotImplementedError("sensitivity on a two-track road is not supported yet")
     mech = vehicle.mechanics
     for field, what in _NOT_YET.items():
         if np.any(np.asarray(getattr(mech, field)) != 0.0):
@@ -334,15 +393,24 @@ def sensitivity(
     speed = check.speed(speed)
     if friction_velocity is not None:
         friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
+    three_d = vehicle.three_dimensional
+    if three_d:
+        _check_three_dimensional(vehicle, road, method, parameters)
     ride = vehicle.driver_seat is not None
     response = quiet_response(vehicle, road, speed, method, ride_weighting=ride, friction_velocity=friction_velocity)
     names = tuple(response.rms)
     n = vehicle.n_axles
     rows = names + tuple(f"dlc_{j + 1}" for j in range(n)) + tuple(f"lift_off_probability_{j + 1}" for j in range(n))
+    if three_d:
+        rows += _wheel_rows(n)
     outputs = rows if outputs is None else tuple(outputs)
     for name in outputs:
         if name not in rows:
             raise ValueError(f"unknown output {name!r}; valid outputs: {', '.join(rows)}")
+    if three_d or isinstance(road, TwoTrackRoad):
+        # The pitch-plane system runs on the half-sum profile (a one-track road: coherence 1).
+        two_track = road if isinstance(road, TwoTrackRoad) else TwoTrackRoad(road, 1.0)
+        road = _HalfProfile(two_track, 0)
     road_names = _road_parameters(road)
     parameters = default_parameters(vehicle, road) if parameters is None else tuple(parameters)
     fields = part_fields(vehicle)
@@ -365,11 +433,15 @@ def sensitivity(
         if name == "speed":
             values[name] = speed
         elif name in road_names:
-            values[name] = float(getattr(road, name))
+            values[name] = _road_value(road, name)
         else:
             part, _, field = name.partition(".")
             values[name] = float(getattr(fields[part][2], field))
     pade_order = DEFAULT_PADE_ORDER
+    if three_d:
+        return _three_dimensional(
+            vehicle, two_track, speed, response, names, rows, outputs, parameters, vehicle_params, values, ride, method
+        )
     friction = np.asarray(mech.suspension_friction, dtype=float)
     through_friction = np.any(friction > 0.0) or any(p.endswith(".suspension_friction") for p in vehicle_params)
     if not through_friction:
@@ -394,6 +466,76 @@ def sensitivity(
         friction_velocity,
     )
     return _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method)
+
+
+def _wheel_rows(n):
+    """The per-wheel DLC and lift-off rows of a three-dimensional vehicle, left before right."""
+    sides = [(j + 1, side) for j in range(n) for side in SIDES]
+    return tuple(f"dlc_{j}_{side}" for j, side in sides) + tuple(
+        f"lift_off_probability_{j}_{side}" for j, side in sides
+    )
+
+
+def _check_three_dimensional(vehicle, road, method, parameters):
+    """What a three-dimensional vehicle's sensitivity does not differentiate yet: NotImplementedError."""
+    if np.any(np.asarray(vehicle.mechanics.suspension_friction, dtype=float) > 0.0):
+        raise NotImplementedError(f"sensitivity of a vehicle with {_NOT_YET_3D['suspension_friction']}")
+    for name in () if parameters is None else parameters:
+        field = str(name).partition(".")[2]
+        if field in _NOT_YET_3D:
+            raise NotImplementedError(f"the derivative with respect to {name}: {_NOT_YET_3D[field]}")
+    if method == "frequency" and isinstance(road, TwoTrackRoad) and callable(road.coherence):
+        raise NotImplementedError(
+            "sensitivity with method='frequency' on a frequency-dependent coherence: that method applies the "
+            "coherence directly, not the fitted filters that are differentiated; use 'exact' or 'pade'"
+        )
+
+
+def _three_dimensional(
+    vehicle, two_track, speed, response, names, rows, outputs, parameters, vehicle_params, values, ride, method
+):
+    """A three-dimensional vehicle: the half-sum's and the half-difference's derivatives, combined per output.
+
+    The pitch-plane system on the half-sum profile and the roll system on
+    the half-difference are differentiated each as a pitch-plane vehicle is
+    (the same batch of perturbed designs through each system's assembly);
+    an output is ``w_s y_s + w_d y_d`` of the two (``wheel_combinations``),
+    and the halves are uncorrelated, so its variance and every derivative
+    of it are ``w_s^2`` times the half-sum's plus ``w_d^2`` times the
+    half-difference's (docs/model.md section 18).
+    """
+    pade_order = DEFAULT_PADE_ORDER
+    halves = []
+    for index, build in ((0, _array_derivatives), (1, _roll_array_derivatives)):
+        arrays = build(
+            vehicle, _HalfProfile(two_track, index), speed, parameters, vehicle_params, values, ride, method, pade_order
+        )
+        halves.append((arrays, *_variance_derivatives(arrays, method)))
+    combos = wheel_combinations(halves[0][0]["names"], halves[1][0]["names"], vehicle.n_axles)
+    if tuple(combos) != names:  # pragma: no cover - the engine and this assembly name the same rows
+        raise RuntimeError("the differentiated halves' outputs do not match the response's")
+    P = len(parameters)
+    variance = np.zeros(len(names))
+    dvariance = np.zeros((P, len(names)))
+    infinite = np.zeros((len(names), 1))
+    becomes_infinite = np.zeros((P, len(names), 1))
+    for i, name in enumerate(names):
+        for (arrays, var, dvar), term in zip(halves, combos[name]):
+            if term is None:
+                continue
+            k = arrays["names"].index(term[0])
+            variance[i] += term[1] ** 2 * var[k]
+            dvariance[:, i] += term[1] ** 2 * dvar[:, k]
+            infinite[i] += np.any(arrays["Dw"][k] != 0.0)
+            becomes_infinite[:, i, 0] += np.any(arrays["dDw"][:, k] != 0.0, axis=-1)
+    # _assemble reads the infinite rows from Dw and dDw and the static loads from the half-sum's arrays.
+    combined = {
+        "Dw": infinite,
+        "dDw": becomes_infinite,
+        "loads": halves[0][0]["loads"],
+        "dloads": halves[0][0]["dloads"],
+    }
+    return _assemble(response, names, rows, outputs, parameters, values, combined, variance, dvariance, method)
 
 
 def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_positions, loads, road_inputs):
@@ -443,7 +585,7 @@ def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_p
     moving = tuple(directions)
     columns = moving + road_names + ("speed",)
     values = {name: np.nan for name in moving}
-    values.update({name: float(getattr(road, name)) for name in road_names})
+    values.update({name: _road_value(road, name) for name in road_names})
     values["speed"] = speed
     labels = {
         "inputs": list(system.input_labels),
@@ -608,8 +750,7 @@ def _central(f, h):
 
 def _augmented_of(vm, filters, positions, speed):
     aug = _augmented.augment(vm, filters, np.asarray(positions, dtype=float) / speed)
-    aug, _ = _engine.with_tyre_force_rates(aug, vm.output_names, np.shape(positions)[-1])
-    return aug
+    return _engine.with_tyre_force_rates(aug, vm.output_names, np.shape(positions)[-1])
 
 
 def _plain_batch(aug, count, method, pade_order):
@@ -650,8 +791,8 @@ def _plain(aug, method, pade_order):
     return A, B, C, aug.Dw, np.asarray(aug.tau, dtype=float)
 
 
-def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
-    """The base arrays and their derivatives with respect to each parameter (in ``parameters`` order)."""
+def _design_batch(vehicle, vehicle_params, values):
+    """The parts, mechanics and static loads of the perturbed designs, the base design last."""
     count = len(vehicle_params)
     # One batch: K perturbed designs per vehicle parameter, then the base design.
     batch = {}
@@ -659,11 +800,41 @@ def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values,
         column = np.full(_K * count + 1, values[name])
         column[_K * i : _K * i + _K] += _step(name, values[name]) * _OFFSETS
         batch[name] = column
-    parts = design_parts(vehicle, batch) if batch else design_parts(vehicle, {})
+    parts = design_parts(vehicle, batch)
     mech = mechanics(**parts)
     if mech.mass.ndim == 2:
         mech = mech.map(lambda v: v[None])
-    loads = static_tyre_loads(mech)
+    return parts, mech, static_tyre_loads(mech)
+
+
+def _roll_array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
+    """The roll system's base arrays and derivatives (:func:`_array_derivatives` for the half-difference)."""
+    parts, mech, loads = _design_batch(vehicle, vehicle_params, values)
+    roll = batched_roll_matrices(parts, loads)
+    vm = VehicleMatrices(
+        A=roll.A,
+        B_u=roll.B_u,
+        B_du=roll.B_du,
+        C=roll.C,
+        D_u=roll.D_u,
+        D_du=roll.D_du,
+        state_names=tuple(f"roll_state_{k + 1}" for k in range(roll.A.shape[-1])),
+        output_names=tuple(roll.output_names),
+    )
+    if ride:
+        # As weighted_roll_matrices, batched: Wk on driver_acc, Wd on the lateral, We on the seat body's roll.
+        vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
+        vm = append_weighting(vm, "driver_lat_acc", weighting_arrays(WD_PARAMETERS), "driver_lat_acc_wd")
+        body_roll = f"{vehicle.driver_seat.body}_roll_acc"
+        vm = append_weighting(vm, body_roll, weighting_arrays(WE_PARAMETERS), f"{body_roll}_we")
+    positions = np.asarray(mech.axle_positions, dtype=float)
+    steps = [_step(name, values[name]) for name in vehicle_params]
+    return _derived(vm, loads, positions, road, speed, parameters, vehicle_params, steps, values, method, pade_order)
+
+
+def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
+    """The base arrays and their derivatives with respect to each parameter (in ``parameters`` order)."""
+    parts, mech, loads = _design_batch(vehicle, vehicle_params, values)
     vm = state_space_arrays(mech, [b.name for b in parts["bodies"]])
     vm = with_ride_weighting(vm) if ride else vm
     positions = np.asarray(mech.axle_positions, dtype=float)
@@ -682,7 +853,7 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
     P = len(parameters)
     count = len(moving)
     designs = _K * count + 1
-    aug = _augmented_of(vm, base_filter, positions, speed)
+    aug, row_names = _augmented_of(vm, base_filter, positions, speed)
     stacked = _plain_batch(aug, designs, method, pade_order)
     A, B, C, Dw, tau = (x[-1] for x in stacked)
     shapes = [x.shape for x in (A, B, C, Dw, tau)]
@@ -710,7 +881,7 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
                         filters.append(road.filter_arrays(value))
                         delays.append(positions[-1] / value)
                     else:
-                        filters.append(dataclasses.replace(road, **{name: value}).filter_arrays(speed))
+                        filters.append(_moved_road(road, name, value).filter_arrays(speed))
                         delays.append(positions[-1] / speed)
         stack = types.SimpleNamespace(
             **{k: np.stack([np.asarray(getattr(f, k), dtype=float) for f in filters]) for k in _FILTER_ARRAYS}
@@ -737,6 +908,7 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
         "dtau": dtau,
         "loads": loads[-1],
         "dloads": dloads,
+        "names": tuple(row_names),
     }
 
 
@@ -764,6 +936,22 @@ def _variance_derivatives(arrays, method):
     C = np.where(finite[:, None], a["C"], 0.0)
     dC = np.where(finite[None, :, None], a["dC"], 0.0)
     return covariance_derivatives(a["A"], a["B"], C, a["tau"], a["dA"], a["dB"], dC, a["dtau"])
+
+
+def _holding_derivatives(force, dforce, loads, dloads):
+    """DLC ``force / load``, its derivative, and the lift-off probability's derivative, per axle or wheel."""
+    dlc = force / loads
+    with np.errstate(invalid="ignore"):  # an infinite force: its rows are NaN already
+        ddlc = dforce / loads[:, None] - (force / loads**2)[:, None] * dloads.T
+    # P = Phi(-1/DLC): dP/dDLC = phi(1/DLC) / DLC^2 (0 at DLC = 0, NaN where infinite).
+    density = np.array(
+        [
+            math.exp(-0.5 / d**2) / math.sqrt(2.0 * math.pi) if 0 < d < np.inf else (0.0 if d == 0 else np.nan)
+            for d in dlc
+        ]
+    )
+    dprob = (density / np.where((dlc > 0) & np.isfinite(dlc), dlc, 1.0) ** 2)[:, None] * ddlc
+    return dlc, ddlc, dprob
 
 
 def _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method):
@@ -796,29 +984,46 @@ def _assemble(response, names, rows, outputs, parameters, values, arrays, varian
                     "the output becomes infinite as the parameter moves (a noise feedthrough)"
                 )
     derivative[: len(names)] = drms
-    force_rows = [names.index(f"tyre_force_{j + 1}") for j in range(n)]
     loads, dloads = arrays["loads"], arrays["dloads"]
-    dlc = rms[force_rows] / loads
-    with np.errstate(invalid="ignore"):  # an infinite force: its rows are NaN already
-        ddlc = drms[force_rows] / loads[:, None] - (rms[force_rows] / loads**2)[:, None] * dloads.T
-    # P = Phi(-1/DLC): dP/dDLC = phi(1/DLC) / DLC^2 (0 at DLC = 0, NaN where infinite).
-    density = np.array(
-        [
-            math.exp(-0.5 / d**2) / math.sqrt(2.0 * math.pi) if 0 < d < np.inf else (0.0 if d == 0 else np.nan)
-            for d in dlc
-        ]
-    )
-    dprob = (density / np.where((dlc > 0) & np.isfinite(dlc), dlc, 1.0) ** 2)[:, None] * ddlc
-    value[len(names) : len(names) + n] = dlc
-    value[len(names) + n :] = np.asarray(response.lift_off_probability if n else [], dtype=float)
-    derivative[len(names) : len(names) + n] = ddlc
-    derivative[len(names) + n :] = dprob
-    for j in range(n):
+    # The axles' rows, then (a three-dimensional vehicle) each wheel's, its static load half the axle's.
+    groups = [("", np.asarray(response.lift_off_probability if n else [], dtype=float), 1.0)]
+    if len(rows) > len(names) + 2 * n:
+        for k, side in enumerate(SIDES):
+            groups.append((f"_{side}", np.asarray(response.wheel_lift_off_probability)[:, k], 0.5))
+    start = len(names)
+    dlc_values, dlc_derivatives, probabilities, probability_derivatives, labels = [], [], [], [], []
+    for suffix, probability, share in groups:
+        force_rows = [names.index(f"tyre_force_{j + 1}{suffix}") for j in range(n)]
+        dlc, ddlc, dprob = _holding_derivatives(rms[force_rows], drms[force_rows], share * loads, share * dloads)
+        dlc_values.append(dlc)
+        dlc_derivatives.append(ddlc)
+        probabilities.append(probability)
+        probability_derivatives.append(dprob)
+        labels += [(names[force_rows[j]], f"{j + 1}{suffix}") for j in range(n)]
+    if len(groups) > 1:
+        # Each wheel's rows in order axle by axle, left before right (as _wheel_rows names them).
+        def wheels(parts):
+            return np.stack(parts[1:], axis=1).reshape((2 * n,) + parts[1].shape[1:])
+
+        dlc_values = [dlc_values[0], wheels(dlc_values)]
+        dlc_derivatives = [dlc_derivatives[0], wheels(dlc_derivatives)]
+        probabilities = [probabilities[0], wheels(probabilities)]
+        probability_derivatives = [probability_derivatives[0], wheels(probability_derivatives)]
+        labels = labels[:n] + [labels[n + k * n + j] for j in range(n) for k in range(2)]
+    order = [0] + ([1] if len(groups) > 1 else [])
+    for g in order:
+        size = len(dlc_values[g])
+        offset = start + (0 if g == 0 else 2 * n)
+        value[offset : offset + size] = dlc_values[g]
+        derivative[offset : offset + size] = dlc_derivatives[g]
+        value[offset + size : offset + 2 * size] = probabilities[g]
+        derivative[offset + size : offset + 2 * size] = probability_derivatives[g]
+    for force, label in labels:
         for p in parameters:
-            why = reasons.get((names[force_rows[j]], p))
+            why = reasons.get((force, p))
             if why is not None:
-                reasons[(f"dlc_{j + 1}", p)] = why
-                reasons[(f"lift_off_probability_{j + 1}", p)] = why
+                reasons[(f"dlc_{label}", p)] = why
+                reasons[(f"lift_off_probability_{label}", p)] = why
     pvalues = np.array([values[p] for p in parameters])
     with np.errstate(divide="ignore", invalid="ignore"):
         elasticity = derivative * pvalues[None, :] / value[:, None]
