@@ -132,7 +132,7 @@ def _frechet_batch(M, D):
         R = R @ R
 
     def apply(V):
-        return (L.reshape(N * P, N) @ V).reshape(N, P, -1)
+        return (L.reshape(N * P, N) @ V).reshape(N, P, V.shape[1])
 
     return R, apply
 
