@@ -27,7 +27,9 @@ from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
 from ._lti import WD_PARAMETERS, WE_PARAMETERS, WK_PARAMETERS, append_weighting, weighting_arrays, with_ride_weighting
 from ._results import json_value
 from .assembly import mechanics, static_tyre_loads
+from .comfort import COMFORT_FACTORS, HEALTH_FACTORS
 from .covariance import DEFAULT_PADE_ORDER, quiet_response
+from .exposure import _OUTPUTS as WEIGHTED_OUTPUTS
 from .friction import COULOMB_GAIN, _expected_sech_squared
 from .naming import part_fields
 from .parameters import design_parts
@@ -403,6 +405,7 @@ def sensitivity(
     rows = names + tuple(f"dlc_{j + 1}" for j in range(n)) + tuple(f"lift_off_probability_{j + 1}" for j in range(n))
     if three_d:
         rows += _wheel_rows(n)
+    rows += _ride_rows(names)
     outputs = rows if outputs is None else tuple(outputs)
     for name in outputs:
         if name not in rows:
@@ -938,6 +941,62 @@ def _variance_derivatives(arrays, method):
     return covariance_derivatives(a["A"], a["B"], C, a["tau"], a["dA"], a["dB"], dC, a["dtau"])
 
 
+def _ride_axes(names):
+    """The weighted RMS output of each translational axis the response has, as daily_exposure reads them."""
+    axes = {}
+    for axis, candidates in WEIGHTED_OUTPUTS.items():
+        name = next((c for c in candidates if c in names), None)
+        if name is not None:
+            axes[axis] = name
+    return axes
+
+
+def _ride_rows(names):
+    """``vibration_total_value`` and ``a8`` where the response has the weighted vertical and fore-aft values."""
+    axes = _ride_axes(names)
+    return ("vibration_total_value", "a8") if "z" in axes and "x" in axes else ()
+
+
+def _ride_values(rows, value, derivative, reasons, parameters):
+    """Fill the ``vibration_total_value`` and ``a8`` rows from the weighted axes' rows.
+
+    ``vibration_total_value = sqrt(sum_i (k_i a_wi)^2)`` over the
+    translational axes with the comfort factors (ISO 2631-1 clause 8.2.2,
+    ``k = 1``; as :func:`~vehicle_ss.ride_comfort`), and ``a8 = max_i k_i
+    a_wi`` with the health factors 1.4, 1.4, 1 (Directive 2002/44/EC Annex
+    part B point 1; ISO 2631-1 clause 7.2.3): the daily exposure ``A(8)`` of
+    8 h of driving (T hours scale it by ``sqrt(T / 8 h)``, elasticities
+    unchanged). At a tie of two axes ``a8`` is not differentiable: NaN with
+    the reason.
+    """
+    axes = _ride_axes(rows)
+    index = {axis: rows.index(name) for axis, name in axes.items()}
+    total = rows.index("vibration_total_value")
+    squares = sum((COMFORT_FACTORS[a] * value[i]) ** 2 for a, i in index.items())
+    value[total] = math.sqrt(squares)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        derivative[total] = (
+            sum(COMFORT_FACTORS[a] ** 2 * value[i] * derivative[i] for a, i in index.items()) / value[total]
+        )
+    health = {a: HEALTH_FACTORS[a] * value[i] for a, i in index.items()}
+    governing = max(health, key=health.get)
+    a8 = rows.index("a8")
+    value[a8] = health[governing]
+    derivative[a8] = HEALTH_FACTORS[governing] * derivative[index[governing]]
+    ties = [a for a in health if a != governing and health[a] == health[governing]]
+    for name, i in ((rows[total], total), (rows[a8], a8)):
+        for q, p in enumerate(parameters):
+            why = next((reasons.get((axes[a], p)) for a in index if np.isnan(derivative[index[a], q])), None)
+            if why is not None and np.isnan(derivative[i, q]):
+                reasons[(name, p)] = why
+    if ties:
+        derivative[a8] = np.nan
+        for p in parameters:
+            reasons[("a8", p)] = (
+                f"A(8) is the highest of equal axes ({governing}, {', '.join(ties)}): not differentiable"
+            )
+
+
 def _holding_derivatives(force, dforce, loads, dloads):
     """DLC ``force / load``, its derivative, and the lift-off probability's derivative, per axle or wheel."""
     dlc = force / loads
@@ -987,7 +1046,7 @@ def _assemble(response, names, rows, outputs, parameters, values, arrays, varian
     loads, dloads = arrays["loads"], arrays["dloads"]
     # The axles' rows, then (a three-dimensional vehicle) each wheel's, its static load half the axle's.
     groups = [("", np.asarray(response.lift_off_probability if n else [], dtype=float), 1.0)]
-    if len(rows) > len(names) + 2 * n:
+    if n and "dlc_1_left" in rows:
         for k, side in enumerate(SIDES):
             groups.append((f"_{side}", np.asarray(response.wheel_lift_off_probability)[:, k], 0.5))
     start = len(names)
@@ -1024,6 +1083,8 @@ def _assemble(response, names, rows, outputs, parameters, values, arrays, varian
             if why is not None:
                 reasons[(f"dlc_{label}", p)] = why
                 reasons[(f"lift_off_probability_{label}", p)] = why
+    if len(rows) > len(names) and rows[-1] == "a8":
+        _ride_values(rows, value, derivative, reasons, parameters)
     pvalues = np.array([values[p] for p in parameters])
     with np.errstate(divide="ignore", invalid="ignore"):
         elasticity = derivative * pvalues[None, :] / value[:, None]
