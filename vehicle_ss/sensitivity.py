@@ -3,11 +3,13 @@
 :func:`sensitivity` differentiates the random response of
 :func:`~vehicle_ss.random_response` (docs/model.md section 18): the arrays of
 the filter-augmented system are differentiated with respect to each
-parameter (central differences with Richardson extrapolation on the
-*assembly*, exact to rounding for these low-order rational arrays), and the
+parameter (central differences on the *assembly*, exact to ~1e-10 for
+these low-order rational arrays), and the
 covariance is differentiated exactly from them (:mod:`vehicle_ss._derivatives`:
 a second Sylvester equation with the same matrix, and the Frechet derivative
-of each delay's exponential).
+of each delay's exponential). A three-dimensional vehicle's pitch-plane and
+roll systems are differentiated each so, on the half-sum and the
+half-difference profiles, and combined per output.
 """
 
 from __future__ import annotations
@@ -82,7 +84,10 @@ class Sensitivity(ReadOnlyArrays):
     ----------
     outputs : tuple of str
         Rows: the RMS outputs (as in ``RandomResponse.rms``), then ``dlc_j``
-        and ``lift_off_probability_j``.
+        and ``lift_off_probability_j``; on a three-dimensional vehicle
+        ``dlc_j_left``, ``dlc_j_right``, then ``lift_off_probability_j_left``,
+        ``..._right``; with a driver seat ``vibration_total_value`` and ``a8``
+        last (m/s^2).
     parameters : tuple of str
         Columns: ``<part>.<field>``, the road's ``gd0``, ``nc``, ``nh`` and
         ``speed``.
@@ -219,14 +224,17 @@ def default_parameters(vehicle, road):
     Parameters
     ----------
     vehicle : Vehicle
-    road : RoadModel
+    road : RoadModel or TwoTrackRoad
 
     Returns
     -------
     tuple of str
         Every ``<part>.<field>`` of the vehicle (part names only: a preset's
-        short names alias the same fields) but contact length, the road's ``gd0``, ``nc``, ``nh`` where it has
-        them, and ``speed``.
+        short names alias the same fields) but contact length (and, in three
+        dimensions, suspension friction; a rigid fifth wheel's roll
+        stiffness, None, is no number), the road's ``gd0``, ``nc``, ``nh``
+        where it has them (a two-track road's paths', for a constant
+        coherence), and ``speed``.
     """
     # A bounce-only body's points must sit at its CG (x = 0): no x to move.
     fixed = {body.name for body in vehicle.bodies if not pitches(body)}
@@ -320,21 +328,31 @@ def sensitivity(
     Parameters
     ----------
     vehicle : Vehicle or control.StateSpace
-        A pitch-plane vehicle without contact lengths (those are not
-        differentiated yet: NotImplementedError). Suspension friction is
-        differentiated through the friction fixed point by the implicit
-        function theorem (docs/model.md section 18). Or a linear system
-        with road inputs, as :func:`~vehicle_ss.random_response` takes it,
-        with ``parameters`` its arrays' derivatives.
-    road : RoadModel
-        One track.
+        A vehicle without contact lengths (those are not differentiated
+        yet: NotImplementedError). Suspension friction of a pitch-plane
+        vehicle is differentiated through the friction fixed point by the
+        implicit function theorem (docs/model.md section 18); that of a
+        three-dimensional vehicle, linearised per side, is not yet
+        (NotImplementedError). Or a linear system with road inputs, as
+        :func:`~vehicle_ss.random_response` takes it, with ``parameters``
+        its arrays' derivatives.
+    road : RoadModel or TwoTrackRoad
+        One track, or two wheel paths (a pitch-plane vehicle runs on their
+        half-sum; a three-dimensional vehicle on a one-track road runs on
+        two identical paths, as in :func:`~vehicle_ss.random_response`).
     speed : float
         Vehicle speed, m/s.
     outputs : sequence of str, optional
         Rows: names of ``RandomResponse.rms``, ``dlc_j`` or
-        ``lift_off_probability_j``; default all of them. With a driver seat
-        the ISO 2631-1 weighted accelerations ``driver_acc_wk`` and
-        ``driver_fore_aft_acc_wd`` are among them.
+        ``lift_off_probability_j`` (on a three-dimensional vehicle also per
+        wheel, ``dlc_j_left`` ...); default all of them. With a driver seat
+        the ISO 2631-1 weighted accelerations (``driver_acc_wk``,
+        ``driver_fore_aft_acc_wd``, in three dimensions
+        ``driver_lat_acc_wd`` and ``<body>_roll_acc_we``) are among them,
+        with ``vibration_total_value`` (ISO 2631-1 clause 8.2.2, the
+        translational axes, ``k = 1``) and ``a8``, the daily exposure
+        ``A(8)`` of 8 h of driving (Directive 2002/44/EC: the highest of
+        ``1.4 a_wx``, ``1.4 a_wy``, ``a_wz``), m/s^2.
     parameters : sequence of str or Mapping, optional
         Columns: ``<part>.<field>`` names, the road's ``gd0``, ``nc``,
         ``nh`` and ``speed``; default :func:`default_parameters`. For a
@@ -375,8 +393,10 @@ def sensitivity(
     ValueError
         For an unknown output, parameter or method.
     NotImplementedError
-        For contact lengths, a three-dimensional vehicle or a two-track
-        road.
+        For contact lengths; on a three-dimensional vehicle, for suspension
+        friction, and for ``method="frequency"`` on a frequency-dependent
+        coherence (that method applies the coherence directly, not the
+        fitted filters differentiated).
     """
     if method not in SENSITIVITY_METHODS:
         raise ValueError(f"method must be one of {SENSITIVITY_METHODS}, got {method!r}")
