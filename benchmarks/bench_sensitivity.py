@@ -37,7 +37,24 @@ def main():
         f"  sensitivity: {len(s.outputs)} outputs x {len(s.parameters)} parameters  "
         f"{table * 1e3:8.2f} ms   ratio {table / one:5.1f}x"
     )
+    three_dimensional()
     optimiser_comparison()
+
+
+def three_dimensional():
+    """The full table of the three-dimensional tractor-semitrailer on two wheel paths, as a ratio to one response."""
+    truck = vs.tractor_semitrailer(roll=True)
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.6)
+    speed = vs.kmh(90)
+    one = _common.best_time(lambda: vs.random_response(truck, road, speed, ride_weighting=True))
+    table = _common.best_time(lambda: vs.sensitivity(truck, road, speed), repeat=3)
+    s = vs.sensitivity(truck, road, speed)
+    print("three-dimensional tractor-semitrailer, paper road on two paths (coherence 0.6), 90 km/h")
+    print(f"  random_response (exact, ride weighting)  {one * 1e3:8.2f} ms")
+    print(
+        f"  sensitivity: {len(s.outputs)} outputs x {len(s.parameters)} parameters  "
+        f"{table * 1e3:8.2f} ms   ratio {table / one:5.1f}x"
+    )
 
 
 def optimiser_comparison():

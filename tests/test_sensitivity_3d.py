@@ -53,7 +53,13 @@ def values_of(vehicle, road, speed, outputs, method="exact"):
                 values.append(float(wheel[j, SIDES.index(side)] if side else axle[j]))
                 break
         else:
-            values.append(r.rms[output])
+            if output == "vibration_total_value":
+                awz, awx, awy = (r.rms[k] for k in ("driver_acc_wk", "driver_fore_aft_acc_wd", "driver_lat_acc_wd"))
+                values.append(float(vs.vibration_total_value(awz, awx, weighted_lateral=awy)))
+            elif output == "a8":
+                values.append(vs.daily_exposure(r).a8)
+            else:
+                values.append(r.rms[output])
     return np.array(values)
 
 
@@ -157,15 +163,18 @@ def test_scaling_identity_on_the_three_dimensional_preset(table):
     # for every force; to 1e-9 of the largest term (the arrays' central
     # differences are exact to ~1e-10 of each term).
     columns = [q for q, p in enumerate(table.parameters) if p.partition(".")[2] in SCALED_FIELDS]
-    checked = 0
+    checked = []
     for i, output in enumerate(table.outputs):
         if not (np.isfinite(table.values[i]) and table.values[i] > 0.0) or np.isnan(table.derivative[i]).any():
             continue
         terms = table.elasticity[i, columns]
         expected = 1.0 if output.startswith("tyre_force_") else 0.0
         assert abs(terms.sum() - expected) <= 1e-9 * max(np.abs(terms).max(), 1.0), output
-        checked += 1
-    assert checked > 80
+        checked.append(output)
+    assert len(checked) > 80
+    # The load transfer (a ratio of forces), per-wheel DLC and lift-off and the ride rows among them.
+    for name in ("load_transfer_1", "dlc_2_left", "lift_off_probability_3_right", "a8", "vibration_total_value"):
+        assert name in checked
 
 
 def test_gd0_elasticity_is_one_half_for_every_rms(table):

@@ -75,3 +75,12 @@ def test_ride_rows_are_kinematic_and_proportional_to_the_roughness():
 def test_no_ride_rows_without_a_driver_seat():
     s = vs.sensitivity(vs.QuarterCarParameters(4000.0, 450.0, 3e5, 1e4, 2e6, 0.0).build(), ROAD, SPEED)
     assert "a8" not in s.outputs and "vibration_total_value" not in s.outputs
+
+
+def test_ride_rows_of_a_locked_suspension_have_values_and_no_derivatives():
+    # 64 kN on the loaded tractor's front axle locks it (tests/test_friction.py).
+    truck = vs.tractor_semitrailer("loaded", fs1=64e3)
+    s = vs.sensitivity(truck, ROAD, SPEED, parameters=["trailer.mass", "speed"])
+    i = s.outputs.index("a8")
+    assert s.values[i] == pytest.approx(vs.daily_exposure(quiet_response(truck, ROAD, SPEED, ride_weighting=True)).a8)
+    assert np.isnan(s.derivative[i]).all() and "locks the suspension" in s.reasons[("a8", "speed")]

@@ -730,8 +730,12 @@ def _locked(response, names, rows, outputs, parameters, values, method, axles):
             [response.rms[name] for name in names],
             np.asarray(response.dlc, dtype=float),
             np.asarray(response.lift_off_probability, dtype=float),
+            np.zeros(len(rows) - len(names) - 2 * np.size(response.dlc)),
         ]
     )
+    if rows[-1:] == ("a8",):
+        # The ride rows' values from the weighted rows (their derivatives are NaN as every other).
+        _ride_values(rows, value, np.full((len(rows), len(parameters)), np.nan), {}, parameters)
     where = ", ".join(f"axle_{j + 1}" for j in axles)
     why = f"friction locks the suspension of {where}: the response is the rigid limit, not differentiable in it"
     pick = [rows.index(o) for o in outputs]
