@@ -50,21 +50,64 @@ def _frechet_batch(M, D):
     Higham's scaling-and-squaring algorithm with the Pade approximant of
     degree 13 differentiated (Al-Mohy and Higham, SIAM J. Matrix Anal. Appl.
     30 (2009) 1639, Algorithm 6.4; scipy's ``expm_frechet``), with the powers
-    of ``M`` formed once and the directions carried as one stacked array.
+    of ``M`` formed once and the directions carried as one array.
+
+    The directions are held as ``(N, P, N)`` (row, direction, column): every
+    product of the algorithm has a matrix shared by all directions on one
+    side, and in that layout both ``X @ D_q`` (``X`` times the ``(N, P N)``
+    view) and ``D_q @ X`` (the ``(N P, N)`` view times ``X``) are one large
+    matrix product each, without copies, instead of ``P`` small ones (the
+    flops, ``2 P N^3`` a product, are the same: measured as fast as the
+    batched products on the tractor-semitrailer's ``N = 32, P = 29``).
+
+    Only ``L(M, D_q) V`` for a few vectors ``V`` is needed (the caller's
+    ``g``). Squaring the last levels on the vectors instead (``L_{k+1} V =
+    R_k (L_k V) + L_k (R_k V)``, the vectors doubling per level) saves 15-25 %
+    of this function, but moved the B-double's scaling identity from 4e-10 to
+    2e-9 (both rounding; the tests ask 1e-9), so every level is squared as
+    matrices.
+
+    Parameters
+    ----------
+    M : ndarray, (N, N)
+    D : ndarray, (N, P, N)
+        ``D[:, q, :]`` is direction ``q``.
+
+    Returns
+    -------
+    R : ndarray, (N, N)
+        ``expm(M)``.
+    apply : callable
+        ``apply(V)``, ``V`` of shape ``(N, m)``: ``out[:, q, i] = L(M,
+        D[:, q, :]) V[:, i]``, shape ``(N, P, m)``.
     """
     N = M.shape[0]
+    P = D.shape[1]
     ident = np.identity(N)
+
+    def left(X, Y):  # X @ Y_q for every q
+        return (X @ Y.reshape(N, P * N)).reshape(N, P, N)
+
+    def right(Y, X):  # Y_q @ X for every q
+        return (Y.reshape(N * P, N) @ X).reshape(N, P, N)
+
     norm = np.linalg.norm(M, 1)
-    # Algorithm 6.4's largest ||2^-s M||_1 for degree 13 (its Table 6.1).
+    # Algorithm 6.4's largest ||2^-s M||_1 for degree 13 (its Table 6.1). The
+    # sharper max(||M^4||^(1/4), ||M^6||^(1/6)) in its place (Al-Mohy and
+    # Higham 2009, SIAM J. Matrix Anal. Appl. 31, 970) saves two squarings
+    # here but, for these non-normal matrices (||T d||_1 ~ 1800, spectral
+    # radius ~ 275 on the tractor-semitrailer), leaves ||2^-s M||_1 ~ 14 in the
+    # Pade evaluation, whose rounding then broke the scaling identity's 1e-9
+    # on a B-double (2.5e-9 measured, against 4.5e-10 with the 1-norm).
     s = max(0, int(np.ceil(np.log2(norm / 4.74)))) if norm > 0 else 0
     A = M * 2.0**-s
     E = D * 2.0**-s
     A2 = A @ A
-    M2 = A @ E + E @ A
     A4 = A2 @ A2
-    M4 = A2 @ M2 + M2 @ A2
     A6 = A2 @ A4
-    M6 = A4 @ M2 + M4 @ A2
+    M2 = left(A, E) + right(E, A)
+    M4 = left(A2, M2) + right(M2, A2)
+    M6 = left(A4, M2) + right(M4, A2)
     b = _PADE13
     W1 = b[13] * A6 + b[11] * A4 + b[9] * A2
     W2 = b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * ident
@@ -77,20 +120,21 @@ def _frechet_batch(M, D):
     Lw2 = b[7] * M6 + b[5] * M4 + b[3] * M2
     Lz1 = b[12] * M6 + b[10] * M4 + b[8] * M2
     Lz2 = b[6] * M6 + b[4] * M4 + b[2] * M2
-    Lw = A6 @ Lw1 + M6 @ W1 + Lw2
-    Lu = A @ Lw + E @ W
-    Lv = A6 @ Lz1 + M6 @ Z1 + Lz2
-    lu = scipy.linalg.lu_factor(V - U)
-    R = scipy.linalg.lu_solve(lu, U + V)
-    rhs = Lu + Lv + (Lu - Lv) @ R  # (P, N, N): solve all columns of all directions at once
-    L = scipy.linalg.lu_solve(lu, np.moveaxis(rhs, 0, 1).reshape(N, -1)).reshape(N, -1, N).swapaxes(0, 1)
-    P = L.shape[0]
+    Lw = left(A6, Lw1) + right(M6, W1) + Lw2
+    Lu = left(A, Lw) + right(E, W)
+    Lv = left(A6, Lz1) + right(M6, Z1) + Lz2
+    lu = scipy.linalg.lu_factor(V - U, check_finite=False)
+    R = scipy.linalg.lu_solve(lu, U + V, check_finite=False)
+    rhs = Lu + Lv + right(Lu - Lv, R)
+    L = scipy.linalg.lu_solve(lu, rhs.reshape(N, P * N), check_finite=False).reshape(N, P, N)
     for _ in range(s):
-        # R @ L_q for every q as one product: (N, N) @ (N, P N).
-        left = (R @ np.moveaxis(L, 0, 1).reshape(N, P * N)).reshape(N, P, N)
-        L = np.moveaxis(left, 1, 0) + L @ R
+        L = left(R, L) + right(L, R)
         R = R @ R
-    return R, L
+
+    def apply(V):
+        return (L.reshape(N * P, N) @ V).reshape(N, P, V.shape[1])
+
+    return R, apply
 
 
 # The coefficients of the degree-13 Pade approximant of exp (Higham, SIAM J.
@@ -142,9 +186,13 @@ def covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau):
     # Schur coordinates: x = U z.
     Bs = U.T @ B
     Cs = C @ U
-    dAs = U.T @ dA @ U
-    dBs = U.T @ dB
-    dCs = dC @ U
+    dAs = _congruence(U, dA)
+    # The directions that move A, in the Frechet derivatives' (N, P, N) layout
+    # (a road's gd0 moves only B: its Frechet derivative is zero).
+    moving = np.flatnonzero(np.any(dA != 0.0, axis=(1, 2)))
+    dAt = np.ascontiguousarray(dAs.transpose(1, 0, 2))
+    dBs = (U.T @ dB.transpose(1, 0, 2).reshape(N, P * n)).reshape(N, P, n).transpose(1, 0, 2)
+    dCs = (dC.reshape(-1, N) @ U).reshape(dC.shape)
     # The whole covariance solves one Lyapunov equation T P + P T^T + Q = 0:
     # each cross term Y = X_pr E_pr (E_pr = expm(T^T d), which commutes with
     # T^T) has T Y + Y T^T = -b_p b_r^T E_pr = -b_p g_pr^T, g_pr = expm(T d) b_r.
@@ -156,32 +204,44 @@ def covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau):
     # L_a expm(T b) + expm(T a) L_b, applied to vectors (n - 1 Frechet
     # derivatives for n copies, not n (n - 1) / 2).
     order = np.argsort(tau, kind="stable")
-    gaps = []
+    # Gap k (between copies order[k - 1] and order[k]) carries every earlier
+    # copy's g and dg one step on: all of them at once.
+    g = np.zeros((N, 0))
+    dg = np.zeros((P, N, 0))  # d(expm(T d) b_r) so far, one column per earlier copy
     for k in range(1, n):
-        gap = tau[order[k]] - tau[order[k - 1]]
-        gaps.append(_frechet_batch(T * gap, dAs * gap) if gap > 0.0 else (np.identity(N), np.zeros((P, N, N))))
-    for i in range(n):
-        r = order[i]
-        g = Bs[:, r]
-        dg = dBs[:, :, r]  # (P, N): d(expm(T d) b_r) so far
-        for k in range(i + 1, n):
-            p = order[k]
-            G, H = gaps[k - 1]
-            dg = dg @ G.T + H @ g
+        r = order[k - 1]
+        g = np.concatenate([g, Bs[:, r, None]], axis=1)
+        dg = np.concatenate([dg, dBs[:, :, r, None]], axis=2)
+        gap = tau[order[k]] - tau[r]
+        if gap > 0.0:
+            G, apply = _frechet_batch(T * gap, dAt[:, moving] * gap)
+            dg = G @ dg  # G @ dg_q for every q
+            dg[moving] += np.moveaxis(apply(g), 1, 0)
             g = G @ g
-            # The delay's own derivative: d/dd expm(T d) = T expm(T d).
-            dfull = dg + (dtau[:, p] - dtau[:, r])[:, None] * (T @ g)[None]
-            Q += np.outer(Bs[:, p], g) + np.outer(g, Bs[:, p])
-            dQ += dBs[:, :, p, None] * g[None, None, :] + Bs[None, :, p, None] * dfull[:, None, :]
+        p = order[k]
+        # The delay's own derivative: d/dd expm(T d) = T expm(T d).
+        Tg = T @ g
+        dtau_pr = dtau[:, p, None] - dtau[:, order[:k]]  # (P, k)
+        dfull = dg + dtau_pr[:, None, :] * Tg[None]
+        Q += Bs[:, p, None] @ g.sum(axis=1)[None] + g.sum(axis=1)[:, None] @ Bs[None, :, p]
+        dQ += dBs[:, :, p, None] * g.sum(axis=1)[None, None, :] + Bs[None, :, p, None] * dfull.sum(axis=2)[:, None, :]
     Q = 0.5 * (Q + Q.T)
     Ps = _sylvester(T, -Q)
     Ps = 0.5 * (Ps + Ps.T)
     # dP solves the same equation with dT P + P dT^T + dQ (+ its transpose) on the right.
-    rhs = dAs @ Ps + dQ
+    rhs = (dAs.reshape(P * N, N) @ Ps).reshape(P, N, N) + dQ
     rhs = rhs + np.swapaxes(rhs, -1, -2)
     dPs = np.stack([_sylvester(T, -rhs[q]) for q in range(P)]) if P else np.zeros((0, N, N))
     CP = Cs @ Ps
     variance = np.sum(CP * Cs, axis=-1)
     # Row-wise quadratic forms as products and sums (einsum's generic loops are slower here).
-    derivative = 2.0 * np.sum(dCs * CP[None], axis=-1) + np.sum((Cs[None] @ dPs) * Cs[None], axis=-1)
+    CdP = (Cs @ dPs.transpose(1, 0, 2).reshape(N, P * N)).reshape(-1, P, N).transpose(1, 0, 2)
+    derivative = 2.0 * np.sum(dCs * CP[None], axis=-1) + np.sum(CdP * Cs[None], axis=-1)
     return variance, derivative
+
+
+def _congruence(U, X):
+    """``U^T X_q U`` for every ``q`` of ``X`` (P, N, N), as two large matrix products."""
+    P, N, _ = X.shape
+    right = (X.reshape(P * N, N) @ U).reshape(P, N, N)
+    return (U.T @ right.transpose(1, 0, 2).reshape(N, P * N)).reshape(N, P, N).transpose(1, 0, 2)

@@ -3,11 +3,13 @@
 :func:`sensitivity` differentiates the random response of
 :func:`~vehicle_ss.random_response` (docs/model.md section 18): the arrays of
 the filter-augmented system are differentiated with respect to each
-parameter (central differences with Richardson extrapolation on the
-*assembly*, exact to rounding for these low-order rational arrays), and the
+parameter (central differences on the *assembly*, exact to ~1e-10 for
+these low-order rational arrays), and the
 covariance is differentiated exactly from them (:mod:`vehicle_ss._derivatives`:
 a second Sylvester equation with the same matrix, and the Frechet derivative
-of each delay's exponential).
+of each delay's exponential). A three-dimensional vehicle's pitch-plane and
+roll systems are differentiated each so, on the half-sum and the
+half-difference profiles, and combined per output.
 """
 
 from __future__ import annotations
@@ -24,18 +26,20 @@ from . import _augmented, _engine, plausibility
 from . import _validation as check
 from ._derivatives import covariance_derivatives
 from ._immutable import FrozenMapping, ReadOnlyArrays, read_only
-from ._lti import with_ride_weighting
+from ._lti import WD_PARAMETERS, WE_PARAMETERS, WK_PARAMETERS, append_weighting, weighting_arrays, with_ride_weighting
 from ._results import json_value
 from .assembly import mechanics, static_tyre_loads
+from .comfort import COMFORT_FACTORS, HEALTH_FACTORS
 from .covariance import DEFAULT_PADE_ORDER, quiet_response
+from .exposure import _OUTPUTS as WEIGHTED_OUTPUTS
 from .friction import COULOMB_GAIN, _expected_sech_squared
 from .groups import pinned_parameters
 from .naming import part_fields
 from .parameters import design_parts
 from .parts import pitches
-from .statespace import state_space_arrays
+from .statespace import VehicleMatrices, state_space_arrays
 from .systems import linear_model
-from .twotrack import TwoTrackRoad
+from .twotrack import SIDES, TwoTrackRoad, batched_roll_matrices, wheel_combinations
 from .vehicle import Vehicle
 
 __all__ = ["Sensitivity", "sensitivity"]
@@ -48,16 +52,29 @@ ROAD_PARAMETERS = ("gd0", "nc", "nh")
 
 # Fields that are positions (m): their step and ranking scale are at least 1 m,
 # since a position of zero (a seat at CG height) is an ordinary value.
-_POSITION_FIELDS = frozenset({"x", "front_x", "rear_x", "front_height", "rear_height", "height"})
+_POSITION_FIELDS = frozenset(
+    {"x", "y", "front_x", "rear_x", "front_height", "rear_height", "height", "cg_above_roll_axis"}
+)
+# Positions that must stay at a bounce-only body's CG: not parameters there.
+_STILL_FIELDS = frozenset({"x", "front_x", "rear_x", "front_height", "rear_height"})
 # Fields not differentiated yet: a contact length needs the windowed
 # (integrator) solver's derivative.
 _NOT_YET = {
     "contact_length": "tyre contact length (the contact-window solver is not differentiated yet)",
 }
-# Relative step of the differences on the arrays. The arrays are rational in
-# each parameter of low degree: Richardson's error ~ h^4 ~ 1e-16, and the
-# rounding of a difference ~ eps / h ~ 1e-12 of the array's size.
-_STEP = 1e-4
+# Fields not differentiated yet on a three-dimensional vehicle.
+_NOT_YET_3D = {
+    "suspension_friction": "suspension friction of a three-dimensional vehicle (the per-side fixed point is not "
+    "differentiated yet)",
+}
+# Relative step of the central differences on the arrays. The arrays are
+# rational in each parameter of low degree (polynomial in stiffnesses,
+# dampings and positions, where a central difference is exact to its degree
+# 2; 1/m in masses): the truncation error ~ h^2 ~ 1e-10 and the rounding of
+# a difference ~ eps / h ~ 1e-11 of the array's size, both far below the
+# 1e-6 the derivatives are checked to, at half the designs of a
+# Richardson-extrapolated pair.
+_STEP = 1e-5
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,7 +85,10 @@ class Sensitivity(ReadOnlyArrays):
     ----------
     outputs : tuple of str
         Rows: the RMS outputs (as in ``RandomResponse.rms``), then ``dlc_j``
-        and ``lift_off_probability_j``.
+        and ``lift_off_probability_j``; on a three-dimensional vehicle
+        ``dlc_j_left``, ``dlc_j_right``, then ``lift_off_probability_j_left``,
+        ``..._right``; with a driver seat ``vibration_total_value`` and ``a8``
+        last (m/s^2).
     parameters : tuple of str
         Columns: ``<part>.<field>``, the road's ``gd0``, ``nc``, ``nh`` and
         ``speed``.
@@ -205,36 +225,92 @@ def default_parameters(vehicle, road):
     Parameters
     ----------
     vehicle : Vehicle
-    road : RoadModel
+    road : RoadModel or TwoTrackRoad
 
     Returns
     -------
     tuple of str
         Every ``<part>.<field>`` of the vehicle (part names only: a preset's
-        short names alias the same fields) but contact length, the road's ``gd0``, ``nc``, ``nh`` where it has
-        them, and ``speed``.
+        short names alias the same fields) but contact length (and, in three
+        dimensions, suspension friction; a rigid fifth wheel's roll
+        stiffness, None, is no number), the road's ``gd0``, ``nc``, ``nh``
+        where it has them (a two-track road's paths', for a constant
+        coherence), and ``speed``.
     """
     # A bounce-only body's points must sit at its CG (x = 0): no x to move.
     fixed = {body.name for body in vehicle.bodies if not pitches(body)}
     pinned = pinned_parameters(vehicle)  # the builder holds them at 0 (docs/model.md section 21)
+    # A three-dimensional vehicle's friction is linearised per side: not differentiated yet.
+    skip = dict(_NOT_YET, **(_NOT_YET_3D if vehicle.three_dimensional else {}))
     names = []
     for part, (_, _, item, fields) in part_fields(vehicle).items():
         still = getattr(item, "body", None) in fixed
         names += [
             f"{part}.{field}"
             for field in fields
-            if field not in _NOT_YET
-            and not (still and field in _POSITION_FIELDS and field != "height")
+            if field not in skip
+            and getattr(item, field) is not None  # a rigid fifth wheel's roll stiffness (None) is no number
+            and not (still and field in _STILL_FIELDS)
             and f"{part}.{field}" not in pinned
         ]
     return tuple(names) + _road_parameters(road) + ("speed",)
 
 
 def _road_parameters(road):
+    if isinstance(road, TwoTrackRoad):
+        road = _HalfProfile(road, 0)
+    if isinstance(road, _HalfProfile):
+        return road.parameters
     if not dataclasses.is_dataclass(road):
         return ()
     fields = {f.name for f in dataclasses.fields(road)}
     return tuple(name for name in ROAD_PARAMETERS if name in fields)
+
+
+def _road_value(road, name):
+    """A road parameter's value, SI units (a two-track road's: its paths')."""
+    if isinstance(road, TwoTrackRoad):
+        road = road.road
+    elif isinstance(road, _HalfProfile):
+        road = road.two_track.road
+    return float(getattr(road, name))
+
+
+def _moved_road(road, name, value):
+    """The road with one parameter moved."""
+    if isinstance(road, _HalfProfile):
+        return road.moved(name, value)
+    return dataclasses.replace(road, **{name: value})
+
+
+class _HalfProfile:
+    """One half of a :class:`~vehicle_ss.TwoTrackRoad` (0: the half-sum, 1: the half-difference) as a road to differentiate.
+
+    Its filter is the half's (docs/model.md section 15); its parameters are
+    those of the paths' road model for a constant coherence (each half is
+    the path road scaled by ``sqrt((1 +- gamma)/2)``, so moving ``gd0``,
+    ``nc`` or ``nh`` moves both halves exactly). A coherence that depends
+    on the spatial frequency is fitted: refitting at a moved parameter
+    would differentiate the fit, so there only the speed is a column.
+    """
+
+    def __init__(self, two_track, index):
+        self.two_track = two_track
+        self.index = index
+
+    @property
+    def parameters(self):
+        if callable(self.two_track.coherence):
+            return ()
+        return _road_parameters(self.two_track.road)
+
+    def filter_arrays(self, speed):
+        half = (self.two_track.half_sum, self.two_track.half_difference)[self.index]
+        return half.filter_arrays(speed)
+
+    def moved(self, name, value):
+        path = dataclasses.replace(self.two_track.road, **{name: value})
+        return _HalfProfile(dataclasses.replace(self.two_track, road=path), self.index)
 
 
 def sensitivity(
@@ -255,21 +331,31 @@ def sensitivity(
     Parameters
     ----------
     vehicle : Vehicle or control.StateSpace
-        A pitch-plane vehicle without contact lengths (those are not
-        differentiated yet: NotImplementedError). Suspension friction is
-        differentiated through the friction fixed point by the implicit
-        function theorem (docs/model.md section 18). Or a linear system
-        with road inputs, as :func:`~vehicle_ss.random_response` takes it,
-        with ``parameters`` its arrays' derivatives.
-    road : RoadModel
-        One track.
+        A vehicle without contact lengths (those are not differentiated
+        yet: NotImplementedError). Suspension friction of a pitch-plane
+        vehicle is differentiated through the friction fixed point by the
+        implicit function theorem (docs/model.md section 18); that of a
+        three-dimensional vehicle, linearised per side, is not yet
+        (NotImplementedError). Or a linear system with road inputs, as
+        :func:`~vehicle_ss.random_response` takes it, with ``parameters``
+        its arrays' derivatives.
+    road : RoadModel or TwoTrackRoad
+        One track, or two wheel paths (a pitch-plane vehicle runs on their
+        half-sum; a three-dimensional vehicle on a one-track road runs on
+        two identical paths, as in :func:`~vehicle_ss.random_response`).
     speed : float
         Vehicle speed, m/s.
     outputs : sequence of str, optional
         Rows: names of ``RandomResponse.rms``, ``dlc_j`` or
-        ``lift_off_probability_j``; default all of them. With a driver seat
-        the ISO 2631-1 weighted accelerations ``driver_acc_wk`` and
-        ``driver_fore_aft_acc_wd`` are among them.
+        ``lift_off_probability_j`` (on a three-dimensional vehicle also per
+        wheel, ``dlc_j_left`` ...); default all of them. With a driver seat
+        the ISO 2631-1 weighted accelerations (``driver_acc_wk``,
+        ``driver_fore_aft_acc_wd``, in three dimensions
+        ``driver_lat_acc_wd`` and ``<body>_roll_acc_we``) are among them,
+        with ``vibration_total_value`` (ISO 2631-1 clause 8.2.2, the
+        translational axes, ``k = 1``) and ``a8``, the daily exposure
+        ``A(8)`` of 8 h of driving (Directive 2002/44/EC: the highest of
+        ``1.4 a_wx``, ``1.4 a_wy``, ``a_wz``), m/s^2.
     parameters : sequence of str or Mapping, optional
         Columns: ``<part>.<field>`` names, the road's ``gd0``, ``nc``,
         ``nh`` and ``speed``; default :func:`default_parameters`. For a
@@ -310,8 +396,10 @@ def sensitivity(
     ValueError
         For an unknown output, parameter or method.
     NotImplementedError
-        For contact lengths, a three-dimensional vehicle or a two-track
-        road.
+        For contact lengths; on a three-dimensional vehicle, for suspension
+        friction, and for ``method="frequency"`` on a frequency-dependent
+        coherence (that method applies the coherence directly, not the
+        fitted filters differentiated).
     """
     if method not in SENSITIVITY_METHODS:
         raise ValueError(f"method must be one of {SENSITIVITY_METHODS}, got {method!r}")
@@ -323,10 +411,6 @@ def sensitivity(
         )
     if any(value is not None for value in (axle_positions, static_tyre_loads, road_inputs)):
         raise ValueError("axle_positions, static_tyre_loads and road_inputs are for a control.StateSpace")
-    if vehicle.three_dimensional:
-        raise NotImplementedError("sensitivity of a three-dimensional vehicle is not supported yet")
-    if isinstance(road, TwoTrackRoad):
-        raise NotImplementedError("sensitivity on a two-track road is not supported yet")
     mech = vehicle.mechanics
     for field, what in _NOT_YET.items():
         if np.any(np.asarray(getattr(mech, field)) != 0.0):
@@ -334,15 +418,25 @@ def sensitivity(
     speed = check.speed(speed)
     if friction_velocity is not None:
         friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
+    three_d = vehicle.three_dimensional
+    if three_d:
+        _check_three_dimensional(vehicle, road, method, parameters)
     ride = vehicle.driver_seat is not None
     response = quiet_response(vehicle, road, speed, method, ride_weighting=ride, friction_velocity=friction_velocity)
     names = tuple(response.rms)
     n = vehicle.n_axles
     rows = names + tuple(f"dlc_{j + 1}" for j in range(n)) + tuple(f"lift_off_probability_{j + 1}" for j in range(n))
+    if three_d:
+        rows += _wheel_rows(n)
+    rows += _ride_rows(names)
     outputs = rows if outputs is None else tuple(outputs)
     for name in outputs:
         if name not in rows:
             raise ValueError(f"unknown output {name!r}; valid outputs: {', '.join(rows)}")
+    if three_d or isinstance(road, TwoTrackRoad):
+        # The pitch-plane system runs on the half-sum profile (a one-track road: coherence 1).
+        two_track = road if isinstance(road, TwoTrackRoad) else TwoTrackRoad(road, 1.0)
+        road = _HalfProfile(two_track, 0)
     road_names = _road_parameters(road)
     parameters = default_parameters(vehicle, road) if parameters is None else tuple(parameters)
     fields = part_fields(vehicle)
@@ -370,11 +464,15 @@ def sensitivity(
         if name == "speed":
             values[name] = speed
         elif name in road_names:
-            values[name] = float(getattr(road, name))
+            values[name] = _road_value(road, name)
         else:
             part, _, field = name.partition(".")
             values[name] = float(getattr(fields[part][2], field))
     pade_order = DEFAULT_PADE_ORDER
+    if three_d:
+        return _three_dimensional(
+            vehicle, two_track, speed, response, names, rows, outputs, parameters, vehicle_params, values, ride, method
+        )
     friction = np.asarray(mech.suspension_friction, dtype=float)
     through_friction = np.any(friction > 0.0) or any(p.endswith(".suspension_friction") for p in vehicle_params)
     if not through_friction:
@@ -399,6 +497,76 @@ def sensitivity(
         friction_velocity,
     )
     return _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method)
+
+
+def _wheel_rows(n):
+    """The per-wheel DLC and lift-off rows of a three-dimensional vehicle, left before right."""
+    sides = [(j + 1, side) for j in range(n) for side in SIDES]
+    return tuple(f"dlc_{j}_{side}" for j, side in sides) + tuple(
+        f"lift_off_probability_{j}_{side}" for j, side in sides
+    )
+
+
+def _check_three_dimensional(vehicle, road, method, parameters):
+    """What a three-dimensional vehicle's sensitivity does not differentiate yet: NotImplementedError."""
+    if np.any(np.asarray(vehicle.mechanics.suspension_friction, dtype=float) > 0.0):
+        raise NotImplementedError(f"sensitivity of a vehicle with {_NOT_YET_3D['suspension_friction']}")
+    for name in () if parameters is None else parameters:
+        field = str(name).partition(".")[2]
+        if field in _NOT_YET_3D:
+            raise NotImplementedError(f"the derivative with respect to {name}: {_NOT_YET_3D[field]}")
+    if method == "frequency" and isinstance(road, TwoTrackRoad) and callable(road.coherence):
+        raise NotImplementedError(
+            "sensitivity with method='frequency' on a frequency-dependent coherence: that method applies the "
+            "coherence directly, not the fitted filters that are differentiated; use 'exact' or 'pade'"
+        )
+
+
+def _three_dimensional(
+    vehicle, two_track, speed, response, names, rows, outputs, parameters, vehicle_params, values, ride, method
+):
+    """A three-dimensional vehicle: the half-sum's and the half-difference's derivatives, combined per output.
+
+    The pitch-plane system on the half-sum profile and the roll system on
+    the half-difference are differentiated each as a pitch-plane vehicle is
+    (the same batch of perturbed designs through each system's assembly);
+    an output is ``w_s y_s + w_d y_d`` of the two (``wheel_combinations``),
+    and the halves are uncorrelated, so its variance and every derivative
+    of it are ``w_s^2`` times the half-sum's plus ``w_d^2`` times the
+    half-difference's (docs/model.md section 18).
+    """
+    pade_order = DEFAULT_PADE_ORDER
+    halves = []
+    for index, build in ((0, _array_derivatives), (1, _roll_array_derivatives)):
+        arrays = build(
+            vehicle, _HalfProfile(two_track, index), speed, parameters, vehicle_params, values, ride, method, pade_order
+        )
+        halves.append((arrays, *_variance_derivatives(arrays, method)))
+    combos = wheel_combinations(halves[0][0]["names"], halves[1][0]["names"], vehicle.n_axles)
+    if tuple(combos) != names:  # pragma: no cover - the engine and this assembly name the same rows
+        raise RuntimeError("the differentiated halves' outputs do not match the response's")
+    P = len(parameters)
+    variance = np.zeros(len(names))
+    dvariance = np.zeros((P, len(names)))
+    infinite = np.zeros((len(names), 1))
+    becomes_infinite = np.zeros((P, len(names), 1))
+    for i, name in enumerate(names):
+        for (arrays, var, dvar), term in zip(halves, combos[name]):
+            if term is None:
+                continue
+            k = arrays["names"].index(term[0])
+            variance[i] += term[1] ** 2 * var[k]
+            dvariance[:, i] += term[1] ** 2 * dvar[:, k]
+            infinite[i] += np.any(arrays["Dw"][k] != 0.0)
+            becomes_infinite[:, i, 0] += np.any(arrays["dDw"][:, k] != 0.0, axis=-1)
+    # _assemble reads the infinite rows from Dw and dDw and the static loads from the half-sum's arrays.
+    combined = {
+        "Dw": infinite,
+        "dDw": becomes_infinite,
+        "loads": halves[0][0]["loads"],
+        "dloads": halves[0][0]["dloads"],
+    }
+    return _assemble(response, names, rows, outputs, parameters, values, combined, variance, dvariance, method)
 
 
 def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_positions, loads, road_inputs):
@@ -448,7 +616,7 @@ def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_p
     moving = tuple(directions)
     columns = moving + road_names + ("speed",)
     values = {name: np.nan for name in moving}
-    values.update({name: float(getattr(road, name)) for name in road_names})
+    values.update({name: _road_value(road, name) for name in road_names})
     values["speed"] = speed
     labels = {
         "inputs": list(system.input_labels),
@@ -480,7 +648,7 @@ def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_p
     for f in array_fields:
         stacked[f].append(getattr(base, f))
     vm = dataclasses.replace(base, **{f: np.stack(v) for f, v in stacked.items()})
-    count = 4 * len(moving) + 1
+    count = _K * len(moving) + 1
     positions = np.broadcast_to(model.axle_positions, (count, model.n_axles))
     static = np.broadcast_to(model.static_tyre_loads if n else np.zeros(0), (count, n))
     arrays = _derived(vm, static, positions, road, speed, columns, moving, steps, values, method, DEFAULT_PADE_ORDER)
@@ -570,8 +738,12 @@ def _locked(response, names, rows, outputs, parameters, values, method, axles):
             [response.rms[name] for name in names],
             np.asarray(response.dlc, dtype=float),
             np.asarray(response.lift_off_probability, dtype=float),
+            np.zeros(len(rows) - len(names) - 2 * np.size(response.dlc)),
         ]
     )
+    if rows[-1:] == ("a8",):
+        # The ride rows' values from the weighted rows (their derivatives are NaN as every other).
+        _ride_values(rows, value, np.full((len(rows), len(parameters)), np.nan), {}, parameters)
     where = ", ".join(f"axle_{j + 1}" for j in axles)
     why = f"friction locks the suspension of {where}: the response is the rigid limit, not differentiable in it"
     pick = [rows.index(o) for o in outputs]
@@ -602,20 +774,18 @@ def _scale(name, value):
     return abs(value) if value != 0.0 and np.isfinite(value) else 1.0
 
 
-_OFFSETS = np.array([1.0, -1.0, 0.5, -0.5])
+_OFFSETS = np.array([1.0, -1.0])
+_K = len(_OFFSETS)  # perturbed designs per parameter
 
 
-def _richardson(f, h):
-    """``df/dp`` from values at ``p + h * _OFFSETS`` (leading axis), to fourth order."""
-    wide = (f[0] - f[1]) / (2.0 * h)
-    narrow = (f[2] - f[3]) / h
-    return (4.0 * narrow - wide) / 3.0
+def _central(f, h):
+    """``df/dp`` from values at ``p + h * _OFFSETS`` (leading axis), to second order."""
+    return (f[0] - f[1]) / (2.0 * h)
 
 
 def _augmented_of(vm, filters, positions, speed):
     aug = _augmented.augment(vm, filters, np.asarray(positions, dtype=float) / speed)
-    aug, _ = _engine.with_tyre_force_rates(aug, vm.output_names, np.shape(positions)[-1])
-    return aug
+    return _engine.with_tyre_force_rates(aug, vm.output_names, np.shape(positions)[-1])
 
 
 def _plain_batch(aug, count, method, pade_order):
@@ -656,14 +826,14 @@ def _plain(aug, method, pade_order):
     return A, B, C, aug.Dw, np.asarray(aug.tau, dtype=float)
 
 
-def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
-    """The base arrays and their derivatives with respect to each parameter (in ``parameters`` order)."""
+def _design_batch(vehicle, vehicle_params, values):
+    """The parts, mechanics and static loads of the perturbed designs, the base design last."""
     count = len(vehicle_params)
-    # One batch: 4 perturbed designs per vehicle parameter, then the base design.
+    # One batch: K perturbed designs per vehicle parameter, then the base design.
     batch = {}
     for i, name in enumerate(vehicle_params):
-        column = np.full(4 * count + 1, values[name])
-        column[4 * i : 4 * i + 4] += _step(name, values[name]) * _OFFSETS
+        column = np.full(_K * count + 1, values[name])
+        column[_K * i : _K * i + _K] += _step(name, values[name]) * _OFFSETS
         batch[name] = column
     # The perturbations are a derivative's, not designs: a pinned field (a rigid beam axle's damping in the friction
     # fixed point's linear model) moves without effect, as it should (docs/model.md section 21).
@@ -671,7 +841,37 @@ def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values,
     mech = mechanics(**parts)
     if mech.mass.ndim == 2:
         mech = mech.map(lambda v: v[None])
-    loads = static_tyre_loads(mech)
+    return parts, mech, static_tyre_loads(mech)
+
+
+def _roll_array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
+    """The roll system's base arrays and derivatives (:func:`_array_derivatives` for the half-difference)."""
+    parts, mech, loads = _design_batch(vehicle, vehicle_params, values)
+    roll = batched_roll_matrices(parts, loads)
+    vm = VehicleMatrices(
+        A=roll.A,
+        B_u=roll.B_u,
+        B_du=roll.B_du,
+        C=roll.C,
+        D_u=roll.D_u,
+        D_du=roll.D_du,
+        state_names=tuple(f"roll_state_{k + 1}" for k in range(roll.A.shape[-1])),
+        output_names=tuple(roll.output_names),
+    )
+    if ride:
+        # As weighted_roll_matrices, batched: Wk on driver_acc, Wd on the lateral, We on the seat body's roll.
+        vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
+        vm = append_weighting(vm, "driver_lat_acc", weighting_arrays(WD_PARAMETERS), "driver_lat_acc_wd")
+        body_roll = f"{vehicle.driver_seat.body}_roll_acc"
+        vm = append_weighting(vm, body_roll, weighting_arrays(WE_PARAMETERS), f"{body_roll}_we")
+    positions = np.asarray(mech.axle_positions, dtype=float)
+    steps = [_step(name, values[name]) for name in vehicle_params]
+    return _derived(vm, loads, positions, road, speed, parameters, vehicle_params, steps, values, method, pade_order)
+
+
+def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order):
+    """The base arrays and their derivatives with respect to each parameter (in ``parameters`` order)."""
+    parts, mech, loads = _design_batch(vehicle, vehicle_params, values)
     vm = state_space_arrays(mech, [b.name for b in parts["bodies"]])
     vm = with_ride_weighting(vm) if ride else vm
     positions = np.asarray(mech.axle_positions, dtype=float)
@@ -680,34 +880,34 @@ def _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values,
 
 
 def _derived(vm, loads, positions, road, speed, parameters, moving, steps, values, method, pade_order):
-    """The arrays' derivatives from a batch of ``4 len(moving) + 1`` designs' state-space arrays (the base last).
+    """The arrays' derivatives from a batch of ``K len(moving) + 1`` designs' state-space arrays (the base last).
 
-    ``moving[i]`` is moved by ``steps[i] * _OFFSETS`` in designs ``4 i .. 4 i + 3``;
+    ``moving[i]`` is moved by ``steps[i] * _OFFSETS`` in designs ``K i .. K i + K - 1`` (``K = len(_OFFSETS)``);
     the road's parameters and the speed among ``parameters`` move the filter and delays.
     """
-    with plausibility.quiet():  # perturbed values are checked values moved by 1e-4
+    with plausibility.quiet():  # perturbed values are checked values moved by 1e-5
         base_filter = road.filter_arrays(speed)
     P = len(parameters)
     count = len(moving)
-    designs = 4 * count + 1
-    aug = _augmented_of(vm, base_filter, positions, speed)
+    designs = _K * count + 1
+    aug, row_names = _augmented_of(vm, base_filter, positions, speed)
     stacked = _plain_batch(aug, designs, method, pade_order)
     A, B, C, Dw, tau = (x[-1] for x in stacked)
     shapes = [x.shape for x in (A, B, C, Dw, tau)]
     dA, dB, dC, dDw, dtau = (np.zeros((P,) + s) for s in shapes)
     dloads = np.zeros((P, loads.shape[-1]))
     if count:
-        # Every vehicle parameter's four perturbed designs at once: (count, 4, ...).
+        # Every vehicle parameter's perturbed designs at once: (count, K, ...).
         q = [parameters.index(name) for name in moving]
         h = np.asarray(steps, dtype=float)
         for target, x in zip((dA, dB, dC, dDw, dtau, dloads), stacked + (loads,)):
-            four = np.moveaxis(x[:-1].reshape((count, 4) + x.shape[1:]), 1, 0)
-            target[q] = _richardson(four, h.reshape((-1,) + (1,) * (x.ndim - 1)))
+            moved_designs = np.moveaxis(x[:-1].reshape((count, _K) + x.shape[1:]), 1, 0)
+            target[q] = _central(moved_designs, h.reshape((-1,) + (1,) * (x.ndim - 1)))
     # The road's parameters and the speed: the same vehicle, other filters and delays.
     vm_base = _single(vm, designs - 1)
     moved = [name for name in parameters if name in ROAD_PARAMETERS or name == "speed"]
     if moved:
-        # Every road parameter's and the speed's four perturbed filters as one batch.
+        # Every road parameter's and the speed's perturbed filters as one batch.
         filters, delays = [], []
         for name in moved:
             h = _step(name, values[name])
@@ -718,7 +918,7 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
                         filters.append(road.filter_arrays(value))
                         delays.append(positions[-1] / value)
                     else:
-                        filters.append(dataclasses.replace(road, **{name: value}).filter_arrays(speed))
+                        filters.append(_moved_road(road, name, value).filter_arrays(speed))
                         delays.append(positions[-1] / speed)
         stack = types.SimpleNamespace(
             **{k: np.stack([np.asarray(getattr(f, k), dtype=float) for f in filters]) for k in _FILTER_ARRAYS}
@@ -730,8 +930,8 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
         q = [parameters.index(name) for name in moved]
         h = np.array([_step(name, values[name]) for name in moved])
         for target, x in zip((dA, dB, dC, dDw, dtau), many):
-            four = np.moveaxis(x.reshape((len(moved), 4) + x.shape[1:]), 1, 0)
-            target[q] = _richardson(four, h.reshape((-1,) + (1,) * (x.ndim - 1)))
+            moved_designs = np.moveaxis(x.reshape((len(moved), _K) + x.shape[1:]), 1, 0)
+            target[q] = _central(moved_designs, h.reshape((-1,) + (1,) * (x.ndim - 1)))
     return {
         "A": A,
         "B": B,
@@ -745,6 +945,7 @@ def _derived(vm, loads, positions, road, speed, parameters, moving, steps, value
         "dtau": dtau,
         "loads": loads[-1],
         "dloads": dloads,
+        "names": tuple(row_names),
     }
 
 
@@ -772,6 +973,78 @@ def _variance_derivatives(arrays, method):
     C = np.where(finite[:, None], a["C"], 0.0)
     dC = np.where(finite[None, :, None], a["dC"], 0.0)
     return covariance_derivatives(a["A"], a["B"], C, a["tau"], a["dA"], a["dB"], dC, a["dtau"])
+
+
+def _ride_axes(names):
+    """The weighted RMS output of each translational axis the response has, as daily_exposure reads them."""
+    axes = {}
+    for axis, candidates in WEIGHTED_OUTPUTS.items():
+        name = next((c for c in candidates if c in names), None)
+        if name is not None:
+            axes[axis] = name
+    return axes
+
+
+def _ride_rows(names):
+    """``vibration_total_value`` and ``a8`` where the response has the weighted vertical and fore-aft values."""
+    axes = _ride_axes(names)
+    return ("vibration_total_value", "a8") if "z" in axes and "x" in axes else ()
+
+
+def _ride_values(rows, value, derivative, reasons, parameters):
+    """Fill the ``vibration_total_value`` and ``a8`` rows from the weighted axes' rows.
+
+    ``vibration_total_value = sqrt(sum_i (k_i a_wi)^2)`` over the
+    translational axes with the comfort factors (ISO 2631-1 clause 8.2.2,
+    ``k = 1``; as :func:`~vehicle_ss.ride_comfort`), and ``a8 = max_i k_i
+    a_wi`` with the health factors 1.4, 1.4, 1 (Directive 2002/44/EC Annex
+    part B point 1; ISO 2631-1 clause 7.2.3): the daily exposure ``A(8)`` of
+    8 h of driving (T hours scale it by ``sqrt(T / 8 h)``, elasticities
+    unchanged). At a tie of two axes ``a8`` is not differentiable: NaN with
+    the reason.
+    """
+    axes = _ride_axes(rows)
+    index = {axis: rows.index(name) for axis, name in axes.items()}
+    total = rows.index("vibration_total_value")
+    squares = sum((COMFORT_FACTORS[a] * value[i]) ** 2 for a, i in index.items())
+    value[total] = math.sqrt(squares)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        derivative[total] = (
+            sum(COMFORT_FACTORS[a] ** 2 * value[i] * derivative[i] for a, i in index.items()) / value[total]
+        )
+    health = {a: HEALTH_FACTORS[a] * value[i] for a, i in index.items()}
+    governing = max(health, key=health.get)
+    a8 = rows.index("a8")
+    value[a8] = health[governing]
+    derivative[a8] = HEALTH_FACTORS[governing] * derivative[index[governing]]
+    ties = [a for a in health if a != governing and health[a] == health[governing]]
+    for name, i in ((rows[total], total), (rows[a8], a8)):
+        for q, p in enumerate(parameters):
+            why = next((reasons.get((axes[a], p)) for a in index if np.isnan(derivative[index[a], q])), None)
+            if why is not None and np.isnan(derivative[i, q]):
+                reasons[(name, p)] = why
+    if ties:
+        derivative[a8] = np.nan
+        for p in parameters:
+            reasons[("a8", p)] = (
+                f"A(8) is the highest of equal axes ({governing}, {', '.join(ties)}): not differentiable"
+            )
+
+
+def _holding_derivatives(force, dforce, loads, dloads):
+    """DLC ``force / load``, its derivative, and the lift-off probability's derivative, per axle or wheel."""
+    dlc = force / loads
+    with np.errstate(invalid="ignore"):  # an infinite force: its rows are NaN already
+        ddlc = dforce / loads[:, None] - (force / loads**2)[:, None] * dloads.T
+    # P = Phi(-1/DLC): dP/dDLC = phi(1/DLC) / DLC^2 (0 at DLC = 0, NaN where infinite).
+    density = np.array(
+        [
+            math.exp(-0.5 / d**2) / math.sqrt(2.0 * math.pi) if 0 < d < np.inf else (0.0 if d == 0 else np.nan)
+            for d in dlc
+        ]
+    )
+    dprob = (density / np.where((dlc > 0) & np.isfinite(dlc), dlc, 1.0) ** 2)[:, None] * ddlc
+    return dlc, ddlc, dprob
 
 
 def _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method):
@@ -804,29 +1077,48 @@ def _assemble(response, names, rows, outputs, parameters, values, arrays, varian
                     "the output becomes infinite as the parameter moves (a noise feedthrough)"
                 )
     derivative[: len(names)] = drms
-    force_rows = [names.index(f"tyre_force_{j + 1}") for j in range(n)]
     loads, dloads = arrays["loads"], arrays["dloads"]
-    dlc = rms[force_rows] / loads
-    with np.errstate(invalid="ignore"):  # an infinite force: its rows are NaN already
-        ddlc = drms[force_rows] / loads[:, None] - (rms[force_rows] / loads**2)[:, None] * dloads.T
-    # P = Phi(-1/DLC): dP/dDLC = phi(1/DLC) / DLC^2 (0 at DLC = 0, NaN where infinite).
-    density = np.array(
-        [
-            math.exp(-0.5 / d**2) / math.sqrt(2.0 * math.pi) if 0 < d < np.inf else (0.0 if d == 0 else np.nan)
-            for d in dlc
-        ]
-    )
-    dprob = (density / np.where((dlc > 0) & np.isfinite(dlc), dlc, 1.0) ** 2)[:, None] * ddlc
-    value[len(names) : len(names) + n] = dlc
-    value[len(names) + n :] = np.asarray(response.lift_off_probability if n else [], dtype=float)
-    derivative[len(names) : len(names) + n] = ddlc
-    derivative[len(names) + n :] = dprob
-    for j in range(n):
+    # The axles' rows, then (a three-dimensional vehicle) each wheel's, its static load half the axle's.
+    groups = [("", np.asarray(response.lift_off_probability if n else [], dtype=float), 1.0)]
+    if n and "dlc_1_left" in rows:
+        for k, side in enumerate(SIDES):
+            groups.append((f"_{side}", np.asarray(response.wheel_lift_off_probability)[:, k], 0.5))
+    start = len(names)
+    dlc_values, dlc_derivatives, probabilities, probability_derivatives, labels = [], [], [], [], []
+    for suffix, probability, share in groups:
+        force_rows = [names.index(f"tyre_force_{j + 1}{suffix}") for j in range(n)]
+        dlc, ddlc, dprob = _holding_derivatives(rms[force_rows], drms[force_rows], share * loads, share * dloads)
+        dlc_values.append(dlc)
+        dlc_derivatives.append(ddlc)
+        probabilities.append(probability)
+        probability_derivatives.append(dprob)
+        labels += [(names[force_rows[j]], f"{j + 1}{suffix}") for j in range(n)]
+    if len(groups) > 1:
+        # Each wheel's rows in order axle by axle, left before right (as _wheel_rows names them).
+        def wheels(parts):
+            return np.stack(parts[1:], axis=1).reshape((2 * n,) + parts[1].shape[1:])
+
+        dlc_values = [dlc_values[0], wheels(dlc_values)]
+        dlc_derivatives = [dlc_derivatives[0], wheels(dlc_derivatives)]
+        probabilities = [probabilities[0], wheels(probabilities)]
+        probability_derivatives = [probability_derivatives[0], wheels(probability_derivatives)]
+        labels = labels[:n] + [labels[n + k * n + j] for j in range(n) for k in range(2)]
+    order = [0] + ([1] if len(groups) > 1 else [])
+    for g in order:
+        size = len(dlc_values[g])
+        offset = start + (0 if g == 0 else 2 * n)
+        value[offset : offset + size] = dlc_values[g]
+        derivative[offset : offset + size] = dlc_derivatives[g]
+        value[offset + size : offset + 2 * size] = probabilities[g]
+        derivative[offset + size : offset + 2 * size] = probability_derivatives[g]
+    for force, label in labels:
         for p in parameters:
-            why = reasons.get((names[force_rows[j]], p))
+            why = reasons.get((force, p))
             if why is not None:
-                reasons[(f"dlc_{j + 1}", p)] = why
-                reasons[(f"lift_off_probability_{j + 1}", p)] = why
+                reasons[(f"dlc_{label}", p)] = why
+                reasons[(f"lift_off_probability_{label}", p)] = why
+    if len(rows) > len(names) and rows[-1] == "a8":
+        _ride_values(rows, value, derivative, reasons, parameters)
     pvalues = np.array([values[p] for p in parameters])
     with np.errstate(divide="ignore", invalid="ignore"):
         elasticity = derivative * pvalues[None, :] / value[:, None]
