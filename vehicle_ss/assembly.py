@@ -15,6 +15,7 @@ all (names, support, wheelbase) live here too.
 from __future__ import annotations
 
 import dataclasses
+import re
 from typing import NamedTuple
 
 import numpy as np
@@ -22,7 +23,7 @@ import numpy as np
 from . import groups as _groups
 from . import mounts as _mounts
 from . import plausibility
-from .parts import GRAVITY, Axle, Body, DriverSeat, Hitch, pitches, reserved_part_name
+from .parts import GRAVITY, RESERVED_DESCRIPTION, Axle, Body, DriverSeat, Hitch, pitches, reserved_part_name
 
 __all__ = []  # the builder's internals: Mechanics, mechanics, static_tyre_loads
 
@@ -386,8 +387,8 @@ def _check_description(bodies, axles, hitches, driver_seat, mounts=(), seat=None
             raise ValueError(f"two bodies are named {body.name!r}")
         if reserved_part_name(body.name):
             raise ValueError(
-                f"a body may not be named {body.name!r}: axle_j, hitch_j, group_j, driver_seat and driver name other "
-                "parts and outputs (choose e.g. 'tractor', 'trailer', 'body')"
+                f"a body may not be named {body.name!r}: {RESERVED_DESCRIPTION} "
+                "(choose e.g. 'tractor', 'trailer', 'body')"
             )
         index[body.name] = i
     for j, axle in enumerate(axles):
@@ -548,3 +549,60 @@ def _roll_mechanics(bodies, axles, hitches, seat):
         "axle_row": axle_row,
         "groups": {g: (members[g], net[g], gravity[g]) for g in range(n_groups)},
     }
+
+
+def check_output_names(bodies, mech):
+    """Refuse a vehicle two of whose parts would give an output of the same name.
+
+    Parameters
+    ----------
+    bodies : sequence of Body
+    mech : Mechanics
+        The vehicle's assembled equations of motion.
+
+    Raises
+    ------
+    ValueError
+        Naming the output and the two parts that give it (a body's outputs are
+        its name plus a suffix, so body ``tractor_pitch`` gives
+        ``tractor_pitch_acc``, which is also body ``tractor``'s pitch
+        acceleration).
+    """
+    from .statespace import kinematic_rows  # statespace builds on the assembly; imported here to keep it one way
+
+    owners = {}
+
+    def claim(name, owner):
+        if name in owners and owners[name] != owner:
+            raise ValueError(
+                f"output {name!r} would be given by both {owners[name]} and {owner}: rename the body so that every "
+                "output name is unique"
+            )
+        owners[name] = owner
+
+    # Every output a body gives ends in one of these suffixes (statespace.kinematic_rows, twotrack.roll_matrices);
+    # the other parts' outputs that can share such an ending are the kinematic ones below.
+    for body in bodies:
+        motions = (
+            ("bounce",) + (("pitch",) if pitches(body) else ()) + (("roll",) if body.roll_inertia is not None else ())
+        )
+        for motion in motions:
+            for name in (f"{body.name}_{motion}", f"{body.name}_{motion}_rate"):
+                claim(name, f"body {body.name!r}")
+            claim(f"{body.name}_acc" if motion == "bounce" else f"{body.name}_{motion}_acc", f"body {body.name!r}")
+    body_entries = sum(1 + pitches(body) for body in bodies)
+    rows = kinematic_rows(mech, [body.name for body in bodies])[body_entries:]
+    part_names = [name for entry in rows for name in entry[:3] if name is not None]
+    if any(body.roll_inertia is not None for body in bodies):
+        part_names += [
+            f"{n}_roll{s}"
+            for n in (f"axle_{j + 1}" for j in range(len(mech.axle_slots)))
+            for s in ("", "_rate", "_acc")
+        ]
+        part_names += ["driver_lat_acc", "driver_lat_acc_kinematic"]
+    for name in part_names:
+        part = re.match(r"(axle|group)_[0-9]+|driver|seat|occupant", name)
+        owner = {"driver": "the driver seat", "seat": "the suspended seat", "occupant": "the seat's occupant"}.get(
+            part.group(0), part.group(0).replace("_", " ")
+        )
+        claim(name, owner)

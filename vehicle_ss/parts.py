@@ -26,7 +26,14 @@ __all__ = ["GRAVITY", "Body", "Axle", "Hitch", "DriverSeat"]
 GRAVITY = 9.81
 """Acceleration due to gravity, m/s^2 (docs/model.md section 2)."""
 
-_RESERVED = re.compile(r"(axle|hitch|mount|group)_[0-9]+|driver_seat|driver|seat")
+# A body's outputs are its name plus a suffix (``<body>_acc``), so a name that starts like another part's outputs
+# (``seat_floor`` -> ``seat_floor_acc``, the seat floor's) would shadow them: every such prefix is kept.
+_RESERVED = re.compile(r"(axle|hitch|mount|group)_[0-9]+(_.*)?|driver(_.*)?|seat(_.*)?|occupant_.*")
+RESERVED_DESCRIPTION = (
+    "axle_j, hitch_j, mount_j and group_j (and any name starting with them and '_'), driver, driver_seat, "
+    "driver_*, seat, seat_* and occupant_* name other parts and their outputs"
+)
+"""The names :func:`reserved_part_name` refuses, in words for an error message."""
 
 
 def pitches(body):
@@ -35,7 +42,7 @@ def pitches(body):
 
 
 def reserved_part_name(name):
-    """True for names the parameter scheme keeps for parts (``axle_j``, ``hitch_j``, ``mount_j``, ``group_j``, ``driver_seat``, ``seat``)."""
+    """True for names kept for parts and their outputs (``axle_j``, ``hitch_j``, ``mount_j``, ``group_j``, ``driver*``, ``seat*``, ``occupant_*``)."""
     return bool(_RESERVED.fullmatch(name))
 
 

@@ -20,6 +20,7 @@ from .assembly import (
     _check_supported,
     _check_wheelbase,
     _frozen,
+    check_output_names,
     check_three_dimensional,
     frozen_mechanics,
     mechanics,
@@ -238,6 +239,7 @@ def build_vehicle(
     mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling, mounts, seat, groups)
     _check_wheelbase(mech.axle_positions, axles)
     _check_supported(mech, bodies, axles, hitches)
+    check_output_names(bodies, mech)
     loads = static_tyre_loads(mech)
     for j, load in enumerate(loads):
         if not load > 0.0:

@@ -1,0 +1,56 @@
+"""Output names are unique: a body may not take a name whose outputs are another part's."""
+
+import dataclasses
+
+import pytest
+
+import vehicle_ss as vs
+
+
+def _renamed(vehicle, old, new):
+    """The parts of ``vehicle`` with body ``old`` called ``new`` (every reference to it too)."""
+
+    def fix(part):
+        changes = {f: new for f in ("name", "body", "front", "rear", "upper", "lower") if getattr(part, f, None) == old}
+        return dataclasses.replace(part, **changes) if changes else part
+
+    return dict(
+        bodies=[fix(b) for b in vehicle.bodies],
+        axles=[fix(a) for a in vehicle.axles],
+        hitches=[fix(h) for h in vehicle.hitches],
+        driver_seat=None if vehicle.driver_seat is None else fix(vehicle.driver_seat),
+        mounts=[fix(m) for m in vehicle.mounts],
+        seat=None if vehicle.seat is None else fix(vehicle.seat),
+        groups=vehicle.groups,
+    )
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["seat_floor", "seat_fore_aft", "seat_lat", "seat_x", "occupant_head_neck", "driver_fore_aft", "axle_1_roll"],
+)
+def test_a_body_may_not_take_a_name_of_the_seat_or_the_driver(name):
+    # The cab body's CG outputs (seat_floor_acc for a body named seat_floor) would shadow the seat's.
+    parts = _renamed(vs.tractor_semitrailer(cab=True), "cab", name)
+    with pytest.raises(ValueError, match=f"a body may not be named '{name}'"):
+        vs.build_vehicle(**parts)
+
+
+def test_the_refusal_lists_every_reserved_name():
+    with pytest.raises(ValueError) as error:
+        vs.build_vehicle([vs.Body("seat", 400.0)], [vs.Axle("seat", 0.0, 40.0, 2e4, 1.5e3, 2e5)])
+    for reserved in ("axle_j", "hitch_j", "mount_j", "group_j", "driver_seat", "driver", "seat", "occupant_"):
+        assert reserved in str(error.value)
+
+
+def test_two_bodies_whose_outputs_clash_are_refused_by_name():
+    # tractor's pitch acceleration is tractor_pitch_acc, and so is the CG acceleration of a body named tractor_pitch.
+    parts = _renamed(vs.tractor_semitrailer(), "trailer", "tractor_pitch")
+    with pytest.raises(ValueError, match=r"output 'tractor_pitch_acc'.*body 'tractor'.*body 'tractor_pitch'"):
+        vs.build_vehicle(**parts)
+
+
+@pytest.mark.parametrize("kwargs", [dict(), dict(cab=True), dict(roll=True)])
+def test_every_preset_has_unique_output_names(kwargs):
+    names = vs.output_names(vs.tractor_semitrailer(**kwargs))
+    assert len(set(names)) == len(names)
