@@ -392,3 +392,36 @@ def test_two_track_mistakes_are_one_line(capsys, argv, message):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def _comfort_line(out):
+    """The ISO 2631-1 comfort text of a printout, its wrapped lines joined."""
+    lines = out.splitlines()
+    start = next(k for k, line in enumerate(lines) if "ISO 2631-1 weighted" in line)
+    end = next(k for k in range(start + 1, len(lines)) if not lines[k].startswith("        "))
+    return " ".join(line.strip() for line in lines[start:end])
+
+
+def test_the_comfort_line_is_the_seat_surface_s_with_a_suspended_seat(capsys):
+    # It printed the floor's driver_acc_wk (0.950) and an x-z total (1.032) beside the seat surface's A(8) (0.731).
+    file = "examples/vehicles/table1_loaded_cab_seat.toml"
+    assert main(["--vehicle", file, "--speed", "80", "--hours", "8"]) == 0
+    out = capsys.readouterr().out
+    c = vs.seat_comfort(quiet_response(vs.load_vehicle(file), vs.paper_road(), 80 / 3.6, ride_weighting=True))
+    line = _comfort_line(out)
+    assert "at the seat surface (suspended seat)" in line
+    assert f"a_wz (Wk) {c.weighted_vertical:.3f}" in line and f"pitch (We) {c.weighted_pitch:.3f}" in line
+    assert f"vibration total value {c.vibration_total_value:.3f} m/s^2" in line
+    assert "floor under the seat" in out
+
+
+@pytest.mark.parametrize("args, lateral", [(["--load", "loaded"], False), (["--load", "loaded", "--roll"], True)])
+def test_the_comfort_line_is_the_driver_point_s_without_a_seat(capsys, args, lateral):
+    assert main(args + ["--speed", "80"]) == 0
+    line = _comfort_line(capsys.readouterr().out)
+    vehicle = vs.tractor_semitrailer(roll=lateral)
+    c = vs.seat_comfort(quiet_response(vehicle, vs.paper_road(), 80 / 3.6, ride_weighting=True))
+    assert "at the driver point (no suspended seat)" in line
+    assert f"vibration total value {c.vibration_total_value:.3f} m/s^2" in line
+    # A --roll vehicle has the lateral axis and the roll of the tractor; a pitch-plane one has neither.
+    assert ("a_wy (Wd)" in line) == lateral and ("roll (We)" in line) == lateral

@@ -4,6 +4,7 @@ import base64
 import html.parser
 import json
 import pathlib
+import warnings
 
 import matplotlib.image
 import numpy as np
@@ -251,3 +252,19 @@ def test_report_coherence_needs_a_three_dimensional_vehicle(tmp_path, capsys):
     assert main(["report", "--coherence", "0.5", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "they need a three-dimensional vehicle file" in err and err.count("\n") == 1
+
+
+@pytest.mark.slow  # the study behind it: 1 s
+def test_the_report_s_comfort_is_the_seat_surface_s_with_a_suspended_seat():
+    # The table showed the floor's driver_acc_wk (0.950) and an x-z total (1.032) while the A(8) was the seat's.
+    from vehicle_ss.report import _tables
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.PlausibilityWarning)
+        study = vs.paper_study(vs.tractor_semitrailer(cab=True), None, vs.kmh(80), workers=1)
+    expected = vs.seat_comfort(study.responses["tractor-semitrailer, cab"])
+    (c,) = study.comfort.values()
+    assert c == expected and c.outputs["z"] == "seat_acc_wk"
+    (table,) = [t for _, tables in _tables(study) for t in tables if t[0] == "ISO 2631-1 ride comfort"]
+    (row,) = table[2]
+    assert row[1] == "seat surface (suspended seat)" and row[-1] == f"{expected.vibration_total_value:.3f}"

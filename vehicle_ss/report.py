@@ -7,7 +7,7 @@ import textwrap
 
 import numpy as np
 
-from .comfort import vibration_total_value
+from .comfort import seat_comfort
 from .metrics import DLC_VALIDITY_LIMIT
 from .road import BandLimitedRoad, FirstOrderRoad, RationalRoad, iso8608_class
 
@@ -251,6 +251,58 @@ def format_speed_table(responses, title, modes=None):
     return "\n".join(out)
 
 
+def comfort_point(comfort):
+    """Where a :class:`~vehicle_ss.SeatComfort` was read, in words: the suspended seat's surface or the driver point."""
+    if comfort.outputs["z"].startswith("seat_"):
+        return "seat surface (suspended seat)"
+    return "driver point (no suspended seat)"
+
+
+def comfort_lines(response):
+    """The ISO 2631-1 comfort lines of a weighted response: :func:`~vehicle_ss.seat_comfort`'s axes and total value.
+
+    Parameters
+    ----------
+    response : RandomResponse
+        Computed with ``ride_weighting=True`` (else there are no lines).
+
+    Returns
+    -------
+    list of str
+        The axes the response has (x, y, z in m/s^2, pitch and roll in
+        rad/s^2) and their vibration total value (m/s^2), labelled with the
+        point they were read at; with a suspended seat also the floor under
+        it (the seat's input) and the SEAT value.
+    """
+    rms = response.rms
+    if "driver_acc_wk" not in rms and "seat_acc_wk" not in rms:
+        return []
+    c = seat_comfort(response)
+    # One set of numbers, the library's seat_comfort, so that the summary and the A(8) beside it read the same point.
+    axes = [f"a_wz (Wk) {c.weighted_vertical:.3f}", f"a_wx (Wd) {c.weighted_fore_aft:.3f}"]
+    if "y" in c.outputs:
+        axes.append(f"a_wy (Wd) {c.weighted_lateral:.3f}")
+    text = ", ".join(axes) + " m/s^2"
+    rotations = [f"{axis} (We) {getattr(c, 'weighted_' + axis):.3f}" for axis in ("pitch", "roll") if axis in c.outputs]
+    if rotations:
+        text += ", " + ", ".join(rotations) + " rad/s^2"
+    out = [
+        _wrap(
+            f"ISO 2631-1 weighted at the {comfort_point(c)}: {text}; "
+            f"vibration total value {c.vibration_total_value:.3f} m/s^2"
+        )
+    ]
+    if "seat_floor_acc_wk" in rms:
+        out.append(
+            _wrap(
+                f"floor under the seat (its input): a_wz (Wk) {float(rms['seat_floor_acc_wk']):.3f} m/s^2; "
+                f"SEAT value {float(response.seat_value):.3f}",
+                indent="    ",
+            )
+        )
+    return out
+
+
 def format_response(response, title, modes=None):
     """Readable table of a :class:`~vehicle_ss.RandomResponse`.
 
@@ -324,12 +376,7 @@ def format_response(response, title, modes=None):
         out.append(f"  RMS driver vertical acceleration   {fmt(rms['driver_acc'], 1, '.3f')} m/s^2")
     if "driver_fore_aft_acc" in rms:
         out.append(f"  RMS driver fore-aft acceleration   {fmt(rms['driver_fore_aft_acc'], 1, '.3f')} m/s^2")
-    if "driver_acc_wk" in rms:
-        awz, awx = rms["driver_acc_wk"], rms["driver_fore_aft_acc_wd"]
-        out.append(
-            f"  ISO 2631-1 weighted: a_wz (Wk) {awz:.3f}, a_wx (Wd) {awx:.3f}, "
-            f"vibration total value {float(vibration_total_value(awz, awx)):.3f} m/s^2"
-        )
+    out += comfort_lines(r)
     out += friction_lines(r)
     out += [_wrap(f"note: {text}") for text in response_notes(r)]
     return "\n".join(out)
@@ -773,14 +820,36 @@ def _tables(study):
             ]
             tables.append((f"Per axle ({label})", ["", *[f"axle {j + 1}" for j in range(n)]], rows))
         if section.comfort:
+            # seat_comfort's axes (docs/model.md section 16): an axis a case's response lacks is shown as "-".
+            def axis(c, name, attribute):
+                return f"{getattr(c, attribute):.3f}" if name in c.outputs else "-"
+
             rows = [
-                [label, f"{c.weighted_vertical:.3f}", f"{c.weighted_fore_aft:.3f}", f"{c.vibration_total_value:.3f}"]
+                [
+                    label,
+                    comfort_point(c),
+                    f"{c.weighted_vertical:.3f}",
+                    f"{c.weighted_fore_aft:.3f}",
+                    axis(c, "y", "weighted_lateral"),
+                    axis(c, "pitch", "weighted_pitch"),
+                    axis(c, "roll", "weighted_roll"),
+                    f"{c.vibration_total_value:.3f}",
+                ]
                 for label, c in section.comfort.items()
             ]
             tables.append(
                 (
                     "ISO 2631-1 ride comfort",
-                    ["case", "a_wz (Wk) [m/s^2]", "a_wx (Wd) [m/s^2]", "vibration total value [m/s^2]"],
+                    [
+                        "case",
+                        "point",
+                        "a_wz (Wk) [m/s^2]",
+                        "a_wx (Wd) [m/s^2]",
+                        "a_wy (Wd) [m/s^2]",
+                        "pitch (We) [rad/s^2]",
+                        "roll (We) [rad/s^2]",
+                        "vibration total value [m/s^2]",
+                    ],
                     rows,
                 )
             )
@@ -868,7 +937,11 @@ def _results(study, figures):
                 label: {
                     "weighted_vertical_m_s2": c.weighted_vertical,
                     "weighted_fore_aft_m_s2": c.weighted_fore_aft,
+                    "weighted_lateral_m_s2": c.weighted_lateral,
+                    "weighted_pitch_rad_s2": c.weighted_pitch,
+                    "weighted_roll_rad_s2": c.weighted_roll,
                     "vibration_total_value_m_s2": c.vibration_total_value,
+                    "point": comfort_point(c),
                 }
                 for label, c in section.comfort.items()
             },

@@ -20,7 +20,7 @@ import numpy as np
 
 from ._engine import run_chunks
 from ._workers import check_workers, executor_for
-from .comfort import ride_comfort
+from .comfort import seat_comfort
 from .covariance import psd, quiet_response
 from .modal import modes
 from .parts import pitches
@@ -241,7 +241,9 @@ def _section(cases, road, speed, table1, friction_axles, seat, step, where):
         f"random responses{where}",
         lambda: {label: _response(v, road, speed, seat[label]) for label, v in cases.items()},
     )
-    comfort = {label: ride_comfort(v, road, speed) for label, v in cases.items() if seat[label]}
+    # The seat surface's comfort where there is a suspended seat (the driver point otherwise), from the weighted
+    # response itself, so that it reads the same point as the daily exposure (docs/model.md section 16).
+    comfort = {label: seat_comfort(responses[label]) for label in cases if seat[label] and _weighted(responses[label])}
 
     def tyre_forces(v):
         return [f"tyre_force_{j + 1}" for j in range(v.n_axles)]
@@ -319,6 +321,11 @@ def _section(cases, road, speed, table1, friction_axles, seat, step, where):
         axle_psd=axles,
         friction=friction,
     )
+
+
+def _weighted(response):
+    """Whether a response carries the ISO 2631-1 weighted outputs (a three-dimensional one may not)."""
+    return "driver_acc_wk" in response.rms or "seat_acc_wk" in response.rms
 
 
 def _response(vehicle, road, speed, ride):
