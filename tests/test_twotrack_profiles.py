@@ -225,3 +225,30 @@ def test_two_track_values_pickle(constant):
     again = pickle.loads(pickle.dumps(profile))
     np.testing.assert_array_equal(again.right.elevation, profile.right.elevation)
     assert pickle.loads(pickle.dumps(fit)).coherence(0.3) == fit.coherence(0.3)
+
+
+def test_a_short_profile_s_coherence_is_refused_not_minus_infinite():
+    # 40 samples: the default 64-sample window was longer than the profile, n_d negative and the error -inf.
+    short = vs.road_profile(
+        vs.TwoTrackRoad(vs.paper_road(), 0.0), 39 * SPACING, SPACING, seed=3
+    )  # 40 samples, the end point included
+    with pytest.raises(ValueError, match=r"default segment_length .* Welch segment.*\(40 samples, 0.8 m\).*at least 8"):
+        vs.profile_coherence(short)
+
+
+def test_one_segment_is_refused_it_reads_independent_paths_as_coherent():
+    # One segment gives |gamma| = 1 by construction: independent paths read 0.94-1.0 and fit_coherence p = 7914.
+    independent = vs.road_profile(vs.TwoTrackRoad(vs.paper_road(), 0.0), 200.0, SPACING, seed=2)
+    with pytest.raises(
+        ValueError, match=r"segment_length 200.02 m gives 1 Welch segment.*10001 samples, 200.02 m.*about 44.4 m"
+    ):
+        vs.profile_coherence(independent, segment_length=500.0)
+    # The longest segment the message suggests is accepted and gives 8 segments.
+    assert vs.profile_coherence(independent, segment_length=44.4).segments == pytest.approx(18 * 64 / 151)
+
+
+@pytest.mark.parametrize("n_range", [(0.1, 1.0, 2.0), 0.5, "0.1 5", (2.0, 1.0), (0.0, 1.0), (0.1, float("nan"))])
+def test_fit_coherence_checks_n_range(constant, n_range):
+    estimate = vs.profile_coherence(constant[1], segment_length=50.0)
+    with pytest.raises((ValueError, TypeError), match="n_range"):
+        vs.fit_coherence(estimate, 1.8, n_range=n_range)

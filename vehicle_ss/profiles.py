@@ -1277,12 +1277,29 @@ def _check_two_track(profile, what="profile"):
         )
 
 
+MIN_COHERENCE_SEGMENTS = 8
+"""The fewest Welch segments :func:`profile_coherence` accepts: the estimate's bias and variance grow as ``1/n_d``.
+
+With ``n_d`` independent averages the magnitude-squared coherence of two
+independent paths averages about ``1/n_d`` and its standard error is
+``(1 - gamma^2) / sqrt(2 n_d)``; one segment gives ``|gamma| = 1`` whatever
+the paths (Bendat and Piersol, *Random Data*, chapter 9). Eight half
+overlapping Hann segments are ``n_d = 7.6``: a standard error of at most 0.26.
+"""
+
+
 def _segment_samples(count, spacing, segment_length):
     """Welch segment length in samples: as :func:`~vehicle_ss.spectrum.spatial_psd_estimate` takes it."""
     if segment_length is None:
-        return int(min(2**16, max(64, count // 8)))
+        # Capped at the profile: a default window longer than the samples would leave no segment at all.
+        return int(min(count, 2**16, max(64, count // 8)))
     segment_length = check.positive("segment_length", segment_length, "m")
     return int(min(count, max(8, round(segment_length / spacing))))
+
+
+def _welch_segments(count, per):
+    """The number of half-overlapping Welch segments of ``per`` samples in ``count`` (as ``scipy.signal.welch``)."""
+    return 1 + (count - per) // (per - per // 2)
 
 
 def profile_coherence(profile, segment_length=None):
@@ -1315,11 +1332,20 @@ def profile_coherence(profile, segment_length=None):
     profile : TwoTrackProfile
     segment_length : float, optional
         Welch segment length, m (default an eighth of the profile, at most
-        2^16 samples, as :func:`profile_psd`).
+        2^16 samples, as :func:`profile_psd`, and at least 64 samples or the
+        whole profile). It must leave at least
+        :data:`MIN_COHERENCE_SEGMENTS` (8) half-overlapping segments.
 
     Returns
     -------
     CoherenceEstimate
+
+    Raises
+    ------
+    ValueError
+        If the segments are fewer than :data:`MIN_COHERENCE_SEGMENTS`
+        (naming ``segment_length``, the profile's length and the longest
+        segment that would do).
     """
     import scipy.signal
 
@@ -1327,6 +1353,15 @@ def profile_coherence(profile, segment_length=None):
     spacing = profile.spacing
     count = profile.position.size
     per = _segment_samples(count, spacing, segment_length)
+    if _welch_segments(count, per) < MIN_COHERENCE_SEGMENTS:
+        length = count * spacing
+        given = "the default segment_length" if segment_length is None else "segment_length"
+        raise ValueError(
+            f"{given} {per * spacing:g} m gives {_welch_segments(count, per)} Welch segment(s) of the profile "
+            f"({count} samples, {length:g} m); the coherence estimate needs at least {MIN_COHERENCE_SEGMENTS} "
+            f"(its bias and variance grow as 1/segments: one segment gives |gamma| = 1 whatever the paths): give "
+            f"segment_length of about {length / (1 + (MIN_COHERENCE_SEGMENTS - 1) / 2):.3g} m or less, or a longer profile"
+        )
     left = detrend(profile.position, profile.left.elevation)
     right = detrend(profile.position, profile.right.elevation)
     options = dict(fs=1.0 / spacing, window="hann", nperseg=per, noverlap=per // 2, detrend=False)
@@ -1341,7 +1376,7 @@ def profile_coherence(profile, segment_length=None):
         raise ValueError(
             f"the coherence is undefined at {n[k]:g} cycles/m: a path's PSD estimate is zero there (a flat profile?)"
         )
-    segments_used = 1 + (count - per) // (per - per // 2)
+    segments_used = _welch_segments(count, per)
     n_d = 18.0 * segments_used**2 / (19.0 * segments_used - 1.0)
     return CoherenceEstimate(
         frequency=n,
@@ -1429,7 +1464,9 @@ def fit_coherence(estimate, path_spacing, n_range=None, waviness=2.0, a=1.0):
     n = estimate.frequency
     if n_range is None:
         n_range = (float(n[0]), float(n[-1]))
-    low, high = (float(v) for v in n_range)
+    if isinstance(n_range, str) or np.ndim(n_range) != 1 or len(n_range) != 2:
+        raise ValueError(f"n_range must be two spatial frequencies (low, high), cycles/m, got {n_range!r}")
+    low, high = (check.finite("n_range", v) for v in n_range)
     if not 0.0 < low < high:
         raise ValueError(f"n_range must be (low, high) with 0 < low < high cycles/m, got {n_range!r}")
     keep = (n >= low) & (n <= high)
