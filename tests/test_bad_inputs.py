@@ -321,3 +321,20 @@ def test_the_report_says_what_is_not_finite_and_why(capsys):
     assert main(["--load", "loaded"]) == 0
     out = capsys.readouterr().out
     assert "not finite" in out and "lift-offs per km (Rice)                 inf" not in out
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        # The walking beam's None passed the check and the build failed with "static tyre load of axle 1 is nan N".
+        (
+            lambda: vs.AxleGroup("walking_beam", (2, 3), pivot_x=0.0, stiffness=1e7, damping=1e4, mass=None),
+            r"mass of the walking_beam group of axles \[2, 3\] must be a number, kg, got None .*massless beam",
+        ),
+        # The rocker's None read as "a rocker takes no mass (its springs and dampers are its axles')".
+        (lambda: vs.AxleGroup("rocker", (2, 3), mass=None), r"mass of the rocker .* got None .*a rocker takes no mass"),
+    ],
+)
+def test_an_axle_group_s_mass_of_none_is_refused(make, match):
+    with pytest.raises(TypeError, match=match):
+        make()

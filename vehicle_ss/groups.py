@@ -125,6 +125,9 @@ class AxleGroup:
         object.__setattr__(self, "axles", _axle_numbers(self.kind, self.axles))
         what = f"the {self.kind} group of axles {list(self.axles)}"
         needed, optional = _KIND_FIELDS[self.kind]
+        if self.mass is None:  # None is no mass value: it reached the build as a NaN tyre load
+            massless = "a massless beam" if self.kind == "walking_beam" else f"a {self.kind} takes no mass"
+            raise TypeError(f"mass of {what} must be a number, kg, got None (0, the default, for none: {massless})")
         for name in needed:
             if getattr(self, name) is None:
                 raise ValueError(f"{name} of {what} is missing: a {self.kind} needs it ({_MEANING[name]})")
