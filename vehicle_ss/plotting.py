@@ -472,7 +472,7 @@ def parameter_unit(name):
     str or None
         None where the name is not known.
     """
-    from .presets import PRESET_NAMES
+    from .presets import _PARAMETER_FIELDS as PRESET_NAMES  # the derived preset parameters have units too
 
     if name == "speed":
         return "m/s"

@@ -67,7 +67,8 @@ def _validate(parameters, kinds):
         object.__setattr__(
             parameters, f.name, rule(f.name, value) if rule is check.finite else rule(f.name, value, unit)
         )
-    names = parameters.SHORT_NAMES
+    # The aliases of a field, and the derived parameters under the field of their quantity (_CHECKED_AS).
+    names = {**parameters.SHORT_NAMES, **getattr(parameters, "_CHECKED_AS", {})}
     for short, target in names.items():
         value = getattr(parameters, short)
         if value is None:
@@ -116,7 +117,10 @@ class _Preset:
 
     A subclass is a frozen dataclass with ``_PRESET`` (the vehicle's name),
     ``_KINDS`` (each field's kind of quantity), ``SHORT_NAMES`` (short name
-    -> the part field it stands for, ``-`` where counted the other way) and
+    -> the part field it stands for, ``-`` where counted the other way: only
+    where the preset value equals that field of the built vehicle),
+    optionally ``_CHECKED_AS`` (a derived parameter, equal to no one field
+    -> the field whose plausible range it is checked against) and
     ``describe(p, parts)`` (the parts of parameters ``p``).
     """
 
@@ -472,14 +476,16 @@ class TractorSemitrailerCabParameters(TractorSemitrailerParameters):
 
     _PRESET = "tractor-semitrailer, cab"
     _NOT_NUMBERS = ("occupant",)
+    # The tractor's total mass, inertia and positions (Mt, It, b1, b2, b5, bd: from the whole tractor's CG) and the
+    # cab's with its seat and driver (Mc, Ic, bc, bmf, bmr: from their common CG) are not any one field of the built
+    # vehicle (the frame's mass is Mt - Mc, its CG moved): they stay preset parameters, not aliases of a field.
     SHORT_NAMES = MappingProxyType(
         {
-            **TractorSemitrailerParameters.SHORT_NAMES,
-            "Mc": "cab.mass",
-            "Ic": "cab.pitch_inertia",
-            "bc": "driver_seat.x",
-            "bmf": "mount_1.upper_x",
-            "bmr": "-mount_2.upper_x",
+            **{
+                short: field
+                for short, field in TractorSemitrailerParameters.SHORT_NAMES.items()
+                if short not in ("Mt", "It", "b1", "b2", "b5", "bd")
+            },
             "kmf": "mount_1.stiffness",
             "kmr": "mount_2.stiffness",
             "cmf": "mount_1.damping",
@@ -488,6 +494,22 @@ class TractorSemitrailerCabParameters(TractorSemitrailerParameters):
             "ks": "seat.stiffness",
             "cs": "seat.damping",
             "travel": "seat.travel",
+        }
+    )
+    # Each derived parameter is checked against the plausible range of the field of its kind of quantity.
+    _CHECKED_AS = MappingProxyType(
+        {
+            "Mt": "tractor.mass",
+            "It": "tractor.pitch_inertia",
+            "b1": "axle_1.x",
+            "b2": "-axle_2.x",
+            "b5": "-hitch_1.front_x",
+            "bd": "driver_seat.x",
+            "Mc": "cab.mass",
+            "Ic": "cab.pitch_inertia",
+            "bc": "driver_seat.x",
+            "bmf": "mount_1.upper_x",
+            "bmr": "-mount_2.upper_x",
         }
     )
     _KINDS = {
@@ -804,4 +826,22 @@ PRESET_NAMES = MappingProxyType(
 )
 """Each preset's short parameter names and the part field each stands for
 (``-`` where the preset counts the other way), read-only; derived from the
-presets' ``SHORT_NAMES``."""
+presets' ``SHORT_NAMES``. A short name is listed only where it equals its
+field on the built vehicle: the cab preset's ``Mt``, ``It``, ``b1``, ``b2``,
+``b5``, ``bd`` (the whole tractor's) and ``Mc``, ``Ic``, ``bc``, ``bmf``,
+``bmr`` (the cab with its seat and driver) are derived, preset parameters
+only (``tractor_semitrailer(cab=True, Mt=...)``, ``with_parameters``)."""
+
+_PARAMETER_FIELDS = MappingProxyType(
+    {
+        preset._PRESET: MappingProxyType({**preset.SHORT_NAMES, **getattr(preset, "_CHECKED_AS", {})})
+        for preset in (
+            TractorSemitrailerParameters,
+            TractorSemitrailerRollParameters,
+            TractorSemitrailerCabParameters,
+            QuarterCarParameters,
+            HalfCarParameters,
+        )
+    }
+)
+"""Every preset parameter -> the field of its kind of quantity (the aliases and the derived ones): for its unit."""
