@@ -425,3 +425,14 @@ def test_the_comfort_line_is_the_driver_point_s_without_a_seat(capsys, args, lat
     assert f"vibration total value {c.vibration_total_value:.3f} m/s^2" in line
     # A --roll vehicle has the lateral axis and the roll of the tractor; a pitch-plane one has neither.
     assert ("a_wy (Wd)" in line) == lateral and ("roll (We)" in line) == lateral
+
+
+def test_the_speed_table_s_comfort_rows_are_the_seat_surface_s(capsys):
+    # The table of several speeds showed the floor's driver_acc_wk (0.950 at 80 km/h) as a_wz.
+    file = "examples/vehicles/table1_loaded_cab_seat.toml"
+    assert main(["--vehicle", file, "--speed", "60,80"]) == 0
+    out = capsys.readouterr().out
+    c = vs.seat_comfort(quiet_response(vs.load_vehicle(file), vs.paper_road(), 80 / 3.6, ride_weighting=True))
+    assert "ISO 2631-1 weighted at the seat surface (suspended seat):" in out
+    (total,) = [line for line in out.splitlines() if line.strip().startswith("vibration total value")]
+    assert total.split()[-1] == f"{c.vibration_total_value:.3f}"

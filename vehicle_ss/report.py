@@ -218,13 +218,23 @@ def format_speed_table(responses, title, modes=None):
         out.append(
             row(f"RMS susp. deflection {j + 1} [mm]", [fmt(r.rms[f"susp_defl_{j + 1}"], 1e3, ".2f") for r in responses])
         )
-    for name, words in (
-        ("driver_acc", "RMS driver vertical acc. [m/s^2]"),
-        ("driver_acc_wk", "a_wz (Wk) [m/s^2]"),
-        ("driver_fore_aft_acc_wd", "a_wx (Wd) [m/s^2]"),
-    ):
-        if name in r0.rms:
-            out.append(row(words, [fmt(r.rms[name], 1, ".3f") for r in responses]))
+    if "driver_acc" in r0.rms:
+        out.append(row("RMS driver vertical acc. [m/s^2]", [fmt(r.rms["driver_acc"], 1, ".3f") for r in responses]))
+    if "driver_acc_wk" in r0.rms or "seat_acc_wk" in r0.rms:
+        # seat_comfort's axes and total, as format_response prints them (the seat surface where there is a seat).
+        comforts = [seat_comfort(r) for r in responses]
+        c0 = comforts[0]
+        out.append(f"  ISO 2631-1 weighted at the {comfort_point(c0)}:")
+        for axis, attribute, words in (
+            ("z", "weighted_vertical", "a_wz (Wk) [m/s^2]"),
+            ("x", "weighted_fore_aft", "a_wx (Wd) [m/s^2]"),
+            ("y", "weighted_lateral", "a_wy (Wd) [m/s^2]"),
+            ("pitch", "weighted_pitch", "pitch (We) [rad/s^2]"),
+            ("roll", "weighted_roll", "roll (We) [rad/s^2]"),
+            (None, "vibration_total_value", "vibration total value [m/s^2]"),
+        ):
+            if axis is None or axis in c0.outputs:
+                out.append(row(words, [fmt(getattr(c, attribute), 1, ".3f") for c in comforts]))
     if any(not ok for r in responses for j, ok in enumerate(r.linear_model_valid) if np.isfinite(r.dlc[j])):
         out.append(
             _wrap(
