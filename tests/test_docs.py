@@ -51,6 +51,34 @@ def test_no_file_refers_to_a_document_the_repository_does_not_have():
                 assert (path.parent / link).exists(), (path.name, link)
 
 
+# A topic of sections 19-26 and the sections that may be cited for it (the cold review found groups and the
+# two-track time domain cited as section 19, the linked air springs' states as 23).
+TOPIC_SECTIONS = {
+    r"wheel by wheel": {"24"},
+    r"load-sharing|load sharing|walking beam": {"17", "21", "25"},  # 17: road damage per group
+    r"linked air|first-order internal states": {"25"},
+}
+
+
+def test_the_code_cites_each_topic_s_own_section():
+    import pathlib
+    import re
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    for path in root.glob("vehicle_ss/*.py"):
+        text = path.read_text()
+        for topic, allowed in TOPIC_SECTIONS.items():
+            # The topic and a citation within the same sentence (up to 80 characters on, across a line break).
+            for cited in re.findall(rf"(?:{topic})(?:[^.;]|\.md){{0,80}}?[Ss]ection\s+(\d+)", text):
+                assert cited in allowed, (path.name, topic, cited)
+    mounts = (root / "vehicle_ss" / "mounts.py").read_text()
+    assert "55.7 kg static" not in mounts  # 55.2 kg static; 55.7 kg is the apparent mass at 0.5 Hz (section 19)
+    model = (root / "docs" / "model.md").read_text()
+    # Sections 22 and 20 said ride weighting and friction in a 3-D sweep were unsupported: section 23 has both.
+    assert "not supported yet by an analysis (ride\nweighting" not in model
+    assert "and `suspension_friction=` given to `sweep` of a\nthree-dimensional vehicle (its axles' own" not in model
+
+
 @pytest.mark.slow  # a subprocess or a long integration: over 1 s
 def test_readme_code_blocks_run(tmp_path, monkeypatch):
     import pathlib

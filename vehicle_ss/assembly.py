@@ -57,7 +57,7 @@ class Mechanics(NamedTuple):
     mount_stiffness: np.ndarray = None  # (..., n_mounts) N/m
     mount_damping: np.ndarray = None  # (..., n_mounts) N s/m
     groups: tuple = ()  # (name, kind, axle indices) of each load-sharing group (docs/model.md section 21)
-    # Section 23: first-order internal states (linked air springs' forces) beside x = [q, q'], None without any:
+    # Section 25: first-order internal states (linked air springs' forces) beside x = [q, q'], None without any:
     # M q'' + C q' + K q = ... + internal_force z,  z' = internal_rate q' + internal_matrix z.
     internal_names: tuple = ()
     internal_force: np.ndarray = None  # (..., nq, ni) N per state unit
@@ -93,7 +93,7 @@ def mechanics(
     (body names, which axle hangs where, hitch kinds) is shared.
 
     ``groups`` are load-sharing axle groups (:class:`~vehicle_ss.AxleGroup`
-    or their batched twins, docs/model.md section 19).
+    or their batched twins, docs/model.md section 21).
 
     Returns
     -------

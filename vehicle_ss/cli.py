@@ -286,16 +286,11 @@ def _analyse(args):
                 options = dict(
                     method=args.method, pade_order=DEFAULT_PADE_ORDER if args.pade_order is None else args.pade_order
                 )
-                try:
-                    response = quiet_response(
-                        vehicle, road, speed, ride_weighting=vehicle.driver_seat is not None, **options
-                    )
-                except NotImplementedError:
-                    if not vehicle.three_dimensional or vehicle.driver_seat is None:
-                        raise
-                    # The ISO 2631-1 weighting of a three-dimensional vehicle may not be there yet:
-                    # the unweighted analysis, and the printout says what is missing.
-                    response = quiet_response(vehicle, road, speed, **options)
+                # Ride weighting works on every vehicle with a seat, three-dimensional ones included
+                # (docs/model.md section 23); what is not supported (a locking side) fails with or without it.
+                response = quiet_response(
+                    vehicle, road, speed, ride_weighting=vehicle.driver_seat is not None, **options
+                )
             results.append((label, vehicle, response, given))
     if args.hours is not None:
         return [(*entry, _exposure(entry, args.hours)) for entry in results]

@@ -87,7 +87,7 @@ OCCUPANT_MODELS = MappingProxyType(
 seated-human literature; the paper's own table could not be opened in the
 material searched for the project, so they are not verified against it
 (section 19, "Where the numbers come from", gives the checks made instead:
-apparent mass 55.7 kg static, peak 90.5 kg at 4.6 Hz)."""
+apparent mass 55.2 kg static, 55.7 kg at 0.5 Hz, peak 90.5 kg at 4.6 Hz)."""
 
 
 def _occupant_model(occupant):

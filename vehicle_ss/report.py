@@ -1556,8 +1556,9 @@ def format_wheels(response, where=""):
     if "driver_acc_wk" not in response.rms and response.vehicle is not None and response.vehicle.driver_seat:
         out.append(
             _wrap(
-                "note: the ISO 2631-1 weighted accelerations are not computed for this three-dimensional "
-                "vehicle (not supported yet)"
+                "note: the ISO 2631-1 weighted accelerations were not computed for this response: "
+                "random_response(..., ride_weighting=True) gives them on a three-dimensional vehicle too "
+                "(docs/model.md section 23)"
             )
         )
     return "\n".join(out)

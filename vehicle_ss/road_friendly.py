@@ -186,12 +186,12 @@ class RoadFriendliness(ReadOnlyArrays):
         True when every row that applies passed.
     load_sharing : Mapping[str, ndarray]
         ``group_g`` -> the static load-sharing coefficient of each of its
-        axles, ``n P_i / sum_j P_j`` (docs/model.md section 19; empty
+        axles, ``n P_i / sum_j P_j`` (docs/model.md section 21; empty
         without groups).
     dynamic_load_sharing : Mapping[str, ndarray] or None
         ``group_g`` -> the RMS deviation of each axle's dynamic
         load-sharing coefficient from the static one on the stated road and
-        speed (linearised, docs/model.md section 19); None without a road.
+        speed (linearised, docs/model.md section 21); None without a road.
     groups : Mapping[str, GroupVerdict]
         ``group_g`` -> the group's bounce test as one and its load sharing
         (empty without groups; :func:`road_friendliness` always fills it).

@@ -98,7 +98,7 @@ def state_space_arrays(mech, body_names, locked=()):
     else:
         basis = None
     nr = nq if basis is None else basis.shape[-1]
-    # Section 23: first-order internal states z (linked air springs) after [q, q'].
+    # Section 25: first-order internal states z (linked air springs) after [q, q'].
     internal = mech.internal_force is not None
     ni = mech.internal_force.shape[-1] if internal else 0
     if internal and basis is not None:
@@ -198,7 +198,7 @@ def state_space_arrays(mech, body_names, locked=()):
         q_part = mech.internal_output_q[..., k, :]
         add(name, np.concatenate([q_part, np.zeros(batch + (nr,)), mech.internal_output_z[..., k, :]], axis=-1))
     if mech.groups:
-        # Section 19: each group's linearised dynamic load-sharing deviation, a combination of the tyre forces.
+        # Section 21: each group's linearised dynamic load-sharing deviation, a combination of the tyre forces.
         from .assembly import static_tyre_loads
         from .groups import load_sharing_weights
 

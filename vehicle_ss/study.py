@@ -329,14 +329,8 @@ def _weighted(response):
 
 
 def _response(vehicle, road, speed, ride):
-    """The study's random response, ISO 2631-1 weighted with a seat where the vehicle supports it."""
-    try:
-        return quiet_response(vehicle, road, speed, ride_weighting=ride)
-    except NotImplementedError:
-        if not (ride and vehicle.three_dimensional):
-            raise
-        # The weighting of a three-dimensional vehicle may not be there yet: unweighted.
-        return quiet_response(vehicle, road, speed)
+    """The study's random response, ISO 2631-1 weighted where the vehicle has a seat (section 23: 3-D ones too)."""
+    return quiet_response(vehicle, road, speed, ride_weighting=ride)
 
 
 def _friction_supported(vehicle, road, speed):

@@ -1117,7 +1117,7 @@ def simulate(
     ``rms_after(name, skip)``).
 
     A three-dimensional vehicle runs wheel by wheel (docs/model.md section
-    19): its left wheels on the left path, its right wheels on the right
+    24): its left wheels on the left path, its right wheels on the right
     one (both on the one path of a :class:`RoadProfile`: coherence 1), each
     wheel's tyre half its axle's stiffness and damping; with ``lift_off``
     each wheel leaves the road by itself, when its contact force ``P_j/2 +

@@ -76,7 +76,7 @@ class Vehicle:
         The driver's suspended seat (docs/model.md section 19).
     groups : tuple of AxleGroup
         The load-sharing axle groups (``group_1``, ...; docs/model.md
-        section 19).
+        section 21).
     """
 
     name: str
