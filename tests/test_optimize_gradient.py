@@ -1,5 +1,6 @@
 """optimize_suspension(gradient=True): SLSQP with exact gradients; KKT conditions and today's search."""
 
+import concurrent.futures
 import pathlib
 
 import numpy as np
@@ -140,3 +141,28 @@ def test_the_default_searches_without_gradients_with_friction_or_a_grid():
         gridded.parameters
         == vs.optimize_suspension(car, ROAD, 20.0, parameters=params, grid_points=5, gradient=False).parameters
     )
+
+
+class _CountingExecutor(concurrent.futures.ThreadPoolExecutor):
+    """A one-thread pool that counts the calls given to it."""
+
+    def __init__(self):
+        super().__init__(max_workers=1)
+        self.submitted = 0
+
+    def submit(self, fn, *args, **kwargs):
+        self.submitted += 1
+        return super().submit(fn, *args, **kwargs)
+
+
+def test_the_gradient_search_says_it_runs_in_the_calling_thread_and_submits_nothing():
+    # The default became the gradient search, which ignores workers= and executor=: the docstring now says so.
+    doc = vs.optimize_suspension.__doc__
+    assert "The gradient search (the default" in doc and "nothing is submitted to the" in doc
+    car = vs.quarter_car(4000.0, 500.0, 3e5, 1.5e4, 1.6e6, 500.0)
+    with _CountingExecutor() as executor:
+        given = vs.optimize_suspension(car, ROAD, SPEED, parameters=["axle_1.suspension_damping"], executor=executor)
+    alone = vs.optimize_suspension(car, ROAD, SPEED, parameters=["axle_1.suspension_damping"])
+    assert executor.submitted == 0
+    # The same search in the same thread: the same answer to the last bit.
+    assert given.parameters == alone.parameters and given.evaluations == alone.evaluations

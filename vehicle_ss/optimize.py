@@ -179,13 +179,18 @@ def optimize_suspension(
     progress : bool, optional
         Show progress on stderr (default: on for a terminal, after 2 s).
     workers : int, optional
-        Threads for the starting grid (as :func:`~vehicle_ss.sweep`): default
-        every core this process may use; 1 runs it in the calling thread.
+        Threads for the starting grid of the grid search (as
+        :func:`~vehicle_ss.sweep`): default every core this process may use;
+        1 runs it in the calling thread. The gradient search (the default
+        where the objective is smooth, see ``gradient``) has no grid: it
+        runs in the calling thread and ``workers`` is unused.
     executor : concurrent.futures.Executor, optional
-        Runs the starting grid instead (a process pool, a dask cluster's
-        ``Client.get_executor()``); not together with ``workers``. The search
-        that follows evaluates one design at a time, in the calling thread
-        (sending one design away costs more than solving it).
+        Runs the grid search's starting grid instead (a process pool, a dask
+        cluster's ``Client.get_executor()``); not together with ``workers``.
+        The search that follows the grid, and the whole gradient search,
+        evaluate one design at a time in the calling thread (sending one
+        design away costs more than solving it): nothing is submitted to the
+        executor then. Give ``grid_points`` (or ``gradient=False``) to use it.
     gradient : bool, optional
         False: the grid, then Nelder-Mead on the penalised objective. True:
         SLSQP on the log-parameters from the
