@@ -338,3 +338,15 @@ def test_the_report_says_what_is_not_finite_and_why(capsys):
 def test_an_axle_group_s_mass_of_none_is_refused(make, match):
     with pytest.raises(TypeError, match=match):
         make()
+
+
+def test_sensitivity_of_a_vehicle_refuses_a_mapping_and_an_empty_selection():
+    # A mapping used only its keys; parameters={} returned an empty table.
+    truck = vs.tractor_semitrailer()
+    with pytest.raises(TypeError, match=r"parameters of a Vehicle is a sequence of names.*control\.StateSpace"):
+        vs.sensitivity(truck, ROAD, 25.0, parameters={"axle_2.suspension_damping": None})
+    for empty in ({}, [], ()):
+        with pytest.raises((ValueError, TypeError), match="parameters"):
+            vs.sensitivity(truck, ROAD, 25.0, parameters=empty)
+    with pytest.raises(ValueError, match="parameters is empty"):
+        vs.sensitivity(truck, ROAD, 25.0, parameters=[])

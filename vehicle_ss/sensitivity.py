@@ -311,6 +311,14 @@ def sensitivity(
     """
     if method not in SENSITIVITY_METHODS:
         raise ValueError(f"method must be one of {SENSITIVITY_METHODS}, got {method!r}")
+    if isinstance(vehicle, Vehicle) and isinstance(parameters, Mapping):
+        # A mapping's values are a system's array derivatives: on a Vehicle only its keys were read.
+        raise TypeError(
+            "parameters of a Vehicle is a sequence of names (<part>.<field>, gd0, nc, nh, speed); a mapping "
+            "name -> (dA, dB, dC, dD) is for a control.StateSpace"
+        )
+    if parameters is not None and not isinstance(parameters, str) and len(parameters) == 0:
+        raise ValueError("parameters is empty: name at least one parameter, or leave it None for every one")
     if not isinstance(vehicle, Vehicle):
         if friction_velocity is not None:
             raise ValueError("friction_velocity needs a Vehicle; a control.StateSpace has no suspension friction")
