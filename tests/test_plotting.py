@@ -197,3 +197,18 @@ def test_lift_off_figure_legend_names_every_drawn_thing_and_nothing_off_scale(lo
     assert "unloaded, axle 3, simulated (2 s.e.)" in texts
     assert "unloaded, axle 3: DLC > 0.3" in texts  # each shaded range named by its axle
     assert len(ax.texts) == 1
+
+
+def test_a_two_track_profile_draws_both_paths():
+    # The report of a three-dimensional vehicle drew its TwoTrackProfile and failed: it has no .elevation.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    profile = vs.road_profile(vs.TwoTrackRoad(vs.paper_road(), 0.5), 20.0, 0.05, seed=1)
+    figure = vs.plot_profile(profile, length=10.0)
+    ax = figure.axes[0]
+    assert [line.get_label() for line in ax.get_lines()] == ["left path", "right path"]
+    assert ax.get_legend() is not None and "[mm]" in ax.get_ylabel() and "[m]" in ax.get_xlabel()
+    plt.close(figure)

@@ -235,7 +235,9 @@ def test_a_report_for_a_three_dimensional_vehicle_on_two_tracks(tmp_path):
     results = check_report(tmp_path, figures=10)
     truck = vs.load_vehicle(path)
     road = vs.TwoTrackRoad(vs.paper_road(), vs.chrono_coherence("C", 2.0), path_spacing=2.0)
-    r = vs.random_response(truck, road, vs.kmh(90))
+    # As the report computes it: ISO 2631-1 weighted where there is a seat (the weighting filters' states change the
+    # Lyapunov solve's rounding, 3e-12 relative in the DLC, beyond the 1e-12 that asks for the same computation).
+    r = vs.random_response(truck, road, vs.kmh(90), ride_weighting=truck.driver_seat is not None)
     wheels = results["sections"][0]["wheels"][truck.name]
     np.testing.assert_allclose(wheels["dlc"], r.wheel_dlc, rtol=1e-12)
     np.testing.assert_allclose(wheels["lift_off_probability"], r.wheel_lift_off_probability, rtol=1e-12)

@@ -704,7 +704,9 @@ def plot_profile(profile, speed=None, duration=None, ax=None, length=None):
 
     Parameters
     ----------
-    profile : RoadProfile
+    profile : RoadProfile or TwoTrackProfile
+        A two-track profile (of a :class:`~vehicle_ss.TwoTrackRoad`) draws
+        both wheel paths.
     speed : float, optional
         m/s; without it the profile is drawn against distance.
     duration : float, optional
@@ -717,22 +719,29 @@ def plot_profile(profile, speed=None, duration=None, ax=None, length=None):
     -------
     matplotlib.figure.Figure
     """
-    distance = profile.position - profile.position[0]
+    # A two-track profile (a TwoTrackRoad's) draws both wheel paths, each a legend entry.
+    paths = [("left path", profile.left), ("right path", profile.right)] if hasattr(profile, "left") else []
+    paths = paths or [(None, profile)]
+    distance = paths[0][1].position - paths[0][1].position[0]
     figure, axes = _figure(ax)
     ax = axes.flat[0]
     if speed is None:
         if duration is not None:
             raise ValueError("duration is in seconds and needs a speed; against distance give length in m")
         keep = distance <= (length if length is not None else distance[-1])
-        ax.plot(profile.position[keep], 1e3 * profile.elevation[keep], linewidth=0.7)
+        for label, path in paths:
+            ax.plot(path.position[keep], 1e3 * path.elevation[keep], linewidth=0.7, label=label)
         ax.set(xlabel="distance along the road [m]", ylabel="road elevation [mm]", title="Road profile")
     else:
         if length is not None:
             raise ValueError("length is in metres, for a profile against distance; with a speed give duration in s")
         time = distance / speed
         keep = time <= (duration if duration is not None else time[-1])
-        ax.plot(time[keep], 1e3 * profile.elevation[keep], linewidth=0.7)
+        for label, path in paths:
+            ax.plot(time[keep], 1e3 * path.elevation[keep], linewidth=0.7, label=label)
         ax.set(xlabel="time [s]", ylabel="road elevation [mm]", title=f"Road input at {speed * 3.6:g} km/h")
+    if len(paths) > 1:
+        ax.legend()
     ax.grid(True, alpha=0.3)
     return figure
 

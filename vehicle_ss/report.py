@@ -453,7 +453,9 @@ def _figures(study):
             figure,
         )
     )
-    figure = plotting.plot_amplitude_histogram(1e3 * study.profile.elevation, "mm", label="road elevation")
+    # A two-track road's paths have one distribution (the same PSD): the left path's stands for both.
+    one_path = getattr(study.profile, "left", study.profile)
+    figure = plotting.plot_amplitude_histogram(1e3 * one_path.elevation, "mm", label="road elevation")
     figure.axes[0].set_title("Road amplitudes")
     figures.append(
         (
@@ -1025,7 +1027,14 @@ def _results(study, figures):
         },
         "road_profile": {
             "position_m": _plain(study.profile.position[::10]),
-            "elevation_m": _plain(study.profile.elevation[::10]),
+            **(
+                {
+                    "left_elevation_m": _plain(study.profile.left.elevation[::10]),
+                    "right_elevation_m": _plain(study.profile.right.elevation[::10]),
+                }
+                if hasattr(study.profile, "left")  # a two-track road's profile: both wheel paths
+                else {"elevation_m": _plain(study.profile.elevation[::10])}
+            ),
             "every": "10th sample",
         },
         "lift_off": {
