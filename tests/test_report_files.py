@@ -4,6 +4,7 @@ import base64
 import html.parser
 import json
 import pathlib
+import warnings
 
 import matplotlib.image
 import numpy as np
@@ -234,7 +235,9 @@ def test_a_report_for_a_three_dimensional_vehicle_on_two_tracks(tmp_path):
     results = check_report(tmp_path, figures=10)
     truck = vs.load_vehicle(path)
     road = vs.TwoTrackRoad(vs.paper_road(), vs.chrono_coherence("C", 2.0), path_spacing=2.0)
-    r = vs.random_response(truck, road, vs.kmh(90))
+    # As the report computes it: ISO 2631-1 weighted where there is a seat (the weighting filters' states change the
+    # Lyapunov solve's rounding, 3e-12 relative in the DLC, beyond the 1e-12 that asks for the same computation).
+    r = vs.random_response(truck, road, vs.kmh(90), ride_weighting=truck.driver_seat is not None)
     wheels = results["sections"][0]["wheels"][truck.name]
     np.testing.assert_allclose(wheels["dlc"], r.wheel_dlc, rtol=1e-12)
     np.testing.assert_allclose(wheels["lift_off_probability"], r.wheel_lift_off_probability, rtol=1e-12)
@@ -251,3 +254,19 @@ def test_report_coherence_needs_a_three_dimensional_vehicle(tmp_path, capsys):
     assert main(["report", "--coherence", "0.5", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "they need a three-dimensional vehicle file" in err and err.count("\n") == 1
+
+
+@pytest.mark.slow  # the study behind it: 1 s
+def test_the_report_s_comfort_is_the_seat_surface_s_with_a_suspended_seat():
+    # The table showed the floor's driver_acc_wk (0.950) and an x-z total (1.032) while the A(8) was the seat's.
+    from vehicle_ss.report import _tables
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.PlausibilityWarning)
+        study = vs.paper_study(vs.tractor_semitrailer(cab=True), None, vs.kmh(80), workers=1)
+    expected = vs.seat_comfort(study.responses["tractor-semitrailer, cab"])
+    (c,) = study.comfort.values()
+    assert c == expected and c.outputs["z"] == "seat_acc_wk"
+    (table,) = [t for _, tables in _tables(study) for t in tables if t[0] == "ISO 2631-1 ride comfort"]
+    (row,) = table[2]
+    assert row[1] == "seat surface (suspended seat)" and row[-1] == f"{expected.vibration_total_value:.3f}"
