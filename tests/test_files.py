@@ -41,12 +41,25 @@ def test_the_shipped_files_cover_the_promised_vehicles():
         "b_double",
         "tractor_semitrailer_roll",
         "table1_loaded_cab_seat",
+        "table1_loaded_roll_cab_seat",
     }
     for load in ("loaded", "unloaded"):
         from_file = vs.load_vehicle(VEHICLES / f"table1_{load}.toml")
         preset = vs.tractor_semitrailer(load)
         for name in MATRICES:
             np.testing.assert_array_equal(getattr(from_file, name), getattr(preset, name))
+
+
+def test_the_three_dimensional_cab_file_is_the_preset():
+    # The file is the preset saved (docs/model.md section 19): reading it back gives the same equations bitwise
+    # and the same random response on two paths.
+    from_file = vs.load_vehicle(VEHICLES / "table1_loaded_roll_cab_seat.toml")
+    preset = vs.tractor_semitrailer("loaded", roll=True, cab=True)
+    for name in MATRICES:
+        np.testing.assert_array_equal(getattr(from_file, name), getattr(preset, name))
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5, path_spacing=1.8)
+    a, b = vs.random_response(from_file, road, 25.0), vs.random_response(preset, road, 25.0)
+    assert all(a.rms[name] == b.rms[name] for name in ("cab_roll", "seat_lat_acc", "tyre_force_2_left"))
 
 
 @pytest.mark.parametrize(
