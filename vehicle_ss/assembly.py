@@ -492,12 +492,63 @@ def check_three_dimensional(bodies, axles, hitches, mounts=(), seat=None):
 
 
 def _roll_mechanics(bodies, axles, hitches, driver_seat=None, mounts=(), seat=None):
-    """The roll system's ``M, C, K, Kf, Cf`` and rows (docs/model.md section 15; mounts and seat: section 19)."""
+    """The roll system's ``M, C, K, Kf, Cf`` and rows (docs/model.md section 15; mounts and seat: section 19).
+
+    One design of :func:`batched_roll_mechanics` (the same arithmetic, so the same numbers to the bit);
+    ``driver_seat`` is accepted for the callers' symmetry and does not enter the mechanics.
+    """
+    batch = batched_roll_mechanics(bodies, axles, hitches, 1, mounts, seat)
+    single = {key: batch[key][0] for key in ("M", "K", "C", "Kf", "Cf")}
+    net, gravity = batch["net"][0], batch["gravity"][0]
+    groups = {g: (members, net[g], float(gravity[g])) for g, members in batch["members"].items()}
+    return {
+        "names": batch["names"],
+        **single,
+        "body_row": batch["body_row"],
+        "axle_row": batch["axle_row"],
+        "seat_rows": batch["seat_rows"],
+        "groups": groups,
+    }
+
+
+def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
+    """The roll system's ``M, C, K, Kf, Cf`` of ``count`` designs at once (docs/model.md sections 15 and 19).
+
+    Parameters
+    ----------
+    bodies, axles, hitches : sequence
+        The parts (or the batched named tuples of
+        :func:`~vehicle_ss.parameters.design_parts`, whose numbers may be
+        arrays of one value per design).
+    count : int
+        The number of designs ``D``.
+    mounts : sequence
+        The cab mounts (section 19).
+    seat : Seat or None
+        The suspended seat (section 19).
+
+    Returns
+    -------
+    dict
+        ``names`` (the roll coordinates), ``M``, ``K``, ``C`` (D, nr, nr;
+        kg m^2, N m/rad, N m s/rad), ``Kf``, ``Cf`` (D, nr, n_axles; the
+        tyres' moments per unit half-difference input, N and N s),
+        ``body_row``, ``axle_row``, ``seat_rows`` (unit rows over the
+        coordinates), ``net`` and ``gravity`` (D, n_groups; each roll
+        group's net roll stiffness and its ``m g h``, N m/rad) and
+        ``members`` (roll group -> the names of its bodies).
+    """
+    D = int(count)
+
+    def value(x):
+        return np.broadcast_to(np.asarray(x, dtype=float), (D,))
+
+    def outer(scale, a, b):
+        return value(scale)[:, None, None] * np.outer(a, b)[None]
+
     index = {b.name: i for i, b in enumerate(bodies)}
     towing = {index[h.rear]: h for h in hitches}
-    group = {}
-    names = []
-    spring_hitches = []
+    group, names, spring_hitches = {}, [], []
     for i, body in enumerate(bodies):
         hitch = towing.get(i)
         if hitch is not None and hitch.kind == "pin" and hitch.roll_stiffness is None:
@@ -507,55 +558,53 @@ def _roll_mechanics(bodies, axles, hitches, driver_seat=None, mounts=(), seat=No
         names.append(f"{body.name}_roll")
         if hitch is not None and hitch.kind == "pin":
             spring_hitches.append((index[hitch.front], i, hitch.roll_stiffness))
-    n_groups = len(names)
-    names += [f"axle_{j + 1}_roll" for j in range(len(axles))]
+    n_groups, n = len(names), len(axles)
+    names += [f"axle_{j + 1}_roll" for j in range(n)]
     seat_names = _mounts.roll_seat_coordinates(seat)  # section 19: the seat's response to its floor's roll
     names += seat_names
     nr = len(names)
     eye = np.eye(nr)
     body_row = [eye[group[i]] for i in range(len(bodies))]
-    axle_row = [eye[n_groups + j] for j in range(len(axles))]
-    seat_rows = {name: eye[n_groups + len(axles) + k] for k, name in enumerate(seat_names)}
-    M, K, C = np.zeros((nr, nr)), np.zeros((nr, nr)), np.zeros((nr, nr))
-    Kf, Cf = np.zeros((nr, len(axles))), np.zeros((nr, len(axles)))
-    gravity = [0.0] * n_groups
+    axle_row = [eye[n_groups + j] for j in range(n)]
+    seat_rows = {name: eye[n_groups + n + k] for k, name in enumerate(seat_names)}
+    M, K, C = (np.zeros((D, nr, nr)) for _ in range(3))
+    Kf, Cf = np.zeros((D, nr, n)), np.zeros((D, nr, n))
+    gravity, net = np.zeros((D, n_groups)), np.zeros((D, n_groups))
     for i, b in enumerate(bodies):
-        h = b.cg_above_roll_axis
-        M += (b.roll_inertia + b.mass * h**2) * np.outer(body_row[i], body_row[i])
-        K += -b.mass * GRAVITY * h * np.outer(body_row[i], body_row[i])
-        gravity[group[i]] += b.mass * GRAVITY * h
-    net = np.zeros(n_groups)
+        h = value(b.cg_above_roll_axis)
+        M += outer(value(b.roll_inertia) + value(b.mass) * h**2, body_row[i], body_row[i])
+        K += outer(-value(b.mass) * GRAVITY * h, body_row[i], body_row[i])
+        gravity[:, group[i]] += value(b.mass) * GRAVITY * h
     for j, a in enumerate(axles):
         e, d = axle_row[j], body_row[index[a.body]] - axle_row[j]
-        s, t = a.effective_spring_track, a.track
-        suspension = a.suspension_stiffness * s**2 / 4 + a.anti_roll_stiffness
-        tyre = a.tyre_stiffness * t**2 / 4
-        M += a.roll_inertia * np.outer(e, e)
-        K += suspension * np.outer(d, d) + tyre * np.outer(e, e)
-        C += a.suspension_damping * s**2 / 4 * np.outer(d, d) + a.tyre_damping * t**2 / 4 * np.outer(e, e)
-        Kf[:, j] = a.tyre_stiffness * t / 2 * e
-        Cf[:, j] = a.tyre_damping * t / 2 * e
-        net[group[index[a.body]]] += suspension * tyre / (suspension + tyre)
+        t = value(a.track)
+        s = t if a.spring_track is None else value(a.spring_track)
+        suspension = value(a.suspension_stiffness) * s**2 / 4 + value(a.anti_roll_stiffness)
+        tyre = value(a.tyre_stiffness) * t**2 / 4
+        M += outer(value(a.roll_inertia), e, e)
+        K += outer(suspension, d, d) + outer(tyre, e, e)
+        C += outer(value(a.suspension_damping) * s**2 / 4, d, d) + outer(value(a.tyre_damping) * t**2 / 4, e, e)
+        Kf[:, :, j] = (value(a.tyre_stiffness) * t / 2)[:, None] * e
+        Cf[:, :, j] = (value(a.tyre_damping) * t / 2)[:, None] * e
+        net[:, group[index[a.body]]] += suspension * tyre / (suspension + tyre)
     for front, rear, k in spring_hitches:
         d = body_row[front] - body_row[rear]
-        K += k * np.outer(d, d)
-        net[group[rear]] += k
-        net[group[front]] += k
+        K += outer(k, d, d)
+        net[:, group[rear]] += value(k)
+        net[:, group[front]] += value(k)
     terms = {"M": M, "K": K, "C": C, "net": net}
-    _mounts.add_roll_terms(
-        terms, bodies, body_row, group, mounts, seat, seat_rows, float, lambda k, a, b: k * np.outer(a, b)
-    )
-    M, K, C = terms["M"], terms["K"], terms["C"]
-    members = {g: [b.name for i, b in enumerate(bodies) if group[i] == g] for g in range(n_groups)}
+    _mounts.add_roll_terms(terms, bodies, body_row, group, mounts, seat, seat_rows, value, outer)
     return {
         "names": tuple(names),
-        "M": M,
-        "K": K,
-        "C": C,
+        "M": terms["M"],
+        "K": terms["K"],
+        "C": terms["C"],
         "Kf": Kf,
         "Cf": Cf,
         "body_row": body_row,
         "axle_row": axle_row,
         "seat_rows": seat_rows,
-        "groups": {g: (members[g], net[g], gravity[g]) for g in range(n_groups)},
+        "net": net,
+        "gravity": gravity,
+        "members": {g: [b.name for i, b in enumerate(bodies) if group[i] == g] for g in range(n_groups)},
     }

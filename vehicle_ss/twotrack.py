@@ -20,7 +20,7 @@ import numpy as np
 
 from . import _validation as check
 from . import mounts as _mounts
-from .assembly import _roll_mechanics
+from .assembly import batched_roll_mechanics
 from .parts import GRAVITY
 from .road import RationalRoad, RoadFilter, RoadModel, fit_road
 from .statespace import VehicleMatrices
@@ -38,7 +38,9 @@ def roll_matrices(vehicle):
     Inputs are the half-difference ``u_jd = (u_jL - u_jR)/2`` under each
     axle (m) and its rate; the outputs are the roll system's parts of the
     per-wheel quantities (named as the axle quantities they add to) and the
-    roll outputs (docs/model.md section 15).
+    roll outputs (docs/model.md section 15). One design of
+    :func:`batched_roll_matrices`, so a sweep's designs and a single
+    vehicle share one implementation.
 
     Parameters
     ----------
@@ -49,99 +51,25 @@ def roll_matrices(vehicle):
     -------
     VehicleMatrices
     """
-    bodies, axles = vehicle.bodies, vehicle.axles
-    mech = _roll_mechanics(bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.mounts, vehicle.seat)
-    nr, n = len(mech["names"]), len(axles)
-    acc = np.linalg.solve(mech["M"], np.hstack([-mech["K"], -mech["C"], mech["Kf"], mech["Cf"]]))
-    acc_x, acc_u, acc_du = acc[:, : 2 * nr], acc[:, 2 * nr : 2 * nr + n], acc[:, 2 * nr + n :]
-    A = np.zeros((2 * nr, 2 * nr))
-    A[:nr, nr:] = np.eye(nr)
-    A[nr:] = acc_x
-    B_u = np.vstack([np.zeros((nr, n)), acc_u])
-    B_du = np.vstack([np.zeros((nr, n)), acc_du])
-    names, C_rows, Du_rows, Ddu_rows = [], [], [], []
-    zero = np.zeros(n)
-
-    def add(name, c, du=zero, ddu=zero):
-        names.append(name)
-        C_rows.append(np.asarray(c, dtype=float))
-        Du_rows.append(np.asarray(du, dtype=float))
-        Ddu_rows.append(np.asarray(ddu, dtype=float))
-
-    def position(row):
-        return np.concatenate([row, np.zeros(nr)])
-
-    def rate(row):
-        return np.concatenate([np.zeros(nr), row])
-
-    def acceleration(row, scale=1.0):
-        return scale * (row @ acc_x), scale * (row @ acc_u), scale * (row @ acc_du)
-
-    index = {b.name: i for i, b in enumerate(bodies)}
-    for j, a in enumerate(axles):
-        e = mech["axle_row"][j]
-        t, s = a.track, a.effective_spring_track
-        unit = np.zeros(n)
-        unit[j] = 1.0
-        # F_jd = kt/2 (u_d - t/2 phi_j) + ct/2 (u_d' - t/2 phi_j'): the half-difference of the wheel forces.
-        add(
-            f"tyre_force_{j + 1}",
-            -a.tyre_stiffness * t / 4 * position(e) - a.tyre_damping * t / 4 * rate(e),
-            a.tyre_stiffness / 2 * unit,
-            a.tyre_damping / 2 * unit,
-        )
-        add(f"tyre_defl_{j + 1}", t / 2 * position(e), -unit)
-        d = mech["body_row"][index[a.body]] - e
-        add(f"susp_defl_{j + 1}", s / 2 * position(d))
-        add(f"susp_defl_rate_{j + 1}", s / 2 * rate(d))
-    for i, b in enumerate(bodies):
-        row = mech["body_row"][i]
-        add(f"{b.name}_roll", position(row))
-        add(f"{b.name}_roll_rate", rate(row))
-        add(f"{b.name}_roll_acc", *acceleration(row))
-    for j in range(n):
-        row = mech["axle_row"][j]
-        add(f"axle_{j + 1}_roll", position(row))
-        add(f"axle_{j + 1}_roll_rate", rate(row))
-        add(f"axle_{j + 1}_roll_acc", *acceleration(row))
-    for j in range(n):
-        # load_transfer_j = 2 F_jd / P_j.
-        k = names.index(f"tyre_force_{j + 1}")
-        add(f"load_transfer_{j + 1}", *(2.0 / vehicle.static_tyre_loads[j] * r[k] for r in (C_rows, Du_rows, Ddu_rows)))
-    seat = vehicle.driver_seat
-    if seat is not None:
-        b = index[seat.body]
-        row = mech["body_row"][b]
-        arm = bodies[b].cg_above_roll_axis + seat.height
-        c, du, ddu = acceleration(row, -arm)
-        add("driver_lat_acc", c + GRAVITY * position(row), du, ddu)
-        add("driver_lat_acc_kinematic", c, du, ddu)
-        add("driver_acc", *acceleration(row, seat.y))
-    if vehicle.mounts or vehicle.seat is not None:  # section 19: the mounts' and the seat's roll parts
-        suspended = vehicle.seat
-        _mounts.add_roll_outputs(
-            add,
-            lambda row, scale=1.0: scale * position(row),
-            lambda row, scale=1.0: scale * rate(row),
-            acceleration,
-            bodies,
-            mech["body_row"],
-            vehicle.mounts,
-            suspended,
-            mech["seat_rows"],
-            float,
-            None if suspended is None else bodies[index[suspended.body]].cg_above_roll_axis,
-        )
-    coordinates = mech["names"]
+    parts = {
+        "bodies": vehicle.bodies,
+        "axles": vehicle.axles,
+        "hitches": vehicle.hitches,
+        "driver_seat": vehicle.driver_seat,
+        "mounts": vehicle.mounts,
+        "seat": vehicle.seat,
+    }
+    roll = batched_roll_matrices(parts, np.asarray(vehicle.static_tyre_loads, dtype=float)[None])
+    coordinates = roll.coordinates
     return VehicleMatrices(
-        A=A,
-        B_u=B_u,
-        B_du=B_du,
-        C=np.stack(C_rows),
-        D_u=np.stack(Du_rows),
-        D_du=np.stack(Ddu_rows),
+        A=roll.A[0],
+        B_u=roll.B_u[0],
+        B_du=roll.B_du[0],
+        C=roll.C[0],
+        D_u=roll.D_u[0],
+        D_du=roll.D_du[0],
         state_names=coordinates + tuple(f"{c}_rate" for c in coordinates),
-        output_names=tuple(names),
+        output_names=roll.output_names,
     )
 
 
@@ -864,8 +792,9 @@ def _is_rational(road):
 def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     """The roll systems of a batch of designs as state-space arrays with a leading design axis.
 
-    The same equations as :func:`roll_matrices` (docs/model.md section 15),
-    assembled for ``D`` designs at once from the batched parts of
+    The one implementation of the roll system's arrays (docs/model.md
+    section 15; :func:`roll_matrices` is its one-design case), assembled
+    for ``D`` designs at once from the batched parts of
     :func:`~vehicle_ss.parameters.design_parts`, whose numbers may be arrays
     of one value per design.
 
@@ -884,8 +813,8 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     -------
     SimpleNamespace
         ``A`` (D, 2 nr, 2 nr), ``B_u``, ``B_du`` (D, 2 nr, n), ``C`` (D, ny,
-        2 nr), ``D_u``, ``D_du`` (D, ny, n), ``output_names`` (those of
-        :func:`roll_matrices`, in its order).
+        2 nr), ``D_u``, ``D_du`` (D, ny, n), ``output_names`` and
+        ``coordinates`` (the roll coordinates, the states' first half).
 
     Raises
     ------
@@ -903,61 +832,15 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     def value(x):
         return np.broadcast_to(np.asarray(x, dtype=float), (D,))
 
-    def outer(scale, a, b):
-        return value(scale)[:, None, None] * np.outer(a, b)[None]
-
     index = {b.name: i for i, b in enumerate(bodies)}
-    towing = {index[h.rear]: h for h in hitches}
-    group, names, spring_hitches = {}, [], []
-    for i, body in enumerate(bodies):
-        hitch = towing.get(i)
-        if hitch is not None and hitch.kind == "pin" and hitch.roll_stiffness is None:
-            group[i] = group[index[hitch.front]]
-            continue
-        group[i] = len(names)
-        names.append(f"{body.name}_roll")
-        if hitch is not None and hitch.kind == "pin":
-            spring_hitches.append((index[hitch.front], i, hitch.roll_stiffness))
-    n_groups = len(names)
-    seat_names = _mounts.roll_seat_coordinates(suspended)  # section 19
-    nr = n_groups + n + len(seat_names)
-    eye = np.eye(nr)
-    body_row = [eye[group[i]] for i in range(len(bodies))]
-    axle_row = [eye[n_groups + j] for j in range(n)]
-    seat_rows = {name: eye[n_groups + n + k] for k, name in enumerate(seat_names)}
-    M, K, C = (np.zeros((D, nr, nr)) for _ in range(3))
-    Kf, Cf = np.zeros((D, nr, n)), np.zeros((D, nr, n))
-    gravity = np.zeros((D, n_groups))
-    net = np.zeros((D, n_groups))
-    for i, b in enumerate(bodies):
-        h = value(b.cg_above_roll_axis)
-        M += outer(value(b.roll_inertia) + value(b.mass) * h**2, body_row[i], body_row[i])
-        K += outer(-value(b.mass) * GRAVITY * h, body_row[i], body_row[i])
-        gravity[:, group[i]] += value(b.mass) * GRAVITY * h
-    for j, a in enumerate(axles):
-        e, d = axle_row[j], body_row[index[a.body]] - axle_row[j]
-        t = value(a.track)
-        s = t if a.spring_track is None else value(a.spring_track)
-        suspension = value(a.suspension_stiffness) * s**2 / 4 + value(a.anti_roll_stiffness)
-        tyre = value(a.tyre_stiffness) * t**2 / 4
-        M += outer(value(a.roll_inertia), e, e)
-        K += outer(suspension, d, d) + outer(tyre, e, e)
-        C += outer(value(a.suspension_damping) * s**2 / 4, d, d) + outer(value(a.tyre_damping) * t**2 / 4, e, e)
-        Kf[:, :, j] = (value(a.tyre_stiffness) * t / 2)[:, None] * e
-        Cf[:, :, j] = (value(a.tyre_damping) * t / 2)[:, None] * e
-        net[:, group[index[a.body]]] += suspension * tyre / (suspension + tyre)
-    for front, rear, k in spring_hitches:
-        d = body_row[front] - body_row[rear]
-        K += outer(k, d, d)
-        net[:, group[rear]] += value(k)
-        net[:, group[front]] += value(k)
-    terms = {"M": M, "K": K, "C": C, "net": net}
-    _mounts.add_roll_terms(terms, bodies, body_row, group, mounts, suspended, seat_rows, value, outer)
-    M, K, C = terms["M"], terms["K"], terms["C"]
+    mech = batched_roll_mechanics(bodies, axles, hitches, D, mounts, suspended)
+    M, K, C, Kf, Cf = (mech[key] for key in ("M", "K", "C", "Kf", "Cf"))
+    body_row, axle_row, seat_rows = mech["body_row"], mech["axle_row"], mech["seat_rows"]
+    net, gravity, nr = mech["net"], mech["gravity"], len(mech["names"])
     bad = np.argwhere(~(net > gravity))
     if bad.size:
         k, g = bad[0]
-        members = " and ".join(repr(b.name) for i, b in enumerate(bodies) if group[i] == g)
+        members = " and ".join(repr(name) for name in mech["members"][g])
         raise ValueError(
             f"body {members}: the net roll stiffness is at or below zero at {design_name(k)}: its suspensions, "
             f"anti-roll bars and tyres give {net[k, g]:.6g} N m/rad, gravity takes m g h = {gravity[k, g]:.6g} N m/rad "
@@ -1051,6 +934,7 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
         D_u=np.stack(Du_rows, axis=1),
         D_du=np.stack(Ddu_rows, axis=1),
         output_names=tuple(out_names),
+        coordinates=mech["names"],
     )
 
 
