@@ -44,7 +44,7 @@ from .groups import bump_stop_reference_stiffness
 from .profiles import ProfileBandwidthWarning, RoadProfile, RoadProfileStream, TwoTrackProfile, warn_if_coarse_for_road
 from .statespace import VehicleMatrices, kinematic_rows, vehicle_matrices
 from .systems import linear_model
-from .twotrack import TwoTrackRoad, roll_matrices
+from .twotrack import TwoTrackRoad, combined_rows, roll_matrices, two_track_matrices
 from .twotrack import wheel_combinations as _wheel_combinations
 
 __all__ = [
@@ -368,22 +368,19 @@ def wheel_system(vehicle):
     N, W = nq + nr, 2 * vehicle.n_axles
     pitch = np.concatenate([np.arange(nq), N + np.arange(nq)])  # pitch-plane states in [Q, Q']
     rolls = np.concatenate([nq + np.arange(nr), N + nq + np.arange(nr)])
-    half_sum, half_difference = np.zeros((n, W)), np.zeros((n, W))
-    for j in range(n):
-        half_sum[j, 2 * j : 2 * j + 2] = 0.5
-        half_difference[j, 2 * j : 2 * j + 2] = (0.5, -0.5)
 
-    # The joined linear system in the original coordinates Q = [q, r].
+    # The joined linear system (twotrack.two_track_matrices) in the original coordinates Q = [q, r].
+    joined = two_track_matrices(vehicle)
+    order = np.concatenate([pitch, rolls])  # [q, q', r, r'] -> [q, r, q', r']
     A = np.zeros((2 * N, 2 * N))
-    A[np.ix_(pitch, pitch)] = vm.A
-    A[np.ix_(rolls, rolls)] = rm.A
+    A[np.ix_(order, order)] = joined.A
     B = np.zeros((2 * N, 2 * W))
-    B[pitch] = np.hstack([vm.B_u @ half_sum, vm.B_du @ half_sum])
-    B[rolls] = np.hstack([rm.B_u @ half_difference, rm.B_du @ half_difference])
+    B[order] = np.hstack([joined.B_u, joined.B_du])
+    C = np.zeros((len(joined.output_names), 2 * N))
+    C[:, order] = joined.C
+    D = np.hstack([joined.D_u, joined.D_du])
+    names = joined.output_names
     combos = _wheel_combinations(vm.output_names, rm.output_names, n)
-    names = tuple(combos)
-    C, D = np.zeros((len(names), 2 * N)), np.zeros((len(names), 2 * W))
-    Cacc, Cf = np.zeros((len(names), N)), np.zeros((len(names), W))
 
     # What each system's output owes to the accelerations (a row over its
     # coordinates) and to the tyre forces (a row over the wheels).
@@ -406,26 +403,13 @@ def wheel_system(vehicle):
         arm = body.cg_above_roll_axis + seat.height
         diff_acc["driver_lat_acc"] = diff_acc["driver_lat_acc_kinematic"] = -arm * row
         diff_acc["driver_acc"] = seat.y * row
-    sum_index = {name: k for k, name in enumerate(vm.output_names)}
-    diff_index = {name: k for k, name in enumerate(rm.output_names)}
-    for i, name in enumerate(names):
-        term_sum, term_diff = combos[name]
-        if term_sum is not None:
-            k, w = sum_index[term_sum[0]], term_sum[1]
-            C[i, pitch] += w * vm.C[k]
-            D[i] += w * np.concatenate([vm.D_u[k] @ half_sum, vm.D_du[k] @ half_sum])
-            if term_sum[0] in sum_acc:
-                Cacc[i, :nq] += w * sum_acc[term_sum[0]]
-            if term_sum[0] in sum_force:
-                Cf[i] += w * sum_force[term_sum[0]]
-        if term_diff is not None:
-            k, w = diff_index[term_diff[0]], term_diff[1]
-            C[i, rolls] += w * rm.C[k]
-            D[i] += w * np.concatenate([rm.D_u[k] @ half_difference, rm.D_du[k] @ half_difference])
-            if term_diff[0] in diff_acc:
-                Cacc[i, nq:] += w * diff_acc[term_diff[0]]
-            if term_diff[0] in diff_force:
-                Cf[i] += w * diff_force[term_diff[0]]
+    Cacc = combined_rows(
+        combos,
+        {name: np.concatenate([row, np.zeros(nr)]) for name, row in sum_acc.items()},
+        {name: np.concatenate([np.zeros(nq), row]) for name, row in diff_acc.items()},
+        N,
+    )
+    Cf = combined_rows(combos, sum_force, diff_force, W)
 
     # Wheel coordinates: Q = T Q', the axle's (z_j, phi_j) -> (z_jL, z_jR).
     T = np.eye(N)

@@ -348,39 +348,83 @@ def two_track_matrices(vehicle):
     A = np.zeros((nxp + nxr, nxp + nxr))
     A[:nxp, :nxp], A[nxp:, nxp:] = pitch.A, roll.A
 
-    def per_wheel(sum_part, difference_part):
-        # u_s = (u_L + u_R)/2 and u_d = (u_L - u_R)/2: column L gets (S + D)/2, column R (S - D)/2.
-        out = np.empty(sum_part.shape[:-1] + (2 * n,))
-        out[..., 0::2] = (sum_part + difference_part) / 2.0
-        out[..., 1::2] = (sum_part - difference_part) / 2.0
-        return out
-
-    B_u = per_wheel(np.vstack([pitch.B_u, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_u]))
-    B_du = per_wheel(np.vstack([pitch.B_du, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_du]))
+    B_u = per_wheel_columns(np.vstack([pitch.B_u, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_u]))
+    B_du = per_wheel_columns(np.vstack([pitch.B_du, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_du]))
     combos = wheel_combinations(pitch.output_names, roll.output_names, n)
-    names = tuple(combos)
-    C = np.zeros((len(names), nxp + nxr))
-    D_u_s, D_du_s, D_u_d, D_du_d = (np.zeros((len(names), n)) for _ in range(4))
-    for i, name in enumerate(names):
-        in_sum, in_difference = combos[name]
-        if in_sum is not None:
-            k, w = pitch.output_names.index(in_sum[0]), in_sum[1]
-            C[i, :nxp] += w * pitch.C[k]
-            D_u_s[i], D_du_s[i] = w * pitch.D_u[k], w * pitch.D_du[k]
-        if in_difference is not None:
-            k, w = roll.output_names.index(in_difference[0]), in_difference[1]
-            C[i, nxp:] += w * roll.C[k]
-            D_u_d[i], D_du_d[i] = w * roll.D_u[k], w * roll.D_du[k]
+
+    def rows(system, before, after, matrix):
+        return {name: np.concatenate([np.zeros(before), row, np.zeros(after)]) for name, row in zip(system, matrix)}
+
+    none = {}
     return VehicleMatrices(
         A=A,
         B_u=B_u,
         B_du=B_du,
-        C=C,
-        D_u=per_wheel(D_u_s, D_u_d),
-        D_du=per_wheel(D_du_s, D_du_d),
+        C=combined_rows(
+            combos, rows(pitch.output_names, 0, nxr, pitch.C), rows(roll.output_names, nxp, 0, roll.C), nxp + nxr
+        ),
+        D_u=per_wheel_columns(
+            combined_rows(combos, rows(pitch.output_names, 0, 0, pitch.D_u), none, n),
+            combined_rows(combos, none, rows(roll.output_names, 0, 0, roll.D_u), n),
+        ),
+        D_du=per_wheel_columns(
+            combined_rows(combos, rows(pitch.output_names, 0, 0, pitch.D_du), none, n),
+            combined_rows(combos, none, rows(roll.output_names, 0, 0, roll.D_du), n),
+        ),
         state_names=pitch.state_names + roll.state_names,
-        output_names=names,
+        output_names=tuple(combos),
     )
+
+
+def per_wheel_columns(half_sum, half_difference):
+    """Input columns per wheel from the columns per axle of the half-sum and the half-difference.
+
+    ``u_s = (u_L + u_R)/2`` and ``u_d = (u_L - u_R)/2``, so a term ``S u_s +
+    D u_d`` is ``(S + D)/2 u_L + (S - D)/2 u_R``.
+
+    Parameters
+    ----------
+    half_sum, half_difference : ndarray, (..., n_axles)
+        The columns of the half-sum's and the half-difference's inputs.
+
+    Returns
+    -------
+    ndarray, (..., 2 n_axles)
+        Left before right for each axle.
+    """
+    out = np.empty(half_sum.shape[:-1] + (2 * half_sum.shape[-1],))
+    out[..., 0::2], out[..., 1::2] = (half_sum + half_difference) / 2.0, (half_sum - half_difference) / 2.0
+    return out
+
+
+def combined_rows(combos, sum_rows, difference_rows, width):
+    """Rows of the combined outputs from rows of the two systems' outputs.
+
+    Row ``i`` is ``w_s sum_rows[y_s] + w_d difference_rows[y_d]`` for the
+    output's terms ``((y_s, w_s), (y_d, w_d))`` of :func:`wheel_combinations`;
+    a term that is None, or whose output has no row in its mapping, adds
+    nothing.
+
+    Parameters
+    ----------
+    combos : dict
+        Output name -> its two terms (:func:`wheel_combinations`).
+    sum_rows, difference_rows : Mapping[str, ndarray]
+        A row (all of one width) per output of the pitch-plane system and
+        of the roll system.
+    width : int
+        The rows' width.
+
+    Returns
+    -------
+    ndarray, (len(combos), width)
+    """
+    out = np.zeros((len(combos), width))
+    for i, terms in enumerate(combos.values()):
+        for term, rows in zip(terms, (sum_rows, difference_rows)):
+            if term is not None and term[0] in rows:
+                out[i] += term[1] * rows[term[0]]
+    return out
 
 
 def half_sum_and_difference(arrays):
@@ -431,11 +475,7 @@ def per_wheel_arrays(half_sum, half_difference):
     VehicleMatrices
     """
 
-    def unfold(s, d):
-        out = np.empty(s.shape[:-1] + (2 * s.shape[-1],))
-        out[..., 0::2], out[..., 1::2] = (s + d) / 2.0, (s - d) / 2.0
-        return out
-
+    unfold = per_wheel_columns
     return VehicleMatrices(
         A=half_sum.A,
         B_u=unfold(half_sum.B_u, half_difference.B_u),
