@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 from . import _validation as check
 from ._immutable import FrozenMapping, ReadOnlyArrays
-from .comfort import HEALTH_FACTORS
+from .comfort import _SEAT_OUTPUTS, HEALTH_FACTORS
 
 __all__ = ["EXPOSURE_LIMITS", "Leg", "Mission", "DailyExposure", "daily_exposure"]
 
@@ -38,13 +38,9 @@ REFERENCE_PERIOD = 8 * 3600.0
 
 _AXES = ("x", "y", "z")
 
-# The outputs that carry each axis's weighted acceleration, the seat's first:
-# the seat outputs of a suspended seat, else the point on the floor.
-_OUTPUTS = {
-    "x": ("seat_fore_aft_acc_wd", "driver_fore_aft_acc_wd"),
-    "y": ("seat_lat_acc_wd", "driver_lat_acc_wd"),
-    "z": ("seat_acc_wk", "driver_acc_wk"),
-}
+# The outputs that carry each axis's weighted acceleration, the seat's first
+# (the suspended seat's, else the point on the floor): comfort's one list.
+_OUTPUTS = _SEAT_OUTPUTS
 
 
 @dataclass(frozen=True)

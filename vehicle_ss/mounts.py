@@ -90,6 +90,30 @@ material searched for the project, so they are not verified against it
 apparent mass 55.7 kg static, peak 90.5 kg at 4.6 Hz)."""
 
 
+def occupant_mass(occupant, models=None, rigid_only=False):
+    """The mass an occupant adds to its seat, kg (docs/model.md section 19): the one rule for every caller.
+
+    Parameters
+    ----------
+    occupant : None, float or str
+        :attr:`Seat.occupant`: nothing, a rigid occupant mass (kg) or the
+        name of an occupant model.
+    models : Mapping[str, OccupantModel], optional
+        The occupant models by name (default :data:`OCCUPANT_MODELS`).
+    rigid_only : bool
+        Only what moves rigidly with the seat: a rigid occupant's mass, and
+        0 for an occupant model, whose segments are coordinates of their own.
+
+    Returns
+    -------
+    float
+        kg.
+    """
+    if isinstance(occupant, str):
+        return 0.0 if rigid_only else (OCCUPANT_MODELS if models is None else models)[occupant].total_mass
+    return 0.0 if occupant is None else occupant
+
+
 def _occupant_model(occupant):
     """The :class:`OccupantModel` of an occupant given by name, else None (nothing or a rigid mass)."""
     return OCCUPANT_MODELS[occupant] if isinstance(occupant, str) else None
@@ -451,8 +475,7 @@ def add_mounts_and_seat(arrays, bodies, mounts, seat, bounce, pitch, longitudina
     rows["seat_floor"] = np.broadcast_to(floor, batch + (nq,))
     rows["seat_defl"] = np.broadcast_to(moving - floor, batch + (nq,))
     spring(moving - floor, seat.stiffness, seat.damping)
-    rigid = seat.occupant if not isinstance(seat.occupant, str) and seat.occupant is not None else 0.0
-    point_mass(moving, np.asarray(seat.mass, dtype=float) + rigid)
+    point_mass(moving, np.asarray(seat.mass, dtype=float) + occupant_mass(seat.occupant, rigid_only=True))
     model = _occupant_model(seat.occupant)
     if model is None:
         return
@@ -469,9 +492,7 @@ def seat_mass_on_body(seat):
     """The mass the seat adds to its body's longitudinal motion, kg: seat and occupant (they move fore-aft with it)."""
     if seat is None:
         return 0.0
-    model = _occupant_model(seat.occupant)
-    occupant = model.total_mass if model is not None else (seat.occupant or 0.0)
-    return np.asarray(seat.mass, dtype=float) + occupant
+    return np.asarray(seat.mass, dtype=float) + occupant_mass(seat.occupant)
 
 
 def mount_arrays(mounts, batch):
@@ -519,8 +540,13 @@ def energy_terms(vehicle):
     if seat is None:
         return []
     rows = vehicle.point_rows
-    rigid = seat.occupant if not isinstance(seat.occupant, str) and seat.occupant is not None else 0.0
-    terms = [("seat", [float(seat.mass + rigid)], [np.asarray(rows["seat_vertical"])])]
+    terms = [
+        (
+            "seat",
+            [float(seat.mass + occupant_mass(seat.occupant, rigid_only=True))],
+            [np.asarray(rows["seat_vertical"])],
+        )
+    ]
     model = _occupant_model(seat.occupant)
     if model is not None:
         for segment, m in zip(model.segments, model.masses):
@@ -586,7 +612,7 @@ def add_roll_terms(arrays, bodies, body_row, group, mounts, seat, seat_rows, val
     floor = body_row[index[seat.body]]
     y = value(seat.y)
     moving = seat_rows["seat_from_roll"]
-    rigid = seat.occupant if not isinstance(seat.occupant, str) and seat.occupant is not None else 0.0
+    rigid = occupant_mass(seat.occupant, rigid_only=True)
 
     def spring(row_a, row_b, scale_b, k, c):
         # The spring between row_a and scale_b * row_b: (a - s b) k (a - s b)^T, expanded for a batched scale.

@@ -512,7 +512,7 @@ class TractorSemitrailerCabParameters(TractorSemitrailerParameters):
     def describe(p, parts):
         """Bodies, axles, hitch, mounts, seat and floor point of parameters ``p`` made with ``parts``."""
         model = getattr(parts, "OCCUPANTS", None) or _occupant_models()
-        occupant = model[p.occupant].total_mass if isinstance(p.occupant, str) else (p.occupant or 0.0)
+        occupant = _mounts_occupant_mass(p.occupant, model)
         seated = p.ms + occupant  # the seat and its occupant, at bd
         cab = p.Mc - seated
         x_cab = (p.Mc * p.bc - seated * p.bd) / cab  # the cab body's CG, so that cab + seat have theirs at bc
@@ -667,6 +667,12 @@ def _occupant_models():
     from .mounts import OCCUPANT_MODELS
 
     return OCCUPANT_MODELS
+
+
+def _mounts_occupant_mass(occupant, models):
+    from .mounts import occupant_mass
+
+    return occupant_mass(occupant, models)
 
 
 @dataclass(frozen=True)
