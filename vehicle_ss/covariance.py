@@ -32,7 +32,7 @@ from ._results import FrictionState, ResultParts, RoadHolding, result_record
 from .spectrum import Spectrum, psd_unit
 from .stability import InfiniteVarianceWarning, PadeAccuracyWarning, check_stable
 from .statespace import output_unit
-from .systems import linear_model
+from .systems import LinearModel, linear_model
 from .twotrack import (
     DIRECT_COHERENCE_LIMIT,
     TwoTrackRoad,
@@ -755,7 +755,15 @@ def two_track_psd(model, road, speed, outputs, f):
 
 
 def two_track_response(
-    vehicle, road, speed, method="exact", pade_order=64, friction=None, friction_velocity=None, ride_weighting=False
+    vehicle,
+    road,
+    speed,
+    method="exact",
+    pade_order=64,
+    friction=None,
+    friction_velocity=None,
+    ride_weighting=False,
+    locked=(),
 ):
     """The random response of a three-dimensional vehicle on a (two-track) road, without warnings.
 
@@ -783,6 +791,10 @@ def two_track_response(
         solve: ``driver_acc_wk`` (Wk, both halves), ``driver_fore_aft_acc_wd``
         (Wd, the half-sum's), ``driver_lat_acc_wd`` (Wd, lateral) and
         ``<body>_roll_acc_we`` (We, the seat's body; the half-difference's).
+    locked : tuple of int
+        Axles (0-based) whose suspensions are held rigid to their bodies in
+        bounce and in roll (friction's rigid limit, docs/model.md section
+        27), with the outputs ``lock_force_j`` (N) and ``lock_moment_j`` (N m).
 
     Returns
     -------
@@ -795,29 +807,59 @@ def two_track_response(
         friction = np.array(vehicle.mechanics.suspension_friction, dtype=float)
     friction = np.asarray(friction, dtype=float)
     if np.any(friction > 0.0):
-        _, response, extra, iterations = side_friction_fixed_point(
+        _, response, extra, iterations, held = side_friction_fixed_point(
             vehicle,
             friction,
             friction_velocity,
-            lambda design: two_track_response(
-                design, road, speed, method, pade_order, np.zeros_like(friction), ride_weighting=ride_weighting
+            lambda design, held=(): two_track_response(
+                design,
+                road,
+                speed,
+                method,
+                pade_order,
+                np.zeros_like(friction),
+                ride_weighting=ride_weighting,
+                locked=held,
             ),
         )
         damping = np.array([a.suspension_damping for a in vehicle.axles], dtype=float)
         state = FrictionState(
             suspension_friction=friction,
             friction_velocity=friction_velocity,
-            equivalent_damping=damping + extra,
-            locked=np.zeros(friction.shape, dtype=bool),
+            equivalent_damping=np.where(held, np.inf, damping + extra),
+            locked=held,
             friction_iterations=iterations,
         )
         return replace(response, vehicle=vehicle, friction=state)
-    roll, roll_designs = roll_model(vehicle, bool(ride_weighting))
+    locked = tuple(sorted(int(j) for j in locked))
+    roll, roll_designs = roll_model(vehicle, bool(ride_weighting), locked)
     total, difference = _half_responses(
-        linear_model(vehicle), roll, road, speed, method, pade_order, roll_designs, bool(ride_weighting)
+        _locked_model(vehicle, locked) if locked else linear_model(vehicle),
+        roll,
+        road,
+        speed,
+        method,
+        pade_order,
+        roll_designs,
+        bool(ride_weighting),
     )
     combos = wheel_combinations(total.names, difference.names, vehicle.n_axles)
     return _two_track_result(vehicle, road, method, total, difference, combos, vehicle.static_tyre_loads)
+
+
+def _locked_model(vehicle, locked):
+    """The pitch-plane half of a three-dimensional vehicle with ``locked`` axles held rigid (section 9's model)."""
+    from .statespace import state_space_arrays
+
+    body_names = tuple(b.name for b in vehicle.bodies)
+    return LinearModel(
+        arrays=state_space_arrays(vehicle.mechanics, body_names, locked),
+        axle_positions=np.asarray(vehicle.axle_positions, dtype=float),
+        static_tyre_loads=vehicle.static_tyre_loads,
+        name=vehicle.name,
+        vehicle=vehicle,
+        source=vehicle,
+    )
 
 
 def two_track_system_response(model, road, speed, method="exact", pade_order=64):

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 
@@ -32,7 +33,7 @@ CHRONO_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6
 
 
 @functools.lru_cache(maxsize=256)
-def roll_matrices(vehicle):
+def roll_matrices(vehicle, locked=()):
     """The roll system of a three-dimensional vehicle as state-space arrays.
 
     Inputs are the half-difference ``u_jd = (u_jL - u_jR)/2`` under each
@@ -46,6 +47,8 @@ def roll_matrices(vehicle):
     ----------
     vehicle : Vehicle
         A three-dimensional vehicle.
+    locked : tuple of int
+        Axles (0-based) held rigid to their bodies by friction (docs/model.md section 27).
 
     Returns
     -------
@@ -59,7 +62,7 @@ def roll_matrices(vehicle):
         "mounts": vehicle.mounts,
         "seat": vehicle.seat,
     }
-    roll = batched_roll_matrices(parts, np.asarray(vehicle.static_tyre_loads, dtype=float)[None])
+    roll = batched_roll_matrices(parts, np.asarray(vehicle.static_tyre_loads, dtype=float)[None], locked=locked)
     coordinates = roll.coordinates
     return VehicleMatrices(
         A=roll.A[0],
@@ -102,7 +105,7 @@ def _wheel_combinations(sum_names, diff_names, n_axles):
 
 
 @functools.lru_cache(maxsize=256)
-def weighted_roll_matrices(vehicle):
+def weighted_roll_matrices(vehicle, locked=()):
     """The roll system with the ISO 2631-1 weightings of its driver outputs (docs/model.md, three dimensions).
 
     Appended as state-space filters (as the pitch plane's
@@ -117,6 +120,8 @@ def weighted_roll_matrices(vehicle):
     ----------
     vehicle : Vehicle
         A three-dimensional vehicle with a driver seat.
+    locked : tuple of int
+        Axles (0-based) held rigid to their bodies by friction (docs/model.md section 27).
 
     Returns
     -------
@@ -126,7 +131,7 @@ def weighted_roll_matrices(vehicle):
 
     if vehicle.driver_seat is None and vehicle.seat is None:
         raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
-    vm = roll_matrices(vehicle)
+    vm = roll_matrices(vehicle, locked)
     if vehicle.driver_seat is not None:
         vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
         vm = append_weighting(vm, "driver_lat_acc", weighting_arrays(WD_PARAMETERS), "driver_lat_acc_wd")
@@ -142,7 +147,7 @@ def weighted_roll_matrices(vehicle):
 
 
 @functools.lru_cache(maxsize=256)
-def roll_model(vehicle, ride_weighting=False):
+def roll_model(vehicle, ride_weighting=False, locked=()):
     """The roll system of a three-dimensional vehicle as a linear model, and its engine designs (kept).
 
     Vehicles are immutable and hash by identity, so the roll system (and
@@ -160,6 +165,8 @@ def roll_model(vehicle, ride_weighting=False):
         A three-dimensional vehicle.
     ride_weighting : bool
         With the ISO 2631-1 weightings (:func:`weighted_roll_matrices`).
+    locked : tuple of int
+        Axles (0-based) held rigid to their bodies by friction (docs/model.md section 27).
 
     Returns
     -------
@@ -168,7 +175,8 @@ def roll_model(vehicle, ride_weighting=False):
     from ._engine import Designs, FixedName
     from .systems import LinearModel
 
-    arrays = weighted_roll_matrices(vehicle) if ride_weighting else roll_matrices(vehicle)
+    locked = tuple(sorted(int(j) for j in locked))
+    arrays = weighted_roll_matrices(vehicle, locked) if ride_weighting else roll_matrices(vehicle, locked)
     positions = np.array(vehicle.axle_positions, dtype=float)
     model = LinearModel(
         arrays=arrays,
@@ -515,8 +523,10 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
     friction_velocity : float or None
         ``eps`` of the smoothed law, m/s; None for ideal Coulomb.
     respond : callable
-        ``friction-free Vehicle -> TwoTrackResponse`` on the road and at the
-        speed analysed.
+        ``(friction-free Vehicle, locked axles) -> TwoTrackResponse`` on the
+        road and at the speed analysed, the locked axles (a tuple of 0-based
+        indices, empty by default) held rigid to their bodies
+        (docs/model.md section 27).
     tolerance : float
         Relative change of the total damping at which to stop (tighter than
         the pitch plane's 1e-10, so that the two fixed points meet to
@@ -524,41 +534,44 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
 
     Returns
     -------
-    (Vehicle, TwoTrackResponse, ndarray, int)
+    (Vehicle, TwoTrackResponse, ndarray, int, ndarray of bool)
         The friction-free vehicle with the equivalent damping, its
-        response, the equivalent friction damping per axle (N s/m) and the
-        covariance solves taken.
+        response, the equivalent friction damping per axle (N s/m; 0 where
+        locked), the covariance solves taken and the axles whose sides are
+        locked.
 
-    Raises
-    ------
-    NotImplementedError
-        Where a suspension heads for locking (the rigid limit of a side is
-        not built for three-dimensional vehicles yet).
     """
     from dataclasses import replace
 
-    from .friction import solve_fixed_point, starting_damping
+    from .friction import COULOMB_GAIN, solve_fixed_point, starting_damping
+    from .plausibility import PlausibilityWarning
     from .vehicle import build_vehicle
 
     damping = np.array([a.suspension_damping for a in vehicle.axles], dtype=float)
     friction = np.asarray(friction, dtype=float)
+    n = vehicle.n_axles
     kept = {}
+    held = ()
 
     def design(extra):
-        axles = [
-            replace(a, suspension_damping=float(c + k), suspension_friction=0.0)
-            for a, c, k in zip(vehicle.axles, damping, extra)
-        ]
-        return build_vehicle(
-            vehicle.bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.longitudinal_coupling, vehicle.name
-        )
+        with warnings.catch_warnings():
+            # The equivalent damping is the linearisation's, not a value the user gave: near a lock it passes
+            # any damper's range, which the plausibility check would report for every iterate.
+            warnings.simplefilter("ignore", PlausibilityWarning)
+            axles = [
+                replace(a, suspension_damping=float(c + k), suspension_friction=0.0)
+                for a, c, k in zip(vehicle.axles, damping, extra)
+            ]
+            return build_vehicle(
+                vehicle.bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.longitudinal_coupling, vehicle.name
+            )
 
     def side_rate_rms(extra):
         damped = design(extra)
-        response = respond(damped)
-        kept[tuple(np.asarray(extra).tolist())] = (damped, response)
-        # Both sides alike (a symmetric vehicle): the left side's rate is the side's.
-        return np.array([response.rms[f"susp_defl_rate_{j + 1}_left"] for j in range(vehicle.n_axles)])
+        response = respond(damped, held)
+        kept[(tuple(np.asarray(extra).tolist()), held)] = (damped, response)
+        # Both sides alike (a symmetric vehicle): the left side's rate is the side's (0 where locked).
+        return np.array([response.rms[f"susp_defl_rate_{j + 1}_left"] for j in range(n)])
 
     extra, iterations, diverging = solve_fixed_point(
         side_rate_rms,
@@ -568,15 +581,35 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
         tolerance=tolerance,
         start=starting_damping(damping, friction),
     )
-    if np.any(diverging):
-        axles = ", ".join(f"axle_{j + 1}" for j in np.flatnonzero(diverging))
-        raise NotImplementedError(
-            f"the friction of {axles} locks the suspension on this road (its equivalent damping grows without "
-            "bound); a locked side is not supported on a three-dimensional vehicle yet: lower suspension_friction"
+    may_lock = np.ones(n, dtype=bool)
+    while np.any(diverging):
+        # Section 27: both sides of a diverging axle lock together when each side's friction covers the RMS
+        # force its rigid link carries, F_lock/2 +- M_lock/s (uncorrelated halves); tested once per axle.
+        for j in np.flatnonzero(diverging):
+            trial = tuple(sorted(set(held) | {int(j)}))
+            rigid = respond(design(extra), trial)
+            spring_track = vehicle.axles[j].effective_spring_track
+            side = math.sqrt(
+                rigid.rms[f"lock_force_{j + 1}"] ** 2 / 4.0 + rigid.rms[f"lock_moment_{j + 1}"] ** 2 / spring_track**2
+            )
+            if COULOMB_GAIN * friction[j] / 2.0 >= side:
+                held = trial
+            # Tested once: an axle whose friction does not hold it is solved on as sliding (section 9's rule).
+            may_lock[j] = False
+        active = np.where(np.isin(np.arange(n), held), 0.0, friction)
+        extra, count, diverging = solve_fixed_point(
+            side_rate_rms,
+            damping,
+            active,
+            friction_velocity,
+            may_lock=may_lock,
+            tolerance=tolerance,
+            start=starting_damping(damping, active),
         )
-    key = tuple(np.asarray(extra).tolist())
-    damped, response = kept[key] if key in kept else (design(extra), respond(design(extra)))
-    return damped, response, extra, int(iterations)
+        iterations += int(count)
+    key = (tuple(np.asarray(extra).tolist()), held)
+    damped, response = kept[key] if key in kept else (design(extra), respond(design(extra), held))
+    return damped, response, extra, int(iterations), np.isin(np.arange(n), held)
 
 
 DIRECT_COHERENCE_LIMIT = 10.0
@@ -829,7 +862,7 @@ def _is_rational(road):
 
 
 # Sweeps of three-dimensional vehicles: the roll system of every design at once.
-def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
+def batched_roll_matrices(parts, static_tyre_loads, design_name=None, locked=()):
     """The roll systems of a batch of designs as state-space arrays with a leading design axis.
 
     The one implementation of the roll system's arrays (docs/model.md
@@ -848,6 +881,10 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     design_name : callable, optional
         ``design index -> str`` for the message of a design whose net roll
         stiffness is at or below zero.
+    locked : tuple of int
+        Axles (0-based) whose suspensions friction holds rigid: their roll
+        coordinates are eliminated (``phi_j = phi_b``) and the outputs
+        ``lock_moment_j`` (N m) added (docs/model.md section 27).
 
     Returns
     -------
@@ -886,6 +923,22 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
             f"anti-roll bars and tyres give {net[k, g]:.6g} N m/rad, gravity takes m g h = {gravity[k, g]:.6g} N m/rad "
             "(lower cg_above_roll_axis or stiffen the roll)"
         )
+    coordinates = mech["names"]
+    full = None
+    if locked:
+        # Section 27: an axle locked by its friction rolls with its body, phi_j = phi_b: r = T r' drops its
+        # coordinate; every row over r becomes one over r' (row T), the equations T^T (.) T.
+        full = SimpleNamespace(M=M, K=K, C=C, Kf=Kf, Cf=Cf, axle_row=axle_row)
+        T = np.eye(nr)
+        for j in locked:
+            T[axle_row[j].argmax()] = body_row[index[axles[j].body]]  # the axle's roll is its body's
+        kept = [k for k in range(nr) if k not in {int(axle_row[j].argmax()) for j in locked}]
+        T = T[:, kept]
+        M, K, C = (T.T @ X @ T for X in (M, K, C))
+        Kf, Cf = T.T @ Kf, T.T @ Cf
+        body_row, axle_row = [row @ T for row in body_row], [row @ T for row in axle_row]
+        seat_rows = {name: row @ T for name, row in seat_rows.items()}
+        coordinates, nr = tuple(coordinates[k] for k in kept), len(kept)
     acc = np.linalg.solve(M, np.concatenate([-K, -C, Kf, Cf], axis=-1))
     acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n :]
     A = np.zeros((D, 2 * nr, 2 * nr))
@@ -966,6 +1019,19 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
             value,
             None if suspended is None else bodies[index[suspended.body]].cg_above_roll_axis,
         )
+    for j in locked:
+        # Section 27: the roll moment the rigid link carries is what the free equations leave over on the
+        # axle's row, M_lock,j = e_j^T (M T r'' + C T r' + K T r' - Kf u_d - Cf u_d').
+        a = int(full.axle_row[j].argmax())
+        inertia = full.M[:, a] @ T
+        rows = (np.einsum("dk,dkm->dm", inertia, part) for part in (acc_x, acc_u, acc_du))
+        c, du, ddu = rows
+        add(
+            f"lock_moment_{j + 1}",
+            c + np.concatenate([full.K[:, a] @ T, full.C[:, a] @ T], axis=-1),
+            du - full.Kf[:, a],
+            ddu - full.Cf[:, a],
+        )
     return SimpleNamespace(
         A=A,
         B_u=B_u,
@@ -974,7 +1040,7 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
         D_u=np.stack(Du_rows, axis=1),
         D_du=np.stack(Ddu_rows, axis=1),
         output_names=tuple(out_names),
-        coordinates=mech["names"],
+        coordinates=coordinates,
     )
 
 
