@@ -507,6 +507,7 @@ _UNITS = (
     ("tyre_force_rate_", "N/s"),
     ("tyre_force_", "N"),
     ("lock_force_", "N"),
+    ("lock_moment_", "N m"),  # the roll moment a locked axle's rigid link carries (docs/model.md section 27)
     ("mount_force_", "N"),
     ("mount_defl_", "m"),
     ("susp_defl_rate_", "m/s"),
