@@ -113,3 +113,17 @@ def test_a_locked_axle_with_ride_weighting(trucks):
     assert r.locked[0]
     for name in ("driver_acc_wk", "driver_lat_acc_wd", "tractor_roll_acc_we"):
         assert 0.0 < r.rms[name] < np.inf, name
+
+
+def test_the_friction_fixed_point_keeps_the_cab_mounts_and_the_seat():
+    # The fixed point's iterates once dropped the mounts and the seat ("body 'cab' is not connected").
+    three_d = vs.tractor_semitrailer(roll=True, cab=True)
+    plane = vs.tractor_semitrailer(cab=True)
+    friction = [0.0, 3000.0, 0.0]
+    r = quiet_response(three_d, vs.paper_road(), SPEED, suspension_friction=friction)
+    p = quiet_response(plane, vs.paper_road(), SPEED, suspension_friction=friction)
+    # A one-track road is coherence 1: the pitch plane's friction result (measured 2e-13 relative; the two
+    # fixed points stop at 1e-12 and 1e-10 relative change, so 1e-9 leaves room for where they stop).
+    for name in ("seat_acc", "tyre_force_2", "susp_defl_rate_2"):
+        assert r.rms[name] == pytest.approx(p.rms[name], rel=1e-9), name
+    np.testing.assert_allclose(r.equivalent_damping, p.equivalent_damping, rtol=1e-9)

@@ -563,7 +563,14 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
                 for a, c, k in zip(vehicle.axles, damping, extra)
             ]
             return build_vehicle(
-                vehicle.bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.longitudinal_coupling, vehicle.name
+                vehicle.bodies,
+                axles,
+                vehicle.hitches,
+                vehicle.driver_seat,
+                vehicle.longitudinal_coupling,
+                vehicle.name,
+                mounts=vehicle.mounts,  # section 19: a cab on its mounts and the suspended seat stay
+                seat=vehicle.seat,
             )
 
     def side_rate_rms(extra):
