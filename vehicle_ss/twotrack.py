@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 
@@ -20,7 +21,7 @@ import numpy as np
 
 from . import _validation as check
 from . import mounts as _mounts
-from .assembly import _roll_mechanics
+from .assembly import batched_roll_mechanics
 from .parts import GRAVITY
 from .road import RationalRoad, RoadFilter, RoadModel, fit_road
 from .statespace import VehicleMatrices
@@ -32,116 +33,46 @@ CHRONO_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6
 
 
 @functools.lru_cache(maxsize=256)
-def roll_matrices(vehicle):
+def roll_matrices(vehicle, locked=()):
     """The roll system of a three-dimensional vehicle as state-space arrays.
 
     Inputs are the half-difference ``u_jd = (u_jL - u_jR)/2`` under each
     axle (m) and its rate; the outputs are the roll system's parts of the
     per-wheel quantities (named as the axle quantities they add to) and the
-    roll outputs (docs/model.md section 15).
+    roll outputs (docs/model.md section 15). One design of
+    :func:`batched_roll_matrices`, so a sweep's designs and a single
+    vehicle share one implementation.
 
     Parameters
     ----------
     vehicle : Vehicle
         A three-dimensional vehicle.
+    locked : tuple of int
+        Axles (0-based) held rigid to their bodies by friction (docs/model.md section 27).
 
     Returns
     -------
     VehicleMatrices
     """
-    bodies, axles = vehicle.bodies, vehicle.axles
-    mech = _roll_mechanics(bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.mounts, vehicle.seat)
-    nr, n = len(mech["names"]), len(axles)
-    acc = np.linalg.solve(mech["M"], np.hstack([-mech["K"], -mech["C"], mech["Kf"], mech["Cf"]]))
-    acc_x, acc_u, acc_du = acc[:, : 2 * nr], acc[:, 2 * nr : 2 * nr + n], acc[:, 2 * nr + n :]
-    A = np.zeros((2 * nr, 2 * nr))
-    A[:nr, nr:] = np.eye(nr)
-    A[nr:] = acc_x
-    B_u = np.vstack([np.zeros((nr, n)), acc_u])
-    B_du = np.vstack([np.zeros((nr, n)), acc_du])
-    names, C_rows, Du_rows, Ddu_rows = [], [], [], []
-    zero = np.zeros(n)
-
-    def add(name, c, du=zero, ddu=zero):
-        names.append(name)
-        C_rows.append(np.asarray(c, dtype=float))
-        Du_rows.append(np.asarray(du, dtype=float))
-        Ddu_rows.append(np.asarray(ddu, dtype=float))
-
-    def position(row):
-        return np.concatenate([row, np.zeros(nr)])
-
-    def rate(row):
-        return np.concatenate([np.zeros(nr), row])
-
-    def acceleration(row, scale=1.0):
-        return scale * (row @ acc_x), scale * (row @ acc_u), scale * (row @ acc_du)
-
-    index = {b.name: i for i, b in enumerate(bodies)}
-    for j, a in enumerate(axles):
-        e = mech["axle_row"][j]
-        t, s = a.track, a.effective_spring_track
-        unit = np.zeros(n)
-        unit[j] = 1.0
-        # F_jd = kt/2 (u_d - t/2 phi_j) + ct/2 (u_d' - t/2 phi_j'): the half-difference of the wheel forces.
-        add(
-            f"tyre_force_{j + 1}",
-            -a.tyre_stiffness * t / 4 * position(e) - a.tyre_damping * t / 4 * rate(e),
-            a.tyre_stiffness / 2 * unit,
-            a.tyre_damping / 2 * unit,
-        )
-        add(f"tyre_defl_{j + 1}", t / 2 * position(e), -unit)
-        d = mech["body_row"][index[a.body]] - e
-        add(f"susp_defl_{j + 1}", s / 2 * position(d))
-        add(f"susp_defl_rate_{j + 1}", s / 2 * rate(d))
-    for i, b in enumerate(bodies):
-        row = mech["body_row"][i]
-        add(f"{b.name}_roll", position(row))
-        add(f"{b.name}_roll_rate", rate(row))
-        add(f"{b.name}_roll_acc", *acceleration(row))
-    for j in range(n):
-        row = mech["axle_row"][j]
-        add(f"axle_{j + 1}_roll", position(row))
-        add(f"axle_{j + 1}_roll_rate", rate(row))
-        add(f"axle_{j + 1}_roll_acc", *acceleration(row))
-    for j in range(n):
-        # load_transfer_j = 2 F_jd / P_j.
-        k = names.index(f"tyre_force_{j + 1}")
-        add(f"load_transfer_{j + 1}", *(2.0 / vehicle.static_tyre_loads[j] * r[k] for r in (C_rows, Du_rows, Ddu_rows)))
-    seat = vehicle.driver_seat
-    if seat is not None:
-        b = index[seat.body]
-        row = mech["body_row"][b]
-        arm = bodies[b].cg_above_roll_axis + seat.height
-        c, du, ddu = acceleration(row, -arm)
-        add("driver_lat_acc", c + GRAVITY * position(row), du, ddu)
-        add("driver_lat_acc_kinematic", c, du, ddu)
-        add("driver_acc", *acceleration(row, seat.y))
-    if vehicle.mounts or vehicle.seat is not None:  # section 19: the mounts' and the seat's roll parts
-        suspended = vehicle.seat
-        _mounts.add_roll_outputs(
-            add,
-            lambda row, scale=1.0: scale * position(row),
-            lambda row, scale=1.0: scale * rate(row),
-            acceleration,
-            bodies,
-            mech["body_row"],
-            vehicle.mounts,
-            suspended,
-            mech["seat_rows"],
-            float,
-            None if suspended is None else bodies[index[suspended.body]].cg_above_roll_axis,
-        )
-    coordinates = mech["names"]
+    parts = {
+        "bodies": vehicle.bodies,
+        "axles": vehicle.axles,
+        "hitches": vehicle.hitches,
+        "driver_seat": vehicle.driver_seat,
+        "mounts": vehicle.mounts,
+        "seat": vehicle.seat,
+    }
+    roll = batched_roll_matrices(parts, np.asarray(vehicle.static_tyre_loads, dtype=float)[None], locked=locked)
+    coordinates = roll.coordinates
     return VehicleMatrices(
-        A=A,
-        B_u=B_u,
-        B_du=B_du,
-        C=np.stack(C_rows),
-        D_u=np.stack(Du_rows),
-        D_du=np.stack(Ddu_rows),
+        A=roll.A[0],
+        B_u=roll.B_u[0],
+        B_du=roll.B_du[0],
+        C=roll.C[0],
+        D_u=roll.D_u[0],
+        D_du=roll.D_du[0],
         state_names=coordinates + tuple(f"{c}_rate" for c in coordinates),
-        output_names=tuple(names),
+        output_names=roll.output_names,
     )
 
 
@@ -174,7 +105,7 @@ def _wheel_combinations(sum_names, diff_names, n_axles):
 
 
 @functools.lru_cache(maxsize=256)
-def weighted_roll_matrices(vehicle):
+def weighted_roll_matrices(vehicle, locked=()):
     """The roll system with the ISO 2631-1 weightings of its driver outputs (docs/model.md, three dimensions).
 
     Appended as state-space filters (as the pitch plane's
@@ -189,6 +120,8 @@ def weighted_roll_matrices(vehicle):
     ----------
     vehicle : Vehicle
         A three-dimensional vehicle with a driver seat.
+    locked : tuple of int
+        Axles (0-based) held rigid to their bodies by friction (docs/model.md section 27).
 
     Returns
     -------
@@ -198,7 +131,7 @@ def weighted_roll_matrices(vehicle):
 
     if vehicle.driver_seat is None and vehicle.seat is None:
         raise ValueError("ride weighting needs a driver seat: this vehicle has no driver_acc output")
-    vm = roll_matrices(vehicle)
+    vm = roll_matrices(vehicle, locked)
     if vehicle.driver_seat is not None:
         vm = append_weighting(vm, "driver_acc", weighting_arrays(WK_PARAMETERS), "driver_acc_wk")
         vm = append_weighting(vm, "driver_lat_acc", weighting_arrays(WD_PARAMETERS), "driver_lat_acc_wd")
@@ -214,7 +147,7 @@ def weighted_roll_matrices(vehicle):
 
 
 @functools.lru_cache(maxsize=256)
-def roll_model(vehicle, ride_weighting=False):
+def roll_model(vehicle, ride_weighting=False, locked=()):
     """The roll system of a three-dimensional vehicle as a linear model, and its engine designs (kept).
 
     Vehicles are immutable and hash by identity, so the roll system (and
@@ -232,6 +165,8 @@ def roll_model(vehicle, ride_weighting=False):
         A three-dimensional vehicle.
     ride_weighting : bool
         With the ISO 2631-1 weightings (:func:`weighted_roll_matrices`).
+    locked : tuple of int
+        Axles (0-based) held rigid to their bodies by friction (docs/model.md section 27).
 
     Returns
     -------
@@ -240,7 +175,8 @@ def roll_model(vehicle, ride_weighting=False):
     from ._engine import Designs, FixedName
     from .systems import LinearModel
 
-    arrays = weighted_roll_matrices(vehicle) if ride_weighting else roll_matrices(vehicle)
+    locked = tuple(sorted(int(j) for j in locked))
+    arrays = weighted_roll_matrices(vehicle, locked) if ride_weighting else roll_matrices(vehicle, locked)
     positions = np.array(vehicle.axle_positions, dtype=float)
     model = LinearModel(
         arrays=arrays,
@@ -420,39 +356,83 @@ def two_track_matrices(vehicle):
     A = np.zeros((nxp + nxr, nxp + nxr))
     A[:nxp, :nxp], A[nxp:, nxp:] = pitch.A, roll.A
 
-    def per_wheel(sum_part, difference_part):
-        # u_s = (u_L + u_R)/2 and u_d = (u_L - u_R)/2: column L gets (S + D)/2, column R (S - D)/2.
-        out = np.empty(sum_part.shape[:-1] + (2 * n,))
-        out[..., 0::2] = (sum_part + difference_part) / 2.0
-        out[..., 1::2] = (sum_part - difference_part) / 2.0
-        return out
-
-    B_u = per_wheel(np.vstack([pitch.B_u, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_u]))
-    B_du = per_wheel(np.vstack([pitch.B_du, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_du]))
+    B_u = per_wheel_columns(np.vstack([pitch.B_u, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_u]))
+    B_du = per_wheel_columns(np.vstack([pitch.B_du, np.zeros((nxr, n))]), np.vstack([np.zeros((nxp, n)), roll.B_du]))
     combos = wheel_combinations(pitch.output_names, roll.output_names, n)
-    names = tuple(combos)
-    C = np.zeros((len(names), nxp + nxr))
-    D_u_s, D_du_s, D_u_d, D_du_d = (np.zeros((len(names), n)) for _ in range(4))
-    for i, name in enumerate(names):
-        in_sum, in_difference = combos[name]
-        if in_sum is not None:
-            k, w = pitch.output_names.index(in_sum[0]), in_sum[1]
-            C[i, :nxp] += w * pitch.C[k]
-            D_u_s[i], D_du_s[i] = w * pitch.D_u[k], w * pitch.D_du[k]
-        if in_difference is not None:
-            k, w = roll.output_names.index(in_difference[0]), in_difference[1]
-            C[i, nxp:] += w * roll.C[k]
-            D_u_d[i], D_du_d[i] = w * roll.D_u[k], w * roll.D_du[k]
+
+    def rows(system, before, after, matrix):
+        return {name: np.concatenate([np.zeros(before), row, np.zeros(after)]) for name, row in zip(system, matrix)}
+
+    none = {}
     return VehicleMatrices(
         A=A,
         B_u=B_u,
         B_du=B_du,
-        C=C,
-        D_u=per_wheel(D_u_s, D_u_d),
-        D_du=per_wheel(D_du_s, D_du_d),
+        C=combined_rows(
+            combos, rows(pitch.output_names, 0, nxr, pitch.C), rows(roll.output_names, nxp, 0, roll.C), nxp + nxr
+        ),
+        D_u=per_wheel_columns(
+            combined_rows(combos, rows(pitch.output_names, 0, 0, pitch.D_u), none, n),
+            combined_rows(combos, none, rows(roll.output_names, 0, 0, roll.D_u), n),
+        ),
+        D_du=per_wheel_columns(
+            combined_rows(combos, rows(pitch.output_names, 0, 0, pitch.D_du), none, n),
+            combined_rows(combos, none, rows(roll.output_names, 0, 0, roll.D_du), n),
+        ),
         state_names=pitch.state_names + roll.state_names,
-        output_names=names,
+        output_names=tuple(combos),
     )
+
+
+def per_wheel_columns(half_sum, half_difference):
+    """Input columns per wheel from the columns per axle of the half-sum and the half-difference.
+
+    ``u_s = (u_L + u_R)/2`` and ``u_d = (u_L - u_R)/2``, so a term ``S u_s +
+    D u_d`` is ``(S + D)/2 u_L + (S - D)/2 u_R``.
+
+    Parameters
+    ----------
+    half_sum, half_difference : ndarray, (..., n_axles)
+        The columns of the half-sum's and the half-difference's inputs.
+
+    Returns
+    -------
+    ndarray, (..., 2 n_axles)
+        Left before right for each axle.
+    """
+    out = np.empty(half_sum.shape[:-1] + (2 * half_sum.shape[-1],))
+    out[..., 0::2], out[..., 1::2] = (half_sum + half_difference) / 2.0, (half_sum - half_difference) / 2.0
+    return out
+
+
+def combined_rows(combos, sum_rows, difference_rows, width):
+    """Rows of the combined outputs from rows of the two systems' outputs.
+
+    Row ``i`` is ``w_s sum_rows[y_s] + w_d difference_rows[y_d]`` for the
+    output's terms ``((y_s, w_s), (y_d, w_d))`` of :func:`wheel_combinations`;
+    a term that is None, or whose output has no row in its mapping, adds
+    nothing.
+
+    Parameters
+    ----------
+    combos : dict
+        Output name -> its two terms (:func:`wheel_combinations`).
+    sum_rows, difference_rows : Mapping[str, ndarray]
+        A row (all of one width) per output of the pitch-plane system and
+        of the roll system.
+    width : int
+        The rows' width.
+
+    Returns
+    -------
+    ndarray, (len(combos), width)
+    """
+    out = np.zeros((len(combos), width))
+    for i, terms in enumerate(combos.values()):
+        for term, rows in zip(terms, (sum_rows, difference_rows)):
+            if term is not None and term[0] in rows:
+                out[i] += term[1] * rows[term[0]]
+    return out
 
 
 def half_sum_and_difference(arrays):
@@ -503,11 +483,7 @@ def per_wheel_arrays(half_sum, half_difference):
     VehicleMatrices
     """
 
-    def unfold(s, d):
-        out = np.empty(s.shape[:-1] + (2 * s.shape[-1],))
-        out[..., 0::2], out[..., 1::2] = (s + d) / 2.0, (s - d) / 2.0
-        return out
-
+    unfold = per_wheel_columns
     return VehicleMatrices(
         A=half_sum.A,
         B_u=unfold(half_sum.B_u, half_difference.B_u),
@@ -547,8 +523,10 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
     friction_velocity : float or None
         ``eps`` of the smoothed law, m/s; None for ideal Coulomb.
     respond : callable
-        ``friction-free Vehicle -> TwoTrackResponse`` on the road and at the
-        speed analysed.
+        ``(friction-free Vehicle, locked axles) -> TwoTrackResponse`` on the
+        road and at the speed analysed, the locked axles (a tuple of 0-based
+        indices, empty by default) held rigid to their bodies
+        (docs/model.md section 27).
     tolerance : float
         Relative change of the total damping at which to stop (tighter than
         the pitch plane's 1e-10, so that the two fixed points meet to
@@ -556,41 +534,51 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
 
     Returns
     -------
-    (Vehicle, TwoTrackResponse, ndarray, int)
+    (Vehicle, TwoTrackResponse, ndarray, int, ndarray of bool)
         The friction-free vehicle with the equivalent damping, its
-        response, the equivalent friction damping per axle (N s/m) and the
-        covariance solves taken.
+        response, the equivalent friction damping per axle (N s/m; 0 where
+        locked), the covariance solves taken and the axles whose sides are
+        locked.
 
-    Raises
-    ------
-    NotImplementedError
-        Where a suspension heads for locking (the rigid limit of a side is
-        not built for three-dimensional vehicles yet).
     """
     from dataclasses import replace
 
-    from .friction import solve_fixed_point, starting_damping
+    from .friction import COULOMB_GAIN, solve_fixed_point, starting_damping
+    from .plausibility import PlausibilityWarning
     from .vehicle import build_vehicle
 
     damping = np.array([a.suspension_damping for a in vehicle.axles], dtype=float)
     friction = np.asarray(friction, dtype=float)
+    n = vehicle.n_axles
     kept = {}
+    held = ()
 
     def design(extra):
-        axles = [
-            replace(a, suspension_damping=float(c + k), suspension_friction=0.0)
-            for a, c, k in zip(vehicle.axles, damping, extra)
-        ]
-        return build_vehicle(
-            vehicle.bodies, axles, vehicle.hitches, vehicle.driver_seat, vehicle.longitudinal_coupling, vehicle.name
-        )
+        with warnings.catch_warnings():
+            # The equivalent damping is the linearisation's, not a value the user gave: near a lock it passes
+            # any damper's range, which the plausibility check would report for every iterate.
+            warnings.simplefilter("ignore", PlausibilityWarning)
+            axles = [
+                replace(a, suspension_damping=float(c + k), suspension_friction=0.0)
+                for a, c, k in zip(vehicle.axles, damping, extra)
+            ]
+            return build_vehicle(
+                vehicle.bodies,
+                axles,
+                vehicle.hitches,
+                vehicle.driver_seat,
+                vehicle.longitudinal_coupling,
+                vehicle.name,
+                mounts=vehicle.mounts,  # section 19: a cab on its mounts and the suspended seat stay
+                seat=vehicle.seat,
+            )
 
     def side_rate_rms(extra):
         damped = design(extra)
-        response = respond(damped)
-        kept[tuple(np.asarray(extra).tolist())] = (damped, response)
-        # Both sides alike (a symmetric vehicle): the left side's rate is the side's.
-        return np.array([response.rms[f"susp_defl_rate_{j + 1}_left"] for j in range(vehicle.n_axles)])
+        response = respond(damped, held)
+        kept[(tuple(np.asarray(extra).tolist()), held)] = (damped, response)
+        # Both sides alike (a symmetric vehicle): the left side's rate is the side's (0 where locked).
+        return np.array([response.rms[f"susp_defl_rate_{j + 1}_left"] for j in range(n)])
 
     extra, iterations, diverging = solve_fixed_point(
         side_rate_rms,
@@ -600,15 +588,35 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
         tolerance=tolerance,
         start=starting_damping(damping, friction),
     )
-    if np.any(diverging):
-        axles = ", ".join(f"axle_{j + 1}" for j in np.flatnonzero(diverging))
-        raise NotImplementedError(
-            f"the friction of {axles} locks the suspension on this road (its equivalent damping grows without "
-            "bound); a locked side is not supported on a three-dimensional vehicle yet: lower suspension_friction"
+    may_lock = np.ones(n, dtype=bool)
+    while np.any(diverging):
+        # Section 27: both sides of a diverging axle lock together when each side's friction covers the RMS
+        # force its rigid link carries, F_lock/2 +- M_lock/s (uncorrelated halves); tested once per axle.
+        for j in np.flatnonzero(diverging):
+            trial = tuple(sorted(set(held) | {int(j)}))
+            rigid = respond(design(extra), trial)
+            spring_track = vehicle.axles[j].effective_spring_track
+            side = math.sqrt(
+                rigid.rms[f"lock_force_{j + 1}"] ** 2 / 4.0 + rigid.rms[f"lock_moment_{j + 1}"] ** 2 / spring_track**2
+            )
+            if COULOMB_GAIN * friction[j] / 2.0 >= side:
+                held = trial
+            # Tested once: an axle whose friction does not hold it is solved on as sliding (section 9's rule).
+            may_lock[j] = False
+        active = np.where(np.isin(np.arange(n), held), 0.0, friction)
+        extra, count, diverging = solve_fixed_point(
+            side_rate_rms,
+            damping,
+            active,
+            friction_velocity,
+            may_lock=may_lock,
+            tolerance=tolerance,
+            start=starting_damping(damping, active),
         )
-    key = tuple(np.asarray(extra).tolist())
-    damped, response = kept[key] if key in kept else (design(extra), respond(design(extra)))
-    return damped, response, extra, int(iterations)
+        iterations += int(count)
+    key = (tuple(np.asarray(extra).tolist()), held)
+    damped, response = kept[key] if key in kept else (design(extra), respond(design(extra), held))
+    return damped, response, extra, int(iterations), np.isin(np.arange(n), held)
 
 
 DIRECT_COHERENCE_LIMIT = 10.0
@@ -861,11 +869,12 @@ def _is_rational(road):
 
 
 # Sweeps of three-dimensional vehicles: the roll system of every design at once.
-def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
+def batched_roll_matrices(parts, static_tyre_loads, design_name=None, locked=()):
     """The roll systems of a batch of designs as state-space arrays with a leading design axis.
 
-    The same equations as :func:`roll_matrices` (docs/model.md section 15),
-    assembled for ``D`` designs at once from the batched parts of
+    The one implementation of the roll system's arrays (docs/model.md
+    section 15; :func:`roll_matrices` is its one-design case), assembled
+    for ``D`` designs at once from the batched parts of
     :func:`~vehicle_ss.parameters.design_parts`, whose numbers may be arrays
     of one value per design.
 
@@ -879,13 +888,17 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     design_name : callable, optional
         ``design index -> str`` for the message of a design whose net roll
         stiffness is at or below zero.
+    locked : tuple of int
+        Axles (0-based) whose suspensions friction holds rigid: their roll
+        coordinates are eliminated (``phi_j = phi_b``) and the outputs
+        ``lock_moment_j`` (N m) added (docs/model.md section 27).
 
     Returns
     -------
     SimpleNamespace
         ``A`` (D, 2 nr, 2 nr), ``B_u``, ``B_du`` (D, 2 nr, n), ``C`` (D, ny,
-        2 nr), ``D_u``, ``D_du`` (D, ny, n), ``output_names`` (those of
-        :func:`roll_matrices`, in its order).
+        2 nr), ``D_u``, ``D_du`` (D, ny, n), ``output_names`` and
+        ``coordinates`` (the roll coordinates, the states' first half).
 
     Raises
     ------
@@ -903,66 +916,36 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
     def value(x):
         return np.broadcast_to(np.asarray(x, dtype=float), (D,))
 
-    def outer(scale, a, b):
-        return value(scale)[:, None, None] * np.outer(a, b)[None]
-
     index = {b.name: i for i, b in enumerate(bodies)}
-    towing = {index[h.rear]: h for h in hitches}
-    group, names, spring_hitches = {}, [], []
-    for i, body in enumerate(bodies):
-        hitch = towing.get(i)
-        if hitch is not None and hitch.kind == "pin" and hitch.roll_stiffness is None:
-            group[i] = group[index[hitch.front]]
-            continue
-        group[i] = len(names)
-        names.append(f"{body.name}_roll")
-        if hitch is not None and hitch.kind == "pin":
-            spring_hitches.append((index[hitch.front], i, hitch.roll_stiffness))
-    n_groups = len(names)
-    seat_names = _mounts.roll_seat_coordinates(suspended)  # section 19
-    nr = n_groups + n + len(seat_names)
-    eye = np.eye(nr)
-    body_row = [eye[group[i]] for i in range(len(bodies))]
-    axle_row = [eye[n_groups + j] for j in range(n)]
-    seat_rows = {name: eye[n_groups + n + k] for k, name in enumerate(seat_names)}
-    M, K, C = (np.zeros((D, nr, nr)) for _ in range(3))
-    Kf, Cf = np.zeros((D, nr, n)), np.zeros((D, nr, n))
-    gravity = np.zeros((D, n_groups))
-    net = np.zeros((D, n_groups))
-    for i, b in enumerate(bodies):
-        h = value(b.cg_above_roll_axis)
-        M += outer(value(b.roll_inertia) + value(b.mass) * h**2, body_row[i], body_row[i])
-        K += outer(-value(b.mass) * GRAVITY * h, body_row[i], body_row[i])
-        gravity[:, group[i]] += value(b.mass) * GRAVITY * h
-    for j, a in enumerate(axles):
-        e, d = axle_row[j], body_row[index[a.body]] - axle_row[j]
-        t = value(a.track)
-        s = t if a.spring_track is None else value(a.spring_track)
-        suspension = value(a.suspension_stiffness) * s**2 / 4 + value(a.anti_roll_stiffness)
-        tyre = value(a.tyre_stiffness) * t**2 / 4
-        M += outer(value(a.roll_inertia), e, e)
-        K += outer(suspension, d, d) + outer(tyre, e, e)
-        C += outer(value(a.suspension_damping) * s**2 / 4, d, d) + outer(value(a.tyre_damping) * t**2 / 4, e, e)
-        Kf[:, :, j] = (value(a.tyre_stiffness) * t / 2)[:, None] * e
-        Cf[:, :, j] = (value(a.tyre_damping) * t / 2)[:, None] * e
-        net[:, group[index[a.body]]] += suspension * tyre / (suspension + tyre)
-    for front, rear, k in spring_hitches:
-        d = body_row[front] - body_row[rear]
-        K += outer(k, d, d)
-        net[:, group[rear]] += value(k)
-        net[:, group[front]] += value(k)
-    terms = {"M": M, "K": K, "C": C, "net": net}
-    _mounts.add_roll_terms(terms, bodies, body_row, group, mounts, suspended, seat_rows, value, outer)
-    M, K, C = terms["M"], terms["K"], terms["C"]
+    mech = batched_roll_mechanics(bodies, axles, hitches, D, mounts, suspended)
+    M, K, C, Kf, Cf = (mech[key] for key in ("M", "K", "C", "Kf", "Cf"))
+    body_row, axle_row, seat_rows = mech["body_row"], mech["axle_row"], mech["seat_rows"]
+    net, gravity, nr = mech["net"], mech["gravity"], len(mech["names"])
     bad = np.argwhere(~(net > gravity))
     if bad.size:
         k, g = bad[0]
-        members = " and ".join(repr(b.name) for i, b in enumerate(bodies) if group[i] == g)
+        members = " and ".join(repr(name) for name in mech["members"][g])
         raise ValueError(
             f"body {members}: the net roll stiffness is at or below zero at {design_name(k)}: its suspensions, "
             f"anti-roll bars and tyres give {net[k, g]:.6g} N m/rad, gravity takes m g h = {gravity[k, g]:.6g} N m/rad "
             "(lower cg_above_roll_axis or stiffen the roll)"
         )
+    coordinates = mech["names"]
+    full = None
+    if locked:
+        # Section 27: an axle locked by its friction rolls with its body, phi_j = phi_b: r = T r' drops its
+        # coordinate; every row over r becomes one over r' (row T), the equations T^T (.) T.
+        full = SimpleNamespace(M=M, K=K, C=C, Kf=Kf, Cf=Cf, axle_row=axle_row)
+        T = np.eye(nr)
+        for j in locked:
+            T[axle_row[j].argmax()] = body_row[index[axles[j].body]]  # the axle's roll is its body's
+        kept = [k for k in range(nr) if k not in {int(axle_row[j].argmax()) for j in locked}]
+        T = T[:, kept]
+        M, K, C = (T.T @ X @ T for X in (M, K, C))
+        Kf, Cf = T.T @ Kf, T.T @ Cf
+        body_row, axle_row = [row @ T for row in body_row], [row @ T for row in axle_row]
+        seat_rows = {name: row @ T for name, row in seat_rows.items()}
+        coordinates, nr = tuple(coordinates[k] for k in kept), len(kept)
     acc = np.linalg.solve(M, np.concatenate([-K, -C, Kf, Cf], axis=-1))
     acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n :]
     A = np.zeros((D, 2 * nr, 2 * nr))
@@ -1043,6 +1026,19 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
             value,
             None if suspended is None else bodies[index[suspended.body]].cg_above_roll_axis,
         )
+    for j in locked:
+        # Section 27: the roll moment the rigid link carries is what the free equations leave over on the
+        # axle's row, M_lock,j = e_j^T (M T r'' + C T r' + K T r' - Kf u_d - Cf u_d').
+        a = int(full.axle_row[j].argmax())
+        inertia = full.M[:, a] @ T
+        rows = (np.einsum("dk,dkm->dm", inertia, part) for part in (acc_x, acc_u, acc_du))
+        c, du, ddu = rows
+        add(
+            f"lock_moment_{j + 1}",
+            c + np.concatenate([full.K[:, a] @ T, full.C[:, a] @ T], axis=-1),
+            du - full.Kf[:, a],
+            ddu - full.Cf[:, a],
+        )
     return SimpleNamespace(
         A=A,
         B_u=B_u,
@@ -1051,6 +1047,7 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None):
         D_u=np.stack(Du_rows, axis=1),
         D_du=np.stack(Ddu_rows, axis=1),
         output_names=tuple(out_names),
+        coordinates=coordinates,
     )
 
 
