@@ -2,11 +2,13 @@
 
 import dataclasses
 import pickle
+import warnings
 
 import numpy as np
 import pytest
 
 import vehicle_ss as vs
+from vehicle_ss import friction as friction_module
 from vehicle_ss.covariance import quiet_response
 from vehicle_ss.twotrack import TwoTrackRoad, chrono_coherence
 
@@ -152,8 +154,8 @@ def test_rows_are_the_responses_and_the_wheels(truck, table):
             assert table.values[i] == pytest.approx(r.wheel_lift_off_probability[j, k], rel=1e-12)
     for name in ("load_transfer_1", "tractor_roll_acc_we", "driver_lat_acc_wd", "driver_acc_wk"):
         assert name in table.outputs
-    # Friction is linearised per side: not differentiated yet, so not a default column.
-    assert not any(p.endswith("suspension_friction") for p in table.parameters)
+    # Friction per side is differentiated through its fixed point: a default column of every axle.
+    assert all(f"axle_{j + 1}.suspension_friction" in table.parameters for j in range(n))
 
 
 def test_scaling_identity_on_the_three_dimensional_preset(table):
@@ -224,12 +226,81 @@ def test_fitted_coherence_differentiates_the_fitted_filters_and_not_the_frequenc
         vs.sensitivity(truck, road, SPEED, method="frequency")
 
 
-def test_friction_on_a_three_dimensional_vehicle_is_not_differentiated_yet(truck):
-    with pytest.raises(NotImplementedError, match="per-side fixed point"):
-        vs.sensitivity(truck, ROAD, SPEED, parameters=("axle_1.suspension_friction",))
-    rubbing = truck.with_parameters({"axle_2.suspension_friction": 500.0})
-    with pytest.raises(NotImplementedError, match="per-side fixed point"):
-        vs.sensitivity(rubbing, ROAD, SPEED)
+@pytest.fixture
+def tight_fixed_point(monkeypatch):
+    """The per-side friction fixed point iterated to a relative change of 1e-14 (the issue's reference)."""
+    solve = friction_module.solve_fixed_point
+    # side_friction_fixed_point imports solve_fixed_point when called: the patched one.
+    monkeypatch.setattr(
+        friction_module, "solve_fixed_point", lambda *args, **kwargs: solve(*args, **{**kwargs, "tolerance": 1e-14})
+    )
+
+
+def rubbing(truck):
+    """The 3-D preset with friction on two axles (the middle one friction-free)."""
+    return truck.with_parameters({"axle_1.suspension_friction": 400.0, "axle_3.suspension_friction": 600.0})
+
+
+FRICTION_PARAMETERS = (
+    "axle_1.suspension_friction",
+    "axle_3.suspension_friction",
+    "axle_3.suspension_damping",
+    "axle_1.suspension_stiffness",
+    "trailer.roll_inertia",
+    "axle_2.track",
+    "axle_3.anti_roll_stiffness",
+    "gd0",
+    "speed",
+)
+
+
+@pytest.mark.slow
+def test_derivatives_through_the_per_side_friction_fixed_point_agree_with_richardson(truck, tight_fixed_point):
+    vehicle = rubbing(truck)
+    r = quiet_response(vehicle, ROAD, SPEED, ride_weighting=True)
+    # The friction takes a real share of the damping (so the fixed point matters): measured +10 % and +5 %.
+    assert np.all(r.friction.equivalent_damping[[0, 2]] > 1.04 * np.array([12400.0, 30000.0]))
+    s = vs.sensitivity(vehicle, ROAD, SPEED, parameters=FRICTION_PARAMETERS)
+    assert_agrees(s, vehicle, ROAD, SPEED, FRICTION_PARAMETERS)
+
+
+def test_friction_at_zero_on_a_three_dimensional_vehicle_is_the_one_sided_derivative(truck, tight_fixed_point):
+    vehicle = rubbing(truck)
+    rows = ["tyre_force_2_left", "susp_defl_rate_2_left", "driver_acc_wk"]
+    s = vs.sensitivity(vehicle, ROAD, SPEED, outputs=rows, parameters=("axle_2.suspension_friction",))
+
+    def at(force):
+        with warnings.catch_warnings():  # a few newtons: deliberately below any real friction
+            warnings.simplefilter("ignore", vs.PlausibilityWarning)
+            return values_of(vehicle.with_parameters({"axle_2.suspension_friction": force}), ROAD, SPEED, rows)
+
+    # Friction cannot go negative: one-sided differences at h, h/2, h/4 extrapolated
+    # twice (error ~ h^3; h = 5 N is 0.02 % of the axle's equivalent damping times its rate).
+    h, base = 5.0, at(0.0)
+    slopes = [(at(h / k) - base) / (h / k) for k in (1, 2, 4)]
+    expected = (8 * slopes[2] - 6 * slopes[1] + slopes[0]) / 3
+    np.testing.assert_allclose(s.derivative[:, 0], expected, rtol=1e-6)
+    assert np.all(np.isnan(s.elasticity[:, 0]))  # the parameter is zero
+
+
+def test_scaling_identity_with_friction_per_side(truck):
+    # Scaling every mass, inertia, stiffness, damping and friction force scales the
+    # equivalent damping with them: the identity of the friction-free vehicle holds,
+    # to 1e-9 of the largest term (the fixed point stops at 1e-12, the arrays'
+    # differences leave ~1e-10: measured 1.7e-10).
+    s = vs.sensitivity(rubbing(truck), ROAD, SPEED)
+    fields = SCALED_FIELDS + ("suspension_friction",)
+    # The friction-free axle's friction has no elasticity (its value is zero): it scales to zero anyway.
+    columns = [q for q, p in enumerate(s.parameters) if p.partition(".")[2] in fields and s.parameter_values[q] != 0]
+    checked = 0
+    for i, output in enumerate(s.outputs):
+        if not (np.isfinite(s.values[i]) and s.values[i] > 0.0) or np.isnan(s.derivative[i]).any():
+            continue
+        terms = s.elasticity[i, columns]
+        expected = 1.0 if output.startswith("tyre_force_") else 0.0
+        assert abs(terms.sum() - expected) <= 1e-9 * max(np.abs(terms).max(), 1.0), output
+        checked += 1
+    assert checked > 80
 
 
 def test_result_pickles_and_ranks(table):

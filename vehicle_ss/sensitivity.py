@@ -62,11 +62,6 @@ _STILL_FIELDS = frozenset({"x", "front_x", "rear_x", "front_height", "rear_heigh
 _NOT_YET = {
     "contact_length": "tyre contact length (the contact-window solver is not differentiated yet)",
 }
-# Fields not differentiated yet on a three-dimensional vehicle.
-_NOT_YET_3D = {
-    "suspension_friction": "suspension friction of a three-dimensional vehicle (the per-side fixed point is not "
-    "differentiated yet)",
-}
 # Relative step of the central differences on the arrays. The arrays are
 # rational in each parameter of low degree (polynomial in stiffnesses,
 # dampings and positions, where a central difference is exact to its degree
@@ -231,17 +226,15 @@ def default_parameters(vehicle, road):
     -------
     tuple of str
         Every ``<part>.<field>`` of the vehicle (part names only: a preset's
-        short names alias the same fields) but contact length (and, in three
-        dimensions, suspension friction; a rigid fifth wheel's roll
-        stiffness, None, is no number), the road's ``gd0``, ``nc``, ``nh``
+        short names alias the same fields) but contact length (and a rigid
+        fifth wheel's roll stiffness, None, which is no number), the road's ``gd0``, ``nc``, ``nh``
         where it has them (a two-track road's paths', for a constant
         coherence), and ``speed``.
     """
     # A bounce-only body's points must sit at its CG (x = 0): no x to move.
     fixed = {body.name for body in vehicle.bodies if not pitches(body)}
     pinned = pinned_parameters(vehicle)  # the builder holds them at 0 (docs/model.md section 21)
-    # A three-dimensional vehicle's friction is linearised per side: not differentiated yet.
-    skip = dict(_NOT_YET, **(_NOT_YET_3D if vehicle.three_dimensional else {}))
+    skip = _NOT_YET
     names = []
     for part, (_, _, item, fields) in part_fields(vehicle).items():
         still = getattr(item, "body", None) in fixed
@@ -332,11 +325,11 @@ def sensitivity(
     ----------
     vehicle : Vehicle or control.StateSpace
         A vehicle without contact lengths (those are not differentiated
-        yet: NotImplementedError). Suspension friction of a pitch-plane
-        vehicle is differentiated through the friction fixed point by the
-        implicit function theorem (docs/model.md section 18); that of a
-        three-dimensional vehicle, linearised per side, is not yet
-        (NotImplementedError). Or a linear system with road inputs, as
+        yet: NotImplementedError). Suspension friction is differentiated
+        through the friction fixed point by the implicit function theorem
+        (docs/model.md section 18): the pitch plane's, or on a
+        three-dimensional vehicle the per-side one (docs/model.md section
+        20). Or a linear system with road inputs, as
         :func:`~vehicle_ss.random_response` takes it, with ``parameters``
         its arrays' derivatives.
     road : RoadModel or TwoTrackRoad
@@ -396,8 +389,9 @@ def sensitivity(
     ValueError
         For an unknown output, parameter or method.
     NotImplementedError
-        For contact lengths; on a three-dimensional vehicle, for suspension
-        friction, and for ``method="frequency"`` on a frequency-dependent
+        For contact lengths; on a three-dimensional vehicle, for a
+        suspension that friction locks (as the response), and for
+        ``method="frequency"`` on a frequency-dependent
         coherence (that method applies the coherence directly, not the
         fitted filters differentiated).
     """
@@ -479,7 +473,19 @@ def sensitivity(
     pade_order = DEFAULT_PADE_ORDER
     if three_d:
         return _three_dimensional(
-            vehicle, two_track, speed, response, names, rows, outputs, parameters, vehicle_params, values, ride, method
+            vehicle,
+            two_track,
+            speed,
+            response,
+            names,
+            rows,
+            outputs,
+            parameters,
+            vehicle_params,
+            values,
+            ride,
+            method,
+            friction_velocity,
         )
     friction = np.asarray(mech.suspension_friction, dtype=float)
     through_friction = np.any(friction > 0.0) or any(p.endswith(".suspension_friction") for p in vehicle_params)
@@ -517,12 +523,6 @@ def _wheel_rows(n):
 
 def _check_three_dimensional(vehicle, road, method, parameters):
     """What a three-dimensional vehicle's sensitivity does not differentiate yet: NotImplementedError."""
-    if np.any(np.asarray(vehicle.mechanics.suspension_friction, dtype=float) > 0.0):
-        raise NotImplementedError(f"sensitivity of a vehicle with {_NOT_YET_3D['suspension_friction']}")
-    for name in () if parameters is None else parameters:
-        field = str(name).partition(".")[2]
-        if field in _NOT_YET_3D:
-            raise NotImplementedError(f"the derivative with respect to {name}: {_NOT_YET_3D[field]}")
     if method == "frequency" and isinstance(road, TwoTrackRoad) and callable(road.coherence):
         raise NotImplementedError(
             "sensitivity with method='frequency' on a frequency-dependent coherence: that method applies the "
@@ -531,7 +531,7 @@ def _check_three_dimensional(vehicle, road, method, parameters):
 
 
 def _three_dimensional(
-    vehicle, two_track, speed, response, names, rows, outputs, parameters, vehicle_params, values, ride, method
+    vehicle, two_track, speed, response, names, rows, outputs, parameters, vehicle_params, values, ride, method, eps
 ):
     """A three-dimensional vehicle: the half-sum's and the half-difference's derivatives, combined per output.
 
@@ -543,6 +543,39 @@ def _three_dimensional(
     of it are ``w_s^2`` times the half-sum's plus ``w_d^2`` times the
     half-difference's (docs/model.md section 18).
     """
+    friction = np.asarray(vehicle.mechanics.suspension_friction, dtype=float)
+    if not (np.any(friction > 0.0) or any(p.endswith(".suspension_friction") for p in vehicle_params)):
+        combined, variance, dvariance = _three_dimensional_variances(
+            vehicle, two_track, speed, names, parameters, vehicle_params, values, ride, method
+        )
+        return _assemble(response, names, rows, outputs, parameters, values, combined, variance, dvariance, method)
+
+    # Through the per-side friction fixed point: the linear model (equivalent damping, no friction) as above.
+    def differentiate(linear, lin_parameters, lin_vehicle, lin_values):
+        return _three_dimensional_variances(
+            linear, two_track, speed, names, tuple(lin_parameters), lin_vehicle, lin_values, ride, method
+        )
+
+    combined, variance, dvariance = _friction_derivatives(
+        vehicle,
+        None,
+        speed,
+        parameters,
+        vehicle_params,
+        values,
+        ride,
+        method,
+        DEFAULT_PADE_ORDER,
+        response,
+        names,
+        eps,
+        differentiate=differentiate,
+    )
+    return _assemble(response, names, rows, outputs, parameters, values, combined, variance, dvariance, method)
+
+
+def _three_dimensional_variances(vehicle, two_track, speed, names, parameters, vehicle_params, values, ride, method):
+    """A friction-free three-dimensional vehicle's combined arrays (for :func:`_assemble`), variances and derivatives."""
     pade_order = DEFAULT_PADE_ORDER
     halves = []
     for index, build in ((0, _array_derivatives), (1, _roll_array_derivatives)):
@@ -574,7 +607,7 @@ def _three_dimensional(
         "loads": halves[0][0]["loads"],
         "dloads": halves[0][0]["dloads"],
     }
-    return _assemble(response, names, rows, outputs, parameters, values, combined, variance, dvariance, method)
+    return combined, variance, dvariance
 
 
 def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_positions, loads, road_inputs):
@@ -665,7 +698,19 @@ def _system_sensitivity(system, road, speed, outputs, parameters, method, axle_p
 
 
 def _friction_derivatives(
-    vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order, response, names, eps
+    vehicle,
+    road,
+    speed,
+    parameters,
+    vehicle_params,
+    values,
+    ride,
+    method,
+    pade_order,
+    response,
+    names,
+    eps,
+    differentiate=None,
 ):
     """Arrays and variance derivatives through the friction fixed point (implicit function theorem).
 
@@ -676,6 +721,14 @@ def _friction_derivatives(
     ``(I - K_sigma S_c) dc_eq = dc + K_F dF + K_sigma S_p`` gives the fixed
     point's derivative, ``S = d sigma`` of the deflection-rate RMS values,
     ``K_sigma = dk/dsigma`` and ``K_F = dk/dF`` of the friction law.
+
+    On a three-dimensional vehicle (``differentiate`` given: the linear
+    model's combined arrays, variances and derivatives, from
+    :func:`_three_dimensional_variances`) ``sigma_j`` is a side's
+    deflection-rate RMS, ``susp_defl_rate_j_left``, as in the fixed point of
+    :func:`~vehicle_ss.twotrack.side_friction_fixed_point` (docs/model.md
+    section 20): the same equations, since each side's law ``k(F_j/2,
+    sigma_j)`` summed over both sides is ``k(F_j, sigma_j)``.
     """
     n = vehicle.n_axles
     friction = np.asarray(vehicle.mechanics.suspension_friction, dtype=float)
@@ -696,9 +749,16 @@ def _friction_derivatives(
     lin_vehicle = [p for p in lin_parameters if p != "speed" and p not in ROAD_PARAMETERS]
     lin_values = {p: values[p] for p in lin_parameters if p in values}
     lin_values.update(zip(damping_names, c_eq.tolist()))
-    arrays = _array_derivatives(linear, road, speed, lin_parameters, lin_vehicle, lin_values, ride, method, pade_order)
-    variance, dlin = _variance_derivatives(arrays, method)
-    rate = [names.index(f"susp_defl_rate_{j + 1}") for j in range(n)]
+    if differentiate is None:
+        arrays = _array_derivatives(
+            linear, road, speed, lin_parameters, lin_vehicle, lin_values, ride, method, pade_order
+        )
+        variance, dlin = _variance_derivatives(arrays, method)
+    else:
+        arrays, variance, dlin = differentiate(linear, lin_parameters, lin_vehicle, lin_values)
+    # The relative velocity each axle's friction sees: a side's on a three-dimensional vehicle (both sides alike).
+    suffix = "_left" if vehicle.three_dimensional else ""
+    rate = [names.index(f"susp_defl_rate_{j + 1}{suffix}") for j in range(n)]
     sigma = np.sqrt(variance[rate])
     gain, gain_sigma = _friction_law_slopes(friction, sigma, eps)
     columns = [lin_parameters.index(p) for p in damping_names]
