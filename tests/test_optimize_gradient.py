@@ -15,7 +15,7 @@ DAMPERS = ("axle_2.suspension_damping", "axle_3.suspension_damping")
 ALL = tuple(f"axle_{j}.suspension_{kind}" for kind in ("damping", "stiffness") for j in (1, 2, 3))
 
 
-def kkt_residual(vehicle, result, parameters, limits=None):
+def kkt_residual(vehicle, result, parameters, limits=None, road=ROAD):
     """Stationarity of the max-DLC problem at an optimum: 0 in the hull of the active gradients.
 
     Returns the smallest ``|sum mu_j grad DLC_j + sum lambda_i grad g_i - nu|``
@@ -28,7 +28,7 @@ def kkt_residual(vehicle, result, parameters, limits=None):
     n = vehicle.n_axles
     limits = dict(limits or {})
     rows = [f"dlc_{j + 1}" for j in range(n)] + list(limits)
-    s = vs.sensitivity(design, ROAD, SPEED, outputs=rows, parameters=parameters)
+    s = vs.sensitivity(design, road, SPEED, outputs=rows, parameters=parameters)
     grad = s.derivative * s.parameter_values[None, :]  # d / d ln p
     dlc = s.values[:n]
     # Active: within 1e-7 of the maximum (SLSQP's ftol is 1e-12 of the objective).
@@ -141,6 +141,36 @@ def test_the_default_searches_without_gradients_with_friction_or_a_grid():
         gridded.parameters
         == vs.optimize_suspension(car, ROAD, 20.0, parameters=params, grid_points=5, gradient=False).parameters
     )
+
+
+TWO_TRACK = vs.TwoTrackRoad(ROAD, 0.6)
+DAMPERS_3D = tuple(f"axle_{j}.suspension_damping" for j in (1, 2, 3))
+
+
+def test_the_default_on_a_three_dimensional_vehicle_is_the_gradient_search():
+    truck = vs.tractor_semitrailer(roll=True)
+    result = vs.optimize_suspension(truck, TWO_TRACK, SPEED)
+    assert "without gradients" not in result.message
+    residual, multipliers, active = kkt_residual(truck, result, DAMPERS_3D, road=TWO_TRACK)
+    # As in the two-damper test (measured 6e-9 here: axle 1's damper at its upper bound, DLC 2 and 3 active).
+    assert residual < 1e-6 and np.all(multipliers >= 0)
+    r = vs.random_response(truck.with_parameters(dict(result.parameters)), TWO_TRACK, SPEED)
+    assert result.objective == pytest.approx(r.dlc.max(), rel=1e-12)  # reported from a fresh solve
+
+
+@pytest.mark.slow
+def test_three_dimensional_gradient_search_matches_todays_and_runs_through_friction_per_side():
+    truck = vs.tractor_semitrailer(roll=True)
+    result = vs.optimize_suspension(truck, TWO_TRACK, SPEED, gradient=True)
+    today = vs.optimize_suspension(truck, TWO_TRACK, SPEED, gradient=False, workers=1)
+    assert result.objective <= today.objective * (1 + 1e-4)  # the issue's bar
+    assert result.evaluations < today.evaluations / 5
+    # Asked (friction keeps the grid as the default: it may lock), the gradient runs through the per-side point.
+    rubbing = truck.with_parameters({"axle_1.suspension_friction": 400.0, "axle_3.suspension_friction": 600.0})
+    exact = vs.optimize_suspension(rubbing, TWO_TRACK, SPEED, gradient=True)
+    assert "without gradients" not in exact.message
+    residual, _, _ = kkt_residual(rubbing, exact, DAMPERS_3D, road=TWO_TRACK)
+    assert residual < 1e-6  # as in the two-damper test (measured 9e-8: the fixed point stops at 1e-12)
 
 
 class _CountingExecutor(concurrent.futures.ThreadPoolExecutor):

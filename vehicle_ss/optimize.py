@@ -199,13 +199,14 @@ def optimize_suspension(
         constraint and ``"max_dlc"`` in epigraph form (minimise ``t``
         subject to ``DLC_j <= t``), no grid (``grid_points``, ``workers``
         and ``executor`` unused); a local optimum (docs/model.md section 18).
-        Not for contact lengths or three-dimensional vehicles
+        Pitch-plane and three-dimensional vehicles (the axles' rows on a
+        :class:`~vehicle_ss.TwoTrackRoad`); not for contact lengths
         (NotImplementedError, as :func:`~vehicle_ss.sensitivity`). None
         (default): True where the objective is smooth and no grid is asked
         for, else False. It is not smooth, or not differentiated, with
         suspension friction (a suspension the friction locks is the rigid
         limit, where the response has no derivative), contact lengths, a
-        three-dimensional vehicle, a contact length or friction among the
+        contact length or friction among the
         parameters, or an objective term or limit that is infinite, zero or
         undefined at the start; a grid is asked for by giving
         ``grid_points``. The result's ``message`` then says why the search
@@ -464,6 +465,7 @@ def _field_map(vehicle, parameters):
             f"{part}.{field}": float(getattr(item, field))
             for part, (_, _, item, fields) in part_fields(v).items()
             for field in fields
+            if getattr(item, field) is not None  # a rigid fifth wheel's roll stiffness is no number
         }
 
     base = fields_of(vehicle)
@@ -478,8 +480,6 @@ def _field_map(vehicle, parameters):
 def _not_smooth(vehicle, parameters, objective, limits, initial):
     """Why the gradient search does not apply to this problem (None where it does)."""
     mech = vehicle.mechanics
-    if vehicle.three_dimensional:
-        return "a three-dimensional vehicle is not differentiated yet"
     if np.any(np.asarray(mech.contact_length) > 0.0):
         return "tyre contact lengths are not differentiated yet"
     if np.any(np.asarray(mech.suspension_friction) > 0.0):
