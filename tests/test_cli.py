@@ -339,6 +339,39 @@ def test_sensitivity_of_what_it_cannot_differentiate_is_one_line(tmp_path, capsy
     assert "no sensitivities for 'truck with drawbar trailer'" in err and err.count("\n") == 1
 
 
+def test_sensitivity_of_a_three_dimensional_vehicle_file_on_two_tracks(capsys):
+    path = VEHICLE_FILES / "tractor_semitrailer_roll.toml"
+    argv = ["sensitivity", "--vehicle", str(path), "--coherence", "chrono", "--path-spacing", "2"]
+    assert main([*argv, "--output", "dlc_2_left", "--top", "4"]) == 0
+    out = capsys.readouterr().out
+    road = vs.TwoTrackRoad(vs.paper_road(), vs.chrono_coherence("C", 2.0), path_spacing=2.0)
+    sens = vs.sensitivity(vs.load_vehicle(path), road, 90 / 3.6)
+    rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
+    assert [row[1] for row in rows] == [name for name, _ in sens.ranked("dlc_2_left")[:4]]
+    # The effect is printed to 4 significant figures.
+    np.testing.assert_allclose(
+        [float(row[-2]) for row in rows], [e for _, e in sens.ranked("dlc_2_left")[:4]], rtol=5e-4
+    )
+    assert "TwoTrackRoad" in out and "path spacing 2 m" in out
+    # A constant coherence: the paths' road parameters are columns too.
+    assert main(["sensitivity", "--vehicle", str(path), "--coherence", "0.6", "--output", "dlc_1_right"]) == 0
+    assert " gd0 " in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["sensitivity", "--coherence", "0.5"], "--coherence and --path-spacing describe two wheel paths"),
+        (["sensitivity", "--path-spacing", "2"], "--coherence and --path-spacing describe two wheel paths"),
+        (["sensitivity", "--coherence", "2"], "--coherence must lie in [0, 1]"),
+    ],
+)
+def test_sensitivity_two_track_mistakes_are_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
 def test_a_three_dimensional_truck_on_two_tracks_prints_each_wheel(capsys):
     assert main(["--roll", "--load", "loaded", "--coherence", "0.5", "--json"]) == 0
     record = json.loads(capsys.readouterr().out)[0]

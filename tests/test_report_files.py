@@ -219,6 +219,31 @@ def test_the_sensitivity_section_names_each_output_s_five(study_at_80):
     assert rate[2] == "not finite"  # infinite on the paper's road, not shown as a number
 
 
+def test_a_three_dimensional_vehicle_s_sensitivities_rank_each_wheel_s_dlc():
+    import types
+
+    from vehicle_ss.report import _design_tables, sensitivity_parameter_unit
+
+    truck = vs.tractor_semitrailer(roll=True)
+    sens = vs.sensitivity(truck, vs.TwoTrackRoad(vs.paper_road(), 0.6), vs.kmh(80))
+    # Only the sensitivity tables: a section with nothing else in it.
+    section = types.SimpleNamespace(responses={}, exposure={}, road_friendliness={}, sensitivity={"roll": sens})
+    tables = {title: rows for title, _, rows in _design_tables(None, section)}
+    rows = next(rows for title, rows in tables.items() if title.startswith("What moves each wheel's DLC (roll)"))
+    wheels = [f"dlc_{j + 1}_{side}" for j in range(truck.n_axles) for side in ("left", "right")]
+    assert sorted(row[0] for row in rows) == sorted(wheels)
+    shown = [float(row[1]) for row in rows]
+    assert shown == sorted(shown, reverse=True)  # the worst wheel on top
+    for row in rows:
+        assert [cell.split()[0] for cell in row[2:]] == [name for name, _ in sens.ranked(row[0])[:5]]
+    # The full table keeps every row, the wheels' among them.
+    full = next(rows for title, rows in tables.items() if title.startswith("What moves each output (roll)"))
+    assert [row[0] for row in full] == list(sens.outputs)
+    # Every column of a three-dimensional vehicle has its unit (the roll fields' too).
+    assert all(sensitivity_parameter_unit(p) for p in sens.parameters)
+    assert sensitivity_parameter_unit("axle_2.anti_roll_stiffness") == "N m/rad"
+
+
 def test_report_hours_out_of_range_is_one_line(tmp_path, capsys):
     assert main(["report", "--hours", "30", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
@@ -244,10 +269,19 @@ def test_a_report_for_a_three_dimensional_vehicle_on_two_tracks(tmp_path):
     np.testing.assert_allclose(results["coherence"]["coherence"][0], road.coherence_at(0.01), rtol=1e-12)
     assert "coherence.png" in results["figures"]
     markdown = (tmp_path / "report.md").read_text()
-    for words in ("### Roll modes", "### Per wheel, left / right", "### Roll (", "RMS load transfer", "trailer roll"):
+    for words in (
+        "### Roll modes",
+        "### Per wheel, left / right",
+        "### Roll (",
+        "RMS load transfer",
+        "trailer roll",
+        "What moves each wheel's DLC",
+    ):
         assert words in markdown
-    # What a three-dimensional vehicle cannot give yet is said, not silently missing.
-    assert any("left out" in note for note in results["notes"])
+    # The sensitivities of a three-dimensional vehicle are in (no note leaves them out): every wheel's DLC a row.
+    assert not any("sensitivities left out" in note for note in results["notes"])
+    outputs = results["sections"][0]["sensitivity"][truck.name]["outputs"]
+    assert {f"dlc_{j + 1}_{side}" for j in range(truck.n_axles) for side in ("left", "right")} <= set(outputs)
 
 
 def test_report_coherence_needs_a_three_dimensional_vehicle(tmp_path, capsys):

@@ -554,6 +554,21 @@ def _sensitivity_arguments(parser):
     )
     _roughness_arguments(parser)
     parser.add_argument("--speed", type=float, default=90.0, metavar="KMH", help="speed in km/h (default 90)")
+    parser.add_argument(
+        "--coherence",
+        type=_coherence,
+        default=None,
+        metavar="VALUE|chrono",
+        help="two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
+        "or 'chrono' (Project Chrono's form for the road's ISO class); default 1, identical paths",
+    )
+    parser.add_argument(
+        "--path-spacing",
+        type=float,
+        default=None,
+        metavar="M",
+        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
+    )
 
 
 def _sensitivity(args):
@@ -571,6 +586,13 @@ def _sensitivity(args):
         road = BandLimitedRoad(args.roughness)
     else:
         road = paper_road()
+    if args.coherence is not None or args.path_spacing is not None:
+        if not vehicle.three_dimensional:
+            raise ValueError(
+                f"--coherence and --path-spacing describe two wheel paths: {label!r} is a pitch-plane vehicle "
+                "(give a vehicle file with roll fields, such as examples/vehicles/tractor_semitrailer_roll.toml)"
+            )
+        road = _two_track(args, road, vehicle)
     given = _speeds(str(args.speed))[0]
     try:
         with plausibility.quiet():

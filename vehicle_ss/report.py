@@ -913,6 +913,23 @@ def _design_tables(study, section):
             )
         )
     for label, result in section.sensitivity.items():
+        wheels = [o for o in result.outputs if o.startswith("dlc_") and o.endswith(("_left", "_right"))]
+        if wheels:
+            # A three-dimensional vehicle: each wheel's DLC first, the worst wheel on top.
+            worst = sorted(wheels, key=lambda o: -np.nan_to_num(result.values[result.outputs.index(o)], nan=-1.0))
+            rows = []
+            for output in worst:
+                value = result.values[result.outputs.index(output)]
+                cells = [f"{name} {_signed(effect, '.3g')}" for name, effect, _ in top_parameters(result, output, 5)]
+                rows.append([output, f"{value:.4g}" if np.isfinite(value) else "not finite", *cells])
+            tables.append(
+                (
+                    f"What moves each wheel's DLC ({label}): the five largest effects, derivative x |parameter|, "
+                    "wheels by DLC",
+                    ["wheel DLC", "value", "1st", "2nd", "3rd", "4th", "5th"],
+                    rows,
+                )
+            )
         rows = []
         for output in result.outputs:
             value = result.values[result.outputs.index(output)]
@@ -1304,6 +1321,16 @@ def format_daily_exposure(exposures, labels):
 
 
 _ROAD_PARAMETER_UNITS = {"gd0": "m^3", "nc": "cycles/m", "nh": "cycles/m"}
+# The roll fields of a three-dimensional vehicle (parts.py), which the pitch plane's unit table does not know.
+_ROLL_FIELD_UNITS = {
+    "roll_inertia": "kg m^2",
+    "cg_above_roll_axis": "m",
+    "track": "m",
+    "spring_track": "m",
+    "y": "m",
+    "anti_roll_stiffness": "N m/rad",
+    "roll_stiffness": "N m/rad",
+}
 
 
 def statistic_unit(name):
@@ -1345,7 +1372,7 @@ def sensitivity_parameter_unit(name):
 
     if name in _ROAD_PARAMETER_UNITS:
         return _ROAD_PARAMETER_UNITS[name]
-    return parameter_unit(name) or ""
+    return parameter_unit(name) or _ROLL_FIELD_UNITS.get(name.rpartition(".")[2], "")
 
 
 def top_parameters(result, output, count=5):
