@@ -319,3 +319,15 @@ def test_parameters_that_leave_the_state_matrices_alone(truck):
     assert s.derivative[s.outputs.index("tractor_pitch"), 0] == 0.0
     plane = vs.sensitivity(vs.tractor_semitrailer(), vs.paper_road(), SPEED, parameters=("gd0",))
     assert np.nanmax(np.abs(plane.elasticity - 0.5)[: len(plane.outputs) - 6]) < 1e-9
+
+
+def test_a_locked_side_gives_nan_with_its_reason():
+    # Both sides of axle 1 lock at 80 kN (docs/model.md section 27): the rigid limit has no derivative in what
+    # holds it, so every derivative is NaN with the reason, as in the pitch plane (not an error from inside).
+    road = vs.TwoTrackRoad(vs.paper_road(), 0.5, path_spacing=1.8)
+    vehicle = vs.tractor_semitrailer("loaded", roll=True).with_parameters({"axle_1.suspension_friction": 80e3})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sens = vs.sensitivity(vehicle, road, 25.0, outputs=["tyre_force_1"])
+    assert np.all(np.isnan(sens.derivative))
+    assert any("locks the suspension of axle_1" in str(why) for why in sens.reasons.values())

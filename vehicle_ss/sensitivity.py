@@ -471,6 +471,10 @@ def sensitivity(
             part, _, field = name.partition(".")
             values[name] = float(getattr(fields[part][2], field))
     pade_order = DEFAULT_PADE_ORDER
+    locked = np.asarray(response.friction.locked)
+    if np.any(locked):
+        # The rigid limit (docs/model.md sections 9 and 27) is not differentiable in what holds it: NaN with why.
+        return _locked(response, names, rows, outputs, parameters, values, method, np.flatnonzero(locked))
     if three_d:
         return _three_dimensional(
             vehicle,
@@ -493,9 +497,6 @@ def sensitivity(
         arrays = _array_derivatives(vehicle, road, speed, parameters, vehicle_params, values, ride, method, pade_order)
         variance, dvariance = _variance_derivatives(arrays, method)
         return _assemble(response, names, rows, outputs, parameters, values, arrays, variance, dvariance, method)
-    locked = np.asarray(response.friction.locked)
-    if np.any(locked):
-        return _locked(response, names, rows, outputs, parameters, values, method, np.flatnonzero(locked))
     arrays, variance, dvariance = _friction_derivatives(
         vehicle,
         road,
