@@ -444,11 +444,15 @@ def _modal_parts(aug, lam, Vv, Vv_inv, mu, Vf, Vf_inv):
     L = np.concatenate([lam] + [mu] * n, axis=-1)  # the filter's eigenvalues once per axle
     # Output rows in the modal basis, CV = C V, written block by block:
     # vehicle part Cv Vv, filter block j Cv Vv Zhat_j + Cf_j Vf.
-    CV = np.empty(batch + (ny, N), dtype=complex)
+    # Every filter block at once: Zhat as (nx, n m) columns (block j, state k at j m + k, CV's own order)
+    # and Cf as (ny n, m) rows times Vf in real arithmetic; one product each rather than n small ones.
     CVv = _real_times_complex(aug.Cv, Vv)
+    Z_columns = np.swapaxes(Zhat, -3, -2).reshape(Zhat.shape[:-3] + (nx, n * m))
+    Cf_rows = aug.Cf.reshape(aug.Cf.shape[:-3] + (ny * n, m))
+    CV_filter = CVv @ Z_columns + _real_times_complex(Cf_rows, Vf).reshape(aug.Cf.shape[:-3] + (ny, n * m))
+    CV = np.empty(batch + (ny, N), dtype=complex)
     CV[..., :nx] = CVv
-    CV_filter = CVv[..., None, :, :] @ Zhat + np.swapaxes(aug.Cf, -3, -2) @ Vf[..., None, :, :]
-    CV[..., nx:] = np.swapaxes(CV_filter, -3, -2).reshape(batch + (ny, n * m))
+    CV[..., nx:] = CV_filter
     g = np.zeros(batch + (n, N), dtype=complex)
     g[..., :nx] = g_vehicle
     for j in range(n):
@@ -498,8 +502,11 @@ def _modal_sum(aug, basis, diagonal_only):
         p = np.where(later, gj, gk)
         r = np.where(later, gk, gj) * np.exp(L[..., None, :] * np.abs(d))
         T = np.swapaxes(p, -1, -2) @ r
-        S = S + T + np.swapaxes(T, -1, -2)
-    Y = -S / (L[..., :, None] + L[..., None, :])
+        # In place (S is this function's own): the same sums, (S + T) + T^T, without two temporaries.
+        S += T
+        S += np.swapaxes(T, -1, -2)
+    # -S / x is S / -x bitwise (negation is exact); in place, one temporary fewer.
+    Y = np.divide(S, -(L[..., :, None] + L[..., None, :]), out=S)
     if aug.integrator:
         # Pairs of integrator modes (eigenvalue 0): with L_a = L_b = e -> 0,
         # E_jk = -1/(2e) - |d_jk|/2. The 1/e part multiplies the sum of the
