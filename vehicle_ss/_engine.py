@@ -31,7 +31,13 @@ import numpy as np
 from . import _augmented, plausibility
 from ._lti import with_ride_weighting
 from .friction import RateSystems, damped_arrays, element_damping, linearise, starting_damping
-from .stability import check_body_modes_against_road, check_speed_range, check_stable, infinite_variance_causes
+from .stability import (
+    MEANINGLESS_SAG,
+    check_body_modes_against_road,
+    check_speed_range,
+    check_stable,
+    infinite_variance_causes,
+)
 from .statespace import VehicleMatrices, state_space_arrays
 from .systems import _vehicle_model
 
@@ -279,10 +285,15 @@ class Designs:
         )
 
     def with_body_modes(self):
-        """These designs with their ``undamped`` modes found, where left to the chunk (``modes_per_chunk``)."""
+        """These designs with their ``undamped`` modes found, where left to the chunk (``modes_per_chunk``).
+
+        None (nothing to check) where every design's modes are provably stiffer
+        than the body-mode check's sag limit: :func:`_all_modes_stiff`.
+        """
         if not self.modes_per_chunk:
             return self
-        return replace(self, undamped=undamped_modes(self.mechanics), modes_per_chunk=False)
+        undamped = None if _all_modes_stiff(self.mechanics) else undamped_modes(self.mechanics)
+        return replace(self, undamped=undamped, modes_per_chunk=False)
 
     def take_cases(self, design):
         """The designs at the indices ``design`` (repeated as cases), for the checks only."""
@@ -507,6 +518,29 @@ def undamped_modes(mech):
     """
     values = np.linalg.eigvals(np.linalg.solve(mech.mass, mech.stiffness))
     return np.sqrt(np.abs(values))
+
+
+def _all_modes_stiff(mech):
+    """Whether every design's undamped modes satisfy ``omega^2 > g / MEANINGLESS_SAG`` (rad^2/s^2), cheaply.
+
+    The body-mode check (:func:`~vehicle_ss.stability.check_body_modes_against_road`)
+    can refuse nothing then. For symmetric ``M`` and ``K`` with ``M`` positive
+    definite, ``K - c M`` positive definite means every eigenvalue of
+    ``M^-1 K`` exceeds ``c`` (the Rayleigh quotient): two batched Cholesky
+    factorisations of ``nq x nq`` matrices, a fraction of the eigenvalue
+    problems they stand in for (a sweep's chunk needs these only for the
+    check). Any other case (asymmetric, or some design failing) answers False,
+    and the modes are found.
+    """
+    M, K = np.asarray(mech.mass, dtype=float), np.asarray(mech.stiffness, dtype=float)
+    if not (np.array_equal(M, np.swapaxes(M, -1, -2)) and np.array_equal(K, np.swapaxes(K, -1, -2))):
+        return False
+    try:
+        np.linalg.cholesky(M)
+        np.linalg.cholesky(K - (9.81 / MEANINGLESS_SAG) * M)
+    except np.linalg.LinAlgError:
+        return False
+    return True
 
 
 @functools.lru_cache(maxsize=256)
