@@ -335,7 +335,7 @@ def _free_arrays(mech, body_names, acc, batch, nq, n, ni):
         R = np.empty(batch + (len(moving), nq))
         for i, k in enumerate(moving):
             R[..., i, :] = through[k]
-        moved = np.einsum("...kq,...qx->...kx", R, acc)
+        moved = R @ acc  # matmul rather than einsum: the same sums through BLAS, a fraction of the time
         C[..., moving, : 2 * nq] = moved[..., : 2 * nq]
         C[..., moving, 2 * nq :] = moved[..., 2 * nq + 2 * n :]
         D_u[..., moving, :] = moved[..., 2 * nq : 2 * nq + n]
