@@ -171,6 +171,41 @@ def check_value(vehicle, name, value):
         check_wheelbase_of(name, parts["bodies"], parts["axles"], parts["hitches"])
 
 
+def check_values(vehicle, name, values):
+    """:func:`check_value` of every value of one parameter (a grid's axis), the name looked up once.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    name : str
+        Parameter name (see :func:`parameter_names`).
+    values : iterable of float
+        SI units.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`check_value`, for the first value refused.
+    """
+    short, fields = _split_names(vehicle, [name])
+    if short:
+        for value in values:
+            check_value(vehicle, name, value)
+        return
+    _, part, field = fields[0]
+    kind, index, instance, _ = part_fields(vehicle)[part]
+    for value in values:
+        try:
+            with plausibility.labelled(lambda changed: f"{part}.{changed}"), plausibility.once_per_batch():
+                changed = dataclasses.replace(instance, **{field: value})
+        except (TypeError, ValueError) as error:
+            raise type(error)(f"{name}: {error}") from None
+        if field in ("x", "front_x", "rear_x") and kind in ("axles", "hitches"):
+            parts = {"bodies": list(vehicle.bodies), "axles": list(vehicle.axles), "hitches": list(vehicle.hitches)}
+            parts[kind][index] = changed
+            check_wheelbase_of(name, parts["bodies"], parts["axles"], parts["hitches"])
+
+
 def changed_parts(vehicle, changes):
     """The parts of ``vehicle`` with some parameters changed, every value checked.
 

@@ -25,7 +25,7 @@ from ._results import FrictionState, ResultParts, RoadHolding, read_only, result
 from ._workers import check_workers, executor_for
 from .assembly import mechanics, static_tyre_loads
 from .covariance import road_holding_of, warn_friction_validity, warn_infinite
-from .naming import check_value, split_names
+from .naming import check_values, split_names
 from .parameters import design_parts
 from .stability import UnstableDesignError
 
@@ -123,8 +123,7 @@ def _parameter_designs(vehicle, grids):
     axes = {}
     for name, values in grids.items():
         axes[name] = _grid_axis(name, values)
-        for value in axes[name]:
-            check_value(vehicle, name, float(value))  # the part's or preset's own rule, naming it
+        check_values(vehicle, name, map(float, axes[name]))  # the part's or preset's own rule, naming it
     shape = tuple(a.size for a in axes.values())
     values = {}
     for k, (name, axis) in enumerate(axes.items()):
