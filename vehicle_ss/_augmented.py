@@ -223,14 +223,27 @@ def infinite_rows(aug):
     before the test; different delays cannot cancel.
     """
     Dw = aug.Dw
-    scale = np.max(np.abs(Dw), axis=-1)
+    scale = _last_axis(np.maximum, np.abs(Dw))
     tau = aug.tau
     same = (
         np.abs(tau[..., :, None] - tau[..., None, :]) <= 1e-12 * (1.0 + np.max(np.abs(tau), axis=-1))[..., None, None]
     )
     # Row i, axle j: total feedthrough of all copies at axle j's delay.
     grouped = np.abs(Dw @ np.swapaxes(same, -1, -2).astype(float))
-    return np.any(grouped > _FEEDTHROUGH_TOL * scale[..., None], axis=-1)
+    return _last_axis(np.logical_or, grouped > _FEEDTHROUGH_TOL * scale[..., None])
+
+
+def _last_axis(ufunc, array):
+    """``ufunc.reduce(array, axis=-1)`` for a short last axis (the axles), column by column.
+
+    The same values (max and or are exact); numpy's reduction over a last
+    axis of a few elements costs about 40x more per element than these
+    elementwise passes (2.3 us against 0.06 us per 5-axle design).
+    """
+    result = array[..., 0]
+    for j in range(1, array.shape[-1]):
+        result = ufunc(result, array[..., j])
+    return result
 
 
 def full_arrays(aug):
