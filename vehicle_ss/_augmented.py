@@ -513,7 +513,10 @@ def _modal_sum(aug, basis, diagonal_only):
         gk = g[..., ks, :]
         later = d >= 0.0
         p = np.where(later, gj, gk)
-        r = np.where(later, gk, gj) * np.exp(L[..., None, :] * np.abs(d))
+        # exp(L |d|) once per distinct eigenvalue: the filter's m repeat in each of the n blocks
+        # (the same arguments, so the same values, for 1 + n m / (nx + m) fewer complex exponentials).
+        once = np.exp(L[..., None, : nx + m] * np.abs(d))
+        r = np.where(later, gk, gj) * np.concatenate([once] + [once[..., nx:]] * (n - 1), axis=-1)
         T = np.swapaxes(p, -1, -2) @ r
         # In place (S is this function's own): the same sums, (S + T) + T^T, without two temporaries.
         S += T
