@@ -57,14 +57,19 @@ def floor_ratios(vehicle, road, speed, grid, small_grid, sample=100):
     Returns
     -------
     dict
-        ``sweep``, ``eig``, ``small_sweep`` and ``loop`` (s per design),
+        ``sweep``, ``eig``, ``vehicle_eig`` (the vehicle blocks' own, the
+        sweep's share that no rearrangement removes), ``small_sweep`` and
+        ``loop`` (s per design),
         ``size`` and ``small_size`` (designs), ``states`` (the augmented
         state dimension).
     """
     size = int(np.prod([len(v) for v in grid.values()]))
     small_size = int(np.prod([len(v) for v in small_grid.values()]))
     vs.sweep(vehicle, road, speed, {k: v[:2] for k, v in grid.items()}, workers=1)  # warm up
-    stacked = augmented_state_matrices(grid_designs(vehicle, grid, sample), road, speed)
+    sampled = grid_designs(vehicle, grid, sample)
+    stacked = augmented_state_matrices(sampled, road, speed)
+    # The vehicle blocks alone: the sweep's one eigendecomposition per design (stability check and modal basis).
+    vehicle_blocks = np.stack([vehicle_matrices(d).A for d in sampled])
     # New vehicles for every run of the loop (built outside the timing): a
     # vehicle analysed before would find its arrays and preparation kept.
     fresh = [grid_designs(vehicle, small_grid) for _ in range(3)]
@@ -78,6 +83,7 @@ def floor_ratios(vehicle, road, speed, grid, small_grid, sample=100):
         {
             "sweep": lambda: vs.sweep(vehicle, road, speed, grid, workers=1),
             "eig": lambda: np.linalg.eig(stacked),
+            "vehicle_eig": lambda: np.linalg.eig(vehicle_blocks),
             "small_sweep": lambda: vs.sweep(vehicle, road, speed, small_grid, workers=1),
             # Each call analyses a new vehicle (with_parameters), as a user's loop would.
             "loop": loop,
@@ -93,6 +99,7 @@ def floor_ratios(vehicle, road, speed, grid, small_grid, sample=100):
     return {
         "sweep": sweep,
         "eig": eig,
+        "vehicle_eig": times["vehicle_eig"] / vehicle_blocks.shape[0],
         "loop": looped,
         "small_sweep": small_sweep,
         "size": size,

@@ -150,6 +150,10 @@ def main():
             f"ratio {f['sweep'] / f['eig']:.2f} (issue 27: at most 1.5)"
         )
         print(
+            f"    of which the vehicle blocks' own eig (stability check and modal basis, one per design) "
+            f"{f['vehicle_eig'] * 1e6:.1f} us/design, {f['vehicle_eig'] / f['eig']:.2f} of the floor"
+        )
+        print(
             f"    {f['small_size']} designs: sweep {f['small_sweep'] * 1e6:.0f} us/design, loop of random_response "
             f"{f['loop'] * 1e6:.0f} us/design; sweep {f['loop'] / f['small_sweep']:.1f}x faster (issue 27: at least 10x)"
         )
