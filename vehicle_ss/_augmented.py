@@ -223,14 +223,27 @@ def infinite_rows(aug):
     before the test; different delays cannot cancel.
     """
     Dw = aug.Dw
-    scale = np.max(np.abs(Dw), axis=-1)
+    scale = _last_axis(np.maximum, np.abs(Dw))
     tau = aug.tau
     same = (
         np.abs(tau[..., :, None] - tau[..., None, :]) <= 1e-12 * (1.0 + np.max(np.abs(tau), axis=-1))[..., None, None]
     )
     # Row i, axle j: total feedthrough of all copies at axle j's delay.
     grouped = np.abs(Dw @ np.swapaxes(same, -1, -2).astype(float))
-    return np.any(grouped > _FEEDTHROUGH_TOL * scale[..., None], axis=-1)
+    return _last_axis(np.logical_or, grouped > _FEEDTHROUGH_TOL * scale[..., None])
+
+
+def _last_axis(ufunc, array):
+    """``ufunc.reduce(array, axis=-1)`` for a short last axis (the axles), column by column.
+
+    The same values (max and or are exact); numpy's reduction over a last
+    axis of a few elements costs about 40x more per element than these
+    elementwise passes (2.3 us against 0.06 us per 5-axle design).
+    """
+    result = array[..., 0]
+    for j in range(1, array.shape[-1]):
+        result = ufunc(result, array[..., j])
+    return result
 
 
 def full_arrays(aug):
@@ -444,11 +457,15 @@ def _modal_parts(aug, lam, Vv, Vv_inv, mu, Vf, Vf_inv):
     L = np.concatenate([lam] + [mu] * n, axis=-1)  # the filter's eigenvalues once per axle
     # Output rows in the modal basis, CV = C V, written block by block:
     # vehicle part Cv Vv, filter block j Cv Vv Zhat_j + Cf_j Vf.
-    CV = np.empty(batch + (ny, N), dtype=complex)
+    # Every filter block at once: Zhat as (nx, n m) columns (block j, state k at j m + k, CV's own order)
+    # and Cf as (ny n, m) rows times Vf in real arithmetic; one product each rather than n small ones.
     CVv = _real_times_complex(aug.Cv, Vv)
+    Z_columns = np.swapaxes(Zhat, -3, -2).reshape(Zhat.shape[:-3] + (nx, n * m))
+    Cf_rows = aug.Cf.reshape(aug.Cf.shape[:-3] + (ny * n, m))
+    CV_filter = CVv @ Z_columns + _real_times_complex(Cf_rows, Vf).reshape(aug.Cf.shape[:-3] + (ny, n * m))
+    CV = np.empty(batch + (ny, N), dtype=complex)
     CV[..., :nx] = CVv
-    CV_filter = CVv[..., None, :, :] @ Zhat + np.swapaxes(aug.Cf, -3, -2) @ Vf[..., None, :, :]
-    CV[..., nx:] = np.swapaxes(CV_filter, -3, -2).reshape(batch + (ny, n * m))
+    CV[..., nx:] = CV_filter
     g = np.zeros(batch + (n, N), dtype=complex)
     g[..., :nx] = g_vehicle
     for j in range(n):
@@ -496,10 +513,16 @@ def _modal_sum(aug, basis, diagonal_only):
         gk = g[..., ks, :]
         later = d >= 0.0
         p = np.where(later, gj, gk)
-        r = np.where(later, gk, gj) * np.exp(L[..., None, :] * np.abs(d))
+        # exp(L |d|) once per distinct eigenvalue: the filter's m repeat in each of the n blocks
+        # (the same arguments, so the same values, for 1 + n m / (nx + m) fewer complex exponentials).
+        once = np.exp(L[..., None, : nx + m] * np.abs(d))
+        r = np.where(later, gk, gj) * np.concatenate([once] + [once[..., nx:]] * (n - 1), axis=-1)
         T = np.swapaxes(p, -1, -2) @ r
-        S = S + T + np.swapaxes(T, -1, -2)
-    Y = -S / (L[..., :, None] + L[..., None, :])
+        # In place (S is this function's own): the same sums, (S + T) + T^T, without two temporaries.
+        S += T
+        S += np.swapaxes(T, -1, -2)
+    # -S / x is S / -x bitwise (negation is exact); in place, one temporary fewer.
+    Y = np.divide(S, -(L[..., :, None] + L[..., None, :]), out=S)
     if aug.integrator:
         # Pairs of integrator modes (eigenvalue 0): with L_a = L_b = e -> 0,
         # E_jk = -1/(2e) - |d_jk|/2. The 1/e part multiplies the sum of the
