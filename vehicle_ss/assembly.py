@@ -468,8 +468,11 @@ def three_dimensional(bodies):
     return any(getattr(body, "roll_inertia", None) is not None for body in bodies)
 
 
-def check_three_dimensional(bodies, axles, hitches, mounts=(), seat=None):
-    """Refuse a three-dimensional description that lacks what roll needs, naming every missing field."""
+def check_three_dimensional(bodies, axles, hitches, mounts=(), seat=None, groups=()):
+    """Refuse a three-dimensional description that lacks what roll needs, naming every missing field.
+
+    ``groups`` are the load-sharing axle groups (docs/model.md section 21, three dimensions).
+    """
     missing = [f"body {b.name!r}: roll_inertia" for b in bodies if b.roll_inertia is None]
     for j, axle in enumerate(axles):
         for attribute in ("track", "roll_inertia"):
@@ -480,7 +483,8 @@ def check_three_dimensional(bodies, axles, hitches, mounts=(), seat=None):
             "a three-dimensional vehicle (a body has a roll_inertia) needs every body and axle to give what roll "
             "needs; missing: " + "; ".join(missing)
         )
-    model = _roll_mechanics(bodies, axles, hitches, None, mounts, seat)
+    _groups.check_three_dimensional_groups(axles, groups)
+    model = _roll_mechanics(bodies, axles, hitches, None, mounts, seat, groups)
     for _group, (members, net, gravity) in model["groups"].items():
         if not net > gravity:
             names = " and ".join(repr(b) for b in members)
@@ -492,13 +496,15 @@ def check_three_dimensional(bodies, axles, hitches, mounts=(), seat=None):
             )
 
 
-def _roll_mechanics(bodies, axles, hitches, driver_seat=None, mounts=(), seat=None):
+def _roll_mechanics(bodies, axles, hitches, driver_seat=None, mounts=(), seat=None, axle_groups=()):
     """The roll system's ``M, C, K, Kf, Cf`` and rows (docs/model.md section 15; mounts and seat: section 19).
 
     One design of :func:`batched_roll_mechanics` (the same arithmetic, so the same numbers to the bit);
-    ``driver_seat`` is accepted for the callers' symmetry and does not enter the mechanics.
+    ``driver_seat`` is accepted for the callers' symmetry and does not enter the mechanics; ``axle_groups``
+    are the load-sharing groups (section 21), whose beams' rows come back as ``group_rows`` and
+    ``group_energy``.
     """
-    batch = batched_roll_mechanics(bodies, axles, hitches, 1, mounts, seat)
+    batch = batched_roll_mechanics(bodies, axles, hitches, 1, mounts, seat, axle_groups)
     single = {key: batch[key][0] for key in ("M", "K", "C", "Kf", "Cf")}
     net, gravity = batch["net"][0], batch["gravity"][0]
     groups = {g: (members, net[g], float(gravity[g])) for g, members in batch["members"].items()}
@@ -509,10 +515,14 @@ def _roll_mechanics(bodies, axles, hitches, driver_seat=None, mounts=(), seat=No
         "axle_row": batch["axle_row"],
         "seat_rows": batch["seat_rows"],
         "groups": groups,
+        "group_rows": {key: row[0] for key, row in batch["group_rows"].items()},
+        "group_energy": {
+            key: [(float(weight[0]), row[0]) for weight, row in parts] for key, parts in batch["group_energy"].items()
+        },
     }
 
 
-def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
+def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None, groups=()):
     """The roll system's ``M, C, K, Kf, Cf`` of ``count`` designs at once (docs/model.md sections 15 and 19).
 
     Parameters
@@ -527,6 +537,9 @@ def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
         The cab mounts (section 19).
     seat : Seat or None
         The suspended seat (section 19).
+    groups : sequence
+        The load-sharing axle groups (section 21, "Groups on
+        three-dimensional vehicles"): their half-difference part.
 
     Returns
     -------
@@ -537,7 +550,9 @@ def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
         ``body_row``, ``axle_row``, ``seat_rows`` (unit rows over the
         coordinates), ``net`` and ``gravity`` (D, n_groups; each roll
         group's net roll stiffness and its ``m g h``, N m/rad) and
-        ``members`` (roll group -> the names of its bodies).
+        ``members`` (roll group -> the names of its bodies); with groups
+        ``group_rows`` (the beams' roll rows) and ``group_energy`` (their
+        parts of the kinetic-energy split).
     """
     D = int(count)
 
@@ -563,6 +578,8 @@ def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
     names += [f"axle_{j + 1}_roll" for j in range(n)]
     seat_names = _mounts.roll_seat_coordinates(seat)  # section 19: the seat's response to its floor's roll
     names += seat_names
+    first_beam_slot = len(names)
+    names += _groups.roll_coordinate_names(groups, axles)  # section 21: the walking beams' roll coordinates
     nr = len(names)
     eye = np.eye(nr)
     body_row = [eye[group[i]] for i in range(len(bodies))]
@@ -571,6 +588,12 @@ def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
     M, K, C = (np.zeros((D, nr, nr)) for _ in range(3))
     Kf, Cf = np.zeros((D, nr, n)), np.zeros((D, nr, n))
     gravity, net = np.zeros((D, n_groups)), np.zeros((D, n_groups))
+    extra = None
+    if groups:  # section 21: the groups' half-difference part replaces their axles' springs (and beam dampers)
+        extra = _groups.roll_group_terms(
+            groups, axles, [body_row[index[a.body]] for a in axles], axle_row, first_beam_slot, nr, D
+        )
+        M, K, C = M + extra["M"], K + extra["K"], C + extra["C"]
     for i, b in enumerate(bodies):
         h = value(b.cg_above_roll_axis)
         M += outer(value(b.roll_inertia) + value(b.mass) * h**2, body_row[i], body_row[i])
@@ -580,14 +603,35 @@ def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
         e, d = axle_row[j], body_row[index[a.body]] - axle_row[j]
         t = value(a.track)
         s = t if a.spring_track is None else value(a.spring_track)
-        suspension = value(a.suspension_stiffness) * s**2 / 4 + value(a.anti_roll_stiffness)
         tyre = value(a.tyre_stiffness) * t**2 / 4
         M += outer(value(a.roll_inertia), e, e)
-        K += outer(suspension, d, d) + outer(tyre, e, e)
-        C += outer(value(a.suspension_damping) * s**2 / 4, d, d) + outer(value(a.tyre_damping) * t**2 / 4, e, e)
         Kf[:, :, j] = (value(a.tyre_stiffness) * t / 2)[:, None] * e
         Cf[:, :, j] = (value(a.tyre_damping) * t / 2)[:, None] * e
+        if extra is not None and j in extra["own"]:
+            # Section 21: the group carries the axle; its anti-roll bar, tyres and (rocker) damper stay its own.
+            own_damper = extra["own"][j][1]
+            bar = value(a.anti_roll_stiffness)
+            K += outer(bar, d, d) + outer(tyre, e, e)
+            C += outer(value(a.tyre_damping) * t**2 / 4, e, e)
+            if own_damper:
+                C += outer(value(a.suspension_damping) * s**2 / 4, d, d)
+            continue
+        suspension = value(a.suspension_stiffness) * s**2 / 4 + value(a.anti_roll_stiffness)
+        K += outer(suspension, d, d) + outer(tyre, e, e)
+        C += outer(value(a.suspension_damping) * s**2 / 4, d, d) + outer(value(a.tyre_damping) * t**2 / 4, e, e)
         net[:, group[index[a.body]]] += suspension * tyre / (suspension + tyre)
+    if extra is not None:  # section 21: each group's share of its body's net roll stiffness
+        for g, grp in enumerate(groups):
+            members = [k - 1 for k in grp.axles]
+            own = extra["stiffness"][f"group_{g + 1}"].copy()
+            for j in members:
+                a = axles[j]
+                e, d = axle_row[j], body_row[index[a.body]] - axle_row[j]
+                own += outer(value(a.anti_roll_stiffness), d, d) + outer(
+                    value(a.tyre_stiffness) * value(a.track) ** 2 / 4, e, e
+                )
+            slot = group[index[axles[members[0]].body]]
+            net[:, slot] += _groups.roll_net_stiffness(own, slot, members, axles, axle_row, D)
     for front, rear, k in spring_hitches:
         d = body_row[front] - body_row[rear]
         K += outer(k, d, d)
@@ -608,6 +652,8 @@ def batched_roll_mechanics(bodies, axles, hitches, count, mounts=(), seat=None):
         "net": net,
         "gravity": gravity,
         "members": {g: [b.name for i, b in enumerate(bodies) if group[i] == g] for g in range(n_groups)},
+        "group_rows": {} if extra is None else extra["rows"],
+        "group_energy": {} if extra is None else extra["energy"],
     }
 
 

@@ -227,8 +227,6 @@ def check_groups(bodies, axles, groups):
             raise ValueError(
                 f"{name} spans two bodies ({', '.join(map(repr, carriers))}): a group's axles hang from one body"
             )
-    if groups and any(getattr(b, "roll_inertia", None) is not None for b in bodies):
-        raise ValueError("axle groups are pitch-plane only for now: a three-dimensional vehicle may not have groups")
     for j, axle in enumerate(axles):
         name = member.get(j + 1)
         group = groups[int(name[6:]) - 1] if name else None
@@ -756,3 +754,163 @@ def hydraulic_damping(vehicle, axle_index):
         if axle_index + 1 in group.axles and group.kind == "walking_beam":
             damping += group.damping
     return damping
+
+
+# Section 21, "Groups on three-dimensional vehicles": the groups' half-difference part in the roll system.
+def check_three_dimensional_groups(axles, groups):
+    """Refuse what the roll system of a group cannot take yet, naming the group and the rule.
+
+    A linked-air group on a three-dimensional vehicle (its half-difference
+    air states are written in docs/model.md section 21, not built), and a
+    walking beam whose two axles give different spring tracks (the beam
+    lies under both axles' springs).
+    """
+    for g, group in enumerate(groups):
+        name = f"group_{g + 1}"
+        if group.kind == "linked_air":
+            raise ValueError(
+                f"{name}: linked air springs on a three-dimensional vehicle are not built yet (their half-difference "
+                "air states would be first-order states of the roll system; docs/model.md section 21): use a "
+                "pitch-plane vehicle or a rocker"
+            )
+        if group.kind == "walking_beam":
+            tracks = [_spring_track(axles[n - 1]) for n in group.axles]
+            if np.any(np.asarray(tracks[0]) != np.asarray(tracks[1])):
+                j, k = group.axles
+                raise ValueError(
+                    f"{name}: a walking beam lies under its axles' springs, so its axles must give the same "
+                    f"spring_track (axle {j}: {np.ravel(tracks[0])[0]:g} m, axle {k}: {np.ravel(tracks[1])[0]:g} m; "
+                    "docs/model.md section 21)"
+                )
+
+
+def _spring_track(axle):
+    return axle.track if axle.spring_track is None else axle.spring_track
+
+
+def roll_coordinate_names(groups, axles):
+    """The walking beams' roll-system coordinates, after every other roll coordinate (docs/model.md section 21)."""
+    names = []
+    for g, group in enumerate(groups):
+        if group.kind != "walking_beam":
+            continue
+        fixed = sum(rigid(axles[n - 1]) for n in group.axles)
+        names += [f"group_{g + 1}_roll", f"group_{g + 1}_pitch_difference"][fixed:] if fixed < 2 else []
+    return names
+
+
+def roll_group_terms(groups, axles, body_rows, axle_row, first_slot, nr, count):
+    """What the groups add to the roll system's ``M, C, K`` (docs/model.md section 21, three dimensions).
+
+    Parameters
+    ----------
+    groups : sequence of AxleGroup or GroupValues
+    axles : sequence of Axle or its batched twin
+    body_rows : sequence of ndarray
+        Axle j's body's roll row over the roll coordinates ``r`` (rad).
+    axle_row : sequence of ndarray
+        Axle j's roll row over ``r`` (rad).
+    first_slot : int
+        Index of the first beam coordinate.
+    nr : int
+        The number of roll coordinates.
+    count : int
+        The number of designs ``D``.
+
+    Returns
+    -------
+    dict
+        ``M`` (kg m^2), ``K`` (N m/rad), ``C`` (N m s/rad), each ``(D, nr,
+        nr)``; ``own`` (axle index -> whether it keeps its own spring and its
+        own damper); ``rows`` (``group_g_roll``, ``group_g_pitch_difference``
+        -> ``(D, nr)``, rad); ``energy`` (``group_g`` -> ``[(mass, z_gd row,
+        m), (inertia, th_gd row, rad)]``); ``stiffness`` (``group_g`` ->
+        its elements' own ``(D, nr, nr)`` stiffness, N m/rad, for the net
+        roll stiffness).
+    """
+    D = int(count)
+
+    def value(x):
+        return np.broadcast_to(np.asarray(x, dtype=float), (D,))
+
+    def unit(slot):
+        row = np.zeros((D, nr))
+        row[:, slot] = 1.0
+        return row
+
+    def row(r):
+        return np.broadcast_to(np.asarray(r, dtype=float), (D, nr))
+
+    def outer(scale, a, b):
+        return value(scale)[:, None, None] * row(a)[:, :, None] * row(b)[:, None, :]
+
+    terms = {key: np.zeros((D, nr, nr)) for key in ("M", "K", "C")}
+    terms.update(own={}, rows={}, energy={}, stiffness={})
+    slot = first_slot
+    for g, group in enumerate(groups):
+        name = f"group_{g + 1}"
+        members = [n - 1 for n in group.axles]
+        own = np.zeros((D, nr, nr))
+        arm = {i: value(_spring_track(axles[i])) / 2 for i in members}  # a_i = s_i / 2, m
+        above = {i: arm[i][:, None] * (row(body_rows[i]) - row(axle_row[i])) for i in members}  # a_i (phi_b - phi_i)
+        if group.kind == "rocker":
+            series = 1.0 / sum(1.0 / value(axles[i].suspension_stiffness) for i in members)
+            total = sum(above[i] for i in members)
+            own = own + outer(series, total, total)
+            for i in members:
+                terms["own"][i] = (False, True)
+        elif group.kind == "walking_beam":
+            p = value(group.pivot_x)
+            a = arm[members[0]][:, None]  # one spring track (check_three_dimensional_groups)
+            fixed = [i for i in members if rigid(axles[i])]
+            if len(fixed) == 2:
+                j, k = fixed
+                rise_j, rise_k = a * row(axle_row[j]), a * row(axle_row[k])
+                pitch = (rise_j - rise_k) / (value(axles[j].x) - value(axles[k].x))[:, None]
+                bounce = rise_j - (value(axles[j].x) - p)[:, None] * pitch
+            elif len(fixed) == 1:
+                pitch = unit(slot)
+                slot += 1
+                bounce = a * row(axle_row[fixed[0]]) - (value(axles[fixed[0]].x) - p)[:, None] * pitch
+            else:
+                bounce, pitch = a * unit(slot), unit(slot + 1)
+                slot += 2
+            inertia = 0.0 if group.pitch_inertia is None else group.pitch_inertia
+            terms["M"] += outer(group.mass, bounce, bounce) + outer(inertia, pitch, pitch)
+            spring = a * row(body_rows[members[0]]) - bounce  # d_gd = a phi_b - z_gd
+            own = own + outer(group.stiffness, spring, spring)
+            terms["C"] += outer(group.damping, spring, spring)
+            for i in members:
+                terms["own"][i] = (False, False)
+                if rigid(axles[i]):
+                    continue
+                bushing = bounce + (value(axles[i].x) - p)[:, None] * pitch - a * row(axle_row[i])  # e_id
+                own = own + outer(axles[i].suspension_stiffness, bushing, bushing)
+                terms["C"] += outer(axles[i].suspension_damping, bushing, bushing)
+            terms["rows"][f"{name}_roll"] = bounce / a
+            terms["rows"][f"{name}_pitch_difference"] = pitch
+            terms["energy"][name] = [(value(group.mass), bounce), (value(inertia), pitch)]
+        else:  # linked air: refused by check_three_dimensional_groups before the roll system is built
+            raise ValueError(f"{name}: linked air springs on a three-dimensional vehicle are not built yet")
+        terms["K"] += own
+        terms["stiffness"][name] = own
+    return terms
+
+
+def roll_net_stiffness(group_stiffness, body_slot, members, axles, axle_row, count):
+    """A group's share of its body's net roll stiffness, N m/rad (docs/model.md section 21, net roll stiffness).
+
+    ``group_stiffness`` (D, nr, nr) is the stiffness of the group's own
+    elements, its axles' anti-roll bars and tyres; the group's coordinates
+    (every one it touches but the body's roll) are held in static
+    equilibrium: the Schur complement onto ``body_slot``.
+    """
+    K = np.asarray(group_stiffness, dtype=float)
+    touched = np.flatnonzero(np.any(K != 0.0, axis=(0, 1)))
+    inner = [int(k) for k in touched if k != body_slot]
+    b = [body_slot]
+    Kbb = K[:, b][:, :, b][:, 0, 0]
+    if not inner:
+        return Kbb
+    Kbi, Kii = K[:, b][:, :, inner], K[:, inner][:, :, inner]
+    return Kbb - np.einsum("di,di->d", Kbi[:, 0], np.linalg.solve(Kii, Kbi[:, 0][..., None])[..., 0])

@@ -159,6 +159,13 @@ def _energy_terms(vehicle):
         terms.append((f"{_label(body.name)} roll", [inertia], [padded(roll["body_row"][i], nq)]))
     for j, axle in enumerate(vehicle.axles):
         terms.append((f"axle {j + 1} roll", [float(axle.roll_inertia)], [padded(roll["axle_row"][j], nq)]))
+    # Section 21: a walking beam's half-difference motion is the same part as its pitch-plane motion.
+    for group, pieces in roll.get("group_energy", {}).items():
+        part = f"group {group[len('group_') :]} beam"
+        for name, weights, rows in terms:
+            if name == part:
+                weights.extend(weight for weight, _ in pieces)
+                rows.extend(padded(row, nq) for _, row in pieces)
     # Section 19: the seat's (and occupant's) response to its floor's roll is the same part as in the pitch plane.
     masses = {name: weights[0] for name, weights, _ in energy_terms(vehicle)}
     for coordinate, row in roll.get("seat_rows", {}).items():
@@ -176,7 +183,13 @@ def _roll_system(vehicle):
     from .assembly import _roll_mechanics
 
     return _roll_mechanics(
-        vehicle.bodies, vehicle.axles, vehicle.hitches, vehicle.driver_seat, vehicle.mounts, vehicle.seat
+        vehicle.bodies,
+        vehicle.axles,
+        vehicle.hitches,
+        vehicle.driver_seat,
+        vehicle.mounts,
+        vehicle.seat,
+        vehicle.groups,
     )
 
 

@@ -366,6 +366,11 @@ def wheel_system(vehicle):
             "the time domain of a three-dimensional vehicle with mounts or a suspended seat is not built yet "
             "(random_response, sweep and psd take it: docs/model.md section 19)"
         )
+    if getattr(vehicle, "groups", ()):  # docs/model.md section 21, three dimensions: not joined yet
+        raise NotImplementedError(
+            "the time domain of a three-dimensional vehicle with load-sharing axle groups is not built yet "
+            "(random_response, psd, sweep and modes take it: docs/model.md section 21)"
+        )
     vm, rm = vehicle_matrices(vehicle), roll_matrices(vehicle)
     mech = vehicle.mechanics
     roll = _roll_mechanics(vehicle.bodies, vehicle.axles, vehicle.hitches, vehicle.driver_seat)

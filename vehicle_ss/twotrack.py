@@ -61,6 +61,7 @@ def roll_matrices(vehicle, locked=()):
         "driver_seat": vehicle.driver_seat,
         "mounts": vehicle.mounts,
         "seat": vehicle.seat,
+        "groups": vehicle.groups,
     }
     roll = batched_roll_matrices(parts, np.asarray(vehicle.static_tyre_loads, dtype=float)[None], locked=locked)
     coordinates = roll.coordinates
@@ -917,9 +918,10 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None, locked=())
         return np.broadcast_to(np.asarray(x, dtype=float), (D,))
 
     index = {b.name: i for i, b in enumerate(bodies)}
-    mech = batched_roll_mechanics(bodies, axles, hitches, D, mounts, suspended)
+    mech = batched_roll_mechanics(bodies, axles, hitches, D, mounts, suspended, parts.get("groups", ()))
     M, K, C, Kf, Cf = (mech[key] for key in ("M", "K", "C", "Kf", "Cf"))
     body_row, axle_row, seat_rows = mech["body_row"], mech["axle_row"], mech["seat_rows"]
+    group_rows = mech["group_rows"]  # section 21: the walking beams' half-difference motion, (D, nr)
     net, gravity, nr = mech["net"], mech["gravity"], len(mech["names"])
     bad = np.argwhere(~(net > gravity))
     if bad.size:
@@ -945,6 +947,7 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None, locked=())
         Kf, Cf = T.T @ Kf, T.T @ Cf
         body_row, axle_row = [row @ T for row in body_row], [row @ T for row in axle_row]
         seat_rows = {name: row @ T for name, row in seat_rows.items()}
+        group_rows = {name: row @ T for name, row in group_rows.items()}
         coordinates, nr = tuple(coordinates[k] for k in kept), len(kept)
     acc = np.linalg.solve(M, np.concatenate([-K, -C, Kf, Cf], axis=-1))
     acc_x, acc_u, acc_du = acc[..., : 2 * nr], acc[..., 2 * nr : 2 * nr + n], acc[..., 2 * nr + n :]
@@ -1000,6 +1003,9 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None, locked=())
         add(f"axle_{j + 1}_roll", position(row))
         add(f"axle_{j + 1}_roll_rate", rate(row))
         add(f"axle_{j + 1}_roll_acc", *acceleration(row))
+    for name, row in group_rows.items():  # section 21: group_g_roll, group_g_pitch_difference and their rates
+        add(name, np.concatenate([row, np.zeros_like(row)], axis=-1))
+        add(f"{name}_rate", np.concatenate([np.zeros_like(row), row], axis=-1))
     for j in range(n):
         k = out_names.index(f"tyre_force_{j + 1}")
         scale = (2.0 / loads[:, j])[:, None]

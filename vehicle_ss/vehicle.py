@@ -235,7 +235,7 @@ def build_vehicle(
     _check_description(bodies, axles, hitches, driver_seat, mounts, seat)
     _groups.check_groups(bodies, axles, groups)
     if three_dimensional(bodies):
-        check_three_dimensional(bodies, axles, hitches, mounts, seat)
+        check_three_dimensional(bodies, axles, hitches, mounts, seat, groups)
     mech = mechanics(bodies, axles, hitches, driver_seat, longitudinal_coupling, mounts, seat, groups)
     _check_wheelbase(mech.axle_positions, axles)
     _check_supported(mech, bodies, axles, hitches)
