@@ -177,3 +177,12 @@ def test_a_group_is_held_as_annex_ii_point_4_says():
     dropped = vs.bounce_test(truck, "group_1", "drop")
     # Point 4(c): the mean extension over the group's axles is 80 mm (exactly: the held state is solved for it).
     assert np.mean(dropped.deflection[:, 0]) == pytest.approx(0.080, rel=1e-12)
+
+
+def test_the_pitch_plane_twin_keeps_mounts_seat_and_groups():
+    # The twin of a 3-D vehicle (docs/model.md section 15) keeps what hangs in the pitch plane: a symmetric pair of
+    # mounts is one mount of the pair's sum, the seat on the centre line, the groups as they are. So the 3-D cab
+    # preset bounces exactly as the pitch-plane cab preset.
+    plane = vs.bounce_test(vs.tractor_semitrailer("loaded", cab=True), "axle_2", "pull_down")
+    three = vs.bounce_test(vs.tractor_semitrailer("loaded", roll=True, cab=True), "axle_2", "pull_down")
+    assert three.frequency == plane.frequency and three.damping_ratio == plane.damping_ratio

@@ -42,7 +42,7 @@ from ._arguments import check_vehicle_and_road
 from ._immutable import ReadOnlyArrays, read_only
 from .groups import damper_parameters
 from .modal import modes
-from .parts import ROLL_FIELDS, Axle, Body, DriverSeat
+from .parts import ROLL_FIELDS, Axle, Body
 from .profiles import ProfileBandwidthWarning, RoadProfile
 from .timedomain import _bump_travel, _dynamics, _friction_values, required_substeps, simulate
 from .vehicle import build_vehicle
@@ -325,11 +325,33 @@ def _pitch_plane(vehicle):
     plain = {kind: dict.fromkeys(fields) for kind, fields in ROLL_FIELDS.items()}
     plain[Body]["cg_above_roll_axis"] = 0.0
     plain[Axle]["anti_roll_stiffness"] = 0.0
-    plain[DriverSeat]["y"] = 0.0
+    for fields in plain.values():  # lateral positions (the driver's seat, the suspended seat) onto the centre line
+        if "y" in fields:
+            fields["y"] = 0.0
 
     def flat(part):
-        return None if part is None else dataclasses.replace(part, **plain[type(part)])
+        if part is None:
+            return None
+        if type(part) in plain:
+            return dataclasses.replace(part, **plain[type(part)])
+        # Mounts and the seat: their lateral position only (a symmetric pair of mounts acts in the pitch plane as
+        # the pair's sum, so each pair becomes one mount of both halves' stiffness and damping).
+        return dataclasses.replace(part, y=0.0) if hasattr(part, "y") else part
 
+    mounts = []
+    for mount in getattr(vehicle, "mounts", ()):
+        if mount.y < 0.0:
+            continue  # the partner of the mount at +y, merged into it
+        pair = 2.0 if mount.y > 0.0 else 1.0
+        mounts.append(
+            dataclasses.replace(
+                mount,
+                y=0.0,
+                stiffness=pair * mount.stiffness,
+                damping=pair * mount.damping,
+                friction=pair * mount.friction,
+            )
+        )
     with plausibility.quiet():  # the parts as given have had their say
         return build_vehicle(
             [flat(b) for b in vehicle.bodies],
@@ -338,6 +360,9 @@ def _pitch_plane(vehicle):
             flat(vehicle.driver_seat),
             vehicle.longitudinal_coupling,
             name=vehicle.name,
+            mounts=mounts,
+            seat=flat(getattr(vehicle, "seat", None)),
+            groups=tuple(getattr(vehicle, "groups", ())),
         )
 
 
