@@ -195,7 +195,9 @@ def test_pitch_plane_time_domain_is_bitwise_what_it_was():
         on_two = vs.simulate_ensemble(
             truck, vs.TwoTrackRoad(vs.paper_road(), 0.5), SPEED, duration=2.0, realisations=2, seed=5, spacing=0.05
         )
-        assert on_two.rms["tyre_force_3"] == 33009.832745111926
+        # The linear run's blocked kernel (issue 27) sums each output in another order: to rounding, not bitwise
+        # (measured: 1 ulp); 1e-12 is the bound the project keeps for every existing number.
+        assert on_two.rms["tyre_force_3"] == pytest.approx(33009.832745111926, rel=1e-12)
 
 
 def test_friction_and_bump_stops_per_side_on_one_path_are_the_axles(truck3d):

@@ -51,6 +51,115 @@ def profile_steps(state, transition, noise, c_u, c_du, elevation, slope):
     return x
 
 
+# The linear run goes in blocks of _BLOCK samples: per block the forcing
+# B0 u_k + B1 u_{k+1} and the outputs C x_k + D u_k are products over the
+# block's samples (loops over samples innermost: they vectorise), and only
+# the state recursion x_{k+1} = Ad x_k + f_k runs sample by sample. 256
+# samples keep a block's inputs, forcing and states in the core's caches
+# (measured: 128 to 1024 cost the same within 5 %).
+_BLOCK = 256
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST, inline="always")
+def _add_rows(M, i, V, v0, out, o, o0, nb, first):
+    """``out[o, o0 + b] (+)= M[i] . V[:, v0 + b]`` for ``b < nb`` (``first``: set, not add).
+
+    Four columns of ``M`` per pass over the samples: a quarter of the loads
+    and stores of one pass per column. The sum's order is fixed by ``M``'s
+    columns alone, so a row is the same whichever other rows are computed.
+    """
+    m = M.shape[1]
+    j = 0
+    if first:
+        if m >= 4:
+            c0, c1, c2, c3 = M[i, 0], M[i, 1], M[i, 2], M[i, 3]
+            for b in range(nb):
+                out[o, o0 + b] = c0 * V[0, v0 + b] + c1 * V[1, v0 + b] + c2 * V[2, v0 + b] + c3 * V[3, v0 + b]
+            j = 4
+        else:
+            for b in range(nb):
+                out[o, o0 + b] = 0.0
+    while j + 4 <= m:
+        c0, c1, c2, c3 = M[i, j], M[i, j + 1], M[i, j + 2], M[i, j + 3]
+        for b in range(nb):
+            out[o, o0 + b] += c0 * V[j, v0 + b] + c1 * V[j + 1, v0 + b] + c2 * V[j + 2, v0 + b] + c3 * V[j + 3, v0 + b]
+        j += 4
+    while j < m:
+        c0 = M[i, j]
+        for b in range(nb):
+            out[o, o0 + b] += c0 * V[j, v0 + b]
+        j += 1
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST, inline="always")
+def _linear_block(x, U, nb, stepping, Ad, B0, B1, C, D, F, X, row, outputs, k0):
+    """One block of the linear run: samples ``k0 .. k0 + nb - 1``.
+
+    ``U[:, 1 + b]`` holds the inputs at sample ``k0 + b`` and ``U[:, 0]``
+    those at ``k0 - 1``; with ``stepping`` the state ``x`` (at ``k0 - 1``)
+    steps to each sample, else (the first sample, ``nb = 1``) it is the
+    state there. Writes ``outputs[:, k0 + b] = C x_{k0+b} + D u_{k0+b}``;
+    leaves ``x`` at the block's last sample. Each output row is summed in
+    ``row`` (``(1, nb)``, in the core's fastest cache) and written once:
+    summing in place costs twice as much (measured).
+    """
+    nx = x.shape[0]
+    if stepping:
+        for i in range(nx):
+            _add_rows(B0, i, U, 0, F, i, 0, nb, True)
+            _add_rows(B1, i, U, 1, F, i, 0, nb, False)
+        for b in range(nb):
+            for i in range(nx):
+                total = F[i, b]
+                for j in range(nx):
+                    total += Ad[i, j] * x[j]
+                X[i, b] = total
+            for i in range(nx):
+                x[i] = X[i, b]
+    else:
+        for i in range(nx):
+            X[i, 0] = x[i]
+    for i in range(C.shape[0]):
+        _add_rows(C, i, X, 0, row, 0, 0, nb, True)
+        _add_rows(D, i, U, 1, row, 0, 0, nb, False)
+        for b in range(nb):
+            outputs[i, k0 + b] = row[0, b]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST)
+def linear_run(state, u, du, Ad, B0, B1, C, D, outputs):
+    """Exact first-order-hold recursion ``x_{k+1} = Ad x_k + B0 u_k + B1 u_{k+1}`` on inputs ``[u; du]``.
+
+    ``u`` and ``du`` are ``(n_u, K + 1)`` and ``(n_du, K + 1)`` (the
+    inputs are their rows stacked, ``n_du`` may be 0), ``state`` the state
+    at their first column; writes ``outputs[:, k] = C x_k + D u_k`` for all
+    ``K + 1`` columns and returns the state at the last.
+    """
+    nx = state.shape[0]
+    nu = u.shape[0]
+    ni = nu + du.shape[0]
+    K = u.shape[1]
+    x = state.copy()
+    U = np.empty((ni, _BLOCK + 1))
+    F = np.empty((nx, _BLOCK))
+    X = np.empty((nx, _BLOCK))
+    row = np.empty((1, _BLOCK))
+    k0 = 0
+    while k0 < K:
+        stepping = k0 > 0
+        nb = min(_BLOCK, K - k0) if stepping else 1
+        for b in range(nb + 1):
+            k = k0 + b - 1
+            if k >= 0:
+                for j in range(nu):
+                    U[j, b] = u[j, k]
+                for j in range(ni - nu):
+                    U[nu + j, b] = du[j, k]
+        _linear_block(x, U, nb, stepping, Ad, B0, B1, C, D, F, X, row, outputs, k0)
+        k0 += nb
+    return x
+
+
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST)
 def linear_steps(state, inputs, Ad, B0, B1, C, D, outputs):
     """Exact first-order-hold recursion ``x_{k+1} = Ad x_k + B0 u_k + B1 u_{k+1}``.
@@ -59,28 +168,64 @@ def linear_steps(state, inputs, Ad, B0, B1, C, D, outputs):
     column; writes ``outputs[:, k] = C x_k + D u_k`` for all ``K + 1``
     columns and returns the state at the last.
     """
+    return linear_run(state, inputs, inputs[:0], Ad, B0, B1, C, D, outputs)
+
+
+# fastmath=False said explicitly: a callee that leaves it unset inherits its
+# caller's fast-math, which would fuse the product and the sum below.
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=False)
+def _interpolated(values, position):
+    """``np.interp(position, arange(values.size), values)``, bitwise.
+
+    numpy's operations in numpy's order (a product, then a sum, not fused),
+    so the heights equal those of the array path to the last bit.
+    """
+    last = values.shape[0] - 1
+    if position >= last:
+        return values[last]
+    if position <= 0.0:
+        return values[0]
+    j = int(position)
+    slope = values[j + 1] - values[j]
+    return slope * (position - j) + values[j]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST)
+def linear_profile_run(state, elevation, slope, lags, speed, Ad, B0, B1, C, D, road, outputs):
+    """The linear run of a vehicle on a sampled profile, the road read inside the loop.
+
+    Axle ``j`` reads the profile (point contact) at the fractional sample
+    ``k + lags[j]`` at time sample ``k``: height ``u_j`` by linear
+    interpolation of ``elevation``, rate ``du_j = speed * slope`` there
+    (m/s). The inputs are ``[u; du]``; ``state`` is the state at sample 0.
+    Writes ``road[j, k] = u_j`` and ``outputs[:, k] = C x_k + D u_k`` for
+    the ``road.shape[1]`` samples and returns the last state. No
+    ``(n_inputs, K)`` array is built.
+    """
     nx = state.shape[0]
-    ni = inputs.shape[0]
-    ny = C.shape[0]
+    n = lags.shape[0]
+    K = road.shape[1]
     x = state.copy()
-    new = np.empty(nx)
-    for k in range(inputs.shape[1]):
-        if k > 0:
-            for i in range(nx):
-                total = 0.0
-                for j in range(nx):
-                    total += Ad[i, j] * x[j]
-                for j in range(ni):
-                    total += B0[i, j] * inputs[j, k - 1] + B1[i, j] * inputs[j, k]
-                new[i] = total
-            x[:] = new
-        for i in range(ny):
-            total = 0.0
-            for j in range(nx):
-                total += C[i, j] * x[j]
-            for j in range(ni):
-                total += D[i, j] * inputs[j, k]
-            outputs[i, k] = total
+    U = np.empty((2 * n, _BLOCK + 1))
+    F = np.empty((nx, _BLOCK))
+    X = np.empty((nx, _BLOCK))
+    row = np.empty((1, _BLOCK))
+    k0 = 0
+    while k0 < K:
+        stepping = k0 > 0
+        nb = min(_BLOCK, K - k0) if stepping else 1
+        if stepping:
+            for j in range(2 * n):
+                U[j, 0] = U[j, _BLOCK if k0 > 1 else 1]
+        for b in range(nb):
+            for j in range(n):
+                position = float(k0 + b) + lags[j]
+                height = _interpolated(elevation, position)
+                U[j, b + 1] = height
+                U[n + j, b + 1] = speed * _interpolated(slope, position)
+                road[j, k0 + b] = height
+        _linear_block(x, U, nb, stepping, Ad, B0, B1, C, D, F, X, row, outputs, k0)
+        k0 += nb
     return x
 
 

@@ -291,8 +291,7 @@ class _Dynamics:
         """Advance ``state`` over the samples of ``u``, ``du``; write ``outputs``."""
         if self.nonlinear:
             return _kernels.nonlinear_steps(state, u, du, self.step, self.substeps, *self.nonlinear_arrays, outputs)
-        inputs = np.ascontiguousarray(np.vstack([u, du]))
-        return _kernels.linear_steps(state, inputs, *self.linear, outputs)
+        return _kernels.linear_run(state, u, du, *self.linear, outputs)
 
     def start(self, u0):
         """At rest in the static shape on the road heights ``u0``: ``K q0 = Kf u0``.
@@ -1239,8 +1238,23 @@ def simulate(
     time = dt * np.arange(count)
     # Axle j is offsets_j samples behind the leading axle, which starts
     # max(offsets) samples into the profile.
-    index = np.arange(count)[None, :] + (np.max(offsets) - offsets)[:, None]
+    lags = np.ascontiguousarray(np.max(offsets) - offsets, dtype=float)
     counts = contact_samples(vehicle, spacing)
+    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps, elements)
+    if wanted is not None:
+        # Lift-off needs the tyre forces for the contact record, asked for or not.
+        tyre = [dynamics.names[i] for i in dynamics.tyre_rows] if lift_off else []
+        dynamics = _only(dynamics, list(wanted) + [name for name in tyre if name not in wanted])
+    values = np.empty((len(dynamics.names), count))
+    if not dynamics.nonlinear and np.all(counts == 1):
+        # The linear run reads the road inside its loop (the same heights,
+        # bitwise, as the interpolation below): no (n_inputs, K) arrays.
+        u = np.empty((vehicle.n_axles, count))
+        elevation, slope = np.ascontiguousarray(profile.elevation), np.ascontiguousarray(profile.slope)
+        u0 = np.interp(lags, np.arange(elevation.size), elevation)
+        _kernels.linear_profile_run(dynamics.start(u0), elevation, slope, lags, speed, *dynamics.linear, u, values)
+        return _result(vehicle, dynamics, time, values, u, lift_off, wanted)
+    index = np.arange(count)[None, :] + lags[:, None]
     if np.all(counts == 1):
         u = np.interp(index, np.arange(profile.elevation.size), profile.elevation)
         du = speed * np.interp(index, np.arange(profile.slope.size), profile.slope)
@@ -1252,13 +1266,13 @@ def simulate(
         elevation = np.pad(profile.elevation, pad, mode="edge")
         slope = np.pad(profile.slope, pad, mode="edge")
         u, du = _road_under_axles(elevation, slope, index + pad, counts, speed)
-    dynamics = _dynamics(vehicle, dt, lift_off, friction, friction_velocity, travel, substeps, elements)
-    if wanted is not None:
-        # Lift-off needs the tyre forces for the contact record, asked for or not.
-        tyre = [dynamics.names[i] for i in dynamics.tyre_rows] if lift_off else []
-        dynamics = _only(dynamics, list(wanted) + [name for name in tyre if name not in wanted])
-    values = np.empty((len(dynamics.names), count))
     dynamics.run(dynamics.start(u[:, 0]), np.ascontiguousarray(u), np.ascontiguousarray(du), values)
+    return _result(vehicle, dynamics, time, values, u, lift_off, wanted)
+
+
+def _result(vehicle, dynamics, time, values, u, lift_off, wanted):
+    """A pitch-plane run's :class:`SimulationResult` from the kernel's output rows ``values``."""
+    count = time.size
     in_contact = np.ones((vehicle.n_axles, count), dtype=bool)
     if lift_off:
         in_contact = values[list(dynamics.tyre_rows)] > -dynamics.loads[:, None]
