@@ -4,14 +4,17 @@ Ratios measured in one run (BLAS pinned to one thread, best of several):
 
 - the nonlinear run (lift-off and friction, RK4 with 2 substeps) per step:
   the compiled kernel against the obvious numpy RK4 loop on the same inputs;
-- the linear run: ``simulate`` against ``scipy.signal.lsim`` on the same
-  inputs (the same first-order-hold discretisation);
+- the linear run of the tractor-semitrailer, 600 s at 1 kHz (600 001
+  steps): ``simulate`` (reading the road from the profile) against
+  ``scipy.signal.lsim`` on the same inputs precomputed (the same
+  first-order-hold discretisation), all outputs and three, with the
+  agreement;
 - ``road_profile`` against a Python loop per sample;
 - the peak memory of ``simulate_ensemble`` for a short and a ten times
   longer run (it does not grow with duration), by ``tracemalloc``; with
   ``--full`` also 100 realisations of 600 s (about two minutes).
 
-Run: python benchmarks/bench_timedomain.py [--full]
+Run: python benchmarks/bench_timedomain.py [--full | --linear]  (--linear: the linear run only)
 """
 
 import _common  # noqa: F401  (pins BLAS threads)
@@ -48,10 +51,61 @@ def python_loop_profile(road, count, spacing, seed):
     return out
 
 
+def linear_against_lsim(truck, road, speed, duration=600.0, rate=1000.0):
+    """The linear run of ``duration`` s at ``rate`` Hz against ``scipy.signal.lsim`` on the same inputs.
+
+    ``lsim`` gets the inputs ``simulate`` reads from the profile, precomputed
+    (its time is the recursion alone); both use the same first-order-hold
+    discretisation, so they differ by rounding only.
+    """
+    spacing = speed / rate
+    profile = vs.road_profile(road, duration * speed + truck.axle_positions.max() + spacing, spacing, seed=1)
+    sim = vs.simulate(truck, profile, speed)
+    vm = vehicle_matrices(truck)
+    B, D = np.hstack([vm.B_u, vm.B_du]), np.hstack([vm.D_u, vm.D_du])
+    lags = (truck.axle_positions.max() - truck.axle_positions) / spacing
+    index = np.arange(sim.time.size) + lags[:, None]
+    rates = speed * np.interp(index, np.arange(profile.slope.size), profile.slope)
+    inputs = np.vstack([sim.road, rates]).T
+    x_start = np.concatenate(
+        [
+            np.linalg.solve(truck.stiffness_matrix, truck.road_stiffness_matrix @ sim.road[:, 0]),
+            np.zeros(truck.n_coordinates),
+        ]
+    )
+    ours = _common.best_time(lambda: vs.simulate(truck, profile, speed), repeat=5, number=1)
+    theirs = _common.best_time(lambda: scipy.signal.lsim((vm.A, B, vm.C, D), inputs, sim.time, X0=x_start), 3, 1)
+    _, y, _ = scipy.signal.lsim((vm.A, B, vm.C, D), inputs, sim.time, X0=x_start)
+    agreement = max(
+        np.max(np.abs(sim.outputs[name] - y[:, i])) / np.max(np.abs(y[:, i]))
+        for i, name in enumerate(vm.output_names)
+        if np.max(np.abs(y[:, i])) > 0
+    )
+    print(
+        f"linear simulate, {duration:.0f} s at {rate:.0f} Hz ({sim.time.size} steps, {len(vm.output_names)} outputs): "
+        f"{ours * 1e3:.0f} ms, scipy.signal.lsim {theirs * 1e3:.0f} ms; ratio {theirs / ours:.1f}x; "
+        f"largest difference {agreement:.1e} of each output's peak"
+    )
+    few = ["driver_acc", "tyre_force_2", "susp_defl_2"]
+    rows = [vm.output_names.index(name) for name in few]
+    ours_few = _common.best_time(lambda: vs.simulate(truck, profile, speed, outputs=few), repeat=5, number=1)
+    theirs_few = _common.best_time(
+        lambda: scipy.signal.lsim((vm.A, B, vm.C[rows], D[rows]), inputs, sim.time, X0=x_start), 3, 1
+    )
+    print(
+        f"  with outputs={few}: {ours_few * 1e3:.0f} ms; ratio to lsim of the same 3 outputs "
+        f"{theirs_few / ours_few:.1f}x, to lsim of all {theirs / ours_few:.1f}x, to the full simulate "
+        f"{ours / ours_few:.1f}x"
+    )
+
+
 def main():
     truck = vs.tractor_semitrailer("unloaded")
     road = vs.paper_road()
     speed = 25.0
+    if "--linear" in sys.argv:
+        linear_against_lsim(truck, road, speed)
+        return
     profile = vs.road_profile(road, 250.0, 0.01, seed=1)
 
     # Compile (or load the cache) before timing.
@@ -95,48 +149,7 @@ def main():
         f"numpy RK4 loop {loop * 1e6:.1f} us; ratio {loop / compiled:.0f}x"
     )
 
-    vm = vehicle_matrices(truck)
-    system = (vm.A, np.hstack([vm.B_u, vm.B_du]), vm.C, np.hstack([vm.D_u, vm.D_du]))
-    inputs = np.vstack(
-        [
-            sim.road,
-            np.vstack(
-                [
-                    speed
-                    * np.interp(
-                        np.arange(sim.time.size) + (truck.axle_positions.max() - p) / 0.01,
-                        np.arange(profile.slope.size),
-                        profile.slope,
-                    )
-                    for p in truck.axle_positions
-                ]
-            ),
-        ]
-    )
-    x_start = np.concatenate(
-        [
-            np.linalg.solve(truck.stiffness_matrix, truck.road_stiffness_matrix @ inputs[:3, 0]),
-            np.zeros(truck.n_coordinates),
-        ]
-    )
-    ours = _common.best_time(lambda: vs.simulate(truck, profile, speed), repeat=5)
-    theirs = _common.best_time(lambda: scipy.signal.lsim(system, inputs.T, sim.time, X0=x_start), repeat=3)
-    _, y, _ = scipy.signal.lsim(system, inputs.T, sim.time, X0=x_start)
-    agreement = max(
-        np.max(np.abs(sim.outputs[name] - y[:, i])) / np.max(np.abs(y[:, i]))
-        for i, name in enumerate(vm.output_names)
-        if np.max(np.abs(y[:, i])) > 0
-    )
-    print(
-        f"linear simulate ({sim.time.size} steps): {ours * 1e3:.1f} ms, scipy.signal.lsim {theirs * 1e3:.1f} ms; "
-        f"ratio {theirs / ours:.1f}x; largest difference {agreement:.1e} of each output's peak"
-    )
-    few = ["driver_acc", "tyre_force_2", "susp_defl_2"]
-    ours_few = _common.best_time(lambda: vs.simulate(truck, profile, speed, outputs=few), repeat=5)
-    print(
-        f"  with outputs={few}: {ours_few * 1e3:.1f} ms; ratio to lsim (all outputs) {theirs / ours_few:.1f}x, "
-        f"to the full simulate {ours / ours_few:.1f}x"
-    )
+    linear_against_lsim(truck, road, speed)
 
     count = 200_000
     ours = _common.best_time(lambda: vs.road_profile(road, count * 0.01, 0.01, seed=3), repeat=5)

@@ -64,8 +64,8 @@ _BLOCK = 256
 def _add_rows(M, i, V, v0, out, o, o0, nb, first):
     """``out[o, o0 + b] (+)= M[i] . V[:, v0 + b]`` for ``b < nb`` (``first``: set, not add).
 
-    Four columns of ``M`` per pass over the samples: a quarter of the loads
-    and stores of one pass per column. The sum's order is fixed by ``M``'s
+    Four columns of ``M`` per pass over the samples (then two, then one): a
+    quarter of the loads and stores of one pass per column. The sum's order is fixed by ``M``'s
     columns alone, so a row is the same whichever other rows are computed.
     """
     m = M.shape[1]
@@ -84,11 +84,62 @@ def _add_rows(M, i, V, v0, out, o, o0, nb, first):
         for b in range(nb):
             out[o, o0 + b] += c0 * V[j, v0 + b] + c1 * V[j + 1, v0 + b] + c2 * V[j + 2, v0 + b] + c3 * V[j + 3, v0 + b]
         j += 4
-    while j < m:
+    if j + 2 <= m:
+        c0, c1 = M[i, j], M[i, j + 1]
+        for b in range(nb):
+            out[o, o0 + b] += c0 * V[j, v0 + b] + c1 * V[j + 1, v0 + b]
+        j += 2
+    if j < m:
         c0 = M[i, j]
         for b in range(nb):
             out[o, o0 + b] += c0 * V[j, v0 + b]
         j += 1
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST, inline="always")
+def _add_row_pair(M, i, V, v0, out, o, o0, nb, first):
+    """:func:`_add_rows` of rows ``i`` and ``i + 1`` into ``out`` rows ``o``, ``o + 1``, in one pass.
+
+    Each row's sum is the same expression as :func:`_add_rows`' (bitwise the
+    same row); the pair shares the loads of ``V`` (measured: a third less
+    time than two single rows).
+    """
+    m = M.shape[1]
+    j = 0
+    if first:
+        if m >= 4:
+            a0, a1, a2, a3 = M[i, 0], M[i, 1], M[i, 2], M[i, 3]
+            e0, e1, e2, e3 = M[i + 1, 0], M[i + 1, 1], M[i + 1, 2], M[i + 1, 3]
+            for b in range(nb):
+                p, q, r, t = V[0, v0 + b], V[1, v0 + b], V[2, v0 + b], V[3, v0 + b]
+                out[o, o0 + b] = a0 * p + a1 * q + a2 * r + a3 * t
+                out[o + 1, o0 + b] = e0 * p + e1 * q + e2 * r + e3 * t
+            j = 4
+        else:
+            for b in range(nb):
+                out[o, o0 + b] = 0.0
+                out[o + 1, o0 + b] = 0.0
+    while j + 4 <= m:
+        a0, a1, a2, a3 = M[i, j], M[i, j + 1], M[i, j + 2], M[i, j + 3]
+        e0, e1, e2, e3 = M[i + 1, j], M[i + 1, j + 1], M[i + 1, j + 2], M[i + 1, j + 3]
+        for b in range(nb):
+            p, q, r, t = V[j, v0 + b], V[j + 1, v0 + b], V[j + 2, v0 + b], V[j + 3, v0 + b]
+            out[o, o0 + b] += a0 * p + a1 * q + a2 * r + a3 * t
+            out[o + 1, o0 + b] += e0 * p + e1 * q + e2 * r + e3 * t
+        j += 4
+    if j + 2 <= m:
+        a0, a1, e0, e1 = M[i, j], M[i, j + 1], M[i + 1, j], M[i + 1, j + 1]
+        for b in range(nb):
+            p, q = V[j, v0 + b], V[j + 1, v0 + b]
+            out[o, o0 + b] += a0 * p + a1 * q
+            out[o + 1, o0 + b] += e0 * p + e1 * q
+        j += 2
+    if j < m:
+        a0, e0 = M[i, j], M[i + 1, j]
+        for b in range(nb):
+            p = V[j, v0 + b]
+            out[o, o0 + b] += a0 * p
+            out[o + 1, o0 + b] += e0 * p
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST, inline="always")
@@ -99,15 +150,18 @@ def _linear_block(x, U, nb, stepping, Ad, B0, B1, C, D, F, X, row, outputs, k0):
     those at ``k0 - 1``; with ``stepping`` the state ``x`` (at ``k0 - 1``)
     steps to each sample, else (the first sample, ``nb = 1``) it is the
     state there. Writes ``outputs[:, k0 + b] = C x_{k0+b} + D u_{k0+b}``;
-    leaves ``x`` at the block's last sample. Each output row is summed in
-    ``row`` (``(1, nb)``, in the core's fastest cache) and written once:
+    leaves ``x`` at the block's last sample. Output rows are summed in pairs
+    in ``row`` (``(2, nb)``, in the core's fastest cache) and written once:
     summing in place costs twice as much (measured).
     """
     nx = x.shape[0]
     if stepping:
-        for i in range(nx):
-            _add_rows(B0, i, U, 0, F, i, 0, nb, True)
-            _add_rows(B1, i, U, 1, F, i, 0, nb, False)
+        for i in range(0, nx - 1, 2):
+            _add_row_pair(B0, i, U, 0, F, i, 0, nb, True)
+            _add_row_pair(B1, i, U, 1, F, i, 0, nb, False)
+        if nx % 2:
+            _add_rows(B0, nx - 1, U, 0, F, nx - 1, 0, nb, True)
+            _add_rows(B1, nx - 1, U, 1, F, nx - 1, 0, nb, False)
         for b in range(nb):
             for i in range(nx):
                 total = F[i, b]
@@ -119,11 +173,18 @@ def _linear_block(x, U, nb, stepping, Ad, B0, B1, C, D, F, X, row, outputs, k0):
     else:
         for i in range(nx):
             X[i, 0] = x[i]
-    for i in range(C.shape[0]):
-        _add_rows(C, i, X, 0, row, 0, 0, nb, True)
-        _add_rows(D, i, U, 1, row, 0, 0, nb, False)
+    ny = C.shape[0]
+    for i in range(0, ny - 1, 2):
+        _add_row_pair(C, i, X, 0, row, 0, 0, nb, True)
+        _add_row_pair(D, i, U, 1, row, 0, 0, nb, False)
         for b in range(nb):
             outputs[i, k0 + b] = row[0, b]
+            outputs[i + 1, k0 + b] = row[1, b]
+    if ny % 2:
+        _add_rows(C, ny - 1, X, 0, row, 0, 0, nb, True)
+        _add_rows(D, ny - 1, U, 1, row, 0, 0, nb, False)
+        for b in range(nb):
+            outputs[ny - 1, k0 + b] = row[0, b]
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST)
@@ -143,7 +204,7 @@ def linear_run(state, u, du, Ad, B0, B1, C, D, outputs):
     U = np.empty((ni, _BLOCK + 1))
     F = np.empty((nx, _BLOCK))
     X = np.empty((nx, _BLOCK))
-    row = np.empty((1, _BLOCK))
+    row = np.empty((2, _BLOCK))
     k0 = 0
     while k0 < K:
         stepping = k0 > 0
@@ -209,7 +270,7 @@ def linear_profile_run(state, elevation, slope, lags, speed, Ad, B0, B1, C, D, r
     U = np.empty((2 * n, _BLOCK + 1))
     F = np.empty((nx, _BLOCK))
     X = np.empty((nx, _BLOCK))
-    row = np.empty((1, _BLOCK))
+    row = np.empty((2, _BLOCK))
     k0 = 0
     while k0 < K:
         stepping = k0 > 0
