@@ -8,7 +8,7 @@ Ratios measured in one run (BLAS pinned to one thread, best of several):
   steps): ``simulate`` (reading the road from the profile) against
   ``scipy.signal.lsim`` on the same inputs precomputed (the same
   first-order-hold discretisation), all outputs and three, with the
-  agreement;
+  agreement; timed in alternating rounds by CPU time (best of 3);
 - ``road_profile`` against a Python loop per sample;
 - the peak memory of ``simulate_ensemble`` for a short and a ten times
   longer run (it does not grow with duration), by ``tracemalloc``; with
@@ -63,7 +63,8 @@ def linear_against_lsim(truck, road, speed, duration=600.0, rate=1000.0):
     sim = vs.simulate(truck, profile, speed)
     vm = vehicle_matrices(truck)
     B, D = np.hstack([vm.B_u, vm.B_du]), np.hstack([vm.D_u, vm.D_du])
-    lags = (truck.axle_positions.max() - truck.axle_positions) / spacing
+    offsets = truck.axle_positions / spacing  # as simulate rounds them
+    lags = offsets.max() - offsets
     index = np.arange(sim.time.size) + lags[:, None]
     rates = speed * np.interp(index, np.arange(profile.slope.size), profile.slope)
     inputs = np.vstack([sim.road, rates]).T
@@ -73,8 +74,23 @@ def linear_against_lsim(truck, road, speed, duration=600.0, rate=1000.0):
             np.zeros(truck.n_coordinates),
         ]
     )
-    ours = _common.best_time(lambda: vs.simulate(truck, profile, speed), repeat=5, number=1)
-    theirs = _common.best_time(lambda: scipy.signal.lsim((vm.A, B, vm.C, D), inputs, sim.time, X0=x_start), 3, 1)
+    few = ["driver_acc", "tyre_force_2", "susp_defl_2"]
+    rows = [vm.output_names.index(name) for name in few]
+    # Timed in alternating rounds (a burst of the machine's other work falls
+    # on all alike), by this process's CPU time (both run on one thread),
+    # best of the rounds.
+    times = _common.interleaved_best(
+        {
+            "ours": lambda: vs.simulate(truck, profile, speed),
+            "theirs": lambda: scipy.signal.lsim((vm.A, B, vm.C, D), inputs, sim.time, X0=x_start),
+            "ours_few": lambda: vs.simulate(truck, profile, speed, outputs=few),
+            "theirs_few": lambda: scipy.signal.lsim((vm.A, B, vm.C[rows], D[rows]), inputs, sim.time, X0=x_start),
+        },
+        rounds=3,
+        numbers={"ours": 3, "theirs": 1, "ours_few": 3, "theirs_few": 1},
+        clock=time.process_time,
+    )
+    ours, theirs, ours_few, theirs_few = (times[k] for k in ("ours", "theirs", "ours_few", "theirs_few"))
     _, y, _ = scipy.signal.lsim((vm.A, B, vm.C, D), inputs, sim.time, X0=x_start)
     agreement = max(
         np.max(np.abs(sim.outputs[name] - y[:, i])) / np.max(np.abs(y[:, i]))
@@ -85,12 +101,6 @@ def linear_against_lsim(truck, road, speed, duration=600.0, rate=1000.0):
         f"linear simulate, {duration:.0f} s at {rate:.0f} Hz ({sim.time.size} steps, {len(vm.output_names)} outputs): "
         f"{ours * 1e3:.0f} ms, scipy.signal.lsim {theirs * 1e3:.0f} ms; ratio {theirs / ours:.1f}x; "
         f"largest difference {agreement:.1e} of each output's peak"
-    )
-    few = ["driver_acc", "tyre_force_2", "susp_defl_2"]
-    rows = [vm.output_names.index(name) for name in few]
-    ours_few = _common.best_time(lambda: vs.simulate(truck, profile, speed, outputs=few), repeat=5, number=1)
-    theirs_few = _common.best_time(
-        lambda: scipy.signal.lsim((vm.A, B, vm.C[rows], D[rows]), inputs, sim.time, X0=x_start), 3, 1
     )
     print(
         f"  with outputs={few}: {ours_few * 1e3:.0f} ms; ratio to lsim of the same 3 outputs "

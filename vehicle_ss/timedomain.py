@@ -1251,7 +1251,7 @@ def simulate(
         # bitwise, as the interpolation below): no (n_inputs, K) arrays.
         u = np.empty((vehicle.n_axles, count))
         elevation, slope = np.ascontiguousarray(profile.elevation), np.ascontiguousarray(profile.slope)
-        u0 = np.interp(lags, np.arange(elevation.size), elevation)
+        u0 = np.array([_kernels._interpolated(elevation, lag) for lag in lags])  # np.interp's, bitwise
         _kernels.linear_profile_run(dynamics.start(u0), elevation, slope, lags, speed, *dynamics.linear, u, values)
         return _result(vehicle, dynamics, time, values, u, lift_off, wanted)
     index = np.arange(count)[None, :] + lags[:, None]
