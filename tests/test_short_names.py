@@ -11,6 +11,7 @@ PRESETS = {
     "tractor-semitrailer": [vs.tractor_semitrailer("loaded"), vs.tractor_semitrailer("unloaded")],
     "tractor-semitrailer, roll": [vs.tractor_semitrailer(roll=True), vs.tractor_semitrailer("unloaded", roll=True)],
     "tractor-semitrailer, cab": [vs.tractor_semitrailer(cab=True), vs.tractor_semitrailer("unloaded", cab=True)],
+    "tractor-semitrailer, cab, roll": [vs.tractor_semitrailer(roll=True, cab=True)],
     "quarter car": [vs.quarter_car(4000.0, 500.0, 3e5, 1.5e4, 1.6e6, 500.0, fs=200.0)],
     "half car": [
         vs.half_car(

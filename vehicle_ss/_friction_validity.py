@@ -117,6 +117,10 @@ def friction_force_ratio(friction, stiffness, equivalent_damping, deflection_rms
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         force = np.hypot(k * sd, np.where(rigid, 0.0, c_eq) * sv)
         ratio = np.where(force > 0.0, COULOMB_GAIN * F / force, np.inf)
+    # The linearised force holds the friction's own part c_f sigma_v = sqrt(2/pi) F, so the ratio is at most 1; a
+    # suspension sliding at a huge equivalent damping (near its lock) has a rate RMS so small that its rounding can
+    # push the quotient past 1: it is 1 there, as for a locked one.
+    ratio = np.minimum(ratio, 1.0)
     return np.where(F > 0.0, np.where(rigid, 1.0, ratio), 0.0)
 
 

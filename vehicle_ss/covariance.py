@@ -833,6 +833,10 @@ def two_track_response(
             equivalent_damping=np.where(held, np.inf, damping + extra),
             locked=held,
             friction_iterations=iterations,
+            # The mounts and the seat (friction-free on a three-dimensional vehicle) keep their dampers.
+            friction_elements=response.friction.friction_elements,
+            element_friction=response.friction.element_friction,
+            element_equivalent_damping=response.friction.element_equivalent_damping,
         )
         return replace(response, vehicle=vehicle, friction=state)
     locked = tuple(sorted(int(j) for j in locked))

@@ -142,8 +142,9 @@ class Mount:
         deflection; linearised with the suspensions' friction in the random
         response (docs/model.md section 9).
     y : float
-        Lateral position, m, left positive (three-dimensional vehicles; not
-        yet analysed, docs/model.md section 19).
+        Lateral position, m, left positive (three-dimensional vehicles: the
+        mounts off the centre line come in mirror pairs at +-y, and give the
+        carried body its roll stiffness and damping; docs/model.md section 19).
     """
 
     upper: str

@@ -27,7 +27,9 @@ from .sweeps import sweep
 
 __all__ = ["objective_value", "OptimizationResult", "optimize_suspension", "ParetoFront", "pareto_front"]
 
-_WEIGHTED = ("driver_acc_wk", "driver_fore_aft_acc_wd")
+# The ISO 2631-1 weighted outputs (docs/model.md sections 16, 19, 23) are named by their weighting's suffix: at the
+# driver point, at the seat, lateral, pitch and roll alike.
+_WEIGHTED_SUFFIXES = ("_wk", "_wd", "_we")
 
 
 def _terms(objective):
@@ -82,7 +84,9 @@ def _label(objective):
 
 
 def _needs_weighting(*objectives):
-    return any(term in _WEIGHTED for objective in objectives if objective is not None for term in _terms(objective))
+    return any(
+        term.endswith(_WEIGHTED_SUFFIXES) for objective in objectives if objective is not None for term in _terms(objective)
+    )
 
 
 def _check_limits(limits, names):
@@ -484,6 +488,8 @@ def _not_smooth(vehicle, parameters, objective, limits, initial):
         return "tyre contact lengths are not differentiated yet"
     if np.any(np.asarray(mech.suspension_friction) > 0.0):
         return "suspension friction may lock a suspension, where the response has no derivative"
+    if mech.friction_elements and np.any(np.asarray(mech.element_friction) > 0.0):
+        return "friction in mounts or the seat is not differentiated yet"
     for name, alias in zip(parameters, _field_map(vehicle, parameters)):
         if any(f.endswith((".contact_length", ".suspension_friction")) for f in alias):
             return f"parameter {name!r} is a contact length or a friction"

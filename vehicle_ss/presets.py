@@ -630,7 +630,13 @@ class TractorSemitrailerCabRollParameters(TractorSemitrailerCabParameters):
     SHORT_NAMES = MappingProxyType(
         {
             **TractorSemitrailerCabParameters.SHORT_NAMES,
-            **{k: v for k, v in TractorSemitrailerRollParameters.SHORT_NAMES.items() if k not in ("Ixt", "yd")},
+            # The roll preset's own names only: its pitch-plane ones are Table 1's, which the cab preset keeps where
+            # they equal a field (above); Ixt is the whole tractor's, the frame takes Ixt - Ixc.
+            **{
+                k: v
+                for k, v in TractorSemitrailerRollParameters.SHORT_NAMES.items()
+                if k not in TractorSemitrailerParameters.SHORT_NAMES and k not in ("Ixt", "yd")
+            },
             "yd": "seat.y",
             "Ixc": "cab.roll_inertia",
             "hc": "cab.cg_above_roll_axis",
@@ -945,6 +951,7 @@ PRESET_NAMES = MappingProxyType(
             TractorSemitrailerParameters,
             TractorSemitrailerRollParameters,
             TractorSemitrailerCabParameters,
+            TractorSemitrailerCabRollParameters,
             QuarterCarParameters,
             HalfCarParameters,
         )

@@ -245,8 +245,14 @@ def default_parameters(vehicle, road):
             and getattr(item, field) is not None  # a rigid fifth wheel's roll stiffness (None) is no number
             and not (still and field in _STILL_FIELDS)
             and f"{part}.{field}" not in pinned
+            and not _element_friction(part, field)
         ]
     return tuple(names) + _road_parameters(road) + ("speed",)
+
+
+def _element_friction(part, field):
+    """True for the friction of a mount or the seat: not differentiated yet (docs/model.md section 18)."""
+    return field == "friction" and (part == "seat" or part.startswith("mount_"))
 
 
 def _road_parameters(road):
@@ -417,13 +423,24 @@ def sensitivity(
     for field, what in _NOT_YET.items():
         if np.any(np.asarray(getattr(mech, field)) != 0.0):
             raise NotImplementedError(f"sensitivity of a vehicle with {what}")
+    if mech.friction_elements and np.any(np.asarray(mech.element_friction) > 0.0):
+        # The fixed point's implicit derivative covers the suspensions' friction only: refused, not wrong.
+        raise NotImplementedError(
+            "sensitivity of a vehicle with friction in mounts or the seat (their friction is linearised, "
+            "docs/model.md section 9, but not differentiated yet)"
+        )
+    if vehicle.three_dimensional and getattr(vehicle, "seat", None) is not None:
+        raise NotImplementedError(
+            "sensitivity of a three-dimensional vehicle with a suspended seat (its roll-system weighting is not "
+            "differentiated yet)"
+        )
     speed = check.speed(speed)
     if friction_velocity is not None:
         friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
     three_d = vehicle.three_dimensional
     if three_d:
         _check_three_dimensional(vehicle, road, method, parameters)
-    ride = vehicle.driver_seat is not None
+    ride = vehicle.driver_seat is not None or getattr(vehicle, "seat", None) is not None
     response = quiet_response(vehicle, road, speed, method, ride_weighting=ride, friction_velocity=friction_velocity)
     names = tuple(response.rms)
     n = vehicle.n_axles
@@ -452,6 +469,8 @@ def sensitivity(
             raise ValueError(f"unknown parameter {name!r}; valid names: {', '.join(valid)}")
         if field in _NOT_YET:
             raise NotImplementedError(f"the derivative with respect to {name}: {_NOT_YET[field]}")
+        if _element_friction(part, field):
+            raise NotImplementedError(f"the derivative with respect to {name}: friction in mounts or the seat")
         if name in pinned_parameters(vehicle):
             raise ValueError(
                 f"parameter {name!r} is held at 0 by its load-sharing group (a rigid beam axle has no damper, a "

@@ -287,6 +287,8 @@ def sweep(
             warn_infinite(result.infinite_variance)
             return result
     if vehicle.three_dimensional:
+        if friction_velocity is not None:
+            friction_velocity = check.positive("friction_velocity", friction_velocity, "m/s")
         return _three_dimensional_sweep(
             vehicle,
             road,
@@ -296,6 +298,7 @@ def sweep(
             ride_weighting,
             suspension_friction,
             progress,
+            friction_velocity,
         )
     axes, shape, parts = _parameter_designs(vehicle, {**named, **preset_parameters})
     if friction_velocity is not None:
@@ -355,7 +358,9 @@ def _has_friction(vehicle, grids):
     return any(np.any(np.asarray(a.suspension_friction) > 0.0) for a in parts["axles"])
 
 
-def _three_dimensional_sweep(vehicle, road, speeds, speed_axis, grids, ride_weighting, suspension_friction, progress):
+def _three_dimensional_sweep(
+    vehicle, road, speeds, speed_axis, grids, ride_weighting, suspension_friction, progress, friction_velocity=None
+):
     """The sweep of a three-dimensional vehicle: a loop over the designs, each a two-track response.
 
     The batched engine is the pitch-plane system's; a three-dimensional
@@ -380,7 +385,14 @@ def _three_dimensional_sweep(vehicle, road, speeds, speed_axis, grids, ride_weig
             design = vehicle.with_parameters(changes) if changes else vehicle
             for v in speeds:
                 results.append(
-                    two_track_response(design, road, float(v), friction=friction, ride_weighting=ride_weighting)
+                    two_track_response(
+                        design,
+                        road,
+                        float(v),
+                        friction=friction,
+                        friction_velocity=friction_velocity,
+                        ride_weighting=ride_weighting,
+                    )
                 )
                 meter.advance(1)
     full_shape = shape + ((speeds.size,) if speed_axis else ())
@@ -394,9 +406,9 @@ def _three_dimensional_sweep(vehicle, road, speeds, speed_axis, grids, ride_weig
     holding, _ = road_holding_of(loads, rms, n, speed_grid)
     friction = FrictionState(
         suspension_friction=np.array([r.friction.suspension_friction for r in results]).reshape(full_shape + (n,)),
-        friction_velocity=None,
+        friction_velocity=friction_velocity,
         equivalent_damping=np.array([r.friction.equivalent_damping for r in results]).reshape(full_shape + (n,)),
-        locked=np.zeros(full_shape + (n,), dtype=bool),
+        locked=np.array([r.friction.locked for r in results]).reshape(full_shape + (n,)),
         friction_iterations=np.array([r.friction.friction_iterations for r in results]).reshape(full_shape),
     )
     causes = {}

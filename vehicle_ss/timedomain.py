@@ -1806,12 +1806,15 @@ def simulate_ensemble(
 
 def _linear_reference(vehicle, road, speed, friction, friction_velocity):
     """The linear-theory response with the friction linearised by the same law."""
+    # The mounts' and the seat's friction (the vehicle's own) is linearised too: by the run's law as well.
+    mech = vehicle.mechanics
+    elements = bool(mech.friction_elements) and bool(np.any(np.asarray(mech.element_friction) > 0.0))
     if vehicle.three_dimensional:
         from .covariance import two_track_response
 
         # Friction per side, linearised per side (docs/model.md section 20);
         # the run's smoothed law, as for a pitch-plane vehicle.
-        with_friction = bool(np.any(friction > 0.0))
+        with_friction = bool(np.any(friction > 0.0)) or elements
         return two_track_response(
             vehicle,
             road,
@@ -1820,7 +1823,7 @@ def _linear_reference(vehicle, road, speed, friction, friction_velocity):
             friction_velocity=friction_velocity if with_friction else None,
         )
     # Infinite variances are stated in the result (its infinite_variance).
-    with_friction = bool(np.any(friction > 0.0))
+    with_friction = bool(np.any(friction > 0.0)) or elements
     return response_of_model(
         linear_model(vehicle),
         road,
