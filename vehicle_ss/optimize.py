@@ -85,7 +85,10 @@ def _label(objective):
 
 def _needs_weighting(*objectives):
     return any(
-        term.endswith(_WEIGHTED_SUFFIXES) for objective in objectives if objective is not None for term in _terms(objective)
+        term.endswith(_WEIGHTED_SUFFIXES)
+        for objective in objectives
+        if objective is not None
+        for term in _terms(objective)
     )
 
 
