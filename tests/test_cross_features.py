@@ -67,3 +67,12 @@ def test_the_ensemble_reference_linearises_seat_friction_by_the_run_s_law():
             cab, ROAD, 25.0, duration=1.0, realisations=2, seed=1, spacing=0.05, friction_velocity=0.05
         )
     assert e.linear.friction.friction_velocity == 0.05
+
+
+def test_two_spellings_of_one_field_are_an_error():
+    # A short name and its part field (docs/model.md section 6) in one call would leave the winner to the order.
+    truck = vs.tractor_semitrailer()
+    with pytest.raises(ValueError, match="'c2' and 'axle_2.suspension_damping' both set axle_2.suspension_damping"):
+        truck.with_parameters({"c2": 20e3, "axle_2.suspension_damping": 40e3})
+    with pytest.raises(ValueError, match="both set axle_2.x"):
+        vs.sweep(truck, ROAD, 25.0, {"b2": [1.0], "axle_2.x": [-1.0]})

@@ -110,6 +110,20 @@ def _split_names(vehicle, names):
         if part not in parts or field not in parts[part][3]:
             raise _unknown(name, vehicle)
         fields.append((name, part, field))
+    # Two spellings of one field (a short name and its part field, or a field twice) would leave which value wins
+    # to the order of application: an error naming both.
+    aliases = getattr(vehicle.parameters, "SHORT_NAMES", {}) if vehicle.parameters is not None else {}
+    spelled = {}
+    for name in short:
+        field = aliases.get(name)
+        if field is not None:
+            spelled.setdefault(field.lstrip("-"), []).append(name)
+    for name, part, field in fields:
+        spelled.setdefault(f"{part}.{field}", []).append(name)
+    twice = {field: names for field, names in spelled.items() if len(names) > 1}
+    if twice:
+        field, both = next(iter(twice.items()))
+        raise ValueError(f"{' and '.join(repr(n) for n in both)} both set {field}: give one of them")
     return short, fields
 
 
