@@ -70,7 +70,7 @@ def test_the_ensemble_reference_linearises_seat_friction_by_the_run_s_law():
 
 
 def test_two_spellings_of_one_field_are_an_error():
-    # A short name and its part field (docs/model.md section 6) in one call would leave the winner to the order.
+    # A short name and its part field in one call would leave the winner to the order of application.
     truck = vs.tractor_semitrailer()
     with pytest.raises(ValueError, match="'c2' and 'axle_2.suspension_damping' both set axle_2.suspension_damping"):
         truck.with_parameters({"c2": 20e3, "axle_2.suspension_damping": 40e3})
