@@ -94,6 +94,21 @@ def _with(part, **changes):
     return part._replace(**changes) if hasattr(part, "_replace") else dataclasses.replace(part, **changes)
 
 
+def _roll_axles(p, axles):
+    """Axles 1-3 of the pitch plane with the roll fields (tracks, roll inertias, anti-roll stiffnesses) of ``p``."""
+    return tuple(
+        _with(axle, track=t, spring_track=s, roll_inertia=i, anti_roll_stiffness=k)
+        for axle, t, s, i, k in zip(
+            axles,
+            (p.t1, p.t2, p.t3),
+            (p.s1, p.s2, p.s3),
+            (p.Ix1, p.Ix2, p.Ix3),
+            (p.kr1, p.kr2, p.kr3),
+            strict=True,
+        )
+    )
+
+
 def _part_type(part):
     """The part type's name of a part name (``axle_2`` -> ``Axle``)."""
     if part.startswith("axle_"):
@@ -390,17 +405,7 @@ class TractorSemitrailerRollParameters(TractorSemitrailerParameters):
             _with(tractor, roll_inertia=p.Ixt, cg_above_roll_axis=p.ht),
             _with(trailer, roll_inertia=p.Ixs, cg_above_roll_axis=p.hs),
         )
-        axles = tuple(
-            _with(axle, track=t, spring_track=s, roll_inertia=i, anti_roll_stiffness=k)
-            for axle, t, s, i, k in zip(
-                plane["axles"],
-                (p.t1, p.t2, p.t3),
-                (p.s1, p.s2, p.s3),
-                (p.Ix1, p.Ix2, p.Ix3),
-                (p.kr1, p.kr2, p.kr3),
-                strict=True,
-            )
-        )
+        axles = _roll_axles(p, plane["axles"])
         hitches = (_with(plane["hitches"][0], roll_stiffness=p.kh),)
         seat = _with(plane["driver_seat"], y=p.yd)
         return {**plane, "bodies": bodies, "axles": axles, "hitches": hitches, "driver_seat": seat}
@@ -660,17 +665,7 @@ class TractorSemitrailerCabRollParameters(TractorSemitrailerCabParameters):
             _with(trailer, roll_inertia=p.Ixs, cg_above_roll_axis=p.hs),
             _with(cab, roll_inertia=p.Ixc, cg_above_roll_axis=p.hc),
         )
-        axles = tuple(
-            _with(axle, track=t, spring_track=s, roll_inertia=i, anti_roll_stiffness=k)
-            for axle, t, s, i, k in zip(
-                plane["axles"],
-                (p.t1, p.t2, p.t3),
-                (p.s1, p.s2, p.s3),
-                (p.Ix1, p.Ix2, p.Ix3),
-                (p.kr1, p.kr2, p.kr3),
-                strict=True,
-            )
-        )
+        axles = _roll_axles(p, plane["axles"])
         front, rear = plane["mounts"]
         # Left pair first (mount_1 front, mount_2 rear, as the pitch-plane preset's), then their mirror images.
         mounts = tuple(_with(m, y=side * p.ym) for side in (1.0, -1.0) for m in (front, rear))
