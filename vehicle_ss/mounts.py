@@ -24,7 +24,7 @@ import numpy as np
 
 from . import _validation as check
 from . import plausibility
-from .parts import GRAVITY, NUMERIC_FIELDS, PARTS, RAW_PARTS, ROLL_FIELDS
+from .parts import GRAVITY, NUMERIC_FIELDS, PARTS, RAW_PARTS, ROLL_FIELDS, set_checked_fields
 
 __all__ = ["Mount", "Seat", "OccupantModel", "OCCUPANT_MODELS"]
 
@@ -161,22 +161,15 @@ class Mount:
         if self.upper == self.lower:
             raise ValueError(f"Mount joins body {self.upper!r} to itself")
         what = f"mount of {self.upper!r} on {self.lower!r}"
-        for attribute, unit, rule in (
+        rules = (
             ("upper_x", "m", check.finite),
             ("lower_x", "m", check.finite),
             ("stiffness", "N/m", check.positive),
             ("damping", "N s/m", check.non_negative),
             ("friction", "N", check.non_negative),
             ("y", "m", check.finite),
-        ):
-            name = f"{attribute} of the {what}"
-            value = (
-                rule(name, getattr(self, attribute))
-                if rule is check.finite
-                else rule(name, getattr(self, attribute), unit)
-            )
-            object.__setattr__(self, attribute, value)
-            plausibility.check_field("Mount", attribute, value, name)
+        )
+        set_checked_fields(self, "Mount", rules, lambda attribute: f"{attribute} of the {what}")
 
 
 @dataclass(frozen=True)
@@ -229,7 +222,7 @@ class Seat:
     def __post_init__(self):
         if not isinstance(self.body, str):
             raise TypeError(f"Seat.body must be a body name, got {self.body!r}")
-        for attribute, unit, rule in (
+        rules = (
             ("x", "m", check.finite),
             ("height", "m", check.finite),
             ("mass", "kg", check.positive),
@@ -237,15 +230,8 @@ class Seat:
             ("damping", "N s/m", check.non_negative),
             ("friction", "N", check.non_negative),
             ("y", "m", check.finite),
-        ):
-            name = f"Seat.{attribute}"
-            value = (
-                rule(name, getattr(self, attribute))
-                if rule is check.finite
-                else rule(name, getattr(self, attribute), unit)
-            )
-            object.__setattr__(self, attribute, value)
-            plausibility.check_field("Seat", attribute, value, name)
+        )
+        set_checked_fields(self, "Seat", rules, lambda attribute: f"Seat.{attribute}")
         if self.travel is not None:
             object.__setattr__(self, "travel", check.positive("Seat.travel", self.travel, "m"))
             plausibility.check_field("Seat", "travel", self.travel, "Seat.travel")

@@ -302,6 +302,32 @@ class DriverSeat:
         plausibility.check_field("DriverSeat", "y", self.y, "DriverSeat.y")
 
 
+def set_checked_fields(instance, part, rules, name_of):
+    """Check and store each field of a frozen part ``instance``, then warn where its value is implausible.
+
+    Parameters
+    ----------
+    instance : object
+        The frozen dataclass being initialised (its fields are set in place).
+    part : str
+        The part's class name in the plausibility table (``"Mount"``, ``"Seat"``).
+    rules : iterable of (str, str, callable)
+        ``(attribute, unit, rule)``: ``rule`` is a check of ``_validation``;
+        ``check.finite`` takes no unit, the others the field's unit.
+    name_of : callable
+        ``name_of(attribute)``: the field's name in errors and warnings.
+    """
+    for attribute, unit, rule in rules:
+        name = name_of(attribute)
+        value = (
+            rule(name, getattr(instance, attribute))
+            if rule is check.finite
+            else rule(name, getattr(instance, attribute), unit)
+        )
+        object.__setattr__(instance, attribute, value)
+        plausibility.check_field(part, attribute, value, name)
+
+
 def _check_name(what, name):
     if not isinstance(name, str) or not name.isidentifier():
         raise ValueError(f"{what} must be an identifier-like string (used in signal names), got {name!r}")
