@@ -606,6 +606,16 @@ def read_profile(
         x = np.asarray(source[0], dtype=float) * scale_x
         return _profile(x, np.asarray(source[1], dtype=float) * scale_z, "profile arrays", gaps=gaps, max_gap=max_gap)
     path = pathlib.Path(source)
+    lines = _profile_lines(path)
+    if lines and lines[0].strip().upper().startswith("ERDFILE"):
+        if decimal != ".":
+            raise ValueError(f"{path}: decimal=',' applies to column text; the ERD format writes decimal points")
+        return _read_erd(path, lines, elevation_unit, channel, gaps, max_gap)
+    return _read_columns(path, lines, elevation_unit, position_unit, spacing, decimal, gaps, max_gap)
+
+
+def _profile_lines(path):
+    """The lines of the profile text file ``path``, or a ValueError that says why it cannot be read."""
     try:
         text = path.read_text(encoding="utf-8", errors="strict")
     except UnicodeDecodeError:
@@ -614,12 +624,7 @@ def read_profile(
         ) from None
     except OSError as error:
         raise ValueError(f"{path}: cannot read the profile ({error.strerror or error})") from None
-    lines = text.splitlines()
-    if lines and lines[0].strip().upper().startswith("ERDFILE"):
-        if decimal != ".":
-            raise ValueError(f"{path}: decimal=',' applies to column text; the ERD format writes decimal points")
-        return _read_erd(path, lines, elevation_unit, channel, gaps, max_gap)
-    return _read_columns(path, lines, elevation_unit, position_unit, spacing, decimal, gaps, max_gap)
+    return text.splitlines()
 
 
 _SPLIT = re.compile(r"[,;\t ]+")
@@ -776,15 +781,7 @@ def _read_two_tracks(source, elevation_unit, position_unit, channel, spacing, de
         where = "profile arrays"
     else:
         path = pathlib.Path(source)
-        try:
-            text = path.read_text(encoding="utf-8", errors="strict")
-        except UnicodeDecodeError:
-            raise ValueError(
-                f"{path}: not a text file (a binary profile format is not read; export it as text or ERD text)"
-            ) from None
-        except OSError as error:
-            raise ValueError(f"{path}: cannot read the profile ({error.strerror or error})") from None
-        lines = text.splitlines()
+        lines = _profile_lines(path)
         if lines and lines[0].strip().upper().startswith("ERDFILE"):
             if decimal != ".":
                 raise ValueError(f"{path}: decimal=',' applies to column text; the ERD format writes decimal points")
