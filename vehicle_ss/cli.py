@@ -167,20 +167,10 @@ def _parser():
         action="store_true",
         help="the three-dimensional Table 1 truck (two wheel paths, roll; docs/model.md section 15)",
     )
-    parser.add_argument(
-        "--coherence",
-        type=_coherence,
-        default=None,
-        metavar="VALUE|chrono",
-        help="two-track road for a three-dimensional vehicle: the coherence of the wheel paths, a number in [0, 1] "
+    _two_track_arguments(
+        parser,
+        "two-track road for a three-dimensional vehicle: the coherence of the wheel paths, a number in [0, 1] "
         "(1: identical paths) or 'chrono' (Project Chrono's form for the road's ISO class); default 1",
-    )
-    parser.add_argument(
-        "--path-spacing",
-        type=float,
-        default=None,
-        metavar="M",
-        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
     )
     parser.add_argument(
         "--hours",
@@ -419,20 +409,10 @@ def _report_arguments(parser):
         "--road-class", type=str.upper, choices=list(ISO8608_CLASSES), help="ISO 8608 class (band-limited road)"
     )
     rough.add_argument("--roughness", type=float, metavar="GD0", help="roughness Gd(n0) in m^3 (band-limited road)")
-    parser.add_argument(
-        "--coherence",
-        type=_coherence,
-        default=None,
-        metavar="VALUE|chrono",
-        help="two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
+    _two_track_arguments(
+        parser,
+        "two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
         "or 'chrono' (Project Chrono's form for the road's ISO class)",
-    )
-    parser.add_argument(
-        "--path-spacing",
-        type=float,
-        default=None,
-        metavar="M",
-        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
     )
     parser.add_argument(
         "--out", default="vehicle-ss-report", metavar="DIR", help="output folder (default ./vehicle-ss-report)"
@@ -466,12 +446,7 @@ def _report(args):
         raise ValueError(f"--out {args.out!r} is a file: give a folder for the report (created if missing)")
     speeds = [kmh(v) for v in args.speed]
     vehicle = load_vehicle(args.vehicle) if args.vehicle else None
-    if args.road_class:
-        road = BandLimitedRoad(iso8608(args.road_class))
-    elif args.roughness is not None:
-        road = BandLimitedRoad(args.roughness)
-    else:
-        road = paper_road()
+    road = _band_limited_road(args)
     if args.coherence is not None or args.path_spacing is not None:
         if vehicle is None or not vehicle.three_dimensional:
             raise ValueError(
@@ -484,6 +459,36 @@ def _report(args):
     if not args.quiet:
         print(f"vehicle-ss report: written to {path.parent}", file=sys.stderr)
     return 0
+
+
+def _two_track_arguments(parser, coherence_help):
+    """``--coherence`` and ``--path-spacing``: the two-track road of a three-dimensional vehicle.
+
+    ``coherence_help`` is ``--coherence``'s help text (each command says its own default).
+    """
+    parser.add_argument(
+        "--coherence",
+        type=_coherence,
+        default=None,
+        metavar="VALUE|chrono",
+        help=coherence_help,
+    )
+    parser.add_argument(
+        "--path-spacing",
+        type=float,
+        default=None,
+        metavar="M",
+        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
+    )
+
+
+def _band_limited_road(args):
+    """The band-limited road of ``--road-class`` or ``--roughness``; with neither, the paper's road."""
+    if args.road_class:
+        return BandLimitedRoad(iso8608(args.road_class))
+    if args.roughness is not None:
+        return BandLimitedRoad(args.roughness)
+    return paper_road()
 
 
 def _roughness_arguments(parser):
@@ -554,20 +559,10 @@ def _sensitivity_arguments(parser):
     )
     _roughness_arguments(parser)
     parser.add_argument("--speed", type=float, default=90.0, metavar="KMH", help="speed in km/h (default 90)")
-    parser.add_argument(
-        "--coherence",
-        type=_coherence,
-        default=None,
-        metavar="VALUE|chrono",
-        help="two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
+    _two_track_arguments(
+        parser,
+        "two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
         "or 'chrono' (Project Chrono's form for the road's ISO class); default 1, identical paths",
-    )
-    parser.add_argument(
-        "--path-spacing",
-        type=float,
-        default=None,
-        metavar="M",
-        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
     )
 
 
@@ -580,12 +575,7 @@ def _sensitivity(args):
         raise ValueError("--load chooses a Table 1 load case; it does not apply to --vehicle FILE")
     vehicle = load_vehicle(args.vehicle) if args.vehicle else tractor_semitrailer(args.load or "loaded")
     label = vehicle.name if args.vehicle else f"Tractor-semitrailer, {args.load or 'loaded'}"
-    if args.road_class:
-        road = BandLimitedRoad(iso8608(args.road_class))
-    elif args.roughness is not None:
-        road = BandLimitedRoad(args.roughness)
-    else:
-        road = paper_road()
+    road = _band_limited_road(args)
     if args.coherence is not None or args.path_spacing is not None:
         if not vehicle.three_dimensional:
             raise ValueError(
