@@ -237,10 +237,7 @@ class SimulationResult:
         ndarray
             One value per axle.
         """
-        keep = self._kept(skip)
-        fraction = 1.0 - self.in_contact[:, keep].mean(axis=1)
-        fraction.setflags(write=False)
-        return fraction
+        return _off_road_fraction(self.in_contact, self._kept(skip))
 
     @functools.cached_property
     def wheel_lift_off_fraction(self):
@@ -262,10 +259,22 @@ class SimulationResult:
         """
         if self.wheel_in_contact is None:
             raise ValueError("a pitch-plane vehicle's run has no wheels per side: use lift_off_fraction_after")
-        keep = self._kept(skip)
-        fraction = 1.0 - self.wheel_in_contact[:, :, keep].mean(axis=2)
-        fraction.setflags(write=False)
-        return fraction
+        return _off_road_fraction(self.wheel_in_contact, self._kept(skip))
+
+
+def _off_road_fraction(in_contact, keep):
+    """Read-only fraction of the kept samples (last axis, ``keep``) in which a wheel is off the road.
+
+    Parameters
+    ----------
+    in_contact : ndarray of bool
+        Contact flags, time on the last axis (per axle, or per axle and side).
+    keep : ndarray of bool
+        Which samples are after the skip (``_kept``).
+    """
+    fraction = 1.0 - in_contact[..., keep].mean(axis=-1)
+    fraction.setflags(write=False)
+    return fraction
 
 
 @dataclass(frozen=True, eq=False)
