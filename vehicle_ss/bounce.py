@@ -688,49 +688,46 @@ def bounce_test(
     if len(members) == 1:
         decay = evaluate_decay(time, deflection, equilibrium, shortest, lowpass)
         decay_r = evaluate_decay(time_r, deflection_r, equilibrium, shortest, lowpass)
-        return BounceTest(
-            frequency=decay.frequency,
-            damping_ratio=decay.damping_ratio,
-            damping_ratio_without_dampers=decay_r.damping_ratio,
-            frequency_without_dampers=decay_r.frequency,
-            decay=decay,
-            decay_without_dampers=decay_r,
-            deflection=read_only(deflection[:size]),
-            deflection_without_dampers=read_only(deflection_r[:size]),
-            axle_decays=(decay,),
-            axle_decays_without_dampers=(decay_r,),
-            **common,
+        axle_decays, axle_decays_r = (decay,), (decay_r,)
+    else:
+        axle_decays = tuple(evaluate_decay(time, d, e, shortest, lowpass) for d, e in zip(deflection, equilibrium))
+        axle_decays_r = tuple(
+            evaluate_decay(time_r, d, e, shortest, lowpass) for d, e in zip(deflection_r, equilibrium)
         )
-    decays = tuple(evaluate_decay(time, d, e, shortest, lowpass) for d, e in zip(deflection, equilibrium))
-    decays_r = tuple(evaluate_decay(time_r, d, e, shortest, lowpass) for d, e in zip(deflection_r, equilibrium))
+        decay = _mean_decay(members, axle_decays)
+        decay_r = _mean_decay(members, axle_decays_r)
+    return BounceTest(
+        frequency=decay.frequency,
+        damping_ratio=decay.damping_ratio,
+        damping_ratio_without_dampers=decay_r.damping_ratio,
+        frequency_without_dampers=decay_r.frequency,
+        decay=decay,
+        decay_without_dampers=decay_r,
+        # Time is the last axis: (samples,) for one axle, (axles, samples) for a group.
+        deflection=read_only(deflection[..., :size]),
+        deflection_without_dampers=read_only(deflection_r[..., :size]),
+        axle_decays=axle_decays,
+        axle_decays_without_dampers=axle_decays_r,
+        **common,
+    )
+
+
+def _mean_decay(members, decays):
+    """One decay for a group of axles: the mean of the axles' frequencies and damping ratios, their notes joined.
+
+    Parameters
+    ----------
+    members : sequence of int
+        The group's axles, 0-based.
+    decays : tuple of DecayEvaluation
+        One per axle of ``members``; the first axle's peaks stand for the group's.
+    """
     notes = [f"axle_{i + 1}: {d.note}" for i, d in zip(members, decays) if d.note]
-    notes_r = [f"axle_{i + 1}: {d.note}" for i, d in zip(members, decays_r) if d.note]
-    mean_decay = DecayEvaluation(
+    return DecayEvaluation(
         peak_times=decays[0].peak_times,
         peak_amplitudes=decays[0].peak_amplitudes,
         frequency=_mean([d.frequency for d in decays]),
         damping_ratio=_mean([d.damping_ratio for d in decays]),
         mean_frequency=_mean([d.mean_frequency for d in decays]),
         note="; ".join(notes),
-    )
-    mean_decay_r = DecayEvaluation(
-        peak_times=decays_r[0].peak_times,
-        peak_amplitudes=decays_r[0].peak_amplitudes,
-        frequency=_mean([d.frequency for d in decays_r]),
-        damping_ratio=_mean([d.damping_ratio for d in decays_r]),
-        mean_frequency=_mean([d.mean_frequency for d in decays_r]),
-        note="; ".join(notes_r),
-    )
-    return BounceTest(
-        frequency=mean_decay.frequency,
-        damping_ratio=mean_decay.damping_ratio,
-        damping_ratio_without_dampers=mean_decay_r.damping_ratio,
-        frequency_without_dampers=mean_decay_r.frequency,
-        decay=mean_decay,
-        decay_without_dampers=mean_decay_r,
-        deflection=read_only(deflection[:, :size]),
-        deflection_without_dampers=read_only(deflection_r[:, :size]),
-        axle_decays=decays,
-        axle_decays_without_dampers=decays_r,
-        **common,
     )
