@@ -159,16 +159,7 @@ def check_value(vehicle, name, value):
             check_wheelbase_of(name, parts["bodies"], parts["axles"], parts.get("hitches", ()))
         return
     _, part, field = fields[0]
-    kind, index, instance, _ = part_fields(vehicle)[part]
-    try:
-        with plausibility.labelled(lambda changed: f"{part}.{changed}"), plausibility.once_per_batch():
-            changed = dataclasses.replace(instance, **{field: value})
-    except (TypeError, ValueError) as error:
-        raise type(error)(f"{name}: {error}") from None
-    if field in ("x", "front_x", "rear_x") and kind in ("axles", "hitches"):
-        parts = {"bodies": list(vehicle.bodies), "axles": list(vehicle.axles), "hitches": list(vehicle.hitches)}
-        parts[kind][index] = changed
-        check_wheelbase_of(name, parts["bodies"], parts["axles"], parts["hitches"])
+    _check_field_values(vehicle, name, part, field, (value,))
 
 
 def check_values(vehicle, name, values):
@@ -193,6 +184,16 @@ def check_values(vehicle, name, values):
             check_value(vehicle, name, value)
         return
     _, part, field = fields[0]
+    _check_field_values(vehicle, name, part, field, values)
+
+
+def _check_field_values(vehicle, name, part, field, values):
+    """Check each of ``values`` of field ``field`` of part ``part`` of ``vehicle`` (parameter ``name``) as the part does.
+
+    A moved axle or hitch must also keep the wheelbase valid. Errors are
+    prefixed with ``name``; warnings are labelled ``part.field`` and given
+    once a batch. The part is looked up once for all the values.
+    """
     kind, index, instance, _ = part_fields(vehicle)[part]
     for value in values:
         try:
