@@ -15,6 +15,7 @@ all (names, support, wheelbase) live here too.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
 from typing import NamedTuple
 
@@ -139,13 +140,8 @@ def mechanics(
     nq = len(names)
     mounted = _mounts.mounted_bodies(bodies, mounts)
 
-    def unit(slot):
-        row = np.zeros(nq)
-        row[slot] = 1.0
-        return row
-
-    def scalar(value):
-        return np.asarray(value, dtype=float)[..., None]
+    unit = functools.partial(_groups.unit_row, nq)
+    scalar = _groups.trailing_scalar
 
     # Rows over q of each body's bounce and pitch, and of each body CG's
     # longitudinal position relative to the leading body's (rigid rotation:

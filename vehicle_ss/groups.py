@@ -11,6 +11,7 @@ combinations of the tyre forces.
 
 from __future__ import annotations
 
+import functools
 from collections import namedtuple
 from dataclasses import dataclass
 
@@ -351,6 +352,18 @@ def coordinate_names(groups, axles):
     return names
 
 
+def unit_row(nq, slot):
+    """Row over the ``nq`` coordinates that picks coordinate ``slot`` (1 there, 0 elsewhere)."""
+    row = np.zeros(nq)
+    row[slot] = 1.0
+    return row
+
+
+def trailing_scalar(value):
+    """``value`` (a number or a batch of numbers) as floats with a trailing axis, to scale rows of a batch."""
+    return np.asarray(value, dtype=float)[..., None]
+
+
 def _outer(a, b):
     return a[..., :, None] * b[..., None, :]
 
@@ -382,13 +395,8 @@ def group_terms(groups, axles, body_index, bounce, pitch, axle_slot, first_slot,
         walking beam.
     """
 
-    def unit(slot):
-        row = np.zeros(nq)
-        row[slot] = 1.0
-        return row
-
-    def scalar(value):
-        return np.asarray(value, dtype=float)[..., None]
+    unit = functools.partial(unit_row, nq)
+    scalar = trailing_scalar
 
     terms = {
         "mass": np.zeros(batch + (nq, nq)),
