@@ -822,6 +822,29 @@ def _panel_edges(poles, upper, oscillation_width):
     return np.array(edges)
 
 
+def panel_poles(aug):
+    """The poles the frequency integral's panels follow: the augmented system's, integrators' taken out.
+
+    With contact windows (``aug.integrator``) the integrators' poles at 0
+    cancel between a window's two copies, so only the vehicle's and the road
+    filter's poles are kept; panels fitted to the zeros would shrink to
+    nothing at 0.
+
+    Parameters
+    ----------
+    aug : Augmented
+        One design.
+
+    Returns
+    -------
+    ndarray of complex
+    """
+    if aug.integrator:
+        return np.concatenate([np.linalg.eigvals(aug.Av), np.linalg.eigvals(aug.Af[:-1, :-1])])
+    A, _, _ = full_arrays(aug)
+    return np.linalg.eigvals(A)
+
+
 def frequency_covariance(aug, chunk=4096):
     """Output covariance by integrating ``H(iw) S H(iw)^*`` over frequency.
 
@@ -842,13 +865,7 @@ def frequency_covariance(aug, chunk=4096):
     -------
     ndarray, (ny, ny)
     """
-    if aug.integrator:
-        # The integrators' poles at 0 cancel between a window's two copies:
-        # the panels follow the vehicle's and the road filter's poles only.
-        poles = np.concatenate([np.linalg.eigvals(aug.Av), np.linalg.eigvals(aug.Af[:-1, :-1])])
-    else:
-        A, _, _ = full_arrays(aug)
-        poles = np.linalg.eigvals(A)
+    poles = panel_poles(aug)
     tau = aug.tau
     d = tau[:, None] - tau[None, :]
     nonzero = np.abs(d[np.abs(d) > 1e-12])

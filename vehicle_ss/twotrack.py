@@ -650,13 +650,7 @@ def coherence_remainder_covariance(aug, speed, weight, n_top):
     """
     from . import _augmented
 
-    if aug.integrator:
-        # Contact windows: the integrators' poles at 0 cancel between a window's two copies (as in
-        # _augmented.frequency_covariance); panels fitted to them would shrink to nothing at 0.
-        poles = np.concatenate([np.linalg.eigvals(aug.Av), np.linalg.eigvals(aug.Af[:-1, :-1])])
-    else:
-        A, _, _ = _augmented.full_arrays(aug)
-        poles = np.linalg.eigvals(A)
+    poles = _augmented.panel_poles(aug)
     d = np.asarray(aug.tau)[:, None] - np.asarray(aug.tau)[None, :]
     longest = float(np.max(np.abs(d)))
     oscillation_width = 4.0 * math.pi / longest if longest > 0 else np.inf
