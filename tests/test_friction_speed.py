@@ -5,7 +5,7 @@ import pytest
 
 import vehicle_ss as vs
 from vehicle_ss import _engine
-from vehicle_ss.friction import OneCaseRateVariances, RateSystems, RateVariances
+from vehicle_ss.friction import OneCaseRateVariances, RateSystems, RateVariances, solve_fixed_point
 from vehicle_ss.systems import linear_model
 
 ROAD = vs.paper_road()
@@ -50,3 +50,29 @@ def test_the_one_case_map_refuses_an_unstable_design_as_the_batched_one_does():
         general(extra)
     with pytest.raises(vs.UnstableDesignError):
         fast(extra)
+
+
+_DAMPING = np.array([9000.0, 30000.0, 0.0])
+
+
+def _coupled_rates(extra, damping=_DAMPING):
+    """A stand-in map with the fixed point's shape: ``sigma_i = A_i / (c_i + b_i)^p``, each rate raised by the others' damping."""
+    total = damping + extra
+    own = np.array([0.05, 0.08, 0.3]) * (2.0e4 / (total + 2.0e3)) ** 0.45
+    return own * (1.0 + 0.05 * np.log1p(np.flip(total, axis=-1) / 1e4))
+
+
+@pytest.mark.parametrize("friction_velocity", [None, 0.01])
+@pytest.mark.parametrize("force", [500.0, 8000.0, 60000.0])
+def test_the_one_design_fixed_point_takes_the_batched_steps(force, friction_velocity):
+    # The plain-float path of one design against the batched arithmetic of the same design twice.
+    damping = np.array([9000.0, 30000.0, 0.0])
+    friction = np.array([force, force, 0.0])
+    one = solve_fixed_point(_coupled_rates, damping[None], friction[None], friction_velocity)
+    two = solve_fixed_point(
+        _coupled_rates, np.stack([damping, damping]), np.stack([friction, friction]), friction_velocity
+    )
+    assert one[1][0] == two[1][0] == two[1][1] and one[1][0] > 1
+    np.testing.assert_array_equal(one[2][0], two[2][0])
+    # The same steps on the same numbers: only the summation order of the 3 x 3 products differs (rounding).
+    np.testing.assert_allclose(one[0][0], two[0][0], rtol=1e-12, atol=0.0)

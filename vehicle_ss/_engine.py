@@ -30,7 +30,7 @@ import numpy as np
 
 from . import _augmented, plausibility
 from ._lti import with_ride_weighting
-from .friction import RateSystems, damped_arrays, element_damping, linearise, starting_damping
+from .friction import RateSystems, damped_arrays, element_damping, friction_map, linearise, starting_damping
 from .stability import check_body_modes_against_road, check_speed_range, check_stable, infinite_variance_causes
 from .statespace import VehicleMatrices, state_space_arrays
 from .systems import _vehicle_model
@@ -1037,25 +1037,91 @@ def _kept_stability(key, name):
     return eig
 
 
+@dataclass(frozen=True, eq=False)
+class _FrictionCase:
+    """What one vehicle design's friction fixed point at one speed keeps across calls (read-only arrays).
+
+    The map's parts that depend on the vehicle, the road and the speed only
+    (not on the friction): the equations of motion as a batch of one, the
+    road filter with its windows, the delays, the one-assembly rate outputs
+    and the map itself (:class:`~vehicle_ss.friction.OneCaseRateVariances`
+    where it applies), the elements' damping.
+    """
+
+    batch: object
+    filters: object
+    tau: np.ndarray
+    systems: object
+    rate_rms: object
+    damping: np.ndarray
+    filter_eig: tuple
+
+
+@functools.lru_cache(maxsize=256)
+def _kept_friction_case(key, road, speed, vehicle_key):
+    # Keyed like _prepared_vehicle: a vehicle's arrays and equations of motion
+    # are the same objects each call, roads are frozen values. A failed check
+    # raises and is not kept.
+    arrays, mech, body_names = key.arrays, key.mechanics, list(key.body_names)
+    axle_positions, contact, name, _ = vehicle_key
+    first = np.zeros(1, dtype=int)
+    batch = mech.map(lambda v: v[first])  # the designs' mechanics lead with the design axis already
+    filters, filter_eig = road_filter(road, speed)
+    names = ("A", "b", "c_u", "d_u", "c_du", "d_du")  # as _stacked_filters keeps them, one speed
+    filters = SimpleNamespace(**{k: np.asarray(getattr(filters, k), dtype=float)[None] for k in names})
+    tau = np.asarray(axle_positions, dtype=float)[None] / speed
+    filters = with_windows(filters, None if contact is None else np.asarray(contact)[None], np.array([speed]))
+    systems = RateSystems(batch, body_names, base=_batched(arrays, False))
+
+    def variances(aug, eig):
+        # The batched exact solve: the fallback of the one-case map (an ill-conditioned modal basis).
+        if not aug.integrator and np.ndim(aug.Av) == 3:
+            one = _augmented._take(aug, (0,))
+            return _augmented.exact_covariance(
+                one, diagonal_only=True, vehicle_eig=(eig[0][0], eig[1][0]), filter_eig=filter_eig
+            )[None]
+        return _method_covariance(aug, "exact", 0, eig)
+
+    rate_rms = friction_map(systems, filters, tau, variances, name, filter_eig)
+    damping = element_damping(batch)
+    # Kept and shared by every later call: read-only, so no iterate can change them.
+    for array in (tau, damping, *vars(rate_rms).values()):
+        if isinstance(array, np.ndarray):
+            array.setflags(write=False)
+    return _FrictionCase(batch, filters, tau, systems, rate_rms, damping, filter_eig)
+
+
 def _solve_with_friction(designs, road, speeds, settings, friction):
     """Designs x speeds as cases, each with its own friction fixed point; locked cases alone."""
     D, S, n = designs.count, speeds.size, designs.n_axles
     method, pade_order, ride_weighting = settings.method, settings.pade_order, settings.ride_weighting
-    filters, _ = _stacked_filters(road, speeds)
     body_names = list(designs.body_names)
     design = np.repeat(np.arange(D), S)
     speed_index = np.tile(np.arange(S), D)
-    batch = designs.mechanics.map(lambda v: v[design])
-    case_filters = _take_filter(filters, speed_index)
-    tau = designs.axle_positions[design] / speeds[speed_index, None]
-    contact = designs.contact_length
-    case_filters = with_windows(case_filters, None if contact is None else contact[design], speeds[speed_index])
     case_friction = friction[design]
-    guess = starting_damping(element_damping(batch), case_friction)
+    kept = None
+    if D * S == 1 and designs.arrays is not None and method == "exact":
+        # One vehicle design at one speed (random_response's): the map's
+        # parts that do not depend on the friction are kept with the vehicle.
+        kept = _kept_friction_case(
+            _ArraysKey(designs.arrays, designs.mechanics, tuple(body_names)),
+            road,
+            float(speeds[0]),
+            _vehicle_key(designs),
+        )
+        batch, case_filters, tau = kept.batch, kept.filters, kept.tau
+    else:
+        filters, _ = _stacked_filters(road, speeds)
+        batch = designs.mechanics.map(lambda v: v[design])
+        case_filters = _take_filter(filters, speed_index)
+        tau = designs.axle_positions[design] / speeds[speed_index, None]
+        contact = designs.contact_length
+        case_filters = with_windows(case_filters, None if contact is None else contact[design], speeds[speed_index])
+    guess = starting_damping(element_damping(batch) if kept is None else kept.damping, case_friction)
     # One assembly for the fixed point's state matrices (the first check's too).
     # A vehicle's own arrays (cached with it) are that assembly for one case.
     base = _batched(designs.arrays, False) if designs.arrays is not None and D * S == 1 else None
-    systems = RateSystems(batch, body_names, base=base)
+    systems = RateSystems(batch, body_names, base=base) if kept is None else kept.systems
     if base is not None and not np.any(guess):
         # Starting from the vehicle's own damping: its own state matrix, whose check is kept with it.
         guess_eig = _kept_stability(_ArraysKey(designs.arrays, None, ()), designs.name)
@@ -1091,6 +1157,7 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
         designs.name,
         systems=systems,
         filter_eig=single_speed if method == "exact" else None,
+        rate_rms=None if kept is None else kept.rate_rms,
     )
     if base is not None:
         # One vehicle design: its kept arrays plus the friction's damping

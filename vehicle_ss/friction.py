@@ -226,6 +226,26 @@ def solve_fixed_point(
     batch = damping.shape[:-1]
     has_friction = friction > 0.0
     may_lock = np.broadcast_to(may_lock, damping.shape)
+    if math.prod(batch) == 1:
+        # One design (random_response's): the same steps on plain floats, without the batch's numpy calls.
+        start = (
+            np.zeros_like(damping) if start is None else np.broadcast_to(np.asarray(start, dtype=float), damping.shape)
+        )
+        extra, iterations, diverging = _one_design_fixed_point(
+            lambda k: np.asarray(rate_rms(np.reshape(k, damping.shape)), dtype=float).reshape(-1).tolist(),
+            damping.reshape(-1).tolist(),
+            friction.reshape(-1).tolist(),
+            friction_velocity,
+            may_lock.reshape(-1).tolist(),
+            tolerance,
+            max_iterations,
+            start.reshape(-1).tolist(),
+        )
+        return (
+            np.reshape(extra, damping.shape),
+            np.full(batch, iterations, dtype=int),
+            np.reshape(diverging, damping.shape),
+        )
 
     def total_map(extra):
         sigma = rate_rms(extra)
@@ -314,6 +334,155 @@ def solve_fixed_point(
         reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
     iterations = np.where(np.any(has_friction, axis=-1), iterations, 0)
     return mapped - damping, iterations, diverging
+
+
+def _exp(x):
+    """``e^x`` as numpy's (``inf`` past the largest float, not an OverflowError)."""
+    return math.exp(x) if x < 709.0 else math.inf
+
+
+def _log(x):
+    """``ln x`` as numpy's (``-inf`` at 0, ``nan`` below), for the residuals of a point that went wrong."""
+    return math.log(x) if x > 0.0 else (-math.inf if x == 0.0 else math.nan)
+
+
+def _divide(a, b):
+    """``a / b`` as numpy's under ``errstate(divide="ignore", invalid="ignore")``."""
+    if b != 0.0:
+        return a / b
+    return math.nan if a == 0.0 or a != a else math.copysign(math.inf, a) * math.copysign(1.0, b)
+
+
+def _finite_or_clipped(x):
+    """``np.nan_to_num`` of one float: 0 for nan, the largest float for an infinity (its sign kept)."""
+    if x != x:
+        return 0.0
+    return math.copysign(np.finfo(float).max, x) if math.isinf(x) else x
+
+
+def _largest(values):
+    """``np.max`` of floats (``nan`` where any is ``nan``)."""
+    return math.nan if any(v != v for v in values) else max(values)
+
+
+def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_lock, tolerance, max_iterations, start):
+    """:func:`solve_fixed_point` of one design on plain floats: the same steps and tests, element by element.
+
+    ``rate_rms`` maps a list of extra damping (N s/m) to a list of RMS rates
+    (m/s); the other arguments are lists over the friction elements. A
+    batch of one pays about a hundred small numpy calls per solve (some
+    0.1 ms); for three to six elements plain floats cost a tenth of that.
+
+    Returns
+    -------
+    (list of float, int, list of bool)
+        The equivalent friction damping (N s/m), the solves, the diverging elements.
+    """
+    n = len(damping)
+    has = [f > 0.0 for f in friction]
+    p = _RATE_DAMPING_EXPONENT
+
+    def total_map(extra):
+        sigma = rate_rms(extra)
+        if friction_velocity is None:
+            gain = [COULOMB_GAIN * f / s if s != 0.0 else _divide(COULOMB_GAIN * f, s) for f, s in zip(friction, sigma)]
+        else:
+            gain = equivalent_friction_damping(friction, sigma, friction_velocity).tolist()
+        return [c + (g if h else 0.0) for c, g, h in zip(damping, gain, has)]
+
+    def log_point(total, mapped):
+        y = [_log(t) if h else 0.0 for t, h in zip(total, has)]
+        return y, [(_log(m) - yi) if h else 0.0 for m, yi, h in zip(mapped, y, has)]
+
+    def residual(mapped, point):
+        return _largest([_divide(abs(m - c), abs(m)) if h else 0.0 for m, c, h in zip(mapped, point, has)])
+
+    accepted = [c + s for c, s in zip(damping, start)]
+    mapped = total_map(start)
+    first = list(mapped)
+    previous = None
+    iterations = 1
+    diverging = [False] * n
+    picard_only = False
+    reach = 1.0
+    # _initial_inverse_jacobian: diagonal, p k_i / G_i - 1 (-1 without friction).
+    diagonal = [p * _finite_or_clipped(_divide(m - c, m)) - 1.0 if h else -1.0 for m, c, h in zip(mapped, damping, has)]
+    inverse = [[(1.0 / diagonal[i] if i == j else 0.0) for j in range(n)] for i in range(n)]
+    y, f = log_point(accepted, mapped)
+    res = residual(mapped, accepted)
+    while True:
+        if all(abs(m - a) <= tolerance * abs(m) or not h for m, a, h in zip(mapped, accepted, has)):
+            break
+        if iterations >= max_iterations:
+            raise RuntimeError(
+                f"the friction linearisation did not converge in {max_iterations} covariance solves "
+                "(relative change of the equivalent damping still above "
+                f"{tolerance:g}); this should not happen: please report the design"
+            )
+        h_now = [m - a for m, a in zip(mapped, accepted)]
+        if previous is None:
+            step = []
+            for a, m, c, h in zip(accepted, mapped, damping, has):
+                root = a
+                if h:
+                    # _power_law_root: Newton's method in ln c on c = c0 + k0 (c / c1)^p.
+                    k0, root = m - c, m
+                    for _ in range(8):
+                        ratio = root / a
+                        pull = k0 * ratio**p if ratio >= 0.0 else math.nan
+                        slope = p * pull - root
+                        root = root * _exp(-_divide(c + pull - root, slope if slope < 0.0 else -root))
+                step.append(root if root <= 3.0 * m else m)
+        else:
+            c_prev, h_prev = previous
+            slope = [_divide(h - hp, a - cp) for h, hp, a, cp in zip(h_now, h_prev, accepted, c_prev)]
+            if friction_velocity is None:
+                for i in range(n):
+                    if slope[i] >= 0.0 and has[i] and may_lock[i] and accepted[i] > 100.0 * first[i]:
+                        diverging[i] = True
+            newton = [-sum(inverse[i][j] * f[j] for j in range(n)) for i in range(n)]
+            step = [
+                (a * _exp(reach * nw) if s < 0.0 else 4.0 * m) if (s < 0.0 or h > 0.0) else m
+                for a, nw, s, m, h in zip(accepted, newton, slope, mapped, h_now)
+            ]
+        # np.clip(step, 0.01 G, 100 G): nan stays nan.
+        step = [x if x != x else min(max(x, 0.01 * m), 100.0 * m) for x, m in zip(step, mapped)]
+        if any(diverging):
+            break
+        candidate = [x if h and math.isfinite(x) and not picard_only else m for x, h, m in zip(step, has, mapped)]
+        trial = candidate
+        trial_mapped = total_map([t - c for t, c in zip(trial, damping)])
+        iterations += 1
+        trial_y, trial_f = log_point(trial, trial_mapped)
+        trial_res = residual(trial_mapped, trial)
+        inverse = _one_broyden_update(inverse, [a - b for a, b in zip(trial_y, y)], [a - b for a, b in zip(trial_f, f)])
+        kept = trial_res < res or all(x == m for x, m in zip(candidate, mapped))
+        if kept or previous is None:
+            previous = (accepted, h_now)
+        if kept:
+            accepted, mapped, y, f, res = trial, trial_mapped, trial_y, trial_f, trial_res
+        picard_only = not kept
+        reach = min(1.0, 1.5 * reach) if kept else 0.5 * reach
+    if not any(has):
+        iterations = 0
+    return [m - c for m, c in zip(mapped, damping)], iterations, diverging
+
+
+def _one_broyden_update(inverse, step, change):
+    """:func:`_broyden_update` of one design on lists (kept unchanged where the update is not finite)."""
+    n = len(step)
+    h_change = [sum(inverse[i][j] * change[j] for j in range(n)) for i in range(n)]
+    s_h = [sum(step[i] * inverse[i][j] for i in range(n)) for j in range(n)]
+    denominator = sum(s * hc for s, hc in zip(step, h_change))
+    if not abs(denominator) > 0.0:
+        return inverse
+    try:
+        update = [[(step[i] - h_change[i]) * s_h[j] / denominator for j in range(n)] for i in range(n)]
+    except (OverflowError, ZeroDivisionError):
+        return inverse
+    if not all(math.isfinite(u) for row in update for u in row):
+        return inverse
+    return [[inverse[i][j] + update[i][j] for j in range(n)] for i in range(n)]
 
 
 def starting_damping(damping, friction):
@@ -607,6 +776,21 @@ class OneCaseRateVariances:
         return np.where(self.infinite, np.inf, np.sqrt(np.maximum(variance, 0.0)))[None]
 
 
+def friction_map(systems, road_filter, tau, variances, vehicle_name, filter_eig=None):
+    """The fixed point's map ``extra -> sigma``: :class:`OneCaseRateVariances` where it applies, else :class:`RateVariances`.
+
+    Parameters
+    ----------
+    systems : RateSystems
+    road_filter, tau, variances, vehicle_name, filter_eig
+        As for :func:`linearise`.
+    """
+    rate_rms = RateVariances(systems, road_filter, tau, variances, vehicle_name)
+    if filter_eig is not None and np.shape(systems.rows)[:-2] == (1,) and not rate_rms.aug.integrator:
+        rate_rms = OneCaseRateVariances(rate_rms, filter_eig)
+    return rate_rms
+
+
 def linearise(
     mech,
     body_names,
@@ -618,6 +802,7 @@ def linearise(
     vehicle_name="vehicle",
     systems=None,
     filter_eig=None,
+    rate_rms=None,
 ):
     """Equivalent friction damping, solve count and locked suspensions of one or many designs.
 
@@ -648,6 +833,9 @@ def linearise(
         ``variances`` is the exact method and ``mech`` is one case (batch
         ``(1,)``): the map is then :class:`OneCaseRateVariances` (without
         contact windows; with them the batched map).
+    rate_rms : callable, optional
+        The fixed point's map (:func:`friction_map` of these arguments), if
+        the caller keeps it (one vehicle design at one speed, across calls).
 
     Returns
     -------
@@ -666,10 +854,9 @@ def linearise(
     """
     damping = element_damping(mech)
     friction = np.broadcast_to(np.asarray(friction, dtype=float), damping.shape)
-    systems = RateSystems(mech, body_names) if systems is None else systems
-    rate_rms = RateVariances(systems, road_filter, tau, variances, vehicle_name)
-    if filter_eig is not None and damping.shape[:-1] == (1,) and not rate_rms.aug.integrator:
-        rate_rms = OneCaseRateVariances(rate_rms, filter_eig)
+    if rate_rms is None:
+        systems = RateSystems(mech, body_names) if systems is None else systems
+        rate_rms = friction_map(systems, road_filter, tau, variances, vehicle_name, filter_eig)
     extra, iterations, diverging = solve_fixed_point(
         rate_rms, damping, friction, friction_velocity, start=starting_damping(damping, friction)
     )
