@@ -76,3 +76,21 @@ def test_the_one_design_fixed_point_takes_the_batched_steps(force, friction_velo
     np.testing.assert_array_equal(one[2][0], two[2][0])
     # The same steps on the same numbers: only the summation order of the 3 x 3 products differs (rounding).
     np.testing.assert_allclose(one[0][0], two[0][0], rtol=1e-12, atol=0.0)
+
+
+@pytest.mark.parametrize("ride_weighting", [False, True])
+def test_the_one_case_final_solve_gives_the_batched_paths_variances(ride_weighting):
+    # random_response's full solve on unbatched arrays against the batched final solve of the same fixed point.
+    truck = vs.tractor_semitrailer("loaded")
+    designs = _engine.single_design(linear_model(truck))
+    friction = np.array([[2000.0, 2000.0, 0.0]])
+    speeds = np.array([25.0])
+    full = _engine.solve(designs, ROAD, speeds, ride_weighting=ride_weighting, friction=friction, full_covariance=True)
+    batched = _engine.solve(designs, ROAD, speeds, ride_weighting=ride_weighting, friction=friction)
+    assert full.names == batched.names
+    assert full.friction_iterations[0, 0] == batched.friction_iterations[0, 0] > 1
+    np.testing.assert_array_equal(full.infinite, batched.infinite)
+    np.testing.assert_array_equal(full.equivalent_damping, batched.equivalent_damping)
+    # The same modal solve on the same numbers, batched or not: rounding of the matrix products only.
+    np.testing.assert_allclose(full.variance, batched.variance, rtol=1e-10)
+    np.testing.assert_allclose(np.diag(full.covariance), full.variance[0, 0, list(full.finite_rows)], rtol=1e-12)

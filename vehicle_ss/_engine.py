@@ -1091,6 +1091,61 @@ def _kept_friction_case(key, road, speed, vehicle_key):
     return _FrictionCase(batch, filters, tau, systems, rate_rms, damping, filter_eig)
 
 
+def _one_case_full_solution(designs, road, speed, ride_weighting, extra, count, kept):
+    """:func:`_solve_with_friction`'s result for one vehicle design at one speed, nothing locked, every output.
+
+    The steps of :func:`_prepare_one` and :func:`exact_one` on the vehicle's
+    kept arrays plus the converged damping along each element's kept
+    direction (the assembly is affine in the damping): no batch of one, no
+    second augmentation. The same numbers as the batched path to rounding
+    (tests/test_friction_speed.py).
+
+    Parameters
+    ----------
+    extra : ndarray, (n + n_elements,)
+        The friction's equivalent damping, N s/m.
+    count : ndarray of int, (1,)
+        Covariance solves of the fixed point.
+    kept : _FrictionCase
+    """
+    n = designs.n_axles
+    vm = designs.arrays
+    dA, dC = _damping_directions(_ArraysKey(vm, designs.mechanics, tuple(designs.body_names)))
+    vm = replace(vm, A=vm.A + np.tensordot(extra, dA, axes=1), C=vm.C + np.tensordot(extra, dC, axes=1))
+    vm = with_ride_weighting(vm) if ride_weighting else vm
+    filters, filter_eig = road_filter(road, speed)
+    contact = designs.contact_length
+    filters = with_windows(filters, None if contact is None else contact[0], speed)
+    aug, names = with_tyre_force_rates(
+        _augmented.augment(vm, filters, designs.axle_positions[0] / speed), vm.output_names, n
+    )
+    eig = check_stable(vm.A, designs.name)
+    rows_infinite = _augmented.infinite_rows(aug)
+    finite_rows = tuple(int(i) for i in np.flatnonzero(~rows_infinite))
+    finite = aug.select(list(finite_rows))
+    if aug.integrator:
+        cov = _method_covariance(_batch_of_one(finite), "exact", 0, diagonal_only=False)[0, 0]
+    else:
+        cov = _augmented.exact_covariance(finite, vehicle_eig=eig, filter_eig=filter_eig)
+    values = np.full(len(names), np.inf)
+    values[list(finite_rows)] = np.diag(cov)
+    m = extra.size - n  # section 9: the mounts and the seat after the suspensions
+    total = (kept.damping[0] + extra).reshape(1, 1, n + m)
+    return {
+        "names": names,
+        "variance": values[None, None],
+        "infinite": rows_infinite[None, None],
+        "feedthrough": (np.abs(vm.D_u), np.abs(vm.D_du)),
+        "covariance": cov,
+        "finite_rows": finite_rows,
+        "pade_error": None,
+        "equivalent_damping": total[..., :n],
+        "element_equivalent_damping": total[..., n:],
+        "locked": np.zeros((1, 1, n), dtype=bool),
+        "friction_iterations": np.asarray(count).reshape(1, 1),
+    }
+
+
 def _solve_with_friction(designs, road, speeds, settings, friction):
     """Designs x speeds as cases, each with its own friction fixed point; locked cases alone."""
     D, S, n = designs.count, speeds.size, designs.n_axles
@@ -1159,6 +1214,9 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
         filter_eig=single_speed if method == "exact" else None,
         rate_rms=None if kept is None else kept.rate_rms,
     )
+    if kept is not None and settings.full_covariance and not np.any(stuck):
+        # random_response's case: the full solve of every output on unbatched arrays, as _solve_one's.
+        return _one_case_full_solution(designs, road, float(speeds[0]), ride_weighting, extra[0], count, kept)
     if base is not None:
         # One vehicle design: its kept arrays plus the friction's damping
         # along each suspension's kept direction (the assembly is affine in

@@ -233,6 +233,34 @@ def check_friction_linearisation(
     ratio = friction_force_ratio(
         F, values["stiffness"], values["equivalent_damping"], values["deflection_rms"], values["rate_rms"], locked
     )
+    return warn_outside(F, share, ratio, locked, axle_names, stacklevel + 1)
+
+
+def warn_outside(F, share, ratio, locked, axle_names, stacklevel):
+    """The warning of :func:`check_friction_linearisation` from its checked numbers (per axle arrays).
+
+    For the package's own callers, whose numbers come from a result (valid
+    by construction): the checks of the public function cost more than
+    the warning itself.
+
+    Parameters
+    ----------
+    F : ndarray
+        Coulomb friction force per suspension, N.
+    share : ndarray
+        :func:`friction_damping_share` per suspension.
+    ratio : ndarray
+        :func:`friction_force_ratio` per suspension.
+    locked : ndarray of bool
+    axle_names : list of str
+    stacklevel : int
+        Passed to :func:`warnings.warn`.
+
+    Returns
+    -------
+    ndarray of bool
+        The suspensions warned about.
+    """
     outside = (F > 0.0) & (ratio > FORCE_RATIO_LIMIT)
     if np.any(outside):
         parts = []

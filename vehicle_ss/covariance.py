@@ -26,7 +26,13 @@ import numpy as np
 from . import _augmented, _engine, metrics
 from . import _validation as check
 from ._arguments import check_vehicle_and_road
-from ._friction_validity import check_friction_linearisation, friction_force_ratio
+from ._friction_validity import (
+    FORCE_RATIO_LIMIT,
+    check_friction_linearisation,
+    friction_damping_share,
+    friction_force_ratio,
+    warn_outside,
+)
 from ._immutable import FrozenMapping, ReadOnlyArrays
 from ._results import FrictionState, ResultParts, RoadHolding, result_record
 from .groups import check_friction
@@ -391,9 +397,22 @@ def warn_friction_validity(result, damping, stiffness, design_name=None, stackle
         friction_force_ratio(friction[k], stiffness[k], equivalent[k], deflection[k], rate[k], locked[k])
         for k in range(friction.shape[0])
     ]
+    if all(np.all(r <= FORCE_RATIO_LIMIT) for r in ratios):
+        # Every ratio within the measured range (none NaN): the check below would warn of nothing.
+        return
     worst = int(np.argmax([np.max(r) for r in ratios]))
     if friction.shape[0] > 1 and design_name is not None:
         names = [f"{name} (at {design_name(worst)})" for name in names]
+    numbers = (friction[worst], damping[worst], stiffness[worst], deflection[worst], rate[worst])
+    if (
+        all(np.all(np.isfinite(a) & (a >= 0.0)) for a in numbers)
+        and np.all(stiffness[worst] > 0.0)
+        and np.all(equivalent[worst] >= 0.0)
+    ):
+        # A result's own numbers, which pass check_friction_linearisation's checks: its warning without them.
+        share = friction_damping_share(damping[worst], equivalent[worst], locked[worst])
+        warn_outside(friction[worst], share, ratios[worst], locked[worst], names, stacklevel + 1)
+        return
     check_friction_linearisation(
         friction[worst],
         damping[worst],
