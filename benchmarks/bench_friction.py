@@ -17,6 +17,8 @@ import warnings
 import numpy as np
 
 import vehicle_ss as vs
+from vehicle_ss import _engine as engine
+from vehicle_ss import covariance
 from vehicle_ss import friction as friction_module
 
 # Speed is measured here; the linearisation's validity is bench_friction_validity.py's subject.
@@ -48,11 +50,20 @@ def where_the_time_goes(road, speed):
         recorded.update(rate_rms=rate_rms, args=args, kwargs=kwargs)
         return solve(rate_rms, *args, **kwargs)
 
+    final = engine._one_case_full_solution
+    final_args = {}
+
+    def final_spy(*args):
+        final_args["args"] = args
+        return final(*args)
+
     friction_module.solve_fixed_point = spy
+    engine._one_case_full_solution = final_spy
     try:
         call = vs.random_response(truck, road, speed, suspension_friction=[2000.0, 2000.0, 0.0])
     finally:
         friction_module.solve_fixed_point = solve
+        engine._one_case_full_solution = final
     rate_rms, args, kwargs = recorded["rate_rms"], recorded["args"], recorded["kwargs"]
     values = []
     solve(lambda extra: values.append(rate_rms(extra)) or values[-1], *args, **kwargs)
@@ -67,16 +78,21 @@ def where_the_time_goes(road, speed):
             "call": lambda: vs.random_response(truck, road, speed, suspension_friction=[2000.0, 2000.0, 0.0]),
             "map": lambda: rate_rms(extra),
             "arithmetic": replay,
+            "final": lambda: final(*final_args["args"]),
+            "validity": lambda: covariance.warn_friction_validity(
+                call, truck.mechanics.suspension_damping, truck.mechanics.suspension_stiffness
+            ),
         },
         clock=time.process_time,
     )
     solves = call.friction_iterations
-    rest = times["call"] - solves * times["map"] - times["arithmetic"]
+    rest = times["call"] - solves * times["map"] - times["arithmetic"] - times["final"] - times["validity"]
     print(
         f"loaded, 2 kN, one call {times['call'] * 1e3:.2f} ms (CPU): {solves} solves of the map "
         f"({type(rate_rms).__name__}) {times['map'] * 1e3:.3f} ms each, the fixed point's own arithmetic "
-        f"{times['arithmetic'] * 1e3:.3f} ms, the rest (checks, the final solve of every output, the result) "
-        f"{rest * 1e3:.2f} ms"
+        f"{times['arithmetic'] * 1e3:.3f} ms, the final solve of every output (augmentation, stability, full "
+        f"covariance) {times['final'] * 1e3:.3f} ms, the friction-validity check {times['validity'] * 1e3:.3f} ms, "
+        f"the rest (argument checks, the engine's bookkeeping, road holding, the result) {rest * 1e3:.2f} ms"
     )
 
 

@@ -1091,6 +1091,15 @@ def _kept_friction_case(key, road, speed, vehicle_key):
     return _FrictionCase(batch, filters, tau, systems, rate_rms, damping, filter_eig)
 
 
+@functools.lru_cache(maxsize=256)
+def _kept_own_checks(key, road, speed, vehicle_key):
+    """The stability and speed-range checks of a vehicle's own state matrix at one speed (kept: a failure raises)."""
+    _, _, name, undamped = vehicle_key
+    eig = _kept_stability(key, name)
+    checked = SimpleNamespace(name=name, undamped=None if undamped is False else undamped.array)
+    _check_range(eig[0], road, np.array([speed]), checked)
+
+
 def _one_case_full_solution(designs, road, speed, ride_weighting, extra, count, kept):
     """:func:`_solve_with_friction`'s result for one vehicle design at one speed, nothing locked, every output.
 
@@ -1177,16 +1186,20 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
     # A vehicle's own arrays (cached with it) are that assembly for one case.
     base = _batched(designs.arrays, False) if designs.arrays is not None and D * S == 1 else None
     systems = RateSystems(batch, body_names, base=base) if kept is None else kept.systems
-    if base is not None and not np.any(guess):
-        # Starting from the vehicle's own damping: its own state matrix, whose check is kept with it.
-        guess_eig = _kept_stability(_ArraysKey(designs.arrays, None, ()), designs.name)
+    if kept is not None and not np.any(guess):
+        # The vehicle's own state matrix at a kept case's speed: both checks kept with it.
+        _kept_own_checks(_ArraysKey(designs.arrays, None, ()), road, float(speeds[0]), _vehicle_key(designs))
     else:
-        guess_eig = check_stable(
-            systems.arrays(guess).A,
-            designs.name,
-            design_name=lambda index: designs.design_name(int(design[index[0]])),
-        )
-    _check_range(guess_eig[0], road, speeds[speed_index], designs.take_cases(design))
+        if base is not None and not np.any(guess):
+            # Starting from the vehicle's own damping: its own state matrix, whose check is kept with it.
+            guess_eig = _kept_stability(_ArraysKey(designs.arrays, None, ()), designs.name)
+        else:
+            guess_eig = check_stable(
+                systems.arrays(guess).A,
+                designs.name,
+                design_name=lambda index: designs.design_name(int(design[index[0]])),
+            )
+        _check_range(guess_eig[0], road, speeds[speed_index], designs.take_cases(design))
 
     single_speed = road_filter(road, float(speeds[0]))[1] if D * S == 1 else None
 
