@@ -78,10 +78,16 @@ def test_the_one_design_fixed_point_takes_the_batched_steps(force, friction_velo
     np.testing.assert_allclose(one[0][0], two[0][0], rtol=1e-12, atol=0.0)
 
 
-@pytest.mark.parametrize("ride_weighting", [False, True])
-def test_the_one_case_final_solve_gives_the_batched_paths_variances(ride_weighting):
+@pytest.mark.parametrize(
+    ("ride_weighting", "contact"), [(False, None), (True, None), (False, {"axle_2.contact_length": 0.2})]
+)
+def test_the_one_case_final_solve_gives_the_batched_paths_variances(ride_weighting, contact):
     # random_response's full solve on unbatched arrays against the batched final solve of the same fixed point.
-    truck = vs.tractor_semitrailer("loaded")
+    truck = (
+        vs.tractor_semitrailer("loaded")
+        if contact is None
+        else vs.tractor_semitrailer("loaded").with_parameters(contact)
+    )
     designs = _engine.single_design(linear_model(truck))
     friction = np.array([[2000.0, 2000.0, 0.0]])
     speeds = np.array([25.0])

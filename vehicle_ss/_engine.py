@@ -1055,6 +1055,8 @@ class _FrictionCase:
     rate_rms: object
     damping: np.ndarray
     filter_eig: tuple
+    one_filter: object  # unbatched, with the windows: the final model's
+    rate_free: object  # the full-output augmented system of the vehicle's own arrays, no windows, no weighting
 
 
 @functools.lru_cache(maxsize=256)
@@ -1088,7 +1090,14 @@ def _kept_friction_case(key, road, speed, vehicle_key):
     for array in (tau, damping, *vars(rate_rms).values()):
         if isinstance(array, np.ndarray):
             array.setflags(write=False)
-    return _FrictionCase(batch, filters, tau, systems, rate_rms, damping, filter_eig)
+    one_filter, _ = road_filter(road, speed)
+    one_filter = with_windows(one_filter, None if contact is None else np.asarray(contact), speed)
+    # The augmentation is linear in the vehicle's arrays and only A and C depend on the damping: of the
+    # friction-free augmentation, the final model replaces Av and Cv (where no contact window reshapes it).
+    rate_free = None
+    if getattr(one_filter, "window", None) is None:
+        rate_free = _augmented.augment(arrays, one_filter, np.asarray(axle_positions, dtype=float) / speed)
+    return _FrictionCase(batch, filters, tau, systems, rate_rms, damping, filter_eig, one_filter, rate_free)
 
 
 @functools.lru_cache(maxsize=256)
@@ -1121,13 +1130,13 @@ def _one_case_full_solution(designs, road, speed, ride_weighting, extra, count, 
     vm = designs.arrays
     dA, dC = _damping_directions(_ArraysKey(vm, designs.mechanics, tuple(designs.body_names)))
     vm = replace(vm, A=vm.A + np.tensordot(extra, dA, axes=1), C=vm.C + np.tensordot(extra, dC, axes=1))
-    vm = with_ride_weighting(vm) if ride_weighting else vm
-    filters, filter_eig = road_filter(road, speed)
-    contact = designs.contact_length
-    filters = with_windows(filters, None if contact is None else contact[0], speed)
-    aug, names = with_tyre_force_rates(
-        _augmented.augment(vm, filters, designs.axle_positions[0] / speed), vm.output_names, n
-    )
+    filter_eig = kept.filter_eig
+    if ride_weighting or kept.rate_free is None:
+        vm = with_ride_weighting(vm) if ride_weighting else vm
+        rate_free = _augmented.augment(vm, kept.one_filter, designs.axle_positions[0] / speed)
+    else:
+        rate_free = replace(kept.rate_free, Av=vm.A, Cv=vm.C)
+    aug, names = with_tyre_force_rates(rate_free, vm.output_names, n)
     eig = check_stable(vm.A, designs.name)
     rows_infinite = _augmented.infinite_rows(aug)
     finite_rows = tuple(int(i) for i in np.flatnonzero(~rows_infinite))
@@ -1201,7 +1210,10 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
             )
         _check_range(guess_eig[0], road, speeds[speed_index], designs.take_cases(design))
 
-    single_speed = road_filter(road, float(speeds[0]))[1] if D * S == 1 else None
+    if kept is not None:
+        single_speed = kept.filter_eig
+    else:
+        single_speed = road_filter(road, float(speeds[0]))[1] if D * S == 1 else None
 
     def variances(aug, eig):
         if single_speed is not None and method == "exact" and not aug.integrator and np.ndim(aug.Av) == 3:
