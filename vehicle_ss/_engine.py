@@ -30,7 +30,7 @@ import numpy as np
 
 from . import _augmented, plausibility
 from ._lti import with_ride_weighting
-from .friction import RateSystems, damped_arrays, element_damping, linearise, starting_damping
+from .friction import RateSystems, damped_arrays, element_damping, friction_map, linearise, starting_damping
 from .stability import (
     MEANINGLESS_SAG,
     check_body_modes_against_road,
@@ -1071,37 +1071,183 @@ def _kept_stability(key, name):
     return eig
 
 
+@dataclass(frozen=True, eq=False)
+class _FrictionCase:
+    """What one vehicle design's friction fixed point at one speed keeps across calls (read-only arrays).
+
+    The map's parts that depend on the vehicle, the road and the speed only
+    (not on the friction): the equations of motion as a batch of one, the
+    road filter with its windows, the delays, the one-assembly rate outputs
+    and the map itself (:class:`~vehicle_ss.friction.OneCaseRateVariances`
+    where it applies), the elements' damping.
+    """
+
+    batch: object
+    filters: object
+    tau: np.ndarray
+    systems: object
+    rate_rms: object
+    damping: np.ndarray
+    filter_eig: tuple
+    one_filter: object  # unbatched, with the windows: the final model's
+    rate_free: object  # the full-output augmented system of the vehicle's own arrays, no windows, no weighting
+
+
+@functools.lru_cache(maxsize=256)
+def _kept_friction_case(key, road, speed, vehicle_key):
+    # Keyed like _prepared_vehicle: a vehicle's arrays and equations of motion
+    # are the same objects each call, roads are frozen values. A failed check
+    # raises and is not kept.
+    arrays, mech, body_names = key.arrays, key.mechanics, list(key.body_names)
+    axle_positions, contact, name, _ = vehicle_key
+    first = np.zeros(1, dtype=int)
+    batch = mech.map(lambda v: v[first])  # the designs' mechanics lead with the design axis already
+    filters, filter_eig = road_filter(road, speed)
+    names = ("A", "b", "c_u", "d_u", "c_du", "d_du")  # as _stacked_filters keeps them, one speed
+    filters = SimpleNamespace(**{k: np.asarray(getattr(filters, k), dtype=float)[None] for k in names})
+    tau = np.asarray(axle_positions, dtype=float)[None] / speed
+    filters = with_windows(filters, None if contact is None else np.asarray(contact)[None], np.array([speed]))
+    systems = RateSystems(batch, body_names, base=_batched(arrays, False))
+
+    def variances(aug, eig):
+        # The batched exact solve: the fallback of the one-case map (an ill-conditioned modal basis).
+        if not aug.integrator and np.ndim(aug.Av) == 3:
+            one = _augmented._take(aug, (0,))
+            return _augmented.exact_covariance(
+                one, diagonal_only=True, vehicle_eig=(eig[0][0], eig[1][0]), filter_eig=filter_eig
+            )[None]
+        return _method_covariance(aug, "exact", 0, eig)
+
+    rate_rms = friction_map(systems, filters, tau, variances, name, filter_eig)
+    damping = element_damping(batch)
+    # Kept and shared by every later call: read-only, so no iterate can change them.
+    for array in (tau, damping, *vars(rate_rms).values()):
+        if isinstance(array, np.ndarray):
+            array.setflags(write=False)
+    one_filter, _ = road_filter(road, speed)
+    one_filter = with_windows(one_filter, None if contact is None else np.asarray(contact), speed)
+    # The augmentation is linear in the vehicle's arrays and only A and C depend on the damping: of the
+    # friction-free augmentation, the final model replaces Av and Cv (where no contact window reshapes it).
+    rate_free = None
+    if getattr(one_filter, "window", None) is None:
+        rate_free = _augmented.augment(arrays, one_filter, np.asarray(axle_positions, dtype=float) / speed)
+    return _FrictionCase(batch, filters, tau, systems, rate_rms, damping, filter_eig, one_filter, rate_free)
+
+
+@functools.lru_cache(maxsize=256)
+def _kept_own_checks(key, road, speed, vehicle_key):
+    """The stability and speed-range checks of a vehicle's own state matrix at one speed (kept: a failure raises)."""
+    _, _, name, undamped = vehicle_key
+    eig = _kept_stability(key, name)
+    checked = SimpleNamespace(name=name, undamped=None if undamped is False else undamped.array)
+    _check_range(eig[0], road, np.array([speed]), checked)
+
+
+def _one_case_full_solution(designs, road, speed, ride_weighting, extra, count, kept):
+    """:func:`_solve_with_friction`'s result for one vehicle design at one speed, nothing locked, every output.
+
+    The steps of :func:`_prepare_one` and :func:`exact_one` on the vehicle's
+    kept arrays plus the converged damping along each element's kept
+    direction (the assembly is affine in the damping): no batch of one, no
+    second augmentation. The same numbers as the batched path to rounding
+    (tests/test_friction_speed.py).
+
+    Parameters
+    ----------
+    extra : ndarray, (n + n_elements,)
+        The friction's equivalent damping, N s/m.
+    count : ndarray of int, (1,)
+        Covariance solves of the fixed point.
+    kept : _FrictionCase
+    """
+    n = designs.n_axles
+    vm = designs.arrays
+    dA, dC = _damping_directions(_ArraysKey(vm, designs.mechanics, tuple(designs.body_names)))
+    vm = replace(vm, A=vm.A + np.tensordot(extra, dA, axes=1), C=vm.C + np.tensordot(extra, dC, axes=1))
+    filter_eig = kept.filter_eig
+    if ride_weighting or kept.rate_free is None:
+        vm = with_ride_weighting(vm) if ride_weighting else vm
+        rate_free = _augmented.augment(vm, kept.one_filter, designs.axle_positions[0] / speed)
+    else:
+        rate_free = replace(kept.rate_free, Av=vm.A, Cv=vm.C)
+    aug, names = with_tyre_force_rates(rate_free, vm.output_names, n)
+    eig = check_stable(vm.A, designs.name)
+    rows_infinite = _augmented.infinite_rows(aug)
+    finite_rows = tuple(int(i) for i in np.flatnonzero(~rows_infinite))
+    finite = aug.select(list(finite_rows))
+    if aug.integrator:
+        cov = _method_covariance(_batch_of_one(finite), "exact", 0, diagonal_only=False)[0, 0]
+    else:
+        cov = _augmented.exact_covariance(finite, vehicle_eig=eig, filter_eig=filter_eig)
+    values = np.full(len(names), np.inf)
+    values[list(finite_rows)] = np.diag(cov)
+    m = extra.size - n  # section 9: the mounts and the seat after the suspensions
+    total = (kept.damping[0] + extra).reshape(1, 1, n + m)
+    return {
+        "names": names,
+        "variance": values[None, None],
+        "infinite": rows_infinite[None, None],
+        "feedthrough": (np.abs(vm.D_u), np.abs(vm.D_du)),
+        "covariance": cov,
+        "finite_rows": finite_rows,
+        "pade_error": None,
+        "equivalent_damping": total[..., :n],
+        "element_equivalent_damping": total[..., n:],
+        "locked": np.zeros((1, 1, n), dtype=bool),
+        "friction_iterations": np.asarray(count).reshape(1, 1),
+    }
+
+
 def _solve_with_friction(designs, road, speeds, settings, friction):
     """Designs x speeds as cases, each with its own friction fixed point; locked cases alone."""
     D, S, n = designs.count, speeds.size, designs.n_axles
     method, pade_order, ride_weighting = settings.method, settings.pade_order, settings.ride_weighting
-    filters, _ = _stacked_filters(road, speeds)
     body_names = list(designs.body_names)
     design = np.repeat(np.arange(D), S)
     speed_index = np.tile(np.arange(S), D)
-    batch = designs.mechanics.map(lambda v: v[design])
-    case_filters = _take_filter(filters, speed_index)
-    tau = designs.axle_positions[design] / speeds[speed_index, None]
-    contact = designs.contact_length
-    case_filters = with_windows(case_filters, None if contact is None else contact[design], speeds[speed_index])
     case_friction = friction[design]
-    guess = starting_damping(element_damping(batch), case_friction)
+    kept = None
+    if D * S == 1 and designs.arrays is not None and method == "exact":
+        # One vehicle design at one speed (random_response's): the map's
+        # parts that do not depend on the friction are kept with the vehicle.
+        kept = _kept_friction_case(
+            _ArraysKey(designs.arrays, designs.mechanics, tuple(body_names)),
+            road,
+            float(speeds[0]),
+            _vehicle_key(designs),
+        )
+        batch, case_filters, tau = kept.batch, kept.filters, kept.tau
+    else:
+        filters, _ = _stacked_filters(road, speeds)
+        batch = designs.mechanics.map(lambda v: v[design])
+        case_filters = _take_filter(filters, speed_index)
+        tau = designs.axle_positions[design] / speeds[speed_index, None]
+        contact = designs.contact_length
+        case_filters = with_windows(case_filters, None if contact is None else contact[design], speeds[speed_index])
+    guess = starting_damping(element_damping(batch) if kept is None else kept.damping, case_friction)
     # One assembly for the fixed point's state matrices (the first check's too).
     # A vehicle's own arrays (cached with it) are that assembly for one case.
     base = _batched(designs.arrays, False) if designs.arrays is not None and D * S == 1 else None
-    systems = RateSystems(batch, body_names, base=base)
-    if base is not None and not np.any(guess):
-        # Starting from the vehicle's own damping: its own state matrix, whose check is kept with it.
-        guess_eig = _kept_stability(_ArraysKey(designs.arrays, None, ()), designs.name)
+    systems = RateSystems(batch, body_names, base=base) if kept is None else kept.systems
+    if kept is not None and not np.any(guess):
+        # The vehicle's own state matrix at a kept case's speed: both checks kept with it.
+        _kept_own_checks(_ArraysKey(designs.arrays, None, ()), road, float(speeds[0]), _vehicle_key(designs))
     else:
-        guess_eig = check_stable(
-            systems.arrays(guess).A,
-            designs.name,
-            design_name=lambda index: designs.design_name(int(design[index[0]])),
-        )
-    _check_range(guess_eig[0], road, speeds[speed_index], designs.take_cases(design))
+        if base is not None and not np.any(guess):
+            # Starting from the vehicle's own damping: its own state matrix, whose check is kept with it.
+            guess_eig = _kept_stability(_ArraysKey(designs.arrays, None, ()), designs.name)
+        else:
+            guess_eig = check_stable(
+                systems.arrays(guess).A,
+                designs.name,
+                design_name=lambda index: designs.design_name(int(design[index[0]])),
+            )
+        _check_range(guess_eig[0], road, speeds[speed_index], designs.take_cases(design))
 
-    single_speed = road_filter(road, float(speeds[0]))[1] if D * S == 1 else None
+    if kept is not None:
+        single_speed = kept.filter_eig
+    else:
+        single_speed = road_filter(road, float(speeds[0]))[1] if D * S == 1 else None
 
     def variances(aug, eig):
         if single_speed is not None and method == "exact" and not aug.integrator and np.ndim(aug.Av) == 3:
@@ -1125,7 +1271,11 @@ def _solve_with_friction(designs, road, speeds, settings, friction):
         designs.name,
         systems=systems,
         filter_eig=single_speed if method == "exact" else None,
+        rate_rms=None if kept is None else kept.rate_rms,
     )
+    if kept is not None and settings.full_covariance and not np.any(stuck):
+        # random_response's case: the full solve of every output on unbatched arrays, as _solve_one's.
+        return _one_case_full_solution(designs, road, float(speeds[0]), ride_weighting, extra[0], count, kept)
     if base is not None:
         # One vehicle design: its kept arrays plus the friction's damping
         # along each suspension's kept direction (the assembly is affine in
