@@ -78,9 +78,15 @@ def test_low_level_modules_import_nothing_above_them():
     assert graph["_validation"] <= {"plausibility"}
     assert graph["_immutable"] == set()
     assert graph["parts"] <= {"_validation", "plausibility"}
-    assert graph["assembly"] <= {"parts", "plausibility", "_immutable"}
-    assert graph["naming"] <= {"parts", "assembly", "plausibility"}
-    assert graph["vehicle"] <= {"parts", "assembly", "naming", "plausibility", "_validation"}
+    # Mounts, the seat and the axle groups are parts too (docs/model.md sections 19 and 21): the same layer.
+    assert graph["mounts"] <= {"parts", "_validation", "plausibility", "_immutable"}
+    assert graph["groups"] <= {"parts", "_validation", "plausibility", "_immutable"}
+    part_layer = {"parts", "mounts", "groups", "plausibility", "_immutable", "_validation"}
+    assert graph["assembly"] <= part_layer
+    assert graph["naming"] <= part_layer | {"assembly"}
+    assert graph["vehicle"] <= part_layer | {"assembly", "naming"}
+    # The two-track road sits with the road models, below every vehicle module (section 15).
+    assert graph["wheelpaths"] <= {"_validation", "road"}
     assert graph["road"] <= {"_validation", "_lti", "spectrum", "_immutable"}
     assert graph["spectrum"] <= {"_immutable"}
 

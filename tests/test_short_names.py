@@ -44,6 +44,9 @@ def test_every_short_name_equals_its_field_on_the_built_vehicle(preset):
             given = getattr(vehicle.parameters, short)
             if target.startswith("driver_seat.") and vehicle.driver_seat is None:
                 continue  # a half car without a seat: its seat_height stands for nothing
+            if given is None:  # a rigid fifth wheel (kh None): the field is None too
+                assert _field(vehicle, target) is None, (preset, short, target)
+                continue
             # 1e-12 relative: the frame and cab split is a few additions; an alias is the same number.
             assert _field(vehicle, target) == pytest.approx(given, rel=1e-12, abs=1e-12), (preset, short, target)
 

@@ -670,8 +670,6 @@ def check_output_names(bodies, mech):
         ``tractor_pitch_acc``, which is also body ``tractor``'s pitch
         acceleration).
     """
-    from .statespace import kinematic_rows  # statespace builds on the assembly; imported here to keep it one way
-
     owners = {}
 
     def claim(name, owner):
@@ -682,7 +680,7 @@ def check_output_names(bodies, mech):
             )
         owners[name] = owner
 
-    # Every output a body gives ends in one of these suffixes (statespace.kinematic_rows, twotrack.roll_matrices);
+    # Every output a body gives ends in one of these suffixes (kinematic_rows below, twotrack.roll_matrices);
     # the other parts' outputs that can share such an ending are the kinematic ones below.
     for body in bodies:
         motions = (
@@ -708,3 +706,42 @@ def check_output_names(bodies, mech):
             part.group(0), part.group(0).replace("_", " ")
         )
         claim(name, owner)
+
+
+def kinematic_rows(mech, body_names):
+    """Named kinematic quantities as rows over ``q``, in output order.
+
+    Returns
+    -------
+    list of (name, rate_name, acc_name, row)
+        Body bounce and pitch, axle motion (all three outputs), then the
+        driver's accelerations (``name`` and ``rate_name`` None: only the
+        acceleration is an output).
+    """
+    rows = mech.point_rows
+    batch = mech.mass.shape[:-2]
+    nq = len(mech.coordinate_names)
+    result = []
+    for body in body_names:
+        result.append((f"{body}_bounce", f"{body}_bounce_rate", f"{body}_acc", rows[f"{body}_bounce"]))
+        if f"{body}_pitch" in rows:
+            result.append((f"{body}_pitch", f"{body}_pitch_rate", f"{body}_pitch_acc", rows[f"{body}_pitch"]))
+    for j, slot in enumerate(mech.axle_slots):
+        row = np.zeros(batch + (nq,))
+        row[..., slot] = 1.0
+        result.append((f"axle_{j + 1}", f"axle_{j + 1}_rate", f"axle_{j + 1}_acc", row))
+    for name, _kind, _members in mech.groups:  # section 21: a walking beam's bounce and pitch
+        if f"{name}_bounce" in rows:
+            result.append((f"{name}_bounce", f"{name}_bounce_rate", f"{name}_acc", rows[f"{name}_bounce"]))
+            result.append((f"{name}_pitch", f"{name}_pitch_rate", f"{name}_pitch_acc", rows[f"{name}_pitch"]))
+    if "driver_vertical" in rows:
+        result.append((None, None, "driver_acc", rows["driver_vertical"]))
+        result.append((None, None, "driver_fore_aft_acc", rows["driver_fore_aft"]))
+    if "seat_vertical" in rows:  # section 19: the suspended seat and its occupant
+        result.append((None, None, "seat_acc", rows["seat_vertical"]))
+        result.append((None, None, "seat_floor_acc", rows["seat_floor"]))
+        result.append((None, None, "seat_fore_aft_acc", rows["seat_fore_aft"]))
+        for name in rows:
+            if name.startswith("occupant_"):
+                result.append((None, None, f"{name}_acc", rows[name]))
+    return result

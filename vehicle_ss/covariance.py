@@ -36,6 +36,7 @@ from ._friction_validity import (
 from ._immutable import FrozenMapping, ReadOnlyArrays
 from ._results import FrictionState, ResultParts, RoadHolding, result_record
 from .groups import check_friction
+from .metrics import road_holding_of  # noqa: F401  (the package's modules import it from here too)
 from .spectrum import Spectrum, psd_unit
 from .stability import InfiniteVarianceWarning, PadeAccuracyWarning, check_stable
 from .statespace import output_unit
@@ -609,44 +610,6 @@ def _free_friction_state(designs, friction_velocity, friction):
     )
 
 
-def road_holding_of(static_tyre_loads, rms, n_axles, speed):
-    """The :class:`RoadHolding` of RMS values (arrays or floats), or None and why it is absent.
-
-    Parameters
-    ----------
-    static_tyre_loads : ndarray or None
-        ``(..., n_axles)``, N.
-    rms : Mapping[str, float or ndarray]
-        Must hold ``tyre_force_j``; ``tyre_force_rate_j`` where finite.
-    n_axles : int
-    speed : float or ndarray
-        m/s, broadcasting against the RMS arrays.
-
-    Returns
-    -------
-    (RoadHolding or None, str or None)
-    """
-    missing = [f"tyre_force_{j + 1}" for j in range(n_axles) if f"tyre_force_{j + 1}" not in rms]
-    if static_tyre_loads is None or missing:
-        why = (
-            f"the system has no output {', '.join(missing)}"
-            if missing
-            else "no static_tyre_loads were given with the system"
-        )
-        return None, f"DLC, lift-off and road damage are absent: {why}"
-    forces = [rms[f"tyre_force_{j + 1}"] for j in range(n_axles)]
-    rates = [rms.get(f"tyre_force_rate_{j + 1}", np.inf) for j in range(n_axles)]
-    if all(isinstance(value, float) for value in forces + rates):
-        # One design (random_response): plain floats, no stacking needed.
-        force, rate = np.array(forces), np.array(rates)
-    else:
-        force = np.stack([np.asarray(value, dtype=float) for value in forces], axis=-1)
-        rate = np.empty(force.shape)
-        for j in range(n_axles):
-            rate[..., j] = rates[j]
-    return metrics.road_holding(force, rate, static_tyre_loads, speed), None
-
-
 def psd(vehicle, road, speed, outputs=None, f=None, *, axle_positions=None, road_inputs=None):
     """One-sided output PSDs with the exact wheelbase delays.
 
@@ -1101,7 +1064,7 @@ class TwoTrackResponse(RandomResponse):
         -------
         ndarray
         """
-        from .damage import wheel_force_quantile  # damage imports the time domain, which imports this module
+        from .metrics import wheel_force_quantile
 
         if self.wheel_road_holding is None:
             raise ValueError("per-wheel road holding needs the static tyre loads and both wheels' forces")

@@ -13,11 +13,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special
 
 from . import _validation as check
 from ._immutable import ReadOnlyArrays, read_only
-from .metrics import damage_exponent, power_law_damage, power_law_damage_untruncated
+from .metrics import damage_exponent, power_law_damage, power_law_damage_untruncated, wheel_force_quantile  # noqa: F401
 from .profiles import RoadProfile
 
 __all__ = [
@@ -62,31 +61,6 @@ def equivalent_standard_axles(axle_load, damage=1.0, exponent=4.0, standard_axle
     k = damage_exponent(exponent)
     standard = check.positive("standard_axle_load", standard_axle_load, "N")
     return (np.asarray(axle_load, dtype=float) / standard) ** k * np.asarray(damage, dtype=float)
-
-
-def wheel_force_quantile(static_load, rms_force, probability=0.95):
-    """The wheel force exceeded with probability ``1 - probability``: ``P + Phi^-1(probability) sigma``.
-
-    ``probability = 0.95`` gives the 95th-percentile wheel force ``P + 1.645 sigma``.
-
-    Parameters
-    ----------
-    static_load : array_like
-        N.
-    rms_force : array_like
-        RMS dynamic wheel force, N.
-    probability : float
-        Between 0 and 1 (exclusive).
-
-    Returns
-    -------
-    ndarray
-        N.
-    """
-    probability = check.finite("probability", probability)
-    if not 0.0 < probability < 1.0:
-        raise ValueError(f"probability must lie strictly between 0 and 1, got {probability!r}")
-    return np.asarray(static_load, dtype=float) + special.ndtri(probability) * np.asarray(rms_force, dtype=float)
 
 
 @dataclass(frozen=True, eq=False)

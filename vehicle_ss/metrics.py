@@ -370,3 +370,66 @@ def road_holding(rms_tyre_force, rms_tyre_force_rate, static_tyre_load, speed):
         lift_off_rate_per_km=rate * 1000.0 / np.asarray(speed, dtype=float)[..., None],
         mean_lift_off_duration=duration,
     )
+
+
+def wheel_force_quantile(static_load, rms_force, probability=0.95):
+    """The wheel force exceeded with probability ``1 - probability``: ``P + Phi^-1(probability) sigma``.
+
+    ``probability = 0.95`` gives the 95th-percentile wheel force ``P + 1.645 sigma``.
+
+    Parameters
+    ----------
+    static_load : array_like
+        N.
+    rms_force : array_like
+        RMS dynamic wheel force, N.
+    probability : float
+        Between 0 and 1 (exclusive).
+
+    Returns
+    -------
+    ndarray
+        N.
+    """
+    probability = check.finite("probability", probability)
+    if not 0.0 < probability < 1.0:
+        raise ValueError(f"probability must lie strictly between 0 and 1, got {probability!r}")
+    return np.asarray(static_load, dtype=float) + special.ndtri(probability) * np.asarray(rms_force, dtype=float)
+
+
+def road_holding_of(static_tyre_loads, rms, n_axles, speed):
+    """The :class:`RoadHolding` of RMS values (arrays or floats), or None and why it is absent.
+
+    Parameters
+    ----------
+    static_tyre_loads : ndarray or None
+        ``(..., n_axles)``, N.
+    rms : Mapping[str, float or ndarray]
+        Must hold ``tyre_force_j``; ``tyre_force_rate_j`` where finite.
+    n_axles : int
+    speed : float or ndarray
+        m/s, broadcasting against the RMS arrays.
+
+    Returns
+    -------
+    (RoadHolding or None, str or None)
+    """
+    missing = [f"tyre_force_{j + 1}" for j in range(n_axles) if f"tyre_force_{j + 1}" not in rms]
+    if static_tyre_loads is None or missing:
+        why = (
+            f"the system has no output {', '.join(missing)}"
+            if missing
+            else "no static_tyre_loads were given with the system"
+        )
+        return None, f"DLC, lift-off and road damage are absent: {why}"
+    forces = [rms[f"tyre_force_{j + 1}"] for j in range(n_axles)]
+    rates = [rms.get(f"tyre_force_rate_{j + 1}", np.inf) for j in range(n_axles)]
+    if all(isinstance(value, float) for value in forces + rates):
+        # One design (random_response): plain floats, no stacking needed.
+        force, rate = np.array(forces), np.array(rates)
+    else:
+        force = np.stack([np.asarray(value, dtype=float) for value in forces], axis=-1)
+        rate = np.empty(force.shape)
+        for j in range(n_axles):
+            rate[..., j] = rates[j]
+    return road_holding(force, rate, static_tyre_loads, speed), None

@@ -249,7 +249,7 @@ class RoadProfileStream:
     """
 
     def __init__(self, road, spacing=0.01, seed=None):
-        from .twotrack import TwoTrackRoad  # a call-time import: twotrack imports the road models only
+        from .wheelpaths import TwoTrackRoad  # a call-time import: wheelpaths imports the road models only
 
         check_vehicle_and_road(road=road)
         self.spacing = check.positive("spacing", spacing, "m")
@@ -1451,7 +1451,7 @@ def fit_coherence(estimate, path_spacing, n_range=None, waviness=2.0, a=1.0):
     """
     import scipy.optimize
 
-    from .twotrack import _ChronoCoherence
+    from .wheelpaths import _ChronoCoherence
 
     if not isinstance(estimate, CoherenceEstimate):
         raise TypeError(f"estimate must be a CoherenceEstimate (see profile_coherence), got {type(estimate).__name__}")

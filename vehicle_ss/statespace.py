@@ -14,7 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-__all__ = ["VehicleMatrices", "vehicle_matrices", "vehicle_system", "output_names", "output_unit"]
+from .assembly import kinematic_rows  # the assembly's named rows; statespace builds on it
+
+__all__ = ["VehicleMatrices", "vehicle_matrices", "output_names", "output_unit"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -369,45 +371,6 @@ def _free_arrays(mech, body_names, acc, batch, nq, n, ni):
     )
 
 
-def kinematic_rows(mech, body_names):
-    """Named kinematic quantities as rows over ``q``, in output order.
-
-    Returns
-    -------
-    list of (name, rate_name, acc_name, row)
-        Body bounce and pitch, axle motion (all three outputs), then the
-        driver's accelerations (``name`` and ``rate_name`` None: only the
-        acceleration is an output).
-    """
-    rows = mech.point_rows
-    batch = mech.mass.shape[:-2]
-    nq = len(mech.coordinate_names)
-    result = []
-    for body in body_names:
-        result.append((f"{body}_bounce", f"{body}_bounce_rate", f"{body}_acc", rows[f"{body}_bounce"]))
-        if f"{body}_pitch" in rows:
-            result.append((f"{body}_pitch", f"{body}_pitch_rate", f"{body}_pitch_acc", rows[f"{body}_pitch"]))
-    for j, slot in enumerate(mech.axle_slots):
-        row = np.zeros(batch + (nq,))
-        row[..., slot] = 1.0
-        result.append((f"axle_{j + 1}", f"axle_{j + 1}_rate", f"axle_{j + 1}_acc", row))
-    for name, _kind, _members in mech.groups:  # section 21: a walking beam's bounce and pitch
-        if f"{name}_bounce" in rows:
-            result.append((f"{name}_bounce", f"{name}_bounce_rate", f"{name}_acc", rows[f"{name}_bounce"]))
-            result.append((f"{name}_pitch", f"{name}_pitch_rate", f"{name}_pitch_acc", rows[f"{name}_pitch"]))
-    if "driver_vertical" in rows:
-        result.append((None, None, "driver_acc", rows["driver_vertical"]))
-        result.append((None, None, "driver_fore_aft_acc", rows["driver_fore_aft"]))
-    if "seat_vertical" in rows:  # section 19: the suspended seat and its occupant
-        result.append((None, None, "seat_acc", rows["seat_vertical"]))
-        result.append((None, None, "seat_floor_acc", rows["seat_floor"]))
-        result.append((None, None, "seat_fore_aft_acc", rows["seat_fore_aft"]))
-        for name in rows:
-            if name.startswith("occupant_"):
-                result.append((None, None, f"{name}_acc", rows[name]))
-    return result
-
-
 def output_names(vehicle):
     """Names of the outputs every analysis offers for ``vehicle``.
 
@@ -423,64 +386,6 @@ def output_names(vehicle):
         rates, which the random response adds).
     """
     return vehicle_matrices(vehicle).output_names
-
-
-def vehicle_system(vehicle, actuators=False):
-    """The vehicle as a ``control.StateSpace`` with named signals.
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-    actuators : bool
-        Add inputs ``actuator_1..actuator_n``: a force (N) between the body
-        and axle j, positive pushing them apart (the sign of a suspension
-        extension). The accelerations get the matching feedthrough. An
-        active suspension is then one ``control.interconnect`` away.
-
-    Returns
-    -------
-    control.StateSpace
-        Inputs ``u1..un`` (road displacement under axle j, m) and
-        ``du1..dun`` (its rate, m/s), then ``actuator_j``; states
-        ``<coordinate>`` and ``<coordinate>_rate``; outputs as in
-        :func:`vehicle_matrices`. A three-dimensional vehicle has one
-        road input per wheel instead, ``u1_left, u1_right, ..., un_right``
-        (m) then ``du1_left, ..., dun_right`` (m/s), states over the
-        pitch-plane and the roll coordinates, and the outputs of its random
-        response (per wheel and roll ones included; docs/model.md section
-        15); :func:`~vehicle_ss.random_response` analyses such a system on
-        a :class:`~vehicle_ss.TwoTrackRoad`.
-    """
-    import control
-
-    n = vehicle.n_axles
-    if vehicle.three_dimensional:
-        if actuators:
-            raise NotImplementedError("actuators=True is not supported on a three-dimensional vehicle yet")
-        from .twotrack import two_track_matrices, wheel_input_names
-
-        m = two_track_matrices(vehicle)
-        u_names, du_names = wheel_input_names(n)
-        inputs = list(u_names) + list(du_names)
-    else:
-        m = vehicle_matrices(vehicle)
-        inputs = [f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)]
-    B = np.hstack([m.B_u, m.B_du])
-    D = np.hstack([m.D_u, m.D_du])
-    if actuators:
-        B_act, D_act = actuator_arrays(vehicle, m)
-        B, D = np.hstack([B, B_act]), np.hstack([D, D_act])
-        inputs += [f"actuator_{j + 1}" for j in range(n)]
-    return control.ss(
-        m.A,
-        B,
-        m.C,
-        D,
-        inputs=inputs,
-        outputs=list(m.output_names),
-        states=list(m.state_names),
-        name=vehicle.name.replace(" ", "_").replace("-", "_"),
-    )
 
 
 def actuator_arrays(vehicle, m):

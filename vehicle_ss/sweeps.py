@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -29,6 +30,8 @@ from .groups import check_friction
 from .naming import check_values, split_names
 from .parameters import design_parts
 from .stability import UnstableDesignError
+from .twotrack import batched_roll_matrices, wheel_combinations
+from .wheelpaths import TwoTrackRoad
 
 __all__ = ["SweepResult", "sweep"]
 
@@ -269,8 +272,6 @@ def sweep(
     if twice:
         raise ValueError(f"parameter(s) {twice} given both in grids and as keywords")
     if vehicle.three_dimensional and not ride_weighting and suspension_friction is None:
-        from .twotrack import three_dimensional_sweep
-
         axes_given = {**named, **preset_parameters}
         if not _has_friction(vehicle, axes_given):
             # Batched: the half-sum through the engine, the roll systems of all designs at once.
@@ -460,4 +461,170 @@ def sweep_result(solution, designs, axes, shape, speeds, speed_axis, friction_ve
         infinite_variance=FrozenMapping(solution.causes),
         road_holding=holding,
         friction=friction,
+    )
+
+
+# The batched sweep of a three-dimensional vehicle (docs/model.md sections 15 and 23).
+
+
+def _roll_variances(roll, road, speeds, positions, name, design_name, contact=None):
+    """Variances ``(D, S, ny)`` of batched roll systems on the half-difference profile, exact, and their names.
+
+    ``contact``: ``(D, n)`` tyre contact lengths, m (None: point contact).
+    """
+    from . import _augmented, _engine
+    from .stability import check_stable, infinite_variance_causes
+
+    filters, filter_eig = _engine._stacked_filters(road, speeds)
+    filters = _engine.with_windows(filters, None if contact is None else contact[:, None, :], speeds[None, :])
+    vm = SimpleNamespace(**{k: (v[:, None] if isinstance(v, np.ndarray) else v) for k, v in vars(roll).items()})
+    tau = positions[:, None, :] / speeds[None, :, None]
+    aug, names = _engine.with_tyre_force_rates(
+        _augmented.augment(vm, filters, tau), roll.output_names, positions.shape[1]
+    )
+    eig = check_stable(vm.A, name, design_name=lambda index: design_name(index[0]))
+    infinite = _augmented.infinite_rows(aug)
+    values = np.maximum(
+        _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig, filter_eig=filter_eig), 0.0
+    )
+    values = np.broadcast_to(values, infinite.shape).copy()
+    values[infinite] = np.inf
+    causes = {}
+    if infinite.any():
+        white = [_engine.road_filter(road, float(v))[0] for v in speeds]
+        causes = infinite_variance_causes(
+            names,
+            infinite.any(axis=(0, 1)),
+            np.abs(roll.D_u).max(axis=0),
+            np.abs(roll.D_du).max(axis=0),
+            max(abs(f.d_u) for f in white),
+            max(abs(f.d_du) for f in white),
+        )
+    return names, values, causes
+
+
+def three_dimensional_sweep(
+    vehicle, road, speeds, speed_axis, grids, friction=None, progress=None, workers=None, executor=None
+):
+    """The exact sweep of a three-dimensional vehicle, batched over the designs (docs/model.md section 15).
+
+    The half-sum part of every design is the pitch-plane sweep's (the
+    batched engine on the half-sum profile); the roll systems of all
+    designs are assembled at once (:func:`batched_roll_matrices`) and solved
+    batched on the half-difference profile; every output's variance is
+    the sum of its two parts' (the halves are uncorrelated for a real
+    coherence). The same numbers as a loop of
+    :func:`~vehicle_ss.random_response` at each grid point.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A three-dimensional vehicle.
+    road : RoadModel or TwoTrackRoad
+        A one-track road is a two-track road of coherence 1.
+    speeds : ndarray
+        m/s.
+    speed_axis : bool
+        Whether the speeds form the last axis of the grid.
+    grids : Mapping[str, array_like]
+        Parameter name -> values, as :func:`~vehicle_ss.sweep`.
+    friction : None
+        Suspension friction is not batched here (the caller loops).
+    progress : bool, optional
+    workers : int, optional
+    executor : concurrent.futures.Executor, optional
+        For the half-sum part, as :func:`~vehicle_ss.sweep`.
+
+    Returns
+    -------
+    SweepResult
+    """
+    from . import _engine
+
+    if not isinstance(road, TwoTrackRoad):
+        road = TwoTrackRoad(road, 1.0)
+    one_mount = [name for name in grids if name.startswith("mount_") and "." in name]
+    if one_mount:
+        # Section 19: one mount of a symmetric pair changed alone makes the set asymmetric, which the split refuses.
+        raise ValueError(
+            f"sweep of a three-dimensional vehicle over {', '.join(one_mount)}: changing one mount of a symmetric "
+            "pair alone makes the mounts asymmetric, which the exact split into pitch-plane and roll systems cannot "
+            "take (docs/model.md section 19); build each design with both mounts of the pair changed instead"
+        )
+    axes, shape, parts = _parameter_designs(vehicle, grids)
+    design_name = GridDesignName(tuple(axes), tuple(axes.values()), shape)
+    check_workers(workers, executor)
+    designs = designs_of_parts(vehicle, parts, design_name=design_name)
+    roll = batched_roll_matrices(parts, designs.static_tyre_loads, design_name)
+    D, S, n = designs.count, speeds.size, designs.n_axles
+    contact = designs.contact_length
+    pieces = _engine.chunk_count(D, S)
+    with (
+        Progress(2 * D * S, "sweep: designs x speeds", progress) as meter,
+        executor_for(workers, executor, pieces) as runner,
+    ):
+        total = _engine.solve(designs, road.half_sum, speeds, meter=meter, executor=runner)
+        chunk = max(1, _engine.CHUNK // S)
+        pieces = []
+        for start in range(0, D, chunk):
+            stop = min(start + chunk, D)
+            part = SimpleNamespace(
+                **{k: (v[start:stop] if isinstance(v, np.ndarray) else v) for k, v in vars(roll).items()}
+            )
+            pieces.append(
+                _roll_variances(
+                    part,
+                    road.half_difference,
+                    speeds,
+                    designs.axle_positions[start:stop],
+                    f"{vehicle.name} (roll)",
+                    lambda k, start=start: design_name(start + k),
+                    None if contact is None else contact[start:stop],
+                )
+            )
+            meter.advance((stop - start) * S)
+    roll_names = pieces[0][0]
+    roll_variance = np.concatenate([p[1] for p in pieces])
+    roll_causes = {}
+    for p in pieces:
+        roll_causes.update(p[2])
+    combos = wheel_combinations(total.names, roll_names, n)
+    full_shape = tuple(shape) + ((S,) if speed_axis else ())
+    if speed_axis:
+        axes = {**axes, "speed": speeds}
+    rms, causes = {}, {}
+    for name, terms in combos.items():
+        variance = np.zeros((D, S))
+        for (source_names, values, source_causes), term in zip(
+            ((total.names, total.variance, total.causes), (roll_names, roll_variance, roll_causes)), terms
+        ):
+            if term is None:
+                continue
+            k = source_names.index(term[0])
+            variance = variance + term[1] ** 2 * values[:, :, k]
+            if source_names[k] in source_causes:
+                causes[name] = source_causes[source_names[k]]
+        rms[name] = read_only(np.sqrt(variance).reshape(full_shape))
+    speed_grid = np.broadcast_to(speeds[None, :], (D, S)).reshape(full_shape)
+    loads = np.broadcast_to(designs.static_tyre_loads[:, None, :], (D, S, n)).reshape(full_shape + (n,))
+    holding, _ = road_holding_of(loads, rms, n, speed_grid)
+
+    def grid(array):
+        return array.reshape(full_shape + array.shape[2:])
+
+    state = FrictionState(
+        suspension_friction=grid(total.suspension_friction),
+        friction_velocity=None,
+        equivalent_damping=grid(total.equivalent_damping),
+        locked=grid(total.locked),
+        friction_iterations=grid(total.friction_iterations),
+    )
+    return SweepResult(
+        axes=FrozenMapping({name: read_only(axis) for name, axis in axes.items()}),
+        shape=full_shape,
+        names=tuple(combos),
+        rms=FrozenMapping(rms),
+        infinite_variance=FrozenMapping(causes),
+        road_holding=holding,
+        friction=state,
     )

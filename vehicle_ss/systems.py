@@ -171,8 +171,6 @@ def linear_model(source, axle_positions=None, static_tyre_loads=None, road_input
     )
     difference = None
     if wheels is not None:
-        from .twotrack import half_sum_and_difference
-
         arrays, difference = half_sum_and_difference(arrays)
     return LinearModel(
         arrays=arrays,
@@ -220,7 +218,7 @@ def _wheel_columns(system, n):
     a system with some must have ``u<j>_left`` and ``u<j>_right`` for every
     axle, and no other input.
     """
-    from .twotrack import wheel_input_names
+    from .wheelpaths import wheel_input_names
 
     labels = list(system.input_labels)
     u_names, du_names = wheel_input_names(n)
@@ -331,3 +329,38 @@ def pade_delay(delay, order, input="w", output="w_delayed", name="pade_delay"):
         states=[f"{name}_{k + 1}" for k in range(order)],
         name=str(name),
     )
+
+
+def half_sum_and_difference(arrays):
+    """A per-wheel system's arrays driven by the half-sum and by the half-difference of each axle's inputs.
+
+    With ``u_L = u_s + u_d`` and ``u_R = u_s - u_d``, the columns ``B_L u_L
+    + B_R u_R`` become ``(B_L + B_R) u_s + (B_L - B_R) u_d``.
+
+    Parameters
+    ----------
+    arrays : VehicleMatrices
+        Input columns per wheel, left before right for each axle.
+
+    Returns
+    -------
+    (VehicleMatrices, VehicleMatrices)
+        One road input per axle each: the half-sum's, the half-difference's.
+    """
+
+    def pair(sign):
+        def fold(matrix):
+            return matrix[:, 0::2] + sign * matrix[:, 1::2]
+
+        return VehicleMatrices(
+            A=arrays.A,
+            B_u=fold(arrays.B_u),
+            B_du=fold(arrays.B_du),
+            C=arrays.C,
+            D_u=fold(arrays.D_u),
+            D_du=fold(arrays.D_du),
+            state_names=arrays.state_names,
+            output_names=arrays.output_names,
+        )
+
+    return pair(1.0), pair(-1.0)

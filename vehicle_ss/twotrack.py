@@ -14,22 +14,27 @@ from __future__ import annotations
 import functools
 import math
 import warnings
-from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 import numpy as np
 
-from . import _validation as check
 from . import mounts as _mounts
+from . import statespace as _statespace
 from .assembly import batched_roll_mechanics
 from .parts import GRAVITY
-from .road import RationalRoad, RoadFilter, RoadModel, fit_road
 from .statespace import VehicleMatrices
+from .wheelpaths import (  # noqa: F401  (the road part lives there; these names stay importable here)
+    CHRONO_COHERENCE,
+    SIDES,
+    TwoTrackRoad,
+    _ChronoCoherence,
+    _is_rational,
+    _ScaledRoad,
+    chrono_coherence,
+    wheel_input_names,
+)
 
-__all__ = ["TwoTrackRoad", "chrono_coherence", "CHRONO_COHERENCE"]
-
-CHRONO_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6, 0.8), "E": (0.8, 0.5)}
-"""ISO 8608 class -> ``(Omega_p, p)`` of Project Chrono's RandomSurfaceTerrain (its presets ``ISO8608_*_CORR``)."""
+__all__ = ["TwoTrackRoad", "chrono_coherence", "CHRONO_COHERENCE", "vehicle_system"]
 
 
 @functools.lru_cache(maxsize=256)
@@ -305,27 +310,6 @@ def wheel_combinations(sum_names, diff_names, n_axles):
     return dict(_combinations(tuple(sum_names), tuple(diff_names), int(n_axles)))
 
 
-SIDES = ("left", "right")
-"""The wheel sides, in the order of every per-wheel array and input pair."""
-
-
-def wheel_input_names(n_axles):
-    """The road inputs of a three-dimensional vehicle's system, in order.
-
-    Parameters
-    ----------
-    n_axles : int
-
-    Returns
-    -------
-    (tuple of str, tuple of str)
-        ``u1_left, u1_right, ..., un_right`` (road displacement under each
-        wheel, m) and ``du1_left, ..., dun_right`` (its rate, m/s).
-    """
-    u = tuple(f"u{j + 1}_{side}" for j in range(n_axles) for side in SIDES)
-    return u, tuple("d" + name for name in u)
-
-
 @functools.lru_cache(maxsize=256)
 def two_track_matrices(vehicle):
     """The whole three-dimensional vehicle as state-space arrays driven by each wheel's road input.
@@ -436,43 +420,8 @@ def combined_rows(combos, sum_rows, difference_rows, width):
     return out
 
 
-def half_sum_and_difference(arrays):
-    """A per-wheel system's arrays driven by the half-sum and by the half-difference of each axle's inputs.
-
-    With ``u_L = u_s + u_d`` and ``u_R = u_s - u_d``, the columns ``B_L u_L
-    + B_R u_R`` become ``(B_L + B_R) u_s + (B_L - B_R) u_d``.
-
-    Parameters
-    ----------
-    arrays : VehicleMatrices
-        Input columns per wheel, left before right for each axle.
-
-    Returns
-    -------
-    (VehicleMatrices, VehicleMatrices)
-        One road input per axle each: the half-sum's, the half-difference's.
-    """
-
-    def pair(sign):
-        def fold(matrix):
-            return matrix[:, 0::2] + sign * matrix[:, 1::2]
-
-        return VehicleMatrices(
-            A=arrays.A,
-            B_u=fold(arrays.B_u),
-            B_du=fold(arrays.B_du),
-            C=arrays.C,
-            D_u=fold(arrays.D_u),
-            D_du=fold(arrays.D_du),
-            state_names=arrays.state_names,
-            output_names=arrays.output_names,
-        )
-
-    return pair(1.0), pair(-1.0)
-
-
 def per_wheel_arrays(half_sum, half_difference):
-    """The inverse of :func:`half_sum_and_difference`: input columns per wheel, left before right.
+    """The inverse of :func:`vehicle_ss.systems.half_sum_and_difference`: input columns per wheel, left before right.
 
     Parameters
     ----------
@@ -672,198 +621,6 @@ def coherence_remainder_covariance(aug, speed, weight, n_top):
     return 0.5 * (cov + cov.T)
 
 
-class _ScaledRoad(RoadModel):
-    """A road model whose profile is ``scale`` times another's (PSD times ``scale^2``)."""
-
-    def __init__(self, road, scale):
-        self.road, self.scale = road, float(scale)
-
-    def __reduce__(self):
-        return (_ScaledRoad, (self.road, self.scale))
-
-    def __repr__(self):
-        return f"{self.scale:.6g} x {self.road!r}"
-
-    def _spatial_psd(self, n):
-        return self.scale**2 * self.road._spatial_psd(n)
-
-    def _filter(self, speed):
-        f = self.road._filter(speed)
-        return RoadFilter(
-            A=f.A,
-            b=f.b,
-            c_u=self.scale * f.c_u,
-            d_u=self.scale * f.d_u,
-            c_du=self.scale * f.c_du,
-            d_du=self.scale * f.d_du,
-            state_names=f.state_names,
-        )
-
-
-def chrono_coherence(road_class, path_spacing, waviness=2.0, a=1.0):
-    """The coherence form of Project Chrono's two-track random terrain, as a callable of ``n``.
-
-    ``gamma(Omega) = (1 + (Omega B^a / Omega_p)^w)^(-p)`` with ``Omega = 2 pi n``
-    (rad/m) and ``B`` the path spacing (docs/model.md section 15; Chrono's
-    ``RandomSurfaceTerrain::Coherence``, whose header cites Loehe and
-    Zehelein 2005 and Quarz 2004). The value is read as ``gamma``, not
-    ``gamma^2``, as Chrono uses it.
-
-    Parameters
-    ----------
-    road_class : {"A", "B", "C", "D", "E"}
-        ISO 8608 class, which picks ``(Omega_p, p)`` from :data:`CHRONO_COHERENCE`.
-    path_spacing : float
-        ``B``, the lateral distance between the wheel paths, m.
-    waviness : float
-        ``w``: Chrono passes the road's waviness (2 in its presets).
-    a : float
-        The exponent of ``B`` (1 in Chrono's presets).
-
-    Returns
-    -------
-    callable
-        ``gamma(n)`` for spatial frequencies ``n`` in cycles/m, values in (0, 1].
-    """
-    if road_class not in CHRONO_COHERENCE:
-        raise ValueError(f"road_class must be one of {sorted(CHRONO_COHERENCE)}, got {road_class!r}")
-    omega_p, p = CHRONO_COHERENCE[road_class]
-    spacing = check.positive("path_spacing", path_spacing, "m")
-    return _ChronoCoherence(omega_p, p, float(waviness), float(a), spacing)
-
-
-@dataclass(frozen=True)
-class _ChronoCoherence:
-    omega_p: float
-    p: float
-    w: float
-    a: float
-    spacing: float
-
-    def __call__(self, n):
-        omega = 2.0 * math.pi * np.asarray(n, dtype=float)
-        return (1.0 + (omega * self.spacing**self.a / self.omega_p) ** self.w) ** (-self.p)
-
-
-@dataclass(frozen=True, eq=False)
-class TwoTrackRoad(RoadModel):
-    """Two wheel paths with the same PSD and a real coherence (docs/model.md section 15).
-
-    As a :class:`RoadModel` (for a pitch-plane vehicle) it is the half-sum
-    profile, PSD ``S (1 + gamma)/2``; :attr:`path_road` is one path.
-
-    Parameters
-    ----------
-    road : RoadModel
-        Each path's road model, PSD ``S(n)``.
-    coherence : float or callable
-        ``gamma(n) = S_LR(n) / S(n)``: a number in [0, 1] (1: identical paths,
-        0: independent) or a callable of the spatial frequency ``n``
-        (cycles/m) with values in [0, 1] (e.g. :func:`chrono_coherence`).
-    path_spacing : float, optional
-        Distance between the wheel paths, m (> 0), for coherence models that
-        depend on it.
-    n_range : (float, float)
-        Spatial band of the fit, cycles/m, for a frequency-dependent
-        coherence.
-    poles : int
-        Poles of each fitted filter, for a frequency-dependent coherence.
-    relative_degree : int
-        Relative degree of each fitted filter (2: a finite road rate, so a
-        damped tyre's force has a finite variance).
-    """
-
-    road: RoadModel
-    coherence: object
-    path_spacing: float | None = None
-    n_range: tuple = (0.01, 10.0)
-    poles: int = 6
-    relative_degree: int = 2
-    _halves: tuple = field(default=None, repr=False)
-
-    def __post_init__(self):
-        if not isinstance(self.road, RoadModel):
-            raise TypeError(f"road must be a RoadModel, got {self.road!r}")
-        if self.path_spacing is not None:
-            object.__setattr__(self, "path_spacing", check.positive("path_spacing", self.path_spacing, "m"))
-        if callable(self.coherence):
-            n = np.geomspace(*self.n_range, 400)
-            values = np.asarray(self.coherence(n), dtype=float)
-            if not np.all((values >= 0.0) & (values <= 1.0)):
-                bad = float(values[~((values >= 0.0) & (values <= 1.0))][0])
-                raise ValueError(f"coherence(n) must lie in [0, 1] (a real coherence), got {bad!r}")
-            halves = tuple(self._fit(sign) for sign in (1.0, -1.0))
-        else:
-            gamma = float(self.coherence)
-            if not 0.0 <= gamma <= 1.0:  # also refuses NaN
-                raise ValueError(f"coherence must lie in [0, 1] (1: identical paths, 0: independent), got {gamma!r}")
-            object.__setattr__(self, "coherence", gamma)
-            halves = (
-                (_ScaledRoad(self.road, math.sqrt((1 + gamma) / 2)), 0.0),
-                (_ScaledRoad(self.road, math.sqrt((1 - gamma) / 2)), 0.0),
-            )
-        object.__setattr__(self, "_halves", halves)
-
-    def _fit(self, sign):
-        def target(n):
-            return self.road.spatial_psd(n) * (1.0 + sign * np.asarray(self.coherence(n), dtype=float)) / 2.0
-
-        fitted = fit_road(target, self.n_range, poles=self.poles, relative_degree=self.relative_degree)
-        n = np.geomspace(*self.n_range, 400)
-        goal = target(n)
-        keep = goal > 1e-12 * goal.max()
-        error = float(np.sqrt(np.mean((fitted.spatial_psd(n)[keep] / goal[keep] - 1.0) ** 2)))
-        return fitted, error
-
-    @property
-    def half_sum(self):
-        """The half-sum profile ``(u_L + u_R)/2`` as a road model, PSD ``S (1 + gamma)/2``."""
-        return self._halves[0][0]
-
-    @property
-    def half_difference(self):
-        """The half-difference profile ``(u_L - u_R)/2`` as a road model, PSD ``S (1 - gamma)/2``."""
-        return self._halves[1][0]
-
-    @property
-    def coherence_fit_error(self):
-        """RMS relative error of the fitted half-sum and half-difference PSDs over ``n_range`` (0: exact)."""
-        return max(self._halves[0][1], self._halves[1][1])
-
-    @property
-    def path_road(self):
-        """One wheel path's road model."""
-        return self.road
-
-    def coherence_at(self, n):
-        """The coherence ``gamma(n)`` at spatial frequencies ``n`` (cycles/m).
-
-        Parameters
-        ----------
-        n : array_like
-            Spatial frequency, cycles/m.
-
-        Returns
-        -------
-        ndarray
-        """
-        n = np.asarray(n, dtype=float)
-        if callable(self.coherence):
-            return np.asarray(self.coherence(n), dtype=float)
-        return np.full(n.shape, self.coherence)
-
-    def _spatial_psd(self, n):
-        return self.half_sum._spatial_psd(n)
-
-    def _filter(self, speed):
-        return self.half_sum._filter(speed)
-
-
-def _is_rational(road):
-    return isinstance(road, RationalRoad)
-
-
-# Sweeps of three-dimensional vehicles: the roll system of every design at once.
 def batched_roll_matrices(parts, static_tyre_loads, design_name=None, locked=()):
     """The roll systems of a batch of designs as state-space arrays with a leading design axis.
 
@@ -1051,170 +808,57 @@ def batched_roll_matrices(parts, static_tyre_loads, design_name=None, locked=())
     )
 
 
-def _roll_variances(roll, road, speeds, positions, name, design_name, contact=None):
-    """Variances ``(D, S, ny)`` of batched roll systems on the half-difference profile, exact, and their names.
-
-    ``contact``: ``(D, n)`` tyre contact lengths, m (None: point contact).
-    """
-    from . import _augmented, _engine
-    from .stability import check_stable, infinite_variance_causes
-
-    filters, filter_eig = _engine._stacked_filters(road, speeds)
-    filters = _engine.with_windows(filters, None if contact is None else contact[:, None, :], speeds[None, :])
-    vm = SimpleNamespace(**{k: (v[:, None] if isinstance(v, np.ndarray) else v) for k, v in vars(roll).items()})
-    tau = positions[:, None, :] / speeds[None, :, None]
-    aug, names = _engine.with_tyre_force_rates(
-        _augmented.augment(vm, filters, tau), roll.output_names, positions.shape[1]
-    )
-    eig = check_stable(vm.A, name, design_name=lambda index: design_name(index[0]))
-    infinite = _augmented.infinite_rows(aug)
-    values = np.maximum(
-        _augmented.exact_covariance(aug, diagonal_only=True, vehicle_eig=eig, filter_eig=filter_eig), 0.0
-    )
-    values = np.broadcast_to(values, infinite.shape).copy()
-    values[infinite] = np.inf
-    causes = {}
-    if infinite.any():
-        white = [_engine.road_filter(road, float(v))[0] for v in speeds]
-        causes = infinite_variance_causes(
-            names,
-            infinite.any(axis=(0, 1)),
-            np.abs(roll.D_u).max(axis=0),
-            np.abs(roll.D_du).max(axis=0),
-            max(abs(f.d_u) for f in white),
-            max(abs(f.d_du) for f in white),
-        )
-    return names, values, causes
-
-
-def three_dimensional_sweep(
-    vehicle, road, speeds, speed_axis, grids, friction=None, progress=None, workers=None, executor=None
-):
-    """The exact sweep of a three-dimensional vehicle, batched over the designs (docs/model.md section 15).
-
-    The half-sum part of every design is the pitch-plane sweep's (the
-    batched engine on the half-sum profile); the roll systems of all
-    designs are assembled at once (:func:`batched_roll_matrices`) and solved
-    batched on the half-difference profile; every output's variance is
-    the sum of its two parts' (the halves are uncorrelated for a real
-    coherence). The same numbers as a loop of
-    :func:`~vehicle_ss.random_response` at each grid point.
+def vehicle_system(vehicle, actuators=False):
+    """The vehicle as a ``control.StateSpace`` with named signals.
 
     Parameters
     ----------
     vehicle : Vehicle
-        A three-dimensional vehicle.
-    road : RoadModel or TwoTrackRoad
-        A one-track road is a two-track road of coherence 1.
-    speeds : ndarray
-        m/s.
-    speed_axis : bool
-        Whether the speeds form the last axis of the grid.
-    grids : Mapping[str, array_like]
-        Parameter name -> values, as :func:`~vehicle_ss.sweep`.
-    friction : None
-        Suspension friction is not batched here (the caller loops).
-    progress : bool, optional
-    workers : int, optional
-    executor : concurrent.futures.Executor, optional
-        For the half-sum part, as :func:`~vehicle_ss.sweep`.
+    actuators : bool
+        Add inputs ``actuator_1..actuator_n``: a force (N) between the body
+        and axle j, positive pushing them apart (the sign of a suspension
+        extension). The accelerations get the matching feedthrough. An
+        active suspension is then one ``control.interconnect`` away.
 
     Returns
     -------
-    SweepResult
+    control.StateSpace
+        Inputs ``u1..un`` (road displacement under axle j, m) and
+        ``du1..dun`` (its rate, m/s), then ``actuator_j``; states
+        ``<coordinate>`` and ``<coordinate>_rate``; outputs as in
+        :func:`vehicle_matrices`. A three-dimensional vehicle has one
+        road input per wheel instead, ``u1_left, u1_right, ..., un_right``
+        (m) then ``du1_left, ..., dun_right`` (m/s), states over the
+        pitch-plane and the roll coordinates, and the outputs of its random
+        response (per wheel and roll ones included; docs/model.md section
+        15); :func:`~vehicle_ss.random_response` analyses such a system on
+        a :class:`~vehicle_ss.TwoTrackRoad`.
     """
-    from . import _engine
-    from ._immutable import FrozenMapping
-    from ._progress import Progress
-    from ._results import FrictionState, read_only
-    from ._workers import check_workers, executor_for
-    from .covariance import road_holding_of
-    from .sweeps import GridDesignName, SweepResult, _parameter_designs, designs_of_parts
+    import control
 
-    if not isinstance(road, TwoTrackRoad):
-        road = TwoTrackRoad(road, 1.0)
-    one_mount = [name for name in grids if name.startswith("mount_") and "." in name]
-    if one_mount:
-        # Section 19: one mount of a symmetric pair changed alone makes the set asymmetric, which the split refuses.
-        raise ValueError(
-            f"sweep of a three-dimensional vehicle over {', '.join(one_mount)}: changing one mount of a symmetric "
-            "pair alone makes the mounts asymmetric, which the exact split into pitch-plane and roll systems cannot "
-            "take (docs/model.md section 19); build each design with both mounts of the pair changed instead"
-        )
-    axes, shape, parts = _parameter_designs(vehicle, grids)
-    design_name = GridDesignName(tuple(axes), tuple(axes.values()), shape)
-    check_workers(workers, executor)
-    designs = designs_of_parts(vehicle, parts, design_name=design_name)
-    roll = batched_roll_matrices(parts, designs.static_tyre_loads, design_name)
-    D, S, n = designs.count, speeds.size, designs.n_axles
-    contact = designs.contact_length
-    pieces = _engine.chunk_count(D, S)
-    with (
-        Progress(2 * D * S, "sweep: designs x speeds", progress) as meter,
-        executor_for(workers, executor, pieces) as runner,
-    ):
-        total = _engine.solve(designs, road.half_sum, speeds, meter=meter, executor=runner)
-        chunk = max(1, _engine.CHUNK // S)
-        pieces = []
-        for start in range(0, D, chunk):
-            stop = min(start + chunk, D)
-            part = SimpleNamespace(
-                **{k: (v[start:stop] if isinstance(v, np.ndarray) else v) for k, v in vars(roll).items()}
-            )
-            pieces.append(
-                _roll_variances(
-                    part,
-                    road.half_difference,
-                    speeds,
-                    designs.axle_positions[start:stop],
-                    f"{vehicle.name} (roll)",
-                    lambda k, start=start: design_name(start + k),
-                    None if contact is None else contact[start:stop],
-                )
-            )
-            meter.advance((stop - start) * S)
-    roll_names = pieces[0][0]
-    roll_variance = np.concatenate([p[1] for p in pieces])
-    roll_causes = {}
-    for p in pieces:
-        roll_causes.update(p[2])
-    combos = wheel_combinations(total.names, roll_names, n)
-    full_shape = tuple(shape) + ((S,) if speed_axis else ())
-    if speed_axis:
-        axes = {**axes, "speed": speeds}
-    rms, causes = {}, {}
-    for name, terms in combos.items():
-        variance = np.zeros((D, S))
-        for (source_names, values, source_causes), term in zip(
-            ((total.names, total.variance, total.causes), (roll_names, roll_variance, roll_causes)), terms
-        ):
-            if term is None:
-                continue
-            k = source_names.index(term[0])
-            variance = variance + term[1] ** 2 * values[:, :, k]
-            if source_names[k] in source_causes:
-                causes[name] = source_causes[source_names[k]]
-        rms[name] = read_only(np.sqrt(variance).reshape(full_shape))
-    speed_grid = np.broadcast_to(speeds[None, :], (D, S)).reshape(full_shape)
-    loads = np.broadcast_to(designs.static_tyre_loads[:, None, :], (D, S, n)).reshape(full_shape + (n,))
-    holding, _ = road_holding_of(loads, rms, n, speed_grid)
-
-    def grid(array):
-        return array.reshape(full_shape + array.shape[2:])
-
-    state = FrictionState(
-        suspension_friction=grid(total.suspension_friction),
-        friction_velocity=None,
-        equivalent_damping=grid(total.equivalent_damping),
-        locked=grid(total.locked),
-        friction_iterations=grid(total.friction_iterations),
-    )
-    return SweepResult(
-        axes=FrozenMapping({name: read_only(axis) for name, axis in axes.items()}),
-        shape=full_shape,
-        names=tuple(combos),
-        rms=FrozenMapping(rms),
-        infinite_variance=FrozenMapping(causes),
-        road_holding=holding,
-        friction=state,
+    n = vehicle.n_axles
+    if vehicle.three_dimensional:
+        if actuators:
+            raise NotImplementedError("actuators=True is not supported on a three-dimensional vehicle yet")
+        m = two_track_matrices(vehicle)
+        u_names, du_names = wheel_input_names(n)
+        inputs = list(u_names) + list(du_names)
+    else:
+        m = _statespace.vehicle_matrices(vehicle)
+        inputs = [f"u{j + 1}" for j in range(n)] + [f"du{j + 1}" for j in range(n)]
+    B = np.hstack([m.B_u, m.B_du])
+    D = np.hstack([m.D_u, m.D_du])
+    if actuators:
+        B_act, D_act = _statespace.actuator_arrays(vehicle, m)
+        B, D = np.hstack([B, B_act]), np.hstack([D, D_act])
+        inputs += [f"actuator_{j + 1}" for j in range(n)]
+    return control.ss(
+        m.A,
+        B,
+        m.C,
+        D,
+        inputs=inputs,
+        outputs=list(m.output_names),
+        states=list(m.state_names),
+        name=vehicle.name.replace(" ", "_").replace("-", "_"),
     )

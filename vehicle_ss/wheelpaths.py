@@ -1,0 +1,237 @@
+"""Two wheel paths: the two-track road and the names of a three-dimensional vehicle's wheel inputs.
+
+The road part of docs/model.md section 15, below the vehicle models: a
+:class:`TwoTrackRoad` (a road model for each path and their coherence),
+the coherence models (:func:`chrono_coherence`) and the input names per
+wheel. It imports the road models only, so that reading and generating
+profiles (:mod:`vehicle_ss.profiles`) needs nothing of the vehicles.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _validation as check
+from .road import RationalRoad, RoadFilter, RoadModel, fit_road
+
+__all__ = ["TwoTrackRoad", "chrono_coherence", "CHRONO_COHERENCE"]
+
+CHRONO_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6, 0.8), "E": (0.8, 0.5)}
+"""ISO 8608 class -> ``(Omega_p, p)`` of Project Chrono's RandomSurfaceTerrain (its presets ``ISO8608_*_CORR``)."""
+
+SIDES = ("left", "right")
+"""The wheel sides, in the order of every per-wheel array and input pair."""
+
+
+def wheel_input_names(n_axles):
+    """The road inputs of a three-dimensional vehicle's system, in order.
+
+    Parameters
+    ----------
+    n_axles : int
+
+    Returns
+    -------
+    (tuple of str, tuple of str)
+        ``u1_left, u1_right, ..., un_right`` (road displacement under each
+        wheel, m) and ``du1_left, ..., dun_right`` (its rate, m/s).
+    """
+    u = tuple(f"u{j + 1}_{side}" for j in range(n_axles) for side in SIDES)
+    return u, tuple("d" + name for name in u)
+
+
+class _ScaledRoad(RoadModel):
+    """A road model whose profile is ``scale`` times another's (PSD times ``scale^2``)."""
+
+    def __init__(self, road, scale):
+        self.road, self.scale = road, float(scale)
+
+    def __reduce__(self):
+        return (_ScaledRoad, (self.road, self.scale))
+
+    def __repr__(self):
+        return f"{self.scale:.6g} x {self.road!r}"
+
+    def _spatial_psd(self, n):
+        return self.scale**2 * self.road._spatial_psd(n)
+
+    def _filter(self, speed):
+        f = self.road._filter(speed)
+        return RoadFilter(
+            A=f.A,
+            b=f.b,
+            c_u=self.scale * f.c_u,
+            d_u=self.scale * f.d_u,
+            c_du=self.scale * f.c_du,
+            d_du=self.scale * f.d_du,
+            state_names=f.state_names,
+        )
+
+
+def chrono_coherence(road_class, path_spacing, waviness=2.0, a=1.0):
+    """The coherence form of Project Chrono's two-track random terrain, as a callable of ``n``.
+
+    ``gamma(Omega) = (1 + (Omega B^a / Omega_p)^w)^(-p)`` with ``Omega = 2 pi n``
+    (rad/m) and ``B`` the path spacing (docs/model.md section 15; Chrono's
+    ``RandomSurfaceTerrain::Coherence``, whose header cites Loehe and
+    Zehelein 2005 and Quarz 2004). The value is read as ``gamma``, not
+    ``gamma^2``, as Chrono uses it.
+
+    Parameters
+    ----------
+    road_class : {"A", "B", "C", "D", "E"}
+        ISO 8608 class, which picks ``(Omega_p, p)`` from :data:`CHRONO_COHERENCE`.
+    path_spacing : float
+        ``B``, the lateral distance between the wheel paths, m.
+    waviness : float
+        ``w``: Chrono passes the road's waviness (2 in its presets).
+    a : float
+        The exponent of ``B`` (1 in Chrono's presets).
+
+    Returns
+    -------
+    callable
+        ``gamma(n)`` for spatial frequencies ``n`` in cycles/m, values in (0, 1].
+    """
+    if road_class not in CHRONO_COHERENCE:
+        raise ValueError(f"road_class must be one of {sorted(CHRONO_COHERENCE)}, got {road_class!r}")
+    omega_p, p = CHRONO_COHERENCE[road_class]
+    spacing = check.positive("path_spacing", path_spacing, "m")
+    return _ChronoCoherence(omega_p, p, float(waviness), float(a), spacing)
+
+
+@dataclass(frozen=True)
+class _ChronoCoherence:
+    omega_p: float
+    p: float
+    w: float
+    a: float
+    spacing: float
+
+    def __call__(self, n):
+        omega = 2.0 * math.pi * np.asarray(n, dtype=float)
+        return (1.0 + (omega * self.spacing**self.a / self.omega_p) ** self.w) ** (-self.p)
+
+
+@dataclass(frozen=True, eq=False)
+class TwoTrackRoad(RoadModel):
+    """Two wheel paths with the same PSD and a real coherence (docs/model.md section 15).
+
+    As a :class:`RoadModel` (for a pitch-plane vehicle) it is the half-sum
+    profile, PSD ``S (1 + gamma)/2``; :attr:`path_road` is one path.
+
+    Parameters
+    ----------
+    road : RoadModel
+        Each path's road model, PSD ``S(n)``.
+    coherence : float or callable
+        ``gamma(n) = S_LR(n) / S(n)``: a number in [0, 1] (1: identical paths,
+        0: independent) or a callable of the spatial frequency ``n``
+        (cycles/m) with values in [0, 1] (e.g. :func:`chrono_coherence`).
+    path_spacing : float, optional
+        Distance between the wheel paths, m (> 0), for coherence models that
+        depend on it.
+    n_range : (float, float)
+        Spatial band of the fit, cycles/m, for a frequency-dependent
+        coherence.
+    poles : int
+        Poles of each fitted filter, for a frequency-dependent coherence.
+    relative_degree : int
+        Relative degree of each fitted filter (2: a finite road rate, so a
+        damped tyre's force has a finite variance).
+    """
+
+    road: RoadModel
+    coherence: object
+    path_spacing: float | None = None
+    n_range: tuple = (0.01, 10.0)
+    poles: int = 6
+    relative_degree: int = 2
+    _halves: tuple = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if not isinstance(self.road, RoadModel):
+            raise TypeError(f"road must be a RoadModel, got {self.road!r}")
+        if self.path_spacing is not None:
+            object.__setattr__(self, "path_spacing", check.positive("path_spacing", self.path_spacing, "m"))
+        if callable(self.coherence):
+            n = np.geomspace(*self.n_range, 400)
+            values = np.asarray(self.coherence(n), dtype=float)
+            if not np.all((values >= 0.0) & (values <= 1.0)):
+                bad = float(values[~((values >= 0.0) & (values <= 1.0))][0])
+                raise ValueError(f"coherence(n) must lie in [0, 1] (a real coherence), got {bad!r}")
+            halves = tuple(self._fit(sign) for sign in (1.0, -1.0))
+        else:
+            gamma = float(self.coherence)
+            if not 0.0 <= gamma <= 1.0:  # also refuses NaN
+                raise ValueError(f"coherence must lie in [0, 1] (1: identical paths, 0: independent), got {gamma!r}")
+            object.__setattr__(self, "coherence", gamma)
+            halves = (
+                (_ScaledRoad(self.road, math.sqrt((1 + gamma) / 2)), 0.0),
+                (_ScaledRoad(self.road, math.sqrt((1 - gamma) / 2)), 0.0),
+            )
+        object.__setattr__(self, "_halves", halves)
+
+    def _fit(self, sign):
+        def target(n):
+            return self.road.spatial_psd(n) * (1.0 + sign * np.asarray(self.coherence(n), dtype=float)) / 2.0
+
+        fitted = fit_road(target, self.n_range, poles=self.poles, relative_degree=self.relative_degree)
+        n = np.geomspace(*self.n_range, 400)
+        goal = target(n)
+        keep = goal > 1e-12 * goal.max()
+        error = float(np.sqrt(np.mean((fitted.spatial_psd(n)[keep] / goal[keep] - 1.0) ** 2)))
+        return fitted, error
+
+    @property
+    def half_sum(self):
+        """The half-sum profile ``(u_L + u_R)/2`` as a road model, PSD ``S (1 + gamma)/2``."""
+        return self._halves[0][0]
+
+    @property
+    def half_difference(self):
+        """The half-difference profile ``(u_L - u_R)/2`` as a road model, PSD ``S (1 - gamma)/2``."""
+        return self._halves[1][0]
+
+    @property
+    def coherence_fit_error(self):
+        """RMS relative error of the fitted half-sum and half-difference PSDs over ``n_range`` (0: exact)."""
+        return max(self._halves[0][1], self._halves[1][1])
+
+    @property
+    def path_road(self):
+        """One wheel path's road model."""
+        return self.road
+
+    def coherence_at(self, n):
+        """The coherence ``gamma(n)`` at spatial frequencies ``n`` (cycles/m).
+
+        Parameters
+        ----------
+        n : array_like
+            Spatial frequency, cycles/m.
+
+        Returns
+        -------
+        ndarray
+        """
+        n = np.asarray(n, dtype=float)
+        if callable(self.coherence):
+            return np.asarray(self.coherence(n), dtype=float)
+        return np.full(n.shape, self.coherence)
+
+    def _spatial_psd(self, n):
+        return self.half_sum._spatial_psd(n)
+
+    def _filter(self, speed):
+        return self.half_sum._filter(speed)
+
+
+def _is_rational(road):
+    return isinstance(road, RationalRoad)
+
+
+# Sweeps of three-dimensional vehicles: the roll system of every design at once.
