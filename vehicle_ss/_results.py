@@ -319,8 +319,3 @@ def result_record(result, header):
         record["friction"]["iterations"] = np.asarray(friction.friction_iterations).tolist()
     record["reasons"] = reasons
     return record
-
-
-def field_names(cls):
-    """The dataclass fields of a result type (for the docs test)."""
-    return tuple(f.name for f in fields(cls))

@@ -205,13 +205,6 @@ _TAIL = 40.0  # standard deviations: beyond this the Gaussian density is below 1
 
 
 def damage_exponent(exponent):
-    value = check.finite("exponent", exponent)
-    if value < 1.0:
-        raise ValueError(f"exponent must be at least 1 (a damage law W^k, k >= 1), got {value!r}")
-    return value
-
-
-def damagedamage_exponent(exponent):
     """``exponent`` as a float, or a ValueError naming it unless it is finite and at least 1."""
     value = check.finite("exponent", exponent)
     if value < 1.0:
