@@ -80,6 +80,11 @@ class Mechanics(NamedTuple):
             point_rows={k: function(v) for k, v in self.point_rows.items()},
         )
 
+    @property
+    def element_friction_given(self):
+        """True where a mount or the seat has dry friction (docs/model.md section 9), in any design."""
+        return bool(self.friction_elements) and bool(np.any(np.asarray(self.element_friction) > 0.0))
+
 
 def _fields(part):
     return tuple(part) if isinstance(part, tuple) else tuple(getattr(part, f.name) for f in dataclasses.fields(part))

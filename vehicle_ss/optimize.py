@@ -491,7 +491,7 @@ def _not_smooth(vehicle, parameters, objective, limits, initial):
         return "tyre contact lengths are not differentiated yet"
     if np.any(np.asarray(mech.suspension_friction) > 0.0):
         return "suspension friction may lock a suspension, where the response has no derivative"
-    if mech.friction_elements and np.any(np.asarray(mech.element_friction) > 0.0):
+    if mech.element_friction_given:
         return "friction in mounts or the seat is not differentiated yet"
     for name, alias in zip(parameters, _field_map(vehicle, parameters)):
         if any(f.endswith((".contact_length", ".suspension_friction")) for f in alias):

@@ -423,7 +423,7 @@ def sensitivity(
     for field, what in _NOT_YET.items():
         if np.any(np.asarray(getattr(mech, field)) != 0.0):
             raise NotImplementedError(f"sensitivity of a vehicle with {what}")
-    if mech.friction_elements and np.any(np.asarray(mech.element_friction) > 0.0):
+    if mech.element_friction_given:
         # The fixed point's implicit derivative covers the suspensions' friction only: refused, not wrong.
         raise NotImplementedError(
             "sensitivity of a vehicle with friction in mounts or the seat (their friction is linearised, "

@@ -1817,7 +1817,7 @@ def _linear_reference(vehicle, road, speed, friction, friction_velocity):
     """The linear-theory response with the friction linearised by the same law."""
     # The mounts' and the seat's friction (the vehicle's own) is linearised too: by the run's law as well.
     mech = vehicle.mechanics
-    elements = bool(mech.friction_elements) and bool(np.any(np.asarray(mech.element_friction) > 0.0))
+    elements = mech.element_friction_given
     if vehicle.three_dimensional:
         from .covariance import two_track_response
 
