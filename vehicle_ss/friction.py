@@ -45,7 +45,7 @@ from . import _augmented
 from ._friction_validity import FrictionLinearisationWarning
 from .groups import friction_row_name, leaf_rows
 from .mounts import friction_element_row
-from .stability import check_stable
+from .stability import UnstableDesignError, check_stable
 from .statespace import VehicleMatrices, element_rate_name, lock_force_name, state_space_arrays, with_element_rates
 
 __all__ = ["equivalent_friction_damping", "FrictionLinearisationWarning"]
@@ -305,6 +305,7 @@ def solve_fixed_point(
     diverging = np.zeros(damping.shape, dtype=bool)
     picard_only = np.zeros(batch, dtype=bool)
     reach = np.ones(batch)  # share of the quasi-Newton step taken, per design
+    retreats = np.zeros(batch, dtype=int)  # steps taken halfway back from a nearly rigid iterate, per design
     inverse = _initial_inverse_jacobian(mapped, damping, has_friction)
     # ln c, the residual in logarithms and the largest relative residual
     # |G(c) - c| / G(c) of the point kept, found once per point.
@@ -352,7 +353,21 @@ def solve_fixed_point(
                 break
         candidate = np.where(has_friction & np.isfinite(step) & ~picard_only[..., None], step, mapped)
         trial = np.where(active[..., None], candidate, accepted)
-        trial_mapped = total_map(trial - damping)
+        trial, trial_mapped = _map_or_lock(
+            lambda point: total_map(point - damping),
+            trial,
+            accepted,
+            first,
+            has_friction,
+            may_lock,
+            friction_velocity,
+            active,
+            diverging,
+            retreats,
+        )
+        if trial_mapped is None:
+            break  # every design left is heading for a lock
+        candidate = np.where(active[..., None], trial, candidate)  # a step taken halfway back is no plain step
         iterations += active
         trial_y, trial_f = _log_point(trial, trial_mapped, has_friction)
         trial_residual = _residual(trial_mapped, trial, has_friction)
@@ -377,6 +392,90 @@ def solve_fixed_point(
         reach = np.where(rejected, 0.5 * reach, np.where(kept, np.minimum(1.0, 1.5 * reach), reach))
     iterations = np.where(np.any(has_friction, axis=-1), iterations, 0)
     return mapped - damping, iterations, diverging
+
+
+# An element whose equivalent damping has grown this many times past its first value and made the iterate
+# nearly rigid (the stability check's slow overdamped mode) is heading for its lock (docs/model.md section 40).
+_LOCK_GROWTH = 10.0
+
+
+def _heading_for_lock(trial, first, has, may_lock, friction_velocity):
+    """The elements of one design whose friction drove the iterate ``trial`` nearly rigid, as booleans.
+
+    None of them under the smoothed law, which never locks.
+    """
+    if friction_velocity is not None:
+        return [False] * len(trial)
+    return [bool(h and m and t > _LOCK_GROWTH * f0) for t, f0, h, m in zip(trial, first, has, may_lock)]
+
+
+# Steps taken halfway back from a nearly rigid iterate, per design, before the fixed point is taken to lie
+# beyond the solvable damping (a sliding element just below its lock threshold).
+_MAX_RETREATS = 20
+
+
+def _halfway(trial, accepted, error, retreats):
+    """The point halfway from ``accepted`` to ``trial`` in logarithms, after a nearly rigid iterate ``error``.
+
+    Raises
+    ------
+    UnstableDesignError
+        After ``_MAX_RETREATS`` retreats of a design (or where the two points
+        meet): a sliding element's fixed point lies beyond the damping that
+        can be solved, which happens just below its lock threshold.
+    """
+    met = all(abs(_log(t) - _log(a)) <= 1e-12 for t, a in zip(trial, accepted) if t > 0.0 and a > 0.0)
+    if met or retreats > _MAX_RETREATS:
+        raise UnstableDesignError(
+            f"{error} (an iterate of the friction linearisation: a sliding element's friction lies just below its "
+            "lock threshold, within a fraction of a percent, where its equivalent damping passes what can be "
+            "solved; docs/model.md section 40: move the friction a little away from the threshold)"
+        ) from error
+    return [math.sqrt(t * a) if t > 0.0 and a > 0.0 else a for t, a in zip(trial, accepted)]
+
+
+def _map_or_lock(
+    total_map, trial, accepted, first, has_friction, may_lock, friction_velocity, active, diverging, retreats
+):
+    """``total_map`` (of the total damping) of the batch at ``trial``, around the designs an iterate leaves nearly rigid.
+
+    A design whose iterate the stability check refuses as nearly rigid
+    (docs/model.md section 40) either has an element whose damping grew
+    past ``_LOCK_GROWTH`` times its first value, heading for its lock: those
+    elements are marked in ``diverging`` (for the rigid check) and the
+    design leaves the iteration (``active``, updated in place) at its last
+    point; or the step overshot a sliding element's fixed point: it goes
+    halfway back (in logarithms; ``retreats`` counts them per design, in
+    place) and is mapped again. Returns the trial
+    points and their map, or ``(trial, None)`` when no design is left.
+    """
+    may_lock = np.broadcast_to(may_lock, trial.shape)
+    while True:
+        try:
+            return trial, total_map(trial)
+        except UnstableDesignError as error:
+            position = getattr(error, "_position", None)
+            if not getattr(error, "_nearly_rigid", False) or position is None or len(position) != trial.ndim - 1:
+                raise
+            if not active[position]:
+                raise
+            heading = np.array(
+                _heading_for_lock(
+                    trial[position], first[position], has_friction[position], may_lock[position], friction_velocity
+                )
+            )
+            trial = trial.copy()
+            if heading.any():
+                diverging[position] |= heading
+                active[position] = False
+                trial[position] = accepted[position]
+                if not active.any():
+                    return trial, None
+            else:
+                retreats[position] += 1
+                trial[position] = _halfway(
+                    trial[position].tolist(), accepted[position].tolist(), error, retreats[position]
+                )
 
 
 def _exp(x):
@@ -453,6 +552,7 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
     diverging = [False] * n
     picard_only = False
     reach = 1.0
+    retreats = 0
     # _initial_inverse_jacobian: diagonal, p k_i / G_i - 1 (-1 without friction).
     diagonal = [p * _finite_or_clipped(_divide(m - c, m)) - 1.0 if h else -1.0 for m, c, h in zip(mapped, damping, has)]
     inverse = [[(1.0 / diagonal[i] if i == j else 0.0) for j in range(n)] for i in range(n)]
@@ -504,7 +604,20 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
             break
         candidate = [x if h and math.isfinite(x) and not picard_only else m for x, h, m in zip(step, has, mapped)]
         trial = candidate
-        trial_mapped = total_map([t - c for t, c in zip(trial, damping)])
+        trial_mapped = None
+        while trial_mapped is None and not any(diverging):
+            try:
+                trial_mapped = total_map([t - c for t, c in zip(trial, damping)])
+            except UnstableDesignError as error:
+                if not getattr(error, "_nearly_rigid", False):
+                    raise
+                diverging = _heading_for_lock(trial, first, has, may_lock, friction_velocity)
+                if not any(diverging):
+                    # A step past a sliding element's fixed point into damping too large to solve: halfway back.
+                    retreats += 1
+                    trial = candidate = _halfway(trial, accepted, error, retreats)
+        if any(diverging):
+            break
         iterations += 1
         trial_y, trial_f = log_point(trial, trial_mapped)
         trial_res = residual(trial_mapped, trial)
@@ -1244,10 +1357,20 @@ def _lock(mech, body_names, road_filter, tau, friction, variances, vehicle_name,
     rated = list(range(n)) + rubbing
     lock_names = [lock_force_name(e) for e in locked_elements(mech, range(size))]
     while np.any(diverging):
+        untested = {int(k) for k in np.flatnonzero(diverging)}
         for j in np.flatnonzero(diverging):
+            untested.discard(int(j))
             trial = locked | {int(j)}
-            vm = damped_arrays(mech, body_names, extra, trial)
-            force_rms = _rms(vm, [lock_names[j]], road_filter, tau, variances, vehicle_name)[0]
+            try:
+                vm = damped_arrays(mech, body_names, extra, trial)
+                force_rms = _rms(vm, [lock_names[j]], road_filter, tau, variances, vehicle_name)[0]
+            except UnstableDesignError as error:
+                # Another element heading for its lock, not yet tested, left nearly rigid by its diverged equivalent
+                # damping: it is tested beside the others held (docs/model.md section 40).
+                if not (getattr(error, "_nearly_rigid", False) and untested):
+                    raise
+                vm = damped_arrays(mech, body_names, extra, trial | untested)
+                force_rms = _rms(vm, [lock_names[j]], road_filter, tau, variances, vehicle_name)[0]
             if COULOMB_GAIN * friction[j] >= force_rms:
                 locked = trial
             may_lock[j] = False

@@ -72,7 +72,12 @@ def check_stable(Av, vehicle_name="design", design_name=None):
             "unstable design has no stationary random response (its variance would be infinite): add suspension or "
             "tyre damping"
         )
-    raise UnstableDesignError(f"{what} is not asymptotically stable: {advice}")
+    error = UnstableDesignError(f"{what} is not asymptotically stable: {advice}")
+    # For the friction fixed point (friction.solve_fixed_point): an iterate whose equivalent damping has made an
+    # element nearly rigid is an element heading for its lock, to be tested against the rigid limit.
+    error._nearly_rigid = lam.real < 0.0 and abs(lam.imag) <= 1e-9 * fastest
+    error._position = tuple(int(i) for i in index[:-1])
+    raise error
 
 
 # The covariance methods stay accurate while the road filter's fastest pole

@@ -24,6 +24,7 @@ from . import statespace as _statespace
 from ._immutable import read_only
 from .assembly import batched_roll_mechanics
 from .parts import GRAVITY
+from .stability import UnstableDesignError
 from .statespace import VehicleMatrices, with_element_rates
 from .wheelpaths import (  # noqa: F401  (the road part lives there; these names stay importable here)
     CHRONO_COHERENCE,
@@ -846,7 +847,17 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
             # leave a mode too slow to solve for in the other half's rounding); axles as section 27 has them.
             released = np.array(extra, dtype=float)
             released[[k for k in trial_index if k >= n]] = 0.0
-            rigid = respond(design(released), trial)
+            try:
+                rigid = respond(design(released), trial)
+            except UnstableDesignError as error:
+                # Another element heading for its lock, not yet tested, left nearly rigid by its diverged equivalent
+                # damping: this one is tested beside the others held (docs/model.md section 40).
+                untested = [k for k in np.flatnonzero(diverging) if may_lock[k] and k not in trial_index]
+                if not (getattr(error, "_nearly_rigid", False) and untested):
+                    raise
+                beside = trial_index | {m for k in untested for m in together(k)}
+                released[[k for k in beside if k >= n]] = 0.0
+                rigid = respond(design(released), normal_locks(lock_key(k) for k in beside))
             if j < n:
                 # Section 27: both sides of a diverging axle lock together when each side's friction covers the
                 # RMS force its rigid link carries, F_lock/2 +- M_lock/s (uncorrelated halves).

@@ -1,0 +1,88 @@
+"""Friction far above an element's lock threshold: locked, not refused as nearly rigid (docs/model.md section 40)."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import vehicle_ss as vs
+
+SPEED = 25.0  # m/s, the speed of the lock checks of sections 27 and 29
+ROAD = vs.paper_road()
+TWO_PATHS = vs.TwoTrackRoad(ROAD, 0.5)
+MOUNTS = ("mount_1", "mount_2", "mount_3", "mount_4")
+
+
+def _same(a, b):
+    # The locked model does not depend on the friction that holds it: the same solve, so rounding alone.
+    for name in a.rms:
+        assert a.rms[name] == pytest.approx(b.rms[name], rel=1e-12, abs=1e-300), name
+
+
+@pytest.fixture(scope="module")
+def truck():
+    return vs.tractor_semitrailer("loaded")
+
+
+@pytest.fixture(scope="module")
+def cab():
+    return vs.tractor_semitrailer("loaded", cab=True)
+
+
+@pytest.mark.parametrize("friction", [3e5, 1e6, 1e7])
+def test_a_suspension_far_above_its_threshold_is_locked(truck, friction):
+    # Axle 1 locks above 64 kN here (section 9); from 300 kN an iterate used to pass the stability check's
+    # nearly rigid limit before the lock test was reached.
+    near = vs.random_response(truck, ROAD, SPEED, suspension_friction=[1e5, 0.0, 0.0])
+    far = vs.random_response(truck, ROAD, SPEED, suspension_friction=[friction, 0.0, 0.0])
+    assert far.locked.tolist() == [True, False, False] and near.locked.tolist() == [True, False, False]
+    _same(far, near)
+
+
+@pytest.mark.parametrize("friction", [5e4, 1e6])
+def test_a_mount_far_above_its_threshold_is_locked(cab, friction):
+    # The cab preset's mount 1 locks above 4.74 kN (section 29); 50 kN and more used to be refused.
+    near = vs.random_response(cab.with_parameters({"mount_1.friction": 8000.0}), ROAD, SPEED)
+    far = vs.random_response(cab.with_parameters({"mount_1.friction": friction}), ROAD, SPEED)
+    assert far.element_locked.tolist() == [True, False, False]
+    _same(far, near)
+
+
+def test_a_sweep_locks_the_designs_far_above_the_threshold(truck):
+    values = [1e3, 1e5, 1e7]
+    swept = vs.sweep(truck, ROAD, SPEED, {"axle_1.suspension_friction": values})
+    assert swept.locked[:, 0].tolist() == [False, True, True]
+    for i, value in enumerate(values):
+        one = vs.random_response(truck.with_parameters({"axle_1.suspension_friction": value}), ROAD, SPEED)
+        assert swept.rms["tyre_force_1"][i] == pytest.approx(one.rms["tyre_force_1"], rel=1e-10)
+
+
+def test_four_three_dimensional_mounts_far_above_their_thresholds_take_the_rigid_limit():
+    cab = vs.tractor_semitrailer("loaded", cab=True, roll=True)
+    results = [
+        vs.random_response(cab.with_parameters({f"{m}.friction": f for m in MOUNTS}), TWO_PATHS, SPEED)
+        for f in (5e3, 1e5)
+    ]
+    for r in results:
+        assert r.element_locked.tolist() == [True, True, True, True, False]
+    _same(results[0], results[1])
+    # The locked cab is the limit of stiff mounts, converging as 1/k (section 36): measured 5.9e-4 at 1e9 N/m.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.PlausibilityWarning)
+        stiff = vs.random_response(cab.with_parameters({f"{m}.stiffness": 1e9 for m in MOUNTS}), TWO_PATHS, SPEED)
+    for name in ("cab_acc", "seat_acc", "cab_roll"):
+        assert stiff.rms[name] == pytest.approx(results[0].rms[name], rel=3e-3), name
+
+
+def test_a_friction_just_below_its_threshold_beyond_the_solvable_damping_says_so():
+    # The front mount pair here locks between 2.00 and 2.04 kN once the rear pair is held: at 2.00 kN it slides
+    # with a fixed point beyond ~1e8 N s/m, past what the stability check lets be solved.
+    cab = vs.tractor_semitrailer("loaded", cab=True, roll=True)
+    with pytest.raises(vs.UnstableDesignError, match="lock threshold"):
+        vs.random_response(cab.with_parameters({f"{m}.friction": 2000.0 for m in MOUNTS}), TWO_PATHS, SPEED)
+
+
+def test_the_smoothed_law_is_unchanged_far_above_the_threshold(truck):
+    # The smoothed law never locks (section 9): a large equivalent damping, as before.
+    r = vs.random_response(truck, ROAD, SPEED, suspension_friction=[1e6, 0.0, 0.0], friction_velocity=0.01)
+    assert not r.locked.any() and np.isfinite(r.equivalent_damping).all() and r.equivalent_damping[0] > 1e7
