@@ -31,7 +31,7 @@ QuarterCarParameters random_response RandomResponse RationalRoad read_profile ri
 road_damage_factor road_profile RoadClassification RoadComparison RoadModel RoadProfile RoadProfileStream
 RoadRoughnessWarning save_vehicle Sensitivity sensitivity simulate simulate_ensemble SimulationResult Spectrum sweep SweepResult
 tractor_semitrailer TractorSemitrailerParameters TractorSemitrailerRollParameters travel_exceedance_probability UnstableDesignError Vehicle
-vehicle_system VehicleFileError vibration_total_value TwoTrackRoad TwoTrackResponse chrono_coherence weighting_magnitude WD_PARAMETERS WK_PARAMETERS
+vehicle_system VehicleFileError vibration_total_value TwoTrackRoad TwoTrackResponse chrono_coherence rational_coherence weighting_magnitude WD_PARAMETERS WK_PARAMETERS
 COMFORT_FACTORS COMFORT_REACTIONS HEALTH_FACTORS WE_PARAMETERS HistoryComfort comfort_reactions gaussian_vdv
 health_axis history_comfort iso2631_we simulated_comfort weighted_history weighting_transient
 EXPOSURE_LIMITS DailyExposure Leg Mission daily_exposure
@@ -48,7 +48,7 @@ DynamicLoadSharing dynamic_load_sharing
 
 def test_the_public_names_are_the_pinned_list():
     assert sorted(vs.__all__) == PUBLIC, "the public surface changed: update PUBLIC (and the README) on purpose"
-    assert len(PUBLIC) == 167
+    assert len(PUBLIC) == 168
     public = {name for name in dir(vs) if not name.startswith("_")}
     modules = {name for name in public if inspect.ismodule(getattr(vs, name))}
     assert public - modules == set(PUBLIC), "names reachable as vs.<name> that are not in __all__"

@@ -149,7 +149,7 @@ from .timedomain import BUMP_STOP_STIFFNESS_RATIO, EnsembleResult, SimulationRes
 from .twotrack import vehicle_system
 from .units import kmh
 from .vehicle import Vehicle, build_vehicle
-from .wheelpaths import TwoTrackRoad, chrono_coherence
+from .wheelpaths import TwoTrackRoad, chrono_coherence, rational_coherence
 
 __version__ = "0.2.0"
 
@@ -265,6 +265,7 @@ __all__ = [
     "TwoTrackRoad",
     "TwoTrackResponse",
     "chrono_coherence",
+    "rational_coherence",
     "read_profile",
     "ride_comfort",
     "RideComfort",

@@ -104,13 +104,34 @@ def _hours(text):
 
 
 def _coherence(text):
-    """``--coherence``: ``chrono`` or a number in [0, 1]."""
+    """``--coherence``: ``chrono``, ``rational:OMEGA_P:P`` (a :func:`~vehicle_ss.rational_coherence`) or a number in [0, 1]."""
     if text.strip().lower() == "chrono":
         return "chrono"
+    if text.strip().lower().startswith("rational"):
+        from .wheelpaths import RATIONAL_COHERENCE_MAX_P
+
+        parts = text.strip().split(":")
+        try:
+            omega_p, p = float(parts[1]), float(parts[2])
+            if len(parts) != 3:
+                raise ValueError
+        except (IndexError, ValueError):
+            raise argparse.ArgumentTypeError(
+                f"--coherence rational takes the form rational:OMEGA_P:P (e.g. rational:3.0:1), got {text!r}"
+            ) from None
+        if not omega_p > 0.0 or omega_p == float("inf"):
+            raise argparse.ArgumentTypeError(f"--coherence rational: OMEGA_P must be positive and finite, got {text!r}")
+        if not (p.is_integer() and 1 <= p <= RATIONAL_COHERENCE_MAX_P):
+            raise argparse.ArgumentTypeError(
+                f"--coherence rational: P must be a whole number from 1 to {RATIONAL_COHERENCE_MAX_P}, got {text!r}"
+            )
+        return ("rational", omega_p, int(p))
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"--coherence takes a number in [0, 1] or 'chrono', got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"--coherence takes a number in [0, 1] or 'chrono' or 'rational:OMEGA_P:P', got {text!r}"
+        ) from None
     if not 0.0 <= value <= 1.0:  # also refuses NaN
         raise argparse.ArgumentTypeError(
             f"--coherence must lie in [0, 1] (1: identical wheel paths, 0: independent), got {text}"
@@ -170,7 +191,8 @@ def _parser():
     _two_track_arguments(
         parser,
         "two-track road for a three-dimensional vehicle: the coherence of the wheel paths, a number in [0, 1] "
-        "(1: identical paths) or 'chrono' (Project Chrono's form for the road's ISO class); default 1",
+        "(1: identical paths), 'chrono' (Project Chrono's form for the road's ISO class) or 'rational:OMEGA_P:P' "
+        "(its rational member, exact half filters); default 1",
     )
     parser.add_argument(
         "--hours",
@@ -204,6 +226,7 @@ def _two_track(args, road, vehicle):
     """The road a three-dimensional ``vehicle`` runs on: ``road`` in both paths with ``--coherence`` (default 1)."""
     from .road import iso8608_class
     from .twotrack import CHRONO_COHERENCE, TwoTrackRoad, chrono_coherence
+    from .wheelpaths import rational_coherence
 
     if args.coherence is None:
         if args.path_spacing is not None:
@@ -212,6 +235,11 @@ def _two_track(args, road, vehicle):
     spacing = args.path_spacing
     if spacing is not None and not spacing > 0.0:
         raise ValueError(f"--path-spacing must be positive, m, got {spacing:g}")
+    if isinstance(args.coherence, tuple):  # rational:OMEGA_P:P (docs/model.md section 37)
+        if spacing is None:
+            spacing = float(np.mean([axle.track for axle in vehicle.axles]))
+        _, omega_p, p = args.coherence
+        return TwoTrackRoad(road, rational_coherence(omega_p, p, spacing), path_spacing=spacing)
     if args.coherence == "chrono":
         road_class = iso8608_class(road.gd0)
         if road_class not in CHRONO_COHERENCE:
@@ -413,7 +441,7 @@ def _report_arguments(parser):
     _two_track_arguments(
         parser,
         "two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
-        "or 'chrono' (Project Chrono's form for the road's ISO class)",
+        "or 'chrono' (Project Chrono's form for the road's ISO class) or 'rational:OMEGA_P:P' (its rational member)",
     )
     parser.add_argument(
         "--out", default="vehicle-ss-report", metavar="DIR", help="output folder (default ./vehicle-ss-report)"
@@ -471,7 +499,7 @@ def _two_track_arguments(parser, coherence_help):
         "--coherence",
         type=_coherence,
         default=None,
-        metavar="VALUE|chrono",
+        metavar="VALUE|chrono|rational:OMEGA_P:P",
         help=coherence_help,
     )
     parser.add_argument(
@@ -479,7 +507,8 @@ def _two_track_arguments(parser, coherence_help):
         type=float,
         default=None,
         metavar="M",
-        help="distance between the wheel paths, m, for --coherence chrono (default: the mean of the axles' tracks)",
+        help="distance between the wheel paths, m, for --coherence chrono or rational (default: the mean of the axles' "
+        "tracks)",
     )
 
 
@@ -563,7 +592,8 @@ def _sensitivity_arguments(parser):
     _two_track_arguments(
         parser,
         "two-track road for a three-dimensional vehicle file: the wheel paths' coherence, a number in [0, 1] "
-        "or 'chrono' (Project Chrono's form for the road's ISO class); default 1, identical paths",
+        "or 'chrono' (Project Chrono's form for the road's ISO class) or 'rational:OMEGA_P:P' (its rational member); "
+        "default 1, identical paths",
     )
 
 

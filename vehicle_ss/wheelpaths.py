@@ -2,8 +2,8 @@
 
 The road part of docs/model.md section 15, below the vehicle models: a
 :class:`TwoTrackRoad` (a road model for each path and their coherence),
-the coherence models (:func:`chrono_coherence`) and the input names per
-wheel. It imports the road models only, so that reading and generating
+the coherence models (:func:`chrono_coherence`, :func:`rational_coherence`)
+and the input names per wheel. It imports the road models only, so that reading and generating
 profiles (:mod:`vehicle_ss.profiles`) needs nothing of the vehicles.
 """
 
@@ -16,9 +16,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _validation as check
-from .road import RationalRoad, RoadFilter, RoadModel, fit_road
+from ._lti import cascade
+from .road import N0, BandLimitedRoad, FirstOrderRoad, RationalRoad, RoadFilter, RoadModel, fit_road
 
-__all__ = ["TwoTrackRoad", "chrono_coherence", "CHRONO_COHERENCE"]
+__all__ = ["TwoTrackRoad", "chrono_coherence", "rational_coherence", "CHRONO_COHERENCE", "RATIONAL_COHERENCE_MAX_P"]
 
 CHRONO_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6, 0.8), "E": (0.8, 0.5)}
 """ISO 8608 class -> ``(Omega_p, p)`` of Project Chrono's RandomSurfaceTerrain (its presets ``ISO8608_*_CORR``)."""
@@ -117,6 +118,275 @@ class _ChronoCoherence:
         return (1.0 + (omega * self.spacing**self.a / self.omega_p) ** self.w) ** (-self.p)
 
 
+RATIONAL_COHERENCE_MAX_P = 12
+"""The largest ``p`` of :func:`rational_coherence`: the exact half filters are verified up to it (docs/model.md section 37)."""
+
+
+def rational_coherence(omega_p, p, path_spacing):
+    """The rational member of the Ammon-Bormann (Chrono) coherence form, as a callable of ``n``.
+
+    ``gamma(Omega) = (1 + (Omega B / Omega_p)^2)^(-p)`` with ``Omega = 2 pi n``
+    (rad/m), ``B`` the path spacing and ``p`` a whole number: the form of
+    :func:`chrono_coherence` with ``w = 2`` and ``a = 1`` (Chrono's presets'
+    ``w`` and ``a``), a rational function of ``Omega^2``. Its value is read
+    as ``gamma``, not ``gamma^2``, as Chrono uses the form. It is not a
+    parameter set of its own: no published rational coherence with readable
+    equations and parameter values was found (docs/model.md section 37);
+    Chrono's presets (:data:`CHRONO_COHERENCE`) have ``p`` = 3.5, 2.2, 1.3,
+    0.8 and 0.5, and section 37 tabulates how far the form with ``p`` rounded
+    lies from each.
+
+    On a road with a rational PSD (:class:`~vehicle_ss.RationalRoad`,
+    :class:`~vehicle_ss.BandLimitedRoad`, :class:`~vehicle_ss.FirstOrderRoad`)
+    a :class:`TwoTrackRoad` with this coherence gets exact half-sum and
+    half-difference filters by spectral factorisation
+    (``coherence_fit_error == 0``).
+
+    Parameters
+    ----------
+    omega_p : float
+        ``Omega_p``, > 0 (rad: ``Omega B`` is dimensionless, as in Chrono's
+        form with ``a = 1``); the coherence is ``2^(-p)`` at ``Omega =
+        Omega_p / B``.
+    p : int
+        The exponent, a whole number from 1 to :data:`RATIONAL_COHERENCE_MAX_P`.
+    path_spacing : float
+        ``B``, the lateral distance between the wheel paths, m (> 0).
+
+    Returns
+    -------
+    callable
+        ``gamma(n)`` for spatial frequencies ``n`` in cycles/m, values in
+        (0, 1]; frozen and picklable, with ``numerator`` and ``denominator``,
+        the coefficients of ``gamma``'s rational form in ascending powers of
+        ``Omega^2`` (rad^2/m^2).
+    """
+    omega_p = check.positive("omega_p", omega_p)
+    if isinstance(p, float) and p.is_integer():
+        p = int(p)
+    p = check.whole(
+        "p",
+        p,
+        minimum=1,
+        maximum=RATIONAL_COHERENCE_MAX_P,
+        what="the exponent of the rational coherence: the exact half filters are verified up to "
+        f"{RATIONAL_COHERENCE_MAX_P}",
+    )
+    spacing = check.positive("path_spacing", path_spacing, "m")
+    return _RationalCoherence(omega_p, p, spacing)
+
+
+@dataclass(frozen=True)
+class _RationalCoherence:
+    omega_p: float
+    p: int
+    spacing: float
+
+    def __call__(self, n):
+        omega = 2.0 * math.pi * np.asarray(n, dtype=float)
+        return (1.0 + (omega * self.spacing / self.omega_p) ** 2) ** (-self.p)
+
+    @property
+    def numerator(self):
+        """``gamma``'s numerator, ascending powers of ``Omega^2``: ``(1.0,)``."""
+        return (1.0,)
+
+    @property
+    def denominator(self):
+        """``(1 + c Omega^2)^p`` with ``c = (B / Omega_p)^2``, ascending powers of ``Omega^2``."""
+        c = (self.spacing / self.omega_p) ** 2
+        return tuple(float(math.comb(self.p, k) * c**k) for k in range(self.p + 1))
+
+    def half_factors(self, sign):
+        """Spectral factors of ``(1 + sign gamma)/2``: ``(zeros, poles)``, complex, rad/m.
+
+        ``(1 + sign gamma(Omega))/2 = |F(i Omega)|^2 / 2`` with ``F(s) =
+        prod(s - zeros) / prod(s - poles)``, every root in the closed left
+        half plane (docs/model.md section 37). The roots are in closed form:
+        ``(1 + c x)^p = -sign`` at ``x = Omega^2 = -s^2``.
+        """
+        c = (self.spacing / self.omega_p) ** 2
+        p = self.p
+        # (1 + c x)^p = e^{i pi m / p}, m odd (1 + gamma) or even (1 - gamma); m and 2p - m are a conjugate pair.
+        zeros = []
+        for m in range(1 if sign > 0 else 0, p + 1, 2):
+            if m == 0:
+                zeros.append(0.0 + 0.0j)  # 1 - gamma's double zero at Omega = 0: a zero at s = 0
+                continue
+            theta = math.pi * m / p
+            # x = (e^{i theta} - 1)/c = 2i sin(theta/2) e^{i theta/2}/c; the root of s^2 = -x with Re s < 0.
+            size = -math.sqrt(2.0 * math.sin(theta / 2.0) / c)
+            if m == p:
+                zeros.append(complex(size, 0.0))
+            else:
+                root = size * np.exp(1j * (theta / 4.0 - math.pi / 4.0))
+                zeros.extend([root, root.conjugate()])
+        poles = [complex(-1.0 / math.sqrt(c), 0.0)] * p
+        return np.array(zeros, dtype=complex), np.array(poles, dtype=complex)
+
+
+def _rational_form(road):
+    """``(gain, zeros, poles)`` with ``Gd(n) = 2 gain^2 |prod(i Omega - zeros) / prod(i Omega - poles)|^2``, or None.
+
+    ``Omega = 2 pi n`` rad/m; the roots are complex, rad/m, in the left half
+    plane. None for a road model whose PSD is not known here in closed
+    rational form (it is then fitted).
+    """
+    two_pi = 2.0 * math.pi
+    none = np.array([], dtype=complex)
+    if type(road) is RationalRoad:
+        zeros = np.array([-two_pi * z for z in road.zeros], dtype=complex)
+        return road.gain, zeros, np.array([-two_pi * p for p in road.poles], dtype=complex)
+    if type(road) is FirstOrderRoad:
+        return two_pi * N0 * math.sqrt(road.gd0 / 2.0), none, np.array([-two_pi * road.nc], dtype=complex)
+    if type(road) is BandLimitedRoad:
+        gain = two_pi * N0 * math.sqrt(road.gd0 / 2.0) * two_pi * road.nh
+        return gain, none, np.array([-two_pi * road.nc, -two_pi * road.nh], dtype=complex)
+    if type(road) is _ScaledRoad:
+        form = _rational_form(road.road)
+        return None if form is None else (form[0] * road.scale,) + form[1:]
+    if type(road) is _FactoredRoad:
+        return road.gain, np.asarray(road.zeros, dtype=complex), np.asarray(road.poles, dtype=complex)
+    return None
+
+
+def _exact_halves(road, coherence):
+    """The exact half-sum and half-difference roads of ``road`` with a rational ``coherence``, or None."""
+    form = _rational_form(road)
+    if form is None or type(coherence) is not _RationalCoherence:
+        return None
+    gain, zeros, poles = form
+    halves = []
+    for sign, label in ((1.0, "half-sum"), (-1.0, "half-difference")):
+        coherence_zeros, coherence_poles = coherence.half_factors(sign)
+        halves.append(
+            _FactoredRoad(
+                gain=gain / math.sqrt(2.0),
+                zeros=tuple(np.concatenate([zeros, coherence_zeros]).tolist()),
+                poles=tuple(np.concatenate([poles, coherence_poles]).tolist()),
+                label=f"{label} of {road!r} with {coherence!r}",
+            )
+        )
+    return halves
+
+
+@dataclass(frozen=True)
+class _FactoredRoad(RoadModel):
+    """A road whose profile is ``H(d/dx)`` of unit spatial white noise, ``H`` of complex roots (section 37).
+
+    ``H(sigma) = gain prod(sigma - zeros) / prod(sigma - poles)`` (rad/m,
+    every root in the closed left half plane), ``Gd(n) = 2 |H(i 2 pi n)|^2``:
+    the exact half-sum and half-difference profiles of a rational road with
+    a rational coherence. At speed ``v`` the filter is ``H(s/v)/sqrt(v)``,
+    a cascade of real first- and second-order sections.
+    """
+
+    gain: float
+    zeros: tuple
+    poles: tuple
+    label: str = ""
+
+    def __repr__(self):
+        return f"exact {self.label}" if self.label else f"_FactoredRoad({len(self.poles)} poles)"
+
+    @property
+    def relative_degree(self):
+        """Poles minus zeros (the road's own: the coherence factor has as many zeros as poles)."""
+        return len(self.poles) - len(self.zeros)
+
+    def _spatial_psd(self, n):
+        s = 2j * np.pi * np.asarray(n, dtype=float)
+        value = 2.0 * self.gain**2 * np.ones(s.shape)
+        for z in self.zeros:
+            value = value * np.abs(s - z) ** 2
+        for p in self.poles:
+            value = value / np.abs(s - p) ** 2
+        return value
+
+    def _filter(self, v):
+        zeros = np.asarray(self.zeros, dtype=complex) * v
+        poles = np.asarray(self.poles, dtype=complex) * v
+        A, b, c, d = cascade(_sections(zeros, poles))
+        scale = self.gain * v ** (self.relative_degree - 0.5)
+        c = c * scale
+        return RoadFilter(
+            A=A,
+            b=b,
+            c_u=c,
+            d_u=0.0,
+            c_du=c @ A,
+            # The rate's white-noise term c b is structurally zero from relative degree 2 on.
+            d_du=float(c @ b) if self.relative_degree == 1 else 0.0,
+            state_names=tuple(f"road_{k + 1}" for k in range(A.shape[0])),
+        )
+
+
+def _conjugate_pairs(roots):
+    """``(pairs, reals)``: one root of each complex-conjugate pair (imaginary part > 0) and the real roots."""
+    roots = np.asarray(roots, dtype=complex)
+    size = np.maximum(np.abs(roots), 1.0)
+    complex_ = np.abs(roots.imag) > 1e-12 * size
+    return list(roots[complex_ & (roots.imag > 0)]), sorted(roots[~complex_].real.tolist())
+
+
+def _sections(zeros, poles):
+    """Real first- and second-order sections whose cascade is ``prod(s - zeros) / prod(s - poles)``.
+
+    Each complex pair of poles is a second-order section; a complex pair of
+    zeros takes the free pair of poles nearest it (two real poles joined if
+    need be), each real zero the nearest section with room. Needs at least as
+    many poles as zeros.
+    """
+    pole_pairs, real_poles = _conjugate_pairs(poles)
+    zero_pairs, real_zeros = _conjugate_pairs(zeros)
+    # A group: [denominator roots, numerator roots].
+    groups = [[[q, q.conjugate()], []] for q in pole_pairs]
+    singles = [[[complex(q)], []] for q in real_poles]
+    for z in sorted(zero_pairs, key=abs):
+        free = [g for g in groups if not g[1]]
+        if free:
+            group = min(free, key=lambda g: abs(math.log(abs(g[0][0]) / abs(z))))
+        else:
+            free = sorted(singles, key=lambda g: abs(math.log(abs(g[0][0]) / abs(z))))[:2]
+            for g in free:
+                singles.remove(g)
+            group = [free[0][0] + free[1][0], []]
+            groups.append(group)
+        group[1] = [z, z.conjugate()]
+    groups += singles
+    for z in real_zeros:
+        room = [g for g in groups if len(g[1]) < len(g[0])]
+        # A zero at s = 0 takes the slowest section; the others the one nearest their corner.
+        group = min(room, key=lambda g: abs(g[0][0]) if z == 0.0 else abs(math.log(abs(g[0][0]) / abs(z))))
+        group[1].append(complex(z))
+    return [_section(den, num) for den, num in groups]
+
+
+def _section(den_roots, num_roots):
+    """``(A, b, c, d)`` of ``prod(s - num_roots) / prod(s - den_roots)``, one or two poles, scaled."""
+    den = np.real(np.poly(den_roots))
+    num = np.zeros(len(den))
+    if num_roots:
+        num[len(den) - len(num_roots) - 1 :] = np.real(np.poly(num_roots))
+    else:
+        num[-1] = 1.0
+    d = num[0]
+    rest = num[1:] - d * den[1:]  # the strictly proper part's numerator
+    if len(den) == 2:
+        a = den[1]
+        root = math.sqrt(abs(rest[0])) if rest[0] != 0.0 else math.sqrt(a)
+        c = rest[0] / root
+        return np.array([[-a]]), np.array([root]), np.array([c]), float(d)
+    a1, a0 = den[1], den[2]
+    omega = math.sqrt(a0)
+    r1, r0 = rest
+    # x1' = omega x2, x2' = -omega x1 - a1 x2 + beta w: x2 = beta s / den, x1 = beta omega / den.
+    size = math.hypot(r0 / omega, r1)
+    beta = math.sqrt(size) if size > 0.0 else 1.0
+    A = np.array([[0.0, omega], [-omega, -a1]])
+    return A, np.array([0.0, beta]), np.array([r0 / (beta * omega), r1 / beta]), float(d)
+
+
 @dataclass(frozen=True, eq=False)
 class TwoTrackRoad(RoadModel):
     """Two wheel paths with the same PSD and a real coherence (docs/model.md section 15).
@@ -131,18 +401,30 @@ class TwoTrackRoad(RoadModel):
     coherence : float or callable
         ``gamma(n) = S_LR(n) / S(n)``: a number in [0, 1] (1: identical paths,
         0: independent) or a callable of the spatial frequency ``n``
-        (cycles/m) with values in [0, 1] (e.g. :func:`chrono_coherence`).
+        (cycles/m) with values in [0, 1] (e.g. :func:`chrono_coherence`,
+        :func:`rational_coherence`).
     path_spacing : float, optional
         Distance between the wheel paths, m (> 0), for coherence models that
         depend on it.
     n_range : (float, float)
         Spatial band of the fit, cycles/m, for a frequency-dependent
-        coherence.
+        coherence (and of the coherence's check and of ``method="frequency"``'s
+        direct coherence band).
     poles : int
         Poles of each fitted filter, for a frequency-dependent coherence.
     relative_degree : int
         Relative degree of each fitted filter (2: a finite road rate, so a
         damped tyre's force has a finite variance).
+
+    Notes
+    -----
+    The half filters are exact for a constant coherence (the road's own,
+    scaled) and for a :func:`rational_coherence` on a road of rational PSD
+    (:class:`~vehicle_ss.RationalRoad`, :class:`~vehicle_ss.BandLimitedRoad`,
+    :class:`~vehicle_ss.FirstOrderRoad`): spectral factors of ``S (1 +-
+    gamma)/2``, with the road's relative degree, ``poles`` and
+    ``relative_degree`` unused (docs/model.md section 37). Otherwise they are
+    fitted, and :attr:`coherence_fit_error` says how well.
     """
 
     road: RoadModel
@@ -164,7 +446,12 @@ class TwoTrackRoad(RoadModel):
             if not np.all((values >= 0.0) & (values <= 1.0)):
                 bad = float(values[~((values >= 0.0) & (values <= 1.0))][0])
                 raise ValueError(f"coherence(n) must lie in [0, 1] (a real coherence), got {bad!r}")
-            halves = tuple(self._fit(sign) for sign in (1.0, -1.0))
+            exact = _exact_halves(self.road, self.coherence)
+            if exact is not None:
+                # A rational road with a rational coherence: spectral factors, exact (section 37).
+                halves = tuple((half, 0.0) for half in exact)
+            else:
+                halves = tuple(self._fit(sign) for sign in (1.0, -1.0))
         else:
             value = self.coherence
             scalar = isinstance(value, numbers.Real) or (isinstance(value, np.ndarray) and value.ndim == 0)
