@@ -149,6 +149,7 @@ def test_the_cli_takes_the_rational_coherence(capsys):
         ("rational:3.0", "takes the form rational:OMEGA_P:P"),
         ("rational:3.0:1:2", "takes the form rational:OMEGA_P:P"),
         ("rational:x:1", "takes the form rational:OMEGA_P:P"),
+        ("rationally:3.0:1", "takes the form rational:OMEGA_P:P"),
         ("rational:0:1", "OMEGA_P must be positive and finite"),
         ("rational:3.0:1.5", "P must be a whole number from 1 to 12"),
         ("rational:3.0:0", "P must be a whole number from 1 to 12"),

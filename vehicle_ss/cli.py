@@ -113,7 +113,7 @@ def _coherence(text):
         parts = text.strip().split(":")
         try:
             omega_p, p = float(parts[1]), float(parts[2])
-            if len(parts) != 3:
+            if len(parts) != 3 or parts[0].strip().lower() != "rational":
                 raise ValueError
         except (IndexError, ValueError):
             raise argparse.ArgumentTypeError(

@@ -16,8 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _validation as check
-from ._lti import cascade
-from .road import N0, BandLimitedRoad, FirstOrderRoad, RationalRoad, RoadFilter, RoadModel, fit_road
+from .road import N0, BandLimitedRoad, FirstOrderRoad, RationalRoad, RoadFilter, RoadModel, _FactoredRoad, fit_road
 
 __all__ = ["TwoTrackRoad", "chrono_coherence", "rational_coherence", "CHRONO_COHERENCE", "RATIONAL_COHERENCE_MAX_P"]
 
@@ -268,123 +267,6 @@ def _exact_halves(road, coherence):
             )
         )
     return halves
-
-
-@dataclass(frozen=True)
-class _FactoredRoad(RoadModel):
-    """A road whose profile is ``H(d/dx)`` of unit spatial white noise, ``H`` of complex roots (section 37).
-
-    ``H(sigma) = gain prod(sigma - zeros) / prod(sigma - poles)`` (rad/m,
-    every root in the closed left half plane), ``Gd(n) = 2 |H(i 2 pi n)|^2``:
-    the exact half-sum and half-difference profiles of a rational road with
-    a rational coherence. At speed ``v`` the filter is ``H(s/v)/sqrt(v)``,
-    a cascade of real first- and second-order sections.
-    """
-
-    gain: float
-    zeros: tuple
-    poles: tuple
-    label: str = ""
-
-    def __repr__(self):
-        return f"exact {self.label}" if self.label else f"_FactoredRoad({len(self.poles)} poles)"
-
-    @property
-    def relative_degree(self):
-        """Poles minus zeros (the road's own: the coherence factor has as many zeros as poles)."""
-        return len(self.poles) - len(self.zeros)
-
-    def _spatial_psd(self, n):
-        s = 2j * np.pi * np.asarray(n, dtype=float)
-        value = 2.0 * self.gain**2 * np.ones(s.shape)
-        for z in self.zeros:
-            value = value * np.abs(s - z) ** 2
-        for p in self.poles:
-            value = value / np.abs(s - p) ** 2
-        return value
-
-    def _filter(self, v):
-        zeros = np.asarray(self.zeros, dtype=complex) * v
-        poles = np.asarray(self.poles, dtype=complex) * v
-        A, b, c, d = cascade(_sections(zeros, poles))
-        scale = self.gain * v ** (self.relative_degree - 0.5)
-        c = c * scale
-        return RoadFilter(
-            A=A,
-            b=b,
-            c_u=c,
-            d_u=0.0,
-            c_du=c @ A,
-            # The rate's white-noise term c b is structurally zero from relative degree 2 on.
-            d_du=float(c @ b) if self.relative_degree == 1 else 0.0,
-            state_names=tuple(f"road_{k + 1}" for k in range(A.shape[0])),
-        )
-
-
-def _conjugate_pairs(roots):
-    """``(pairs, reals)``: one root of each complex-conjugate pair (imaginary part > 0) and the real roots."""
-    roots = np.asarray(roots, dtype=complex)
-    size = np.maximum(np.abs(roots), 1.0)
-    complex_ = np.abs(roots.imag) > 1e-12 * size
-    return list(roots[complex_ & (roots.imag > 0)]), sorted(roots[~complex_].real.tolist())
-
-
-def _sections(zeros, poles):
-    """Real first- and second-order sections whose cascade is ``prod(s - zeros) / prod(s - poles)``.
-
-    Each complex pair of poles is a second-order section; a complex pair of
-    zeros takes the free pair of poles nearest it (two real poles joined if
-    need be), each real zero the nearest section with room. Needs at least as
-    many poles as zeros.
-    """
-    pole_pairs, real_poles = _conjugate_pairs(poles)
-    zero_pairs, real_zeros = _conjugate_pairs(zeros)
-    # A group: [denominator roots, numerator roots].
-    groups = [[[q, q.conjugate()], []] for q in pole_pairs]
-    singles = [[[complex(q)], []] for q in real_poles]
-    for z in sorted(zero_pairs, key=abs):
-        free = [g for g in groups if not g[1]]
-        if free:
-            group = min(free, key=lambda g: abs(math.log(abs(g[0][0]) / abs(z))))
-        else:
-            free = sorted(singles, key=lambda g: abs(math.log(abs(g[0][0]) / abs(z))))[:2]
-            for g in free:
-                singles.remove(g)
-            group = [free[0][0] + free[1][0], []]
-            groups.append(group)
-        group[1] = [z, z.conjugate()]
-    groups += singles
-    for z in real_zeros:
-        room = [g for g in groups if len(g[1]) < len(g[0])]
-        # A zero at s = 0 takes the slowest section; the others the one nearest their corner.
-        group = min(room, key=lambda g: abs(g[0][0]) if z == 0.0 else abs(math.log(abs(g[0][0]) / abs(z))))
-        group[1].append(complex(z))
-    return [_section(den, num) for den, num in groups]
-
-
-def _section(den_roots, num_roots):
-    """``(A, b, c, d)`` of ``prod(s - num_roots) / prod(s - den_roots)``, one or two poles, scaled."""
-    den = np.real(np.poly(den_roots))
-    num = np.zeros(len(den))
-    if num_roots:
-        num[len(den) - len(num_roots) - 1 :] = np.real(np.poly(num_roots))
-    else:
-        num[-1] = 1.0
-    d = num[0]
-    rest = num[1:] - d * den[1:]  # the strictly proper part's numerator
-    if len(den) == 2:
-        a = den[1]
-        root = math.sqrt(abs(rest[0])) if rest[0] != 0.0 else math.sqrt(a)
-        c = rest[0] / root
-        return np.array([[-a]]), np.array([root]), np.array([c]), float(d)
-    a1, a0 = den[1], den[2]
-    omega = math.sqrt(a0)
-    r1, r0 = rest
-    # x1' = omega x2, x2' = -omega x1 - a1 x2 + beta w: x2 = beta s / den, x1 = beta omega / den.
-    size = math.hypot(r0 / omega, r1)
-    beta = math.sqrt(size) if size > 0.0 else 1.0
-    A = np.array([[0.0, omega], [-omega, -a1]])
-    return A, np.array([0.0, beta]), np.array([r0 / (beta * omega), r1 / beta]), float(d)
 
 
 @dataclass(frozen=True, eq=False)
