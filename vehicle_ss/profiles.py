@@ -232,8 +232,9 @@ class RoadProfileStream:
 
     On a :class:`~vehicle_ss.TwoTrackRoad` the stream draws the half-sum
     and the half-difference profiles, each from its own filter (the road's
-    own, scaled, for a constant coherence; the fitted ones otherwise:
-    docs/model.md section 24), from independent
+    own, scaled, for a constant coherence; exact spectral factors for a
+    rational coherence on a rational road, section 37; the fitted ones
+    otherwise: docs/model.md section 24), from independent
     normal draws (they are uncorrelated for a real coherence), and :meth:`take` returns
     ``left = sum + difference`` and ``right = sum - difference`` as a
     :class:`TwoTrackProfile`.

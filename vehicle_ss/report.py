@@ -660,7 +660,12 @@ def _two_track_figures(study):
         f" The half-sum and half-difference filters are fitted to their PSDs within "
         f"{100 * road.coherence_fit_error:.2g} % RMS over {road.n_range[0]:g} to {road.n_range[1]:g} cycles/m."
         if road.coherence_fit_error > 0
-        else " The coherence is constant: both filters are the road's, scaled, and exact."
+        else (
+            " The coherence is rational on a rational road: both filters are exact spectral factors of their PSDs "
+            "(docs/model.md section 37)."
+            if callable(road.coherence)
+            else " The coherence is constant: both filters are the road's, scaled, and exact."
+        )
     )
     caption = (
         f"The two wheel paths ({describe_coherence(road)}): left, their coherence; right, the PSD of each path and "
