@@ -537,19 +537,22 @@ class RationalRoad(RoadModel):
         A, b, c, d = cascade(sections)
         # H(s/v)/sqrt(v): each pole or zero factor of sigma carries 1/v.
         scale = self.gain * v ** (self.relative_degree - 0.5)
-        c, d = c * scale, d * scale
-        # d = 0 for relative degree >= 1; the rate's white-noise term c b is
-        # structurally zero from relative degree 2 on.
-        d_du = float(c @ b) if self.relative_degree == 1 else 0.0
-        return RoadFilter(
-            A=A,
-            b=b,
-            c_u=c,
-            d_u=0.0,
-            c_du=c @ A,
-            d_du=d_du,
-            state_names=tuple(f"road_{k + 1}" for k in range(A.shape[0])),
-        )
+        # d = 0 for relative degree >= 1.
+        return _cascade_filter(A, b, c * scale, self.relative_degree)
+
+
+def _cascade_filter(A, b, c, relative_degree):
+    """The road filter of a cascade ``(A, b, c)`` of strictly proper sections (``d_u = 0``), its rate rows too."""
+    return RoadFilter(
+        A=A,
+        b=b,
+        c_u=c,
+        d_u=0.0,
+        c_du=c @ A,
+        # The rate's white-noise term c b is structurally zero from relative degree 2 on.
+        d_du=float(c @ b) if relative_degree == 1 else 0.0,
+        state_names=tuple(f"road_{k + 1}" for k in range(A.shape[0])),
+    )
 
 
 def fit_road(target, n_range=(0.01, 10.0), poles=4, relative_degree=1, points=200):
@@ -672,18 +675,7 @@ class _FactoredRoad(RoadModel):
         zeros = np.asarray(self.zeros, dtype=complex) * v
         poles = np.asarray(self.poles, dtype=complex) * v
         A, b, c, d = cascade(_sections(zeros, poles))
-        scale = self.gain * v ** (self.relative_degree - 0.5)
-        c = c * scale
-        return RoadFilter(
-            A=A,
-            b=b,
-            c_u=c,
-            d_u=0.0,
-            c_du=c @ A,
-            # The rate's white-noise term c b is structurally zero from relative degree 2 on.
-            d_du=float(c @ b) if self.relative_degree == 1 else 0.0,
-            state_names=tuple(f"road_{k + 1}" for k in range(A.shape[0])),
-        )
+        return _cascade_filter(A, b, c * (self.gain * v ** (self.relative_degree - 0.5)), self.relative_degree)
 
 
 def _conjugate_pairs(roots):
