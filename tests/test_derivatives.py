@@ -114,3 +114,31 @@ def test_skipping_states_and_columns_changes_no_derivative(arrays, monkeypatch):
     np.testing.assert_allclose(variance, full_variance, rtol=1e-9)
     scale = np.max(np.abs(full_derivative), axis=0)
     assert np.all(np.abs(derivative - full_derivative) <= 1e-10 * scale)
+
+
+def test_equal_gaps_share_one_exponential(monkeypatch):
+    # The tridem file's gaps: 4, 1.3, 9.05, 1.3, 1.3 m: three lengths, so three Frechet evaluations, not five.
+    vehicle = vs.load_vehicle(EXAMPLES / "tractor_6x4_tridem_semitrailer.toml")
+    with pytest.MonkeyPatch.context() as patch:
+        arrays = captured_arrays(vehicle, vs.paper_road(), 25.0, patch)
+    calls = []
+    original = _derivatives._frechet_batch
+
+    def counted(*args):
+        calls.append(args[0].shape[0])
+        return original(*args)
+
+    monkeypatch.setattr(_derivatives, "_frechet_batch", counted)
+    variance, derivative = _derivatives.covariance_derivatives(*arrays)
+    assert len(calls) == 3
+    calls.clear()
+    monkeypatch.setattr(_derivatives, "_SAME_GAP", -1.0)
+    alone_variance, alone_derivative = _derivatives.covariance_derivatives(*arrays)
+    assert len(calls) == 5
+    # The shared evaluation takes the first occurrence's gap (the others differ from it by a rounding of
+    # the delays) over the last one's (larger) set of states: measured 3e-11 on the variances and 1e-11
+    # of each output's largest derivative, as much as moving every delay by one rounding (tau (1 + eps):
+    # 2e-11 and 2e-11). The variances of the table are the response's; these are the derivative's own.
+    np.testing.assert_allclose(variance, alone_variance, rtol=1e-10)
+    scale = np.max(np.abs(alone_derivative), axis=0)
+    assert np.all(np.abs(derivative - alone_derivative) <= 1e-10 * scale)

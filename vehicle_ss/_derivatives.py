@@ -298,6 +298,10 @@ def _upstream(A, columns):
         inside = grown
 
 
+# Gaps within this many roundings of the largest delay share one exponential (docs/model.md section 39);
+# a negative value shares none.
+_SAME_GAP = 4.0
+
 # The coefficients of the degree-13 Pade approximant of exp (Higham, SIAM J.
 # Matrix Anal. Appl. 26 (2005) 1179, as in scipy's expm_frechet).
 _PADE13 = (
@@ -486,22 +490,40 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     # copy's g and dg one step on: all of them at once.
     g = np.zeros((N, 0))
     dg = np.zeros((P, N, 0))  # d(expm(A d) b_r) so far, one column per earlier copy
+    # Each gap's reached states, then one exponential and its derivatives per distinct gap
+    # length (equal to rounding), formed over the states its last occurrence reaches: the
+    # reaches grow with the copies and each is an invariant set, so the earlier occurrences'
+    # vectors are carried by the same matrices exactly (docs/model.md section 39).
+    reaches, gaps = [], []
+    for k in range(1, n):
+        r = order[k - 1]
+        seeds |= (B[:, r] != 0.0) | np.any(dB[:, :, r] != 0.0, axis=0)
+        reaches.append(_downstream(drives, seeds))
+        gaps.append(tau[order[k]] - tau[r])
+    # Equal lengths: within a few roundings of the delays (positions / speed), far below what moves a derivative.
+    same = _SAME_GAP * np.finfo(float).eps * (np.max(np.abs(tau)) if n else 0.0)
+    group = [next((j for j in range(k) if abs(gaps[j] - gaps[k]) <= same), k) for k in range(len(gaps))]
+    last = {j: k for k, j in enumerate(group)}  # a length's last occurrence: the largest reach
+    cache = {}
     for k in range(1, n):
         r = order[k - 1]
         g = np.concatenate([g, B[:, r, None]], axis=1)
         dg = np.concatenate([dg, dB[:, :, r, None]], axis=2)
-        seeds |= (B[:, r] != 0.0) | np.any(dB[:, :, r] != 0.0, axis=0)
-        gap = tau[order[k]] - tau[r]
+        gap = gaps[group[k - 1]]
         # The exponential restricted to the reached states (an invariant set: exact),
         # its derivatives over the columns there that the directions touch; no
         # state reached (a system's input that drives nothing): g and dg stay 0.
-        reach = _downstream(drives, seeds)
+        reach = reaches[last[group[k - 1]]]
         if gap > 0.0 and reach.size:
-            A_reach = A[np.ix_(reach, reach)]
-            dA_reach = dA[moving][:, reach][:, :, reach]
-            columns = _upstream(A_reach, np.flatnonzero(np.any(dA_reach != 0.0, axis=(0, 1))))
-            dAt = np.ascontiguousarray(dA_reach[:, :, columns].transpose(1, 0, 2))
-            G, apply = _frechet_batch(A_reach * gap, dAt * gap, columns)
+            if group[k - 1] not in cache:
+                A_reach = A[np.ix_(reach, reach)]
+                dA_reach = dA[moving][:, reach][:, :, reach]
+                columns = _upstream(A_reach, np.flatnonzero(np.any(dA_reach != 0.0, axis=(0, 1))))
+                dAt = np.ascontiguousarray(dA_reach[:, :, columns].transpose(1, 0, 2))
+                cache[group[k - 1]] = _frechet_batch(A_reach * gap, dAt * gap, columns)
+            G, apply = cache[group[k - 1]]
+            if last[group[k - 1]] == k - 1:
+                del cache[group[k - 1]]  # not needed again
             dg[:, reach] = G @ dg[:, reach]  # G @ dg_q for every q
             dg[moving[:, None], reach[None, :]] += np.moveaxis(apply(g[reach]), 1, 0)
             g[reach] = G @ g[reach]
