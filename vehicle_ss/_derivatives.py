@@ -455,7 +455,6 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     T, U = scipy.linalg.schur(A, output="real")
     # Schur coordinates: x = U z.
     Cs = C @ U
-    dCs = (dC.reshape(-1, N) @ U).reshape(dC.shape)
     # The whole covariance solves one Lyapunov equation A P + P A^T + Q = 0:
     # each cross term Y = X_pr E_pr (E_pr = expm(A^T d), which commutes with
     # A^T) has A Y + Y A^T = -b_p b_r^T E_pr = -b_p g_pr^T, g_pr = expm(A d) b_r.
@@ -476,10 +475,12 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     # derivative is zero), in the Frechet derivatives' (N, P, k) layout over
     # the states they touch and those driving them (a ride weighting's
     # states drive nothing there: their columns of every L(A d, dA d) are 0).
-    moving = np.flatnonzero(np.any(dA != 0.0, axis=(1, 2)))
+    touched = dA != 0.0  # every sparsity pattern below is read from this one mask
+    entries = np.any(touched, axis=0)  # (N, N): an entry some direction moves
+    moving = np.flatnonzero(np.any(touched, axis=(1, 2)))
     # Which state drives which, through A or any direction: a copy's g and dg stay
     # among the states its input reaches (the later copies' road filters are not).
-    drives = (A != 0.0) | np.any(dA[moving] != 0.0, axis=0)
+    drives = (A != 0.0) | entries
     seeds = np.zeros(N, dtype=bool)
     # expm(A d) and its derivative in every direction dA (L(A d, dA d)) for
     # the gaps between consecutive delays only: a longer delay composes them,
@@ -517,8 +518,8 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
         if gap > 0.0 and reach.size:
             if group[k - 1] not in cache:
                 A_reach = A[np.ix_(reach, reach)]
-                dA_reach = dA[moving][:, reach][:, :, reach]
-                columns = _upstream(A_reach, np.flatnonzero(np.any(dA_reach != 0.0, axis=(0, 1))))
+                dA_reach = dA[np.ix_(moving, reach, reach)]
+                columns = _upstream(A_reach, np.flatnonzero(np.any(entries[np.ix_(reach, reach)], axis=0)))
                 dAt = np.ascontiguousarray(dA_reach[:, :, columns].transpose(1, 0, 2))
                 cache[group[k - 1]] = _frechet_batch(A_reach * gap, dAt * gap, columns)
             G, apply = cache[group[k - 1]]
@@ -546,8 +547,8 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     Ps = 0.5 * (Ps + Ps.T)
     # dP solves the same equation with dT P + P dT^T + dQ (+ its transpose) on the right,
     # dT P = U^T dA (U P): over the few rows and columns the directions touch.
-    rows = np.flatnonzero(np.any(dA != 0.0, axis=(0, 2)))
-    cols = np.flatnonzero(np.any(dA != 0.0, axis=(0, 1)))
+    rows = np.flatnonzero(np.any(entries, axis=1))
+    cols = np.flatnonzero(np.any(entries, axis=0))
     moved = dA[:, rows][:, :, cols] @ (U[cols] @ Ps)  # (P, rows, N)
     rhs = (U.T[:, rows] @ moved.transpose(1, 0, 2).reshape(len(rows), P * N)).reshape(N, P, N).transpose(1, 0, 2)
     rhs = rhs + dQ
@@ -555,9 +556,14 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     dPs = _sylvester_batch(T, -rhs) if P else np.zeros((0, N, N))
     CP = Cs @ Ps
     variance = np.sum(CP * Cs, axis=-1)
-    # Row-wise quadratic forms as products and sums (einsum's generic loops are slower here).
-    CdP = (Cs @ dPs.transpose(1, 0, 2).reshape(N, P * N)).reshape(-1, P, N).transpose(1, 0, 2)
-    derivative = 2.0 * np.sum(dCs * CP[None], axis=-1) + np.sum(CdP * Cs[None], axis=-1)
+    # d var_i = 2 dC_i P C_i^T + C_i dP C_i^T, row-wise quadratic forms as products and sums (einsum's
+    # generic loops are slower here): the first with P in the model's coordinates (no dC U product), the
+    # second in the rows' layout (ny, P, N). One product of every dP_q with the rows' outer products
+    # C_i (x) C_i instead sums the N^2 terms in another order, which moved a cab-and-seat table's
+    # derivatives by 2.5e-10 of a row's largest (their cancellation): not taken.
+    CPm = CP @ U.T
+    CdP = (Cs @ dPs.transpose(1, 0, 2).reshape(N, P * N)).reshape(-1, P, N)
+    derivative = 2.0 * np.sum(dC * CPm[None], axis=-1) + np.sum(CdP * Cs[:, None], axis=-1).T
     if incoming:
         carried = np.zeros((N, n))
         dcarried = np.zeros((P, N, n))
