@@ -5,8 +5,10 @@ shared machine falls on both alike), one ``random_response`` (exact method,
 the rows :func:`~vehicle_ss.sensitivity` differentiates) and one
 ``sensitivity`` over every output and every default parameter, and prints
 their ratio (issue 26 asks for at most 20x, goal 10x), then where the
-table's time goes (the best of 30 calls per stage). The tables are in
-docs/model.md sections 18 and 30.
+table's time goes (the best of 30 calls per stage); the same ratio for the
+three-dimensional preset on two paths and for the tridem and B-double files
+(examples/vehicles), each with the load average. The tables are in
+docs/model.md sections 18, 30 and 39.
 
 Run: python benchmarks/bench_sensitivity.py
 """
@@ -14,6 +16,7 @@ Run: python benchmarks/bench_sensitivity.py
 import _common  # noqa: F401  (pins BLAS threads)
 
 import importlib
+import os
 import pathlib
 import sys
 import time
@@ -34,13 +37,10 @@ def main():
     one, table = _ratio(truck, road, speed)
     s = vs.sensitivity(truck, road, speed)
     print("tractor-semitrailer, paper road, 90 km/h")
-    print(f"  random_response (exact, ride weighting)  {one * 1e3:8.2f} ms")
-    print(
-        f"  sensitivity: {len(s.outputs)} outputs x {len(s.parameters)} parameters  "
-        f"{table * 1e3:8.2f} ms   ratio {table / one:5.1f}x"
-    )
+    _print_ratio(one, table, s)
     breakdown(truck, road, speed)
     three_dimensional()
+    multi_axle()
     optimiser_comparison()
 
 
@@ -110,10 +110,25 @@ def three_dimensional():
     one, table = _ratio(truck, road, speed)
     s = vs.sensitivity(truck, road, speed)
     print("three-dimensional tractor-semitrailer, paper road on two paths (coherence 0.6), 90 km/h")
+    _print_ratio(one, table, s)
+
+
+def multi_axle():
+    """The full tables of the tridem and B-double files at 25 m/s (equal axle spacings: docs/model.md section 39)."""
+    examples = pathlib.Path(__file__).resolve().parents[1] / "examples" / "vehicles"
+    road = vs.paper_road()
+    for name in ("tractor_6x4_tridem_semitrailer.toml", "b_double.toml"):
+        vehicle = vs.load_vehicle(examples / name)
+        one, table = _ratio(vehicle, road, 25.0)
+        print(f"{name}, paper road, 25 m/s")
+        _print_ratio(one, table, vs.sensitivity(vehicle, road, 25.0))
+
+
+def _print_ratio(one, table, s):
     print(f"  random_response (exact, ride weighting)  {one * 1e3:8.2f} ms")
     print(
         f"  sensitivity: {len(s.outputs)} outputs x {len(s.parameters)} parameters  "
-        f"{table * 1e3:8.2f} ms   ratio {table / one:5.1f}x"
+        f"{table * 1e3:8.2f} ms   ratio {table / one:5.1f}x   (load average {os.getloadavg()[0]:.1f})"
     )
 
 

@@ -813,18 +813,56 @@ def linearised_vehicle(vehicle, road, speed):
             f"{vehicle.name}: the friction of {', '.join(locked)} holds it locked on this road; the spectra of the "
             "rigid limit are not built (docs/model.md section 29); random_response gives its RMS"
         )
-    changes = {}
-    for j, c in enumerate(np.ravel(state.equivalent_damping)):
-        changes[f"axle_{j + 1}.suspension_damping"] = float(c)
-        changes[f"axle_{j + 1}.suspension_friction"] = 0.0
-    for element, c in zip(state.friction_elements, np.ravel(state.element_equivalent_damping)):
-        # A mount, the seat, or a walking beam's spring (section 32: its damper is beside it, as a mount's).
-        changes[f"{element}.damping"] = float(c)
-        changes[f"{element}.friction"] = 0.0
-    pinned = set(pinned_parameters(vehicle))
-    changes = {name: value for name, value in changes.items() if name not in pinned}
+    return equivalent_vehicle(vehicle, state, keep_pinned=False)[0]
+
+
+def equivalent_vehicle(vehicle, state, elements=None, keep_pinned=True):
+    """The linear vehicle of a friction fixed point: dampers carrying the equivalent damping, no friction.
+
+    Each axle's suspension damping and each friction element's damping
+    (a mount, the seat, a walking beam's spring: its damper beside it,
+    section 32) is set to its equivalent damping in ``state`` (the
+    response's :class:`~vehicle_ss._results.FrictionState`), its friction
+    to 0 (docs/model.md sections 9 and 29). What :func:`linearised_vehicle`
+    and the friction derivatives of :func:`~vehicle_ss.sensitivity`
+    (section 18) both build.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    state : FrictionState
+        ``equivalent_damping`` per axle and ``element_equivalent_damping``
+        per ``friction_elements`` entry, N s/m.
+    elements : sequence of str, optional
+        The friction elements carried (default every one of ``state``'s).
+    keep_pinned : bool
+        False: leave out the fields a load-sharing group holds at 0
+        (docs/model.md section 21), as :func:`linearised_vehicle` does.
+
+    Returns
+    -------
+    linear : Vehicle
+    damping_names, friction_names : list of str
+        The fields set, the axles' first, then the elements'.
+    c_eq : ndarray
+        The equivalent damping set on ``damping_names``, N s/m.
+    """
+    n = vehicle.n_axles
+    known = tuple(state.friction_elements)
+    elements = known if elements is None else tuple(elements)
+    carried = np.ravel(state.element_equivalent_damping) if known else np.zeros(0)
+    c_eq = np.concatenate(
+        [np.ravel(state.equivalent_damping).astype(float)[:n], [float(carried[known.index(e)]) for e in elements]]
+    )
+    damping_names = [f"axle_{j + 1}.suspension_damping" for j in range(n)] + [f"{e}.damping" for e in elements]
+    friction_names = [f"axle_{j + 1}.suspension_friction" for j in range(n)] + [f"{e}.friction" for e in elements]
+    changes = {**dict(zip(damping_names, c_eq.tolist())), **dict.fromkeys(friction_names, 0.0)}
+    if not keep_pinned:
+        pinned = set(pinned_parameters(vehicle))
+        changes = {name: value for name, value in changes.items() if name not in pinned}
     with plausibility.quiet():  # the equivalent damping is a damping the model already judged
-        return vehicle.with_parameters(changes)
+        linear = vehicle.with_parameters(changes)
+    return linear, damping_names, friction_names, c_eq
 
 
 # Section 15: three-dimensional vehicles, the pitch-plane system plus the roll system.

@@ -30,7 +30,7 @@ from ._lti import WD_PARAMETERS, WE_PARAMETERS, WK_PARAMETERS, append_weightings
 from ._results import json_value
 from .assembly import mechanics, static_tyre_loads
 from .comfort import COMFORT_FACTORS, HEALTH_FACTORS
-from .covariance import DEFAULT_PADE_ORDER, quiet_response
+from .covariance import DEFAULT_PADE_ORDER, equivalent_vehicle, quiet_response
 from .exposure import _OUTPUTS as WEIGHTED_OUTPUTS
 from .friction import (
     COULOMB_GAIN,
@@ -657,18 +657,7 @@ def _three_dimensional_element_friction(
     friction = np.concatenate(
         [np.asarray(mech.suspension_friction, dtype=float), np.asarray(mech.element_friction, dtype=float)]
     )
-    c_eq = np.concatenate(
-        [
-            np.asarray(response.friction.equivalent_damping, dtype=float).reshape(-1)[:n],
-            np.asarray(response.friction.element_equivalent_damping, dtype=float).reshape(-1),
-        ]
-    )
-    damping_names = [f"axle_{j + 1}.suspension_damping" for j in range(n)] + [f"{e}.damping" for e in elements]
-    friction_names = [f"axle_{j + 1}.suspension_friction" for j in range(n)] + [f"{e}.friction" for e in elements]
-    with plausibility.quiet():  # the equivalent damping is a damping the model already judged
-        linear = vehicle.with_parameters(
-            {**dict(zip(damping_names, c_eq.tolist())), **dict.fromkeys(friction_names, 0.0)}
-        )
+    linear, damping_names, friction_names, c_eq = equivalent_vehicle(vehicle, response.friction, elements)
     lin_parameters = [p for p in parameters if p not in friction_names]
     lin_parameters += [p for p in damping_names if p not in lin_parameters]
     lin_vehicle = [p for p in lin_parameters if p != "speed" and p not in ROAD_PARAMETERS]
@@ -882,16 +871,12 @@ def _friction_derivatives(
     """
     n = vehicle.n_axles
     friction = np.asarray(vehicle.mechanics.suspension_friction, dtype=float)
-    c_eq = np.asarray(response.friction.equivalent_damping, dtype=float).reshape(-1)[:n]
-    damping_names = [f"axle_{j + 1}.suspension_damping" for j in range(n)]
-    friction_names = [f"axle_{j + 1}.suspension_friction" for j in range(n)]
     if np.any(friction > 0.0):
-        with plausibility.quiet():  # the equivalent damping is a damping the model already judged
-            linear = vehicle.with_parameters(
-                {**dict(zip(damping_names, c_eq.tolist())), **dict.fromkeys(friction_names, 0.0)}
-            )
+        linear, damping_names, friction_names, c_eq = equivalent_vehicle(vehicle, response.friction, elements=())
     else:
         # Friction-free, differentiated in a friction: the vehicle is its own linear model.
+        damping_names = [f"axle_{j + 1}.suspension_damping" for j in range(n)]
+        friction_names = [f"axle_{j + 1}.suspension_friction" for j in range(n)]
         linear, c_eq = vehicle, np.asarray(vehicle.mechanics.suspension_damping, dtype=float)
     # The linear model's columns: every parameter but the frictions, and each c_eq_j.
     lin_parameters = [p for p in parameters if p not in friction_names]
@@ -957,18 +942,7 @@ def _element_friction_derivatives(
     friction = np.concatenate(
         [np.asarray(mech.suspension_friction, dtype=float), np.asarray(mech.element_friction, dtype=float)[kept]]
     )
-    c_eq = np.concatenate(
-        [
-            np.asarray(response.friction.equivalent_damping, dtype=float).reshape(-1),
-            np.asarray(response.friction.element_equivalent_damping, dtype=float).reshape(-1)[kept],
-        ]
-    )
-    damping_names = [f"axle_{j + 1}.suspension_damping" for j in range(n)] + [f"{e}.damping" for e in elements]
-    friction_names = [f"axle_{j + 1}.suspension_friction" for j in range(n)] + [f"{e}.friction" for e in elements]
-    with plausibility.quiet():  # the equivalent damping is a damping the model already judged
-        linear = vehicle.with_parameters(
-            {**dict(zip(damping_names, c_eq.tolist())), **dict.fromkeys(friction_names, 0.0)}
-        )
+    linear, damping_names, friction_names, c_eq = equivalent_vehicle(vehicle, response.friction, elements)
     lin_parameters = [p for p in parameters if p not in friction_names]
     lin_parameters += [p for p in damping_names if p not in lin_parameters]
     lin_vehicle = [p for p in lin_parameters if p != "speed" and p not in ROAD_PARAMETERS]
