@@ -1631,7 +1631,8 @@ def _assemble(response, names, rows, outputs, parameters, values, arrays, varian
     for i, q in zip(*np.nonzero(bad_value)):
         reasons[(rows[i], parameters[q])] = "the value is zero or infinite: no elasticity"
     pick = [rows.index(o) for o in outputs]
-    picked = {(o, p): why for (o, p), why in reasons.items() if o in outputs}
+    chosen = frozenset(outputs)  # a set: the reasons can be many (1701 on the B-double)
+    picked = {(o, p): why for (o, p), why in reasons.items() if o in chosen}
     scale = np.array([_scale(p, values[p]) for p in parameters])
     return Sensitivity(
         outputs=tuple(outputs),
