@@ -238,9 +238,15 @@ def _frechet_batch(M, D, columns=None):
     A2 = A @ A
     A4 = A2 @ A2
     A6 = A2 @ A4
-    M2 = left(A, E) + right(E, A[block])
-    M4 = left(A2, M2) + right(M2, A2[block])
-    M6 = left(A4, M2) + right(M4, A2[block])
+    # Each sum of two products is formed in place in the first (the same additions in the same
+    # order, so the same numbers): on the B-double's (N, P, k) ~ (62, 69, 42) every fresh array
+    # costs its pages as well.
+    M2 = left(A, E)
+    M2 += right(E, A[block])
+    M4 = left(A2, M2)
+    M4 += right(M2, A2[block])
+    M6 = left(A4, M2)
+    M6 += right(M4, A2[block])
     b = _PADE13
     W1 = b[13] * A6 + b[11] * A4 + b[9] * A2
     W2 = b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * ident
@@ -249,28 +255,54 @@ def _frechet_batch(M, D, columns=None):
     W = A6 @ W1 + W2
     U = A @ W
     V = A6 @ Z1 + Z2
-    # The four combinations of M2, M4, M6 as one product (not twelve passes over the directions).
-    Lw1 = b[13] * M6 + b[11] * M4 + b[9] * M2
-    Lw2 = b[7] * M6 + b[5] * M4 + b[3] * M2
-    Lz1 = b[12] * M6 + b[10] * M4 + b[8] * M2
-    Lz2 = b[6] * M6 + b[4] * M4 + b[2] * M2
-    Lw = left(A6, Lw1) + right(M6, W1[block]) + Lw2
-    Lu = left(A, Lw) + right(E, W[block])
-    Lv = left(A6, Lz1) + right(M6, Z1[block]) + Lz2
+    # The four combinations of M2, M4, M6 in one compiled pass (each entry's sums as numpy's, in
+    # scipy's order: the same numbers), not twenty passes over the directions.
+    Lw1, Lw2, Lz1, Lz2 = _pade_combinations(M2, M4, M6, np.asarray(b))
+    Lw = left(A6, Lw1)
+    Lw += right(M6, W1[block])
+    Lw += Lw2
+    Lu = left(A, Lw)
+    Lu += right(E, W[block])
+    Lv = left(A6, Lz1)
+    Lv += right(M6, Z1[block])
+    Lv += Lz2
     lu = scipy.linalg.lu_factor(V - U, check_finite=False)
     R = scipy.linalg.lu_solve(lu, U + V, check_finite=False)
-    rhs = Lu + Lv + right(Lu - Lv, R[block])
+    rhs = Lu + Lv
+    rhs += right(Lu - Lv, R[block])
     # Solves, not the inverse's products: with the inverse the agreement with scipy (after the
     # squarings) fell from 1e-16 to 4e-11 of the largest entry.
     L = scipy.linalg.lu_solve(lu, rhs.reshape(N, P * k), check_finite=False).reshape(N, P, k)
     for _ in range(s):
-        L = left(R, L) + right(L, R[block])
+        L2 = left(R, L)
+        L2 += right(L, R[block])
+        L = L2
         R = R @ R
 
     def apply(V):
         return (L.reshape(N * P, k) @ V[columns]).reshape(N, P, V.shape[1])
 
     return R, apply
+
+
+@njit(cache=True, nogil=True)
+def _pade_combinations(M2, M4, M6, b):  # pragma: no cover - compiled; tested through _frechet_batch
+    """``b13 M6 + b11 M4 + b9 M2``, ``b7 M6 + b5 M4 + b3 M2``, ``b12 ...``, ``b6 ...`` of Algorithm 6.4, one pass.
+
+    Each entry as numpy evaluates ``b[13] * M6 + b[11] * M4 + b[9] * M2`` (left to right, no fused
+    multiply-add: numba contracts none without ``fastmath``), so the same numbers.
+    """
+    x2, x4, x6 = M2.ravel(), M4.ravel(), M6.ravel()
+    size = x2.size
+    w1, w2, z1, z2 = np.empty(size), np.empty(size), np.empty(size), np.empty(size)
+    for i in range(size):
+        a2, a4, a6 = x2[i], x4[i], x6[i]
+        w1[i] = b[13] * a6 + b[11] * a4 + b[9] * a2
+        w2[i] = b[7] * a6 + b[5] * a4 + b[3] * a2
+        z1[i] = b[12] * a6 + b[10] * a4 + b[8] * a2
+        z2[i] = b[6] * a6 + b[4] * a4 + b[2] * a2
+    shape = M2.shape
+    return w1.reshape(shape), w2.reshape(shape), z1.reshape(shape), z2.reshape(shape)
 
 
 def _downstream(drives, seeds):
