@@ -238,9 +238,15 @@ def _frechet_batch(M, D, columns=None):
     A2 = A @ A
     A4 = A2 @ A2
     A6 = A2 @ A4
-    M2 = left(A, E) + right(E, A[block])
-    M4 = left(A2, M2) + right(M2, A2[block])
-    M6 = left(A4, M2) + right(M4, A2[block])
+    # Each sum of two products is formed in place in the first (the same additions in the same
+    # order, so the same numbers): on the B-double's (N, P, k) ~ (62, 69, 42) every fresh array
+    # costs its pages as well.
+    M2 = left(A, E)
+    M2 += right(E, A[block])
+    M4 = left(A2, M2)
+    M4 += right(M2, A2[block])
+    M6 = left(A4, M2)
+    M6 += right(M4, A2[block])
     b = _PADE13
     W1 = b[13] * A6 + b[11] * A4 + b[9] * A2
     W2 = b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * ident
@@ -249,28 +255,54 @@ def _frechet_batch(M, D, columns=None):
     W = A6 @ W1 + W2
     U = A @ W
     V = A6 @ Z1 + Z2
-    # The four combinations of M2, M4, M6 as one product (not twelve passes over the directions).
-    Lw1 = b[13] * M6 + b[11] * M4 + b[9] * M2
-    Lw2 = b[7] * M6 + b[5] * M4 + b[3] * M2
-    Lz1 = b[12] * M6 + b[10] * M4 + b[8] * M2
-    Lz2 = b[6] * M6 + b[4] * M4 + b[2] * M2
-    Lw = left(A6, Lw1) + right(M6, W1[block]) + Lw2
-    Lu = left(A, Lw) + right(E, W[block])
-    Lv = left(A6, Lz1) + right(M6, Z1[block]) + Lz2
+    # The four combinations of M2, M4, M6 in one compiled pass (each entry's sums as numpy's, in
+    # scipy's order: the same numbers), not twenty passes over the directions.
+    Lw1, Lw2, Lz1, Lz2 = _pade_combinations(M2, M4, M6, np.asarray(b))
+    Lw = left(A6, Lw1)
+    Lw += right(M6, W1[block])
+    Lw += Lw2
+    Lu = left(A, Lw)
+    Lu += right(E, W[block])
+    Lv = left(A6, Lz1)
+    Lv += right(M6, Z1[block])
+    Lv += Lz2
     lu = scipy.linalg.lu_factor(V - U, check_finite=False)
     R = scipy.linalg.lu_solve(lu, U + V, check_finite=False)
-    rhs = Lu + Lv + right(Lu - Lv, R[block])
+    rhs = Lu + Lv
+    rhs += right(Lu - Lv, R[block])
     # Solves, not the inverse's products: with the inverse the agreement with scipy (after the
     # squarings) fell from 1e-16 to 4e-11 of the largest entry.
     L = scipy.linalg.lu_solve(lu, rhs.reshape(N, P * k), check_finite=False).reshape(N, P, k)
     for _ in range(s):
-        L = left(R, L) + right(L, R[block])
+        L2 = left(R, L)
+        L2 += right(L, R[block])
+        L = L2
         R = R @ R
 
     def apply(V):
         return (L.reshape(N * P, k) @ V[columns]).reshape(N, P, V.shape[1])
 
     return R, apply
+
+
+@njit(cache=True, nogil=True)
+def _pade_combinations(M2, M4, M6, b):  # pragma: no cover - compiled; tested through _frechet_batch
+    """``b13 M6 + b11 M4 + b9 M2``, ``b7 M6 + b5 M4 + b3 M2``, ``b12 ...``, ``b6 ...`` of Algorithm 6.4, one pass.
+
+    Each entry as numpy evaluates ``b[13] * M6 + b[11] * M4 + b[9] * M2`` (left to right, no fused
+    multiply-add: numba contracts none without ``fastmath``), so the same numbers.
+    """
+    x2, x4, x6 = M2.ravel(), M4.ravel(), M6.ravel()
+    size = x2.size
+    w1, w2, z1, z2 = np.empty(size), np.empty(size), np.empty(size), np.empty(size)
+    for i in range(size):
+        a2, a4, a6 = x2[i], x4[i], x6[i]
+        w1[i] = b[13] * a6 + b[11] * a4 + b[9] * a2
+        w2[i] = b[7] * a6 + b[5] * a4 + b[3] * a2
+        z1[i] = b[12] * a6 + b[10] * a4 + b[8] * a2
+        z2[i] = b[6] * a6 + b[4] * a4 + b[2] * a2
+    shape = M2.shape
+    return w1.reshape(shape), w2.reshape(shape), z1.reshape(shape), z2.reshape(shape)
 
 
 def _downstream(drives, seeds):
@@ -297,6 +329,10 @@ def _upstream(A, columns):
             return np.flatnonzero(inside)
         inside = grown
 
+
+# Gaps within this many roundings of the largest delay share one exponential (docs/model.md section 39);
+# a negative value shares none.
+_SAME_GAP = 4.0
 
 # The coefficients of the degree-13 Pade approximant of exp (Higham, SIAM J.
 # Matrix Anal. Appl. 26 (2005) 1179, as in scipy's expm_frechet).
@@ -451,7 +487,6 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     T, U = scipy.linalg.schur(A, output="real")
     # Schur coordinates: x = U z.
     Cs = C @ U
-    dCs = (dC.reshape(-1, N) @ U).reshape(dC.shape)
     # The whole covariance solves one Lyapunov equation A P + P A^T + Q = 0:
     # each cross term Y = X_pr E_pr (E_pr = expm(A^T d), which commutes with
     # A^T) has A Y + Y A^T = -b_p b_r^T E_pr = -b_p g_pr^T, g_pr = expm(A d) b_r.
@@ -472,10 +507,12 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     # derivative is zero), in the Frechet derivatives' (N, P, k) layout over
     # the states they touch and those driving them (a ride weighting's
     # states drive nothing there: their columns of every L(A d, dA d) are 0).
-    moving = np.flatnonzero(np.any(dA != 0.0, axis=(1, 2)))
+    touched = dA != 0.0  # every sparsity pattern below is read from this one mask
+    entries = np.any(touched, axis=0)  # (N, N): an entry some direction moves
+    moving = np.flatnonzero(np.any(touched, axis=(1, 2)))
     # Which state drives which, through A or any direction: a copy's g and dg stay
     # among the states its input reaches (the later copies' road filters are not).
-    drives = (A != 0.0) | np.any(dA[moving] != 0.0, axis=0)
+    drives = (A != 0.0) | entries
     seeds = np.zeros(N, dtype=bool)
     # expm(A d) and its derivative in every direction dA (L(A d, dA d)) for
     # the gaps between consecutive delays only: a longer delay composes them,
@@ -486,22 +523,40 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     # copy's g and dg one step on: all of them at once.
     g = np.zeros((N, 0))
     dg = np.zeros((P, N, 0))  # d(expm(A d) b_r) so far, one column per earlier copy
+    # Each gap's reached states, then one exponential and its derivatives per distinct gap
+    # length (equal to rounding), formed over the states its last occurrence reaches: the
+    # reaches grow with the copies and each is an invariant set, so the earlier occurrences'
+    # vectors are carried by the same matrices exactly (docs/model.md section 39).
+    reaches, gaps = [], []
+    for k in range(1, n):
+        r = order[k - 1]
+        seeds |= (B[:, r] != 0.0) | np.any(dB[:, :, r] != 0.0, axis=0)
+        reaches.append(_downstream(drives, seeds))
+        gaps.append(tau[order[k]] - tau[r])
+    # Equal lengths: within a few roundings of the delays (positions / speed), far below what moves a derivative.
+    same = _SAME_GAP * np.finfo(float).eps * (np.max(np.abs(tau)) if n else 0.0)
+    group = [next((j for j in range(k) if abs(gaps[j] - gaps[k]) <= same), k) for k in range(len(gaps))]
+    last = {j: k for k, j in enumerate(group)}  # a length's last occurrence: the largest reach
+    cache = {}
     for k in range(1, n):
         r = order[k - 1]
         g = np.concatenate([g, B[:, r, None]], axis=1)
         dg = np.concatenate([dg, dB[:, :, r, None]], axis=2)
-        seeds |= (B[:, r] != 0.0) | np.any(dB[:, :, r] != 0.0, axis=0)
-        gap = tau[order[k]] - tau[r]
+        gap = gaps[group[k - 1]]
         # The exponential restricted to the reached states (an invariant set: exact),
         # its derivatives over the columns there that the directions touch; no
         # state reached (a system's input that drives nothing): g and dg stay 0.
-        reach = _downstream(drives, seeds)
+        reach = reaches[last[group[k - 1]]]
         if gap > 0.0 and reach.size:
-            A_reach = A[np.ix_(reach, reach)]
-            dA_reach = dA[moving][:, reach][:, :, reach]
-            columns = _upstream(A_reach, np.flatnonzero(np.any(dA_reach != 0.0, axis=(0, 1))))
-            dAt = np.ascontiguousarray(dA_reach[:, :, columns].transpose(1, 0, 2))
-            G, apply = _frechet_batch(A_reach * gap, dAt * gap, columns)
+            if group[k - 1] not in cache:
+                A_reach = A[np.ix_(reach, reach)]
+                dA_reach = dA[np.ix_(moving, reach, reach)]
+                columns = _upstream(A_reach, np.flatnonzero(np.any(entries[np.ix_(reach, reach)], axis=0)))
+                dAt = np.ascontiguousarray(dA_reach[:, :, columns].transpose(1, 0, 2))
+                cache[group[k - 1]] = _frechet_batch(A_reach * gap, dAt * gap, columns)
+            G, apply = cache[group[k - 1]]
+            if last[group[k - 1]] == k - 1:
+                del cache[group[k - 1]]  # not needed again
             dg[:, reach] = G @ dg[:, reach]  # G @ dg_q for every q
             dg[moving[:, None], reach[None, :]] += np.moveaxis(apply(g[reach]), 1, 0)
             g[reach] = G @ g[reach]
@@ -524,8 +579,8 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     Ps = 0.5 * (Ps + Ps.T)
     # dP solves the same equation with dT P + P dT^T + dQ (+ its transpose) on the right,
     # dT P = U^T dA (U P): over the few rows and columns the directions touch.
-    rows = np.flatnonzero(np.any(dA != 0.0, axis=(0, 2)))
-    cols = np.flatnonzero(np.any(dA != 0.0, axis=(0, 1)))
+    rows = np.flatnonzero(np.any(entries, axis=1))
+    cols = np.flatnonzero(np.any(entries, axis=0))
     moved = dA[:, rows][:, :, cols] @ (U[cols] @ Ps)  # (P, rows, N)
     rhs = (U.T[:, rows] @ moved.transpose(1, 0, 2).reshape(len(rows), P * N)).reshape(N, P, N).transpose(1, 0, 2)
     rhs = rhs + dQ
@@ -533,9 +588,14 @@ def _covariance_derivatives(A, B, C, tau, dA, dB, dC, dtau, incoming=False):
     dPs = _sylvester_batch(T, -rhs) if P else np.zeros((0, N, N))
     CP = Cs @ Ps
     variance = np.sum(CP * Cs, axis=-1)
-    # Row-wise quadratic forms as products and sums (einsum's generic loops are slower here).
-    CdP = (Cs @ dPs.transpose(1, 0, 2).reshape(N, P * N)).reshape(-1, P, N).transpose(1, 0, 2)
-    derivative = 2.0 * np.sum(dCs * CP[None], axis=-1) + np.sum(CdP * Cs[None], axis=-1)
+    # d var_i = 2 dC_i P C_i^T + C_i dP C_i^T, row-wise quadratic forms as products and sums (einsum's
+    # generic loops are slower here): the first with P in the model's coordinates (no dC U product), the
+    # second in the rows' layout (ny, P, N). One product of every dP_q with the rows' outer products
+    # C_i (x) C_i instead sums the N^2 terms in another order, which moved a cab-and-seat table's
+    # derivatives by 2.5e-10 of a row's largest (their cancellation): not taken.
+    CPm = CP @ U.T
+    CdP = (Cs @ dPs.transpose(1, 0, 2).reshape(N, P * N)).reshape(-1, P, N)
+    derivative = 2.0 * np.sum(dC * CPm[None], axis=-1) + np.sum(CdP * Cs[:, None], axis=-1).T
     if incoming:
         carried = np.zeros((N, n))
         dcarried = np.zeros((P, N, n))
