@@ -326,6 +326,160 @@ def exact_covariance(aug, diagonal_only=False, vehicle_eig=None, filter_eig=None
     return result
 
 
+# Where the compiled modal solve's variances (vehicle_ss._kernels.modal_variances) replace the numpy path's (docs/model.md
+# section 38): a design whose modal basis has a condition estimate (as ModalBasis.condition) below
+# COMPILED_LIMIT and every finite output of which sums its modal terms with a spread below COMPILED_SPREAD
+# (the sum of the terms' magnitudes over the variance: how much the last sum cancels). There the two agree to
+# 5e-14 relative on every study of benchmarks/validate_sweep_kernel.py (the project's rule: 1e-12); every
+# other design takes the numpy path, bitwise as before.
+COMPILED_LIMIT = 1e7
+COMPILED_SPREAD = 100.0
+
+
+def exact_variances(aug, vehicle_eig=None, filter_eig=None, infinite=None, limit=None):
+    """:func:`exact_covariance`'s variances (``diagonal_only=True``), by the compiled modal solve where it agrees.
+
+    A design takes :func:`vehicle_ss._kernels.modal_variances` (which
+    releases the GIL) where its modal basis's condition estimate is below
+    ``limit`` and every finite output's spread (the sum of its modal terms'
+    magnitudes over its variance) is below :data:`COMPILED_SPREAD`; every
+    other design, every system with contact windows (an integrator) and an
+    unbatched system take :func:`exact_covariance` unchanged, bit for bit
+    (docs/model.md section 38).
+
+    Parameters
+    ----------
+    aug : Augmented
+        As for :func:`exact_covariance` (its infinite-variance rows are solved
+        too; their numbers are the caller's to discard).
+    vehicle_eig, filter_eig : (ndarray, ndarray), optional
+        As for :func:`exact_covariance`.
+    infinite : ndarray of bool, optional
+        ``(..., ny)`` :func:`infinite_rows` of ``aug``, whose spread is not
+        tested (found here if not given).
+    limit : float, optional
+        Condition estimate below which the compiled path may be used (0:
+        never); default :data:`COMPILED_LIMIT` (read at each call).
+
+    Returns
+    -------
+    ndarray
+        ``(..., ny)`` variances, the outputs' units squared.
+    """
+    limit = COMPILED_LIMIT if limit is None else limit
+    lam, Vv = np.linalg.eig(aug.Av) if vehicle_eig is None else vehicle_eig
+    filter_eig = np.linalg.eig(aug.Af) if filter_eig is None else filter_eig
+    if aug.integrator or not limit > 0.0:
+        return exact_covariance(aug, True, (lam, Vv), filter_eig)
+    batch = _broadcast_batch(
+        lam.shape[:-1],
+        filter_eig[0].shape[:-1],
+        aug.tau.shape[:-1],
+        aug.Cv.shape[:-2],
+        aug.F.shape[:-3],
+        aug.Cf.shape[:-3],
+    )
+    if not batch:
+        return exact_covariance(aug, True, (lam, Vv), filter_eig)
+    variance, condition, spread = compiled_variances(aug, (lam, Vv), filter_eig, batch)
+    infinite = infinite_rows(aug) if infinite is None else infinite
+    with np.errstate(invalid="ignore", divide="ignore"):
+        # Not (x < y) rather than x >= y: a NaN fails.
+        cancels = ~(spread < COMPILED_SPREAD * np.abs(variance)) & ~infinite
+        good = (condition < limit) & ~np.any(cancels, axis=-1) & np.all(np.isfinite(variance), axis=-1)
+    if good.all():
+        return variance
+    # The designs (leading batch index) with any case not taken: every case of theirs by the numpy path.
+    designs = np.flatnonzero(~good.reshape(batch[0], -1).all(axis=-1))
+    ndim = len(batch)
+    sub = _leading(aug, designs, batch[0], ndim)
+    pick = _leading_picker(designs, batch[0], ndim)
+    variance[designs] = exact_covariance(sub, True, (pick(lam, 1), pick(Vv, 2)), filter_eig)
+    return variance
+
+
+def compiled_variances(aug, vehicle_eig, filter_eig, batch):
+    """The compiled modal solve of a batched ``aug``: variances, condition estimates and spreads.
+
+    Returns
+    -------
+    (ndarray, ndarray, ndarray)
+        The variances ``batch + (ny,)`` (outputs' units squared); the
+        condition estimates ``batch``, :func:`modal_basis`'s (the filter's
+        factor included), ``inf`` for a design with a singular eigenvector
+        matrix or one the kernel cannot take; and each variance's spread
+        ``batch + (ny,)``, the sum of the magnitudes of its last sum's terms.
+    """
+    from ._kernels import modal_variances
+
+    lam, Vv = vehicle_eig
+    mu, Vf = filter_eig
+    m = aug.Af.shape[-1]
+    ny = aug.Cv.shape[-2]
+    Vv_inv, singular_v = _inverse(Vv)
+    Vf_inv, singular_f = _kept_inverse(Vf)
+    phi = (Vf_inv @ np.asarray(aug.bf, dtype=float)[..., None])[..., 0]
+    filter_condition = np.sqrt(m * np.sum(np.abs(Vf_inv) ** 2, axis=(-2, -1)))
+    count = int(np.prod(batch))
+
+    def flat(array, core, dtype):
+        array = np.asarray(array, dtype=dtype)
+        core_shape = array.shape[array.ndim - core :]
+        return np.ascontiguousarray(np.broadcast_to(array, batch + core_shape)).reshape((count,) + core_shape)
+
+    variance = np.empty((count, ny))
+    spread = np.empty((count, ny))
+    condition = np.empty(count)
+    modal_variances(
+        flat(lam, 1, complex),
+        flat(Vv, 2, complex),
+        flat(Vv_inv, 2, complex),
+        flat(mu, 1, complex),
+        flat(Vf, 2, complex),
+        flat(phi, 1, complex),
+        flat(aug.F, 3, float),
+        flat(aug.bv, 2, float),
+        flat(aug.Cv, 2, float),
+        flat(aug.Cf, 3, float),
+        flat(aug.tau, 1, float),
+        variance,
+        spread,
+        condition,
+    )
+    condition = condition.reshape(batch) * np.broadcast_to(filter_condition, batch)
+    condition[np.broadcast_to(singular_v | singular_f, batch)] = np.inf
+    return variance.reshape(batch + (ny,)), condition, spread.reshape(batch + (ny,))
+
+
+def _leading_picker(index, size, ndim):
+    """Indexing of an array's first batch axis (of ``ndim``) by ``index`` where it has length ``size`` (else as is)."""
+
+    def pick(array, core):
+        array = np.asarray(array)
+        if array.ndim - core == ndim and array.shape[0] == size and size != 1:
+            return array[index]
+        return array
+
+    return pick
+
+
+def _leading(aug, index, size, ndim):
+    """The designs ``index`` (the first of ``ndim`` batch axes) of a batched :class:`Augmented`."""
+    pick = _leading_picker(index, size, ndim)
+    return replace(
+        aug,
+        Av=pick(aug.Av, 2),
+        F=pick(aug.F, 3),
+        bv=pick(aug.bv, 2),
+        Af=pick(aug.Af, 2),
+        bf=pick(aug.bf, 1),
+        tau=pick(aug.tau, 1),
+        Cv=pick(aug.Cv, 2),
+        Cf=pick(aug.Cf, 3),
+        Dw=pick(aug.Dw, 2),
+    )
+
+
 @dataclass(frozen=True, eq=False)
 class ModalBasis:
     """What :func:`exact_covariance` needs of an augmented system before its sum over axle pairs.

@@ -795,7 +795,11 @@ def _solve_assembled(designs, vm, road, speeds, settings):
     else:
         # Rows of infinite variance are solved too (their finite part is
         # discarded by the caller); keeping the batch whole keeps it vectorised.
-        values = _method_covariance(aug, settings.method, settings.pade_order, eig, filter_eig)
+        if settings.method == "exact":
+            # The compiled modal solve where the basis is well-conditioned, else as below (section 38).
+            values = _augmented.exact_variances(aug, eig, filter_eig, rows_infinite)
+        else:
+            values = _method_covariance(aug, settings.method, settings.pade_order, eig, filter_eig)
     return {
         "names": names,
         "variance": values,

@@ -1,11 +1,11 @@
-"""Compiled time-domain loops (numba): road profiles, linear and nonlinear runs.
+"""Compiled loops (numba): road profiles, linear and nonlinear runs; the exact sweep's modal solve.
 
 Each kernel advances a state over one chunk of samples and writes the
 chunk's outputs, so long runs stream in chunks with bounded memory. They
 trust their inputs (contiguous float64 arrays of consistent shapes, checked
 by :mod:`vehicle_ss.timedomain`). Compiled code is cached on disk
 (``cache=True``): only the first call on a machine pays the compile time.
-The kernels release the GIL, so realisations can run in threads.
+The kernels release the GIL, so realisations (and a sweep's chunks) can run in threads.
 """
 
 from __future__ import annotations
@@ -655,3 +655,251 @@ def nonlinear_steps(
                 total += Cf[i, j] * suspension[j - n]
             outputs[i, k] = total
     return x
+
+
+# ------------------------------------------------------------- the exact sweep's modal solve (docs/model.md section 38)
+#
+# Section 7's modal solve of a batch of designs after the eigendecomposition, the variances only, without
+# contact windows: from each design's vehicle eigenvectors and their inverse (numpy's, so that the modal basis
+# is rounded as on the numpy path), the modal inputs and the coupling block (the elementwise Sylvester solve),
+# the modal output rows C V, the sum over axle pairs Y with the complex exponentials of the delays, and the
+# variances Re diag(C V Y (C V)^T): the sums of _augmented.modal_basis and _modal_sum in another order, design
+# by design in one compiled pass that releases the GIL (the numpy path's some forty small operations per part
+# hold it between calls):
+#
+# - Y is complex symmetric: only its upper triangle is formed, and the quadratic form counts each off-diagonal
+#   term twice;
+# - exp(L (tau_p - tau_e)) is the product of the steps between neighbouring axles (n - 1 complex exponentials
+#   per distinct eigenvalue, not one per pair);
+# - products are summed with fast-math contraction (fused multiply-add).
+#
+# The rounding therefore differs from the numpy path's: _augmented.exact_variances keeps these numbers only
+# where they agree with it to far below 1e-12 (section 38). A design whose axles are not in the order of their
+# delays gets an infinite condition estimate (the numpy path takes it).
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=_FAST)
+def modal_variances(
+    lam, Vv, Vinv, mu, Vf, phi, F, bv, Cv, Cf, tau, variance, spread, condition
+):  # pragma: no cover - compiled; tested through tests/test_sweep_kernel.py
+    """Exact output variances of ``B`` designs (section 7's modal solve), and each basis's condition estimate.
+
+    Parameters
+    ----------
+    lam : ndarray, complex, (B, nx)
+        Eigenvalues of each design's vehicle state matrix, rad/s (``np.linalg.eig``'s, in its order).
+    Vv, Vinv : ndarray, complex, (B, nx, nx)
+        Its eigenvectors (unit columns) and their inverse (numpy's: the basis's rounding as the numpy path's).
+    mu, phi : ndarray, complex, (B, m)
+        The road filter's eigenvalues (rad/s) and modal input ``Vf^-1 bf``.
+    Vf : ndarray, complex, (B, m, m)
+        The road filter's eigenvectors.
+    F : ndarray, (B, n, nx, m)
+        Each filter block's coupling into the vehicle.
+    bv : ndarray, (B, n, nx)
+        Each noise copy's direct input to the vehicle.
+    Cv : ndarray, (B, ny, nx)
+    Cf : ndarray, (B, ny, n, m)
+        The output rows' vehicle and filter parts.
+    tau : ndarray, (B, n)
+        Each noise copy's delay, s.
+    variance : ndarray, (B, ny)
+        Written: the variances, the outputs' units squared.
+    condition : ndarray, (B,)
+        Written: ``sqrt(nx |Vv^-1|^2) (1 + max |Zhat|)^2`` (the filter's factor is the caller's), as
+        :func:`vehicle_ss._augmented._modal_parts`; ``inf`` for a design the kernel cannot take.
+    """
+    B, nx = lam.shape
+    m = mu.shape[1]
+    n = F.shape[1]
+    ny = Cv.shape[1]
+    N = nx + n * m
+    nc = n * m + n
+    nd = nx + m  # distinct eigenvalues
+    inp = np.empty((nx, nc))
+    Mr = np.empty((nx, nc))
+    Mi = np.empty((nx, nc))
+    Zr = np.empty((nx, n * m))
+    Zi = np.empty((nx, n * m))
+    gr = np.zeros((n, N))
+    gi = np.zeros((n, N))
+    Lr = np.empty(N)
+    Li = np.empty(N)
+    CvT = np.empty((nx, ny))
+    CVr = np.empty((N, ny))
+    CVi = np.empty((N, ny))
+    Yr = np.empty((N, N))
+    Yi = np.empty((N, N))
+    Er = np.empty((max(n - 1, 1), nd))
+    Ei = np.empty((max(n - 1, 1), nd))
+    cr = np.empty(nd)
+    ci = np.empty(nd)
+    rr = np.empty(N)
+    ri = np.empty(N)
+    wr = np.empty(ny)
+    wi = np.empty(ny)
+    acc = np.empty(ny)
+    total = np.empty(ny)
+    for d in range(B):
+        ordered = True
+        for j in range(1, n):
+            ordered = ordered and tau[d, j] >= tau[d, j - 1]
+        # The eigenvalues: LAPACK's pairs (a, a + 1 = conj a, exactly) or real; anything else, the numpy path.
+        for a in range(nx):
+            Lr[a] = lam[d, a].real
+            Li[a] = lam[d, a].imag
+        for j in range(n):
+            for k in range(m):
+                Lr[nx + j * m + k] = mu[d, k].real
+                Li[nx + j * m + k] = mu[d, k].imag
+        if not ordered:
+            condition[d] = np.inf
+            for i in range(ny):
+                variance[d, i] = np.nan
+            continue
+        # The vehicle inputs in modal coordinates, Vv^-1 [F_j | bv_j], and |Vv^-1|^2.
+        for x in range(nx):
+            for j in range(n):
+                for q in range(m):
+                    inp[x, j * m + q] = F[d, j, x, q]
+                inp[x, n * m + j] = bv[d, j, x]
+        norm = 0.0
+        for a in range(nx):
+            for c in range(nc):
+                Mr[a, c] = 0.0
+                Mi[a, c] = 0.0
+            for x in range(nx):
+                vr = Vinv[d, a, x].real
+                vi = Vinv[d, a, x].imag
+                norm += vr * vr + vi * vi
+                for c in range(nc):
+                    Mr[a, c] += vr * inp[x, c]
+                    Mi[a, c] += vi * inp[x, c]
+        # The coupling block (elementwise Sylvester solve) and the noise inputs g (block j: phi, else 0).
+        size = 0.0
+        for j in range(n):
+            for k in range(m):
+                gr[j, nx + j * m + k] = phi[d, k].real
+                gi[j, nx + j * m + k] = phi[d, k].imag
+        for a in range(nx):
+            for j in range(n):
+                vehicle = complex(Mr[a, n * m + j], Mi[a, n * m + j])
+                for k in range(m):
+                    coupling = 0.0j
+                    for q in range(m):
+                        coupling += complex(Mr[a, j * m + q], Mi[a, j * m + q]) * Vf[d, q, k]
+                    z = -coupling / (lam[d, a] - mu[d, k])
+                    Zr[a, j * m + k] = z.real
+                    Zi[a, j * m + k] = z.imag
+                    size = max(size, z.real * z.real + z.imag * z.imag)
+                    vehicle -= z * phi[d, k]
+                gr[j, a] = vehicle.real
+                gi[j, a] = vehicle.imag
+        # The modal output rows, transposed: (C V)^T = [Vv^T Cv^T; (Cv Vv Z + Cf Vf)^T].
+        for x in range(nx):
+            for i in range(ny):
+                CvT[x, i] = Cv[d, i, x]
+        for a in range(nx):
+            for i in range(ny):
+                CVr[a, i] = 0.0
+                CVi[a, i] = 0.0
+            for x in range(nx):
+                vr = Vv[d, x, a].real
+                vi = Vv[d, x, a].imag
+                for i in range(ny):
+                    CVr[a, i] += vr * CvT[x, i]
+                    CVi[a, i] += vi * CvT[x, i]
+        for j in range(n):
+            for k in range(m):
+                c = j * m + k
+                row = nx + c
+                for i in range(ny):
+                    total_r = 0.0
+                    total_i = 0.0
+                    for q in range(m):
+                        total_r += Cf[d, i, j, q] * Vf[d, q, k].real
+                        total_i += Cf[d, i, j, q] * Vf[d, q, k].imag
+                    CVr[row, i] = total_r
+                    CVi[row, i] = total_i
+                for a in range(nx):
+                    zr = Zr[a, c]
+                    zi = Zi[a, c]
+                    for i in range(ny):
+                        CVr[row, i] += zr * CVr[a, i] - zi * CVi[a, i]
+                        CVi[row, i] += zr * CVi[a, i] + zi * CVr[a, i]
+        # S = sum_j g_j g_j^T (g_j is zero outside the vehicle modes and its own block), upper triangle.
+        for a in range(N):
+            for b in range(a, N):
+                Yr[a, b] = 0.0
+                Yi[a, b] = 0.0
+        for j in range(n):
+            for a in range(N):
+                if a >= nx and (a - nx) // m != j:
+                    continue
+                pr = gr[j, a]
+                pi = gi[j, a]
+                for b in range(a, N):
+                    Yr[a, b] += pr * gr[j, b] - pi * gi[j, b]
+                    Yi[a, b] += pr * gi[j, b] + pi * gr[j, b]
+        # The pairs (later copy p > earlier e: the delays in index order): exp(L (tau_p - tau_e)) as the product
+        # of the steps between neighbouring copies; S += p r^T + r p^T with r = g_e o exp(L (tau_p - tau_e)).
+        for t in range(n - 1):
+            delay = tau[d, t + 1] - tau[d, t]
+            for b in range(nd):
+                scale = math.exp(Lr[b] * delay)
+                Er[t, b] = scale * math.cos(Li[b] * delay)
+                Ei[t, b] = scale * math.sin(Li[b] * delay)
+        for e in range(n - 1):
+            for b in range(nd):
+                cr[b] = 1.0
+                ci[b] = 0.0
+            for p in range(e + 1, n):
+                for b in range(nd):
+                    xr = cr[b] * Er[p - 1, b] - ci[b] * Ei[p - 1, b]
+                    ci[b] = cr[b] * Ei[p - 1, b] + ci[b] * Er[p - 1, b]
+                    cr[b] = xr
+                for b in range(N):
+                    f = b if b < nd else nx + (b - nx) % m
+                    rr[b] = gr[e, b] * cr[f] - gi[e, b] * ci[f]
+                    ri[b] = gr[e, b] * ci[f] + gi[e, b] * cr[f]
+                for a in range(N):
+                    pr = gr[p, a]
+                    pi = gi[p, a]
+                    sr = rr[a]
+                    si = ri[a]
+                    for b in range(a, N):
+                        Yr[a, b] += pr * rr[b] - pi * ri[b] + sr * gr[p, b] - si * gi[p, b]
+                        Yi[a, b] += pr * ri[b] + pi * rr[b] + sr * gi[p, b] + si * gr[p, b]
+        # Y = S / -(L_a + L_b).
+        for a in range(N):
+            for b in range(a, N):
+                xr = -(Lr[a] + Lr[b])
+                xi = -(Li[a] + Li[b])
+                inverse = 1.0 / (xr * xr + xi * xi)
+                sr = Yr[a, b]
+                si = Yi[a, b]
+                Yr[a, b] = (sr * xr + si * xi) * inverse
+                Yi[a, b] = (si * xr - sr * xi) * inverse
+        # The variances Re sum_ab CV_ia Y_ab CV_ib, Y symmetric: each a's row from b = a on, the rest twice.
+        for i in range(ny):
+            acc[i] = 0.0
+            total[i] = 0.0
+        for a in range(N):
+            yr = Yr[a, a]
+            yi = Yi[a, a]
+            for i in range(ny):
+                wr[i] = yr * CVr[a, i] - yi * CVi[a, i]
+                wi[i] = yr * CVi[a, i] + yi * CVr[a, i]
+            for b in range(a + 1, N):
+                yr = 2.0 * Yr[a, b]
+                yi = 2.0 * Yi[a, b]
+                for i in range(ny):
+                    wr[i] += yr * CVr[b, i] - yi * CVi[b, i]
+                    wi[i] += yr * CVi[b, i] + yi * CVr[b, i]
+            for i in range(ny):
+                acc[i] += CVr[a, i] * wr[i] - CVi[a, i] * wi[i]
+                total[i] += abs(CVr[a, i] * wr[i]) + abs(CVi[a, i] * wi[i])
+        for i in range(ny):
+            variance[d, i] = acc[i]
+            spread[d, i] = total[i]
+        condition[d] = math.sqrt(nx * norm) * (1.0 + math.sqrt(size)) ** 2

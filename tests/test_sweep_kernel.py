@@ -1,0 +1,127 @@
+"""The exact sweep's compiled modal solve against the numpy path (docs/model.md section 38)."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import vehicle_ss as vs
+from vehicle_ss import _augmented, _engine, _kernels, sweeps
+
+SPEED = 25.0
+
+
+def sweep_batch(vehicle, grid, speeds=(SPEED,), road=None):
+    """The augmented systems of a sweep's designs as ``_engine._solve_assembled`` builds them, and their eigs."""
+    road = road or vs.paper_road()
+    speeds = np.asarray(speeds, dtype=float)
+    _, _, parts = sweeps._parameter_designs(vehicle, grid)
+    designs = sweeps.designs_of_parts(vehicle, parts, design_name=str)
+    vm = designs.vehicle_arrays(slice(0, designs.count), False, speed_axis=True)
+    filters, filter_eig = _engine._stacked_filters(road, speeds)
+    tau = designs.axle_positions[:, None, :] / speeds[None, :, None]
+    contact = designs.contact_length
+    filters = _engine.with_windows(filters, None if contact is None else contact[:, None, :], speeds[None, :])
+    aug = _augmented.augment(vm, filters, tau)
+    aug, _ = _engine.with_tyre_force_rates(aug, vm.output_names, designs.n_axles)
+    finite = ~_augmented.infinite_rows(aug)
+    return aug, np.linalg.eig(vm.A), filter_eig, finite
+
+
+GRID = {
+    "axle_2.suspension_damping": np.linspace(10e3, 60e3, 5),
+    "axle_3.suspension_damping": np.linspace(10e3, 60e3, 3),
+}
+
+
+def test_compiled_variances_match_the_numpy_path():
+    truck = vs.tractor_semitrailer()
+    aug, eig, filter_eig, finite = sweep_batch(truck, GRID, speeds=(15.0, 30.0))
+    numpy_path = _augmented.exact_covariance(aug, True, eig, filter_eig)
+    compiled = _augmented.exact_variances(aug, eig, filter_eig)
+    condition = _augmented.compiled_variances(aug, eig, filter_eig, numpy_path.shape[:-1])[1]
+    assert np.all(condition < _augmented.COMPILED_LIMIT)  # every design here takes the kernel
+    # The kernel's sums in another order: rounding of a well-conditioned basis
+    # (condition below the limit: benchmarks/validate_sweep_kernel.py finds at
+    # most a few 1e-14 there), against the project's 1e-12.
+    assert np.max(np.abs(compiled / numpy_path - 1.0)[finite]) < 1e-12
+    assert not np.array_equal(compiled, numpy_path)  # the kernel did run
+
+
+def test_ill_conditioned_designs_take_the_numpy_path_bitwise():
+    truck = vs.tractor_semitrailer()
+    aug, eig, filter_eig, _ = sweep_batch(truck, GRID)
+    numpy_path = _augmented.exact_covariance(aug, True, eig, filter_eig)
+    condition = _augmented.compiled_variances(aug, eig, filter_eig, numpy_path.shape[:-1])[1][:, 0]
+    # A limit between the designs' estimates: those at or above it count as ill-conditioned.
+    limit = float(np.median(condition))
+    mixed = _augmented.exact_variances(aug, eig, filter_eig, limit=limit)
+    above = condition >= limit
+    assert above.any() and (~above).any()
+    assert np.array_equal(mixed[above], numpy_path[above])  # the numpy path, unchanged, bit for bit
+    assert not np.array_equal(mixed[~above], numpy_path[~above])
+    # The limit 0 is the numpy path for every design.
+    assert np.array_equal(_augmented.exact_variances(aug, eig, filter_eig, limit=0.0), numpy_path)
+
+
+def test_an_output_whose_modal_sum_cancels_takes_the_numpy_path_bitwise():
+    truck = vs.tractor_semitrailer()
+    # A near-rigid axle-2 damper on a soft tyre: its suspension deflection is a small difference of large modal
+    # terms (a spread near 7.5e4, against the limit of 100), where roundings differ by up to some 1e-11.
+    grid = {"axle_2.suspension_damping": [20e3, 4.12e5], "axle_2.tyre_stiffness": [1e6]}
+    aug, eig, filter_eig, finite = sweep_batch(truck, grid)
+    numpy_path = _augmented.exact_covariance(aug, True, eig, filter_eig)
+    variance, condition, spread = _augmented.compiled_variances(aug, eig, filter_eig, numpy_path.shape[:-1])
+    ratio = np.max(np.where(finite, spread / np.abs(variance), 0.0), axis=-1)[:, 0]
+    assert ratio[0] < _augmented.COMPILED_SPREAD < ratio[1] and np.all(condition < _augmented.COMPILED_LIMIT)
+    mixed = _augmented.exact_variances(aug, eig, filter_eig)
+    assert np.array_equal(mixed[1], numpy_path[1])
+    assert not np.array_equal(mixed[0], numpy_path[0])
+
+
+def test_designs_the_kernel_cannot_take_are_left_to_the_numpy_path():
+    truck = vs.tractor_semitrailer()
+    aug, eig, filter_eig, _ = sweep_batch(truck, {"axle_2.suspension_damping": [20e3, 30e3]})
+    numpy_path = _augmented.exact_covariance(aug, True, eig, filter_eig)
+    # Axles out of the order of their delays: the kernel's pairs need the later copy last.
+    swapped = _augmented.replace(aug, tau=aug.tau[..., ::-1].copy())
+    condition = _augmented.compiled_variances(swapped, eig, filter_eig, numpy_path.shape[:-1])[1]
+    assert np.all(np.isinf(condition))
+    assert np.array_equal(
+        _augmented.exact_variances(swapped, eig, filter_eig),
+        _augmented.exact_covariance(swapped, True, eig, filter_eig),
+    )
+    # Contact windows (an integrator in every filter block): the numpy path as it was.
+    enveloping = truck.with_parameters({f"axle_{j}.contact_length": 0.25 for j in (1, 2, 3)})
+    aug, eig, filter_eig, _ = sweep_batch(enveloping, {"axle_2.suspension_damping": [20e3, 30e3]})
+    assert aug.integrator
+    assert np.array_equal(
+        _augmented.exact_variances(aug, eig, filter_eig), _augmented.exact_covariance(aug, True, eig, filter_eig)
+    )
+
+
+@pytest.mark.parametrize("kind", ["b_double", "three_d"])
+def test_the_sweep_with_the_kernel_matches_the_numpy_path(kind, monkeypatch):
+    road = vs.paper_road()
+    if kind == "b_double":
+        vehicle = vs.load_vehicle("examples/vehicles/b_double.toml")
+        grid = {"axle_5.suspension_damping": [8e3, 25e3, 40e3]}
+    else:
+        vehicle = vs.load_vehicle("examples/vehicles/tractor_semitrailer_roll.toml")
+        grid = {"axle_2.suspension_damping": [8e3, 25e3, 40e3]}
+        road = vs.TwoTrackRoad(road, 0.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vs.InfiniteVarianceWarning)
+        compiled = vs.sweep(vehicle, road, SPEED, grid, workers=1)
+        monkeypatch.setattr(_augmented, "COMPILED_LIMIT", 0.0)
+        numpy_path = vs.sweep(vehicle, road, SPEED, grid, workers=1)
+    for name, value in numpy_path.rms.items():
+        value, other = np.asarray(value), np.asarray(compiled.rms[name])
+        finite = np.isfinite(value) & (value != 0.0)
+        assert np.array_equal(np.isfinite(value), np.isfinite(other)), name
+        # Rounding of a well-conditioned basis, as above (1e-12 is the project's rule).
+        assert np.all(np.abs(other[finite] / value[finite] - 1.0) < 1e-12), name
+
+
+def test_the_kernel_releases_the_gil():
+    assert _kernels.modal_variances.targetoptions["nogil"]
