@@ -134,9 +134,12 @@ def sweep_shares(vehicle, road, speed, grid, part=64, rounds=5):
         ``augmentation and rates`` (the road filters' blocks and the tyre
         force rates), ``vehicle eig`` (the stability check's
         eigendecomposition, which the modal basis reuses), ``modal basis``
-        and ``pair sum and variances`` (the exact covariance's two halves),
-        ``checks and mask`` (speed range, infinite-variance mask), and
-        ``part`` (``_solve_assembled`` whole).
+        and ``pair sum and variances`` (the numpy path's two halves of the
+        exact covariance), ``compiled modal solve`` (what the sweep runs
+        instead where it agrees, docs/model.md section 38:
+        ``_augmented.exact_variances``, its numpy inverse and every design it
+        leaves to the numpy path included), ``checks and mask`` (speed range,
+        infinite-variance mask), and ``part`` (``_solve_assembled`` whole).
     """
     from vehicle_ss import sweeps
 
@@ -155,6 +158,7 @@ def sweep_shares(vehicle, road, speed, grid, part=64, rounds=5):
     aug = augmented()
     eig = np.linalg.eig(vm.A)
     basis = _augmented.modal_basis(aug, eig, filter_eig)
+    infinite = _augmented.infinite_rows(aug)
 
     def checks():
         _engine._check_range(eig[0], road, speeds[None, :], designs)
@@ -167,6 +171,7 @@ def sweep_shares(vehicle, road, speed, grid, part=64, rounds=5):
             "vehicle eig": lambda: np.linalg.eig(vm.A),
             "modal basis": lambda: _augmented.modal_basis(aug, eig, filter_eig),
             "pair sum and variances": lambda: _augmented._modal_sum(aug, basis, True),
+            "compiled modal solve": lambda: _augmented.exact_variances(aug, eig, filter_eig, infinite),
             "checks and mask": checks,
             "part": lambda: _engine._solve_assembled(designs, vm, road, speeds, settings),
         },

@@ -15,8 +15,12 @@ after: on a shared machine the ratios are only as good as the cores left.
 
 BLAS is pinned to one thread (``_common``); about 3 minutes of CPU.
 
-Run: python benchmarks/bench_workers.py [--repeat N] [--split-only]
-(``--split-only``: the one-thread split alone, about 20 s of CPU)
+Run: python benchmarks/bench_workers.py [--repeat N] [--split-only] [--sweep-only]
+(``--split-only``: the one-thread split alone, about 20 s of CPU;
+``--sweep-only``: the exact sweep on 1 worker, 2 threads and 2 processes
+alone, no dask, about 1 minute at ``--repeat 8``). It times the package on
+``PYTHONPATH``, so ``PYTHONPATH=/other/tree python benchmarks/bench_workers.py
+--sweep-only`` times another tree's package with this script.
 """
 
 import _common  # noqa: F401  (pins BLAS threads)
@@ -192,6 +196,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeat", type=int, default=4)
     parser.add_argument("--split-only", action="store_true", help="print the one-thread split and stop")
+    parser.add_argument("--sweep-only", action="store_true", help="the exact sweep alone, no dask")
     arguments = parser.parse_args()
     repeat = arguments.repeat
     split = sweep_on_one_thread(sweep, repeat)
@@ -217,19 +222,22 @@ def main():
     schedules["2 processes"] = lambda: {"executor": pool}
     cluster = client = None
     try:
+        if arguments.sweep_only:
+            raise ImportError
         from dask.distributed import Client, LocalCluster
 
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
         schedules["dask, 2 workers"] = lambda: {"executor": client.get_executor()}
     except ImportError:
-        print('dask.distributed not installed: no cluster column (pip install ".[distributed]")')
+        if not arguments.sweep_only:
+            print('dask.distributed not installed: no cluster column (pip install ".[distributed]")')
     header = f"{'study':30s} {'unit':>16s} {'1 worker: wall, CPU, rate':>30s}" + "".join(
         f" {name + ': rate, ratio':>27s}" for name in list(schedules)[1:]
     )
     print(header)
     rows = {}
-    for label, function, size, unit in STUDIES:
+    for label, function, size, unit in STUDIES[:1] if arguments.sweep_only else STUDIES:
         wall, cpu, results = best_of_rounds(function, schedules, repeat)
         reference = results["1 worker"]
         cells = []
@@ -251,7 +259,7 @@ def main():
     # Oversubscription: the parent's BLAS on 2 threads, as a user's would be
     # on a bigger machine. Threads set it to 1 while the pool runs; forked
     # processes without the initializer keep 2 BLAS threads each.
-    if _workers.blas_threads():
+    if _workers.blas_threads() and not arguments.sweep_only:
         for _, _, put in _workers._loaded_openblas():
             put(2)
         with ProcessPoolExecutor(2) as blas_pool:

@@ -740,6 +740,7 @@ def modal_variances(
     wi = np.empty(ny)
     acc = np.empty(ny)
     total = np.empty(ny)
+    seg = np.empty((3, 2), dtype=np.int64)
     for d in range(B):
         ordered = True
         for j in range(1, n):
@@ -833,14 +834,17 @@ def modal_variances(
                 Yr[a, b] = 0.0
                 Yi[a, b] = 0.0
         for j in range(n):
-            for a in range(N):
-                if a >= nx and (a - nx) // m != j:
-                    continue
-                pr = gr[j, a]
-                pi = gi[j, a]
-                for b in range(a, N):
-                    Yr[a, b] += pr * gr[j, b] - pi * gi[j, b]
-                    Yi[a, b] += pr * gi[j, b] + pi * gr[j, b]
+            # Rows and columns of the vehicle's modes and block j's (g_j is zero elsewhere).
+            seg[0, 0], seg[0, 1] = 0, nx
+            seg[1, 0], seg[1, 1] = nx + j * m, nx + (j + 1) * m
+            for sa in range(2):
+                for a in range(seg[sa, 0], seg[sa, 1]):
+                    pr = gr[j, a]
+                    pi = gi[j, a]
+                    for sb in range(sa, 2):
+                        for b in range(max(a, seg[sb, 0]), seg[sb, 1]):
+                            Yr[a, b] += pr * gr[j, b] - pi * gi[j, b]
+                            Yi[a, b] += pr * gi[j, b] + pi * gr[j, b]
         # The pairs (later copy p > earlier e: the delays in index order): exp(L (tau_p - tau_e)) as the product
         # of the steps between neighbouring copies; S += p r^T + r p^T with r = g_e o exp(L (tau_p - tau_e)).
         for t in range(n - 1):
@@ -862,14 +866,20 @@ def modal_variances(
                     f = b if b < nd else nx + (b - nx) % m
                     rr[b] = gr[e, b] * cr[f] - gi[e, b] * ci[f]
                     ri[b] = gr[e, b] * ci[f] + gi[e, b] * cr[f]
-                for a in range(N):
-                    pr = gr[p, a]
-                    pi = gi[p, a]
-                    sr = rr[a]
-                    si = ri[a]
-                    for b in range(a, N):
-                        Yr[a, b] += pr * rr[b] - pi * ri[b] + sr * gr[p, b] - si * gi[p, b]
-                        Yi[a, b] += pr * ri[b] + pi * rr[b] + sr * gi[p, b] + si * gr[p, b]
+                # Rows and columns of the vehicle's modes and blocks e and p (both copies are zero elsewhere).
+                seg[0, 0], seg[0, 1] = 0, nx
+                seg[1, 0], seg[1, 1] = nx + e * m, nx + (e + 1) * m
+                seg[2, 0], seg[2, 1] = nx + p * m, nx + (p + 1) * m
+                for sa in range(3):
+                    for a in range(seg[sa, 0], seg[sa, 1]):
+                        pr = gr[p, a]
+                        pi = gi[p, a]
+                        sr = rr[a]
+                        si = ri[a]
+                        for sb in range(sa, 3):
+                            for b in range(max(a, seg[sb, 0]), seg[sb, 1]):
+                                Yr[a, b] += pr * rr[b] - pi * ri[b] + sr * gr[p, b] - si * gi[p, b]
+                                Yi[a, b] += pr * ri[b] + pi * rr[b] + sr * gi[p, b] + si * gr[p, b]
         # Y = S / -(L_a + L_b).
         for a in range(N):
             for b in range(a, N):
