@@ -18,7 +18,8 @@ BLAS is pinned to one thread (``_common``); about 3 minutes of CPU.
 Run: python benchmarks/bench_workers.py [--repeat N] [--split-only] [--sweep-only]
 (``--split-only``: the one-thread split alone, about 20 s of CPU;
 ``--sweep-only``: the exact sweep on 1 worker, 2 threads and 2 processes
-alone, no dask, about 1 minute at ``--repeat 8``). It times the package on
+alone, no dask, and how a chunk's largest steps scale alone on 2 threads;
+about 1 minute at ``--repeat 8``). It times the package on
 ``PYTHONPATH``, so ``PYTHONPATH=/other/tree python benchmarks/bench_workers.py
 --sweep-only`` times another tree's package with this script.
 """
@@ -192,6 +193,55 @@ def sweep_on_one_thread(function, repeat):
     }
 
 
+def chunk_steps_on_two_threads(repeat):
+    """How a chunk's three largest steps scale alone on 2 threads: best serial time over best threaded time.
+
+    A chunk of 256 designs of the exact sweep, its arrays built once: the
+    batched eigendecomposition of the vehicles' state matrices, the compiled
+    modal solve (docs/model.md section 38) and the numpy modal solve it
+    replaces where it agrees; 8 calls serially against 4 calls on each of 2
+    threads, alternately.
+
+    Returns
+    -------
+    dict
+        Step -> (serial s, threaded s).
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    from vehicle_ss import _augmented
+
+    axes, shape, parts = sweeps._parameter_designs(TRUCK, dict(DAMPERS))
+    designs = sweeps.designs_of_parts(TRUCK, parts).take(0, _engine.CHUNK)
+    speeds = np.array([SPEED])
+    vm = designs.vehicle_arrays(slice(0, designs.count), False, speed_axis=True)
+    filters, filter_eig = _engine._stacked_filters(ROAD, speeds)
+    tau = designs.axle_positions[:, None, :] / speeds[None, :, None]
+    aug = _engine.with_tyre_force_rates(_augmented.augment(vm, filters, tau), vm.output_names, designs.n_axles)[0]
+    eig = np.linalg.eig(vm.A)
+    infinite = _augmented.infinite_rows(aug)
+    steps = {
+        "batched eig": lambda: np.linalg.eig(vm.A),
+        "compiled modal solve": lambda: _augmented.exact_variances(aug, eig, filter_eig, infinite),
+        "numpy modal solve": lambda: _augmented.exact_covariance(aug, True, eig, filter_eig),
+    }
+    out = {}
+    with ThreadPoolExecutor(2) as pool:
+        for name, step in steps.items():
+            step()
+            serial = threaded = float("inf")
+            for _ in range(repeat):
+                start = time.perf_counter()
+                for _ in range(8):
+                    step()
+                serial = min(serial, time.perf_counter() - start)
+                start = time.perf_counter()
+                list(pool.map(lambda _: [step() for _ in range(4)], range(2)))
+                threaded = min(threaded, time.perf_counter() - start)
+            out[name] = (serial, threaded)
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeat", type=int, default=4)
@@ -213,6 +263,13 @@ def main():
     )
     if arguments.split_only:
         return
+    if arguments.sweep_only:
+        steps = chunk_steps_on_two_threads(repeat + 3)
+        print(
+            f"a chunk's steps alone, 8 chunks of {_engine.CHUNK} designs serially against 4 on each of 2 threads "
+            f"(load {os.getloadavg()[0]:.2f}): "
+            + ", ".join(f"{name} {one:.3f} s, {one / two:.2f}x" for name, (one, two) in steps.items())
+        )
     print(
         f"cores available: {available_cores()}; load average (1, 5, 15 min) before: "
         + ", ".join(f"{x:.2f}" for x in os.getloadavg())
