@@ -123,5 +123,12 @@ def test_the_sweep_with_the_kernel_matches_the_numpy_path(kind, monkeypatch):
         assert np.all(np.abs(other[finite] / value[finite] - 1.0) < 1e-12), name
 
 
-def test_the_kernel_releases_the_gil():
+def test_the_kernel_releases_the_gil_and_is_compiled_once():
     assert _kernels.modal_variances.targetoptions["nogil"]
+    road = vs.paper_road()
+    truck = vs.tractor_semitrailer()
+    # One design (its filter arrays kept read-only by the road's cache) and several: the same argument types,
+    # so a machine's first sweeps compile the kernel once (some 7-10 s here), not once per kind of batch.
+    vs.sweep(truck, road, SPEED, {"axle_1.suspension_damping": [12e3]}, workers=1)
+    vs.sweep(truck, road, [20.0, SPEED], {"axle_1.suspension_damping": [12e3, 14e3]}, workers=1)
+    assert len(_kernels.modal_variances.signatures) == 1

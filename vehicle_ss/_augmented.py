@@ -425,7 +425,10 @@ def compiled_variances(aug, vehicle_eig, filter_eig, batch):
     def flat(array, core, dtype):
         array = np.asarray(array, dtype=dtype)
         core_shape = array.shape[array.ndim - core :]
-        return np.ascontiguousarray(np.broadcast_to(array, batch + core_shape)).reshape((count,) + core_shape)
+        if array.shape != batch + core_shape:
+            array = np.broadcast_to(array, batch + core_shape)
+        # Contiguous and writeable (a kept read-only array would be another type, another compilation).
+        return np.require(array, requirements=("C", "W")).reshape((count,) + core_shape)
 
     variance = np.empty((count, ny))
     spread = np.empty((count, ny))
