@@ -15,8 +15,13 @@ after: on a shared machine the ratios are only as good as the cores left.
 
 BLAS is pinned to one thread (``_common``); about 3 minutes of CPU.
 
-Run: python benchmarks/bench_workers.py [--repeat N] [--split-only]
-(``--split-only``: the one-thread split alone, about 20 s of CPU)
+Run: python benchmarks/bench_workers.py [--repeat N] [--split-only] [--sweep-only]
+(``--split-only``: the one-thread split alone, about 20 s of CPU;
+``--sweep-only``: the exact sweep on 1 worker, 2 threads and 2 processes
+alone, no dask, and how a chunk's largest steps scale alone on 2 threads;
+about 1 minute at ``--repeat 8``). It times the package on
+``PYTHONPATH``, so ``PYTHONPATH=/other/tree python benchmarks/bench_workers.py
+--sweep-only`` times another tree's package with this script.
 """
 
 import _common  # noqa: F401  (pins BLAS threads)
@@ -188,10 +193,60 @@ def sweep_on_one_thread(function, repeat):
     }
 
 
+def chunk_steps_on_two_threads(repeat):
+    """How a chunk's three largest steps scale alone on 2 threads: best serial time over best threaded time.
+
+    A chunk of 256 designs of the exact sweep, its arrays built once: the
+    batched eigendecomposition of the vehicles' state matrices, the compiled
+    modal solve (docs/model.md section 38) and the numpy modal solve it
+    replaces where it agrees; 8 calls serially against 4 calls on each of 2
+    threads, alternately.
+
+    Returns
+    -------
+    dict
+        Step -> (serial s, threaded s).
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    from vehicle_ss import _augmented
+
+    axes, shape, parts = sweeps._parameter_designs(TRUCK, dict(DAMPERS))
+    designs = sweeps.designs_of_parts(TRUCK, parts).take(0, _engine.CHUNK)
+    speeds = np.array([SPEED])
+    vm = designs.vehicle_arrays(slice(0, designs.count), False, speed_axis=True)
+    filters, filter_eig = _engine._stacked_filters(ROAD, speeds)
+    tau = designs.axle_positions[:, None, :] / speeds[None, :, None]
+    aug = _engine.with_tyre_force_rates(_augmented.augment(vm, filters, tau), vm.output_names, designs.n_axles)[0]
+    eig = np.linalg.eig(vm.A)
+    infinite = _augmented.infinite_rows(aug)
+    steps = {
+        "batched eig": lambda: np.linalg.eig(vm.A),
+        "compiled modal solve": lambda: _augmented.exact_variances(aug, eig, filter_eig, infinite),
+        "numpy modal solve": lambda: _augmented.exact_covariance(aug, True, eig, filter_eig),
+    }
+    out = {}
+    with ThreadPoolExecutor(2) as pool:
+        for name, step in steps.items():
+            step()
+            serial = threaded = float("inf")
+            for _ in range(repeat):
+                start = time.perf_counter()
+                for _ in range(8):
+                    step()
+                serial = min(serial, time.perf_counter() - start)
+                start = time.perf_counter()
+                list(pool.map(lambda _: [step() for _ in range(4)], range(2)))
+                threaded = min(threaded, time.perf_counter() - start)
+            out[name] = (serial, threaded)
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeat", type=int, default=4)
     parser.add_argument("--split-only", action="store_true", help="print the one-thread split and stop")
+    parser.add_argument("--sweep-only", action="store_true", help="the exact sweep alone, no dask")
     arguments = parser.parse_args()
     repeat = arguments.repeat
     split = sweep_on_one_thread(sweep, repeat)
@@ -208,6 +263,13 @@ def main():
     )
     if arguments.split_only:
         return
+    if arguments.sweep_only:
+        steps = chunk_steps_on_two_threads(repeat + 3)
+        print(
+            f"a chunk's steps alone, 8 chunks of {_engine.CHUNK} designs serially against 4 on each of 2 threads "
+            f"(load {os.getloadavg()[0]:.2f}): "
+            + ", ".join(f"{name} {one:.3f} s, {one / two:.2f}x" for name, (one, two) in steps.items())
+        )
     print(
         f"cores available: {available_cores()}; load average (1, 5, 15 min) before: "
         + ", ".join(f"{x:.2f}" for x in os.getloadavg())
@@ -217,19 +279,22 @@ def main():
     schedules["2 processes"] = lambda: {"executor": pool}
     cluster = client = None
     try:
+        if arguments.sweep_only:
+            raise ImportError
         from dask.distributed import Client, LocalCluster
 
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
         schedules["dask, 2 workers"] = lambda: {"executor": client.get_executor()}
     except ImportError:
-        print('dask.distributed not installed: no cluster column (pip install ".[distributed]")')
+        if not arguments.sweep_only:
+            print('dask.distributed not installed: no cluster column (pip install ".[distributed]")')
     header = f"{'study':30s} {'unit':>16s} {'1 worker: wall, CPU, rate':>30s}" + "".join(
         f" {name + ': rate, ratio':>27s}" for name in list(schedules)[1:]
     )
     print(header)
     rows = {}
-    for label, function, size, unit in STUDIES:
+    for label, function, size, unit in STUDIES[:1] if arguments.sweep_only else STUDIES:
         wall, cpu, results = best_of_rounds(function, schedules, repeat)
         reference = results["1 worker"]
         cells = []
@@ -251,7 +316,7 @@ def main():
     # Oversubscription: the parent's BLAS on 2 threads, as a user's would be
     # on a bigger machine. Threads set it to 1 while the pool runs; forked
     # processes without the initializer keep 2 BLAS threads each.
-    if _workers.blas_threads():
+    if _workers.blas_threads() and not arguments.sweep_only:
         for _, _, put in _workers._loaded_openblas():
             put(2)
         with ProcessPoolExecutor(2) as blas_pool:
