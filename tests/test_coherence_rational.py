@@ -159,3 +159,21 @@ def test_cli_mistakes_in_the_rational_coherence_are_one_line(capsys, value, mess
     assert main(["--roll", "--coherence", value]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("arguments", [(1e-200, 2, 1.9), (1e300, 2, 1.9), (3.0, 2, 1e-300), (1e4, 2, 1.9)])
+def test_a_corner_far_outside_road_wavelengths_is_refused(arguments):
+    # Outside 1e-3 to 1e3 rad/m the factors' roots overflow or vanish (and no road has such a coherence).
+    with pytest.raises(ValueError, match="omega_p / path_spacing"):
+        vs.rational_coherence(*arguments)
+
+
+def test_the_frequency_method_integrates_past_a_high_corner():
+    # A corner of 1e3 rad/m (160 cycles/m) lies above the frequency method's default top (100 cycles/m): it now
+    # integrates to 10 times the corner. Measured 1.5e-6 against the exact filters (12 % before).
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    road = vs.TwoTrackRoad(vs.paper_road(), vs.rational_coherence(1.9e3, 2, 1.9))
+    exact = vs.random_response(truck, road, 25.0)
+    frequency = vs.random_response(truck, road, 25.0, method="frequency")
+    for name in ("load_transfer_1", "trailer_roll", "tyre_force_2_left"):
+        assert frequency.rms[name] == pytest.approx(exact.rms[name], rel=1e-5), name

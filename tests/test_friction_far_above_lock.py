@@ -29,10 +29,11 @@ def cab():
     return vs.tractor_semitrailer("loaded", cab=True)
 
 
-@pytest.mark.parametrize("friction", [3e5, 1e6, 1e7])
+@pytest.mark.parametrize("friction", [3e5, 1e6, 1e7, 1e8, 3.2e9])
 def test_a_suspension_far_above_its_threshold_is_locked(truck, friction):
-    # Axle 1 locks above 64 kN here (section 9); from 300 kN an iterate used to pass the stability check's
-    # nearly rigid limit before the lock test was reached.
+    # Axle 1 locks above 18.8 kN here (section 27); from 300 kN an iterate used to pass the stability check's
+    # nearly rigid limit before the lock test was reached (at 1e8 and 3.2e9 N its slow mode rounds to a tiny
+    # positive rate: nearly rigid too).
     near = vs.random_response(truck, ROAD, SPEED, suspension_friction=[1e5, 0.0, 0.0])
     far = vs.random_response(truck, ROAD, SPEED, suspension_friction=[friction, 0.0, 0.0])
     assert far.locked.tolist() == [True, False, False] and near.locked.tolist() == [True, False, False]
@@ -80,6 +81,23 @@ def test_a_friction_just_below_its_threshold_beyond_the_solvable_damping_says_so
     cab = vs.tractor_semitrailer("loaded", cab=True, roll=True)
     with pytest.raises(vs.UnstableDesignError, match="lock threshold"):
         vs.random_response(cab.with_parameters({f"{m}.friction": 2000.0 for m in MOUNTS}), TWO_PATHS, SPEED)
+
+
+def test_coupled_sliding_elements_near_their_thresholds_converge(cab):
+    # Mount 1 slides 2 % below its threshold (about 6.95 kN here) beside a sliding drive axle: the quasi-Newton
+    # model wandered for 500 solves before its restart (section 40); now 113 solves, the sweep's design the same.
+    vehicle = cab.with_parameters({"mount_2.friction": 8e3, "axle_2.suspension_friction": 2e4})
+    one = vs.random_response(vehicle.with_parameters({"mount_1.friction": 6800.0}), ROAD, 10.0)
+    assert one.element_locked.tolist() == [False, True, False] and not one.locked.any()
+    swept = vs.sweep(vehicle, ROAD, 10.0, {"mount_1.friction": [6700.0, 6800.0]})
+    # The batch and the one-design loops take the same steps on other arithmetic: their fixed points agree to the
+    # iteration's tolerance (1e-10 of the damping).
+    assert swept.rms["cab_acc"][1] == pytest.approx(one.rms["cab_acc"], rel=1e-8)
+
+
+def test_the_smoothed_law_far_beyond_the_forces_says_it_never_locks(truck):
+    with pytest.raises(vs.UnstableDesignError, match="smoothed law"):
+        vs.random_response(truck, ROAD, SPEED, suspension_friction=[1e7, 0.0, 0.0], friction_velocity=0.01)
 
 
 def test_the_smoothed_law_is_unchanged_far_above_the_threshold(truck):

@@ -1157,6 +1157,11 @@ def _half_responses(
             half_solution(difference_designs, road.half_difference, speed, method, pade_order),
         )
     n_top = DIRECT_COHERENCE_LIMIT * road.n_range[1]
+    omega_p, spacing = getattr(road.coherence, "omega_p", None), getattr(road.coherence, "spacing", None)
+    if omega_p is not None and spacing is not None:
+        # A published form's corner (gamma = 2^-p there) far above the fitting band: integrate past it too.
+        corner = omega_p / spacing ** getattr(road.coherence, "a", 1.0) / (2.0 * math.pi)
+        n_top = max(n_top, DIRECT_COHERENCE_LIMIT * corner)
     out = []
     for model, sign in ((sum_model, 1.0), (difference_model, -1.0)):
 

@@ -306,6 +306,7 @@ def solve_fixed_point(
     picard_only = np.zeros(batch, dtype=bool)
     reach = np.ones(batch)  # share of the quasi-Newton step taken, per design
     retreats = np.zeros(batch, dtype=int)  # steps taken halfway back from a nearly rigid iterate, per design
+    first_rigid = [None]  # the first nearly rigid iterate's refusal, for the message if it never converges
     inverse = _initial_inverse_jacobian(mapped, damping, has_friction)
     # ln c, the residual in logarithms and the largest relative residual
     # |G(c) - c| / G(c) of the point kept, found once per point.
@@ -317,12 +318,22 @@ def solve_fixed_point(
         if not active.any():
             break
         if iterations.max(initial=0, where=active) >= max_iterations:
+            if (retreats[active] > 0).any():
+                raise _beyond_solvable(first_rigid[0], friction_velocity)
             raise RuntimeError(
                 f"the friction linearisation did not converge in {max_iterations} covariance solves "
                 "(relative change of the equivalent damping still above "
                 f"{tolerance:g}); this should not happen: please report the design"
             )
         h = mapped - accepted
+        restart = active & (iterations % _RESTART == 0)
+        if restart.any():
+            # As the one-design loop: a slow or wandering design's quasi-Newton model starts afresh (section 40).
+            inverse = np.where(
+                restart[..., None, None], _initial_inverse_jacobian(mapped, damping, has_friction), inverse
+            )
+            reach = np.where(restart, 1.0, reach)
+            picard_only = picard_only & ~restart
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if previous is None:
                 # The first step: the root of the power-law model itself,
@@ -364,6 +375,7 @@ def solve_fixed_point(
             active,
             diverging,
             retreats,
+            first_rigid,
         )
         if trial_mapped is None:
             break  # every design left is heading for a lock
@@ -413,29 +425,55 @@ def _heading_for_lock(trial, first, has, may_lock, friction_velocity):
 # beyond the solvable damping (a sliding element just below its lock threshold).
 _MAX_RETREATS = 20
 
+# Solves after which a design's quasi-Newton model starts afresh (no converging design here has needed 60).
+_RESTART = 100
 
-def _halfway(trial, accepted, error, retreats):
+
+def _beyond_solvable(error, friction_velocity):
+    """The refusal of a design whose fixed point lies beyond the damping that can be solved (section 40)."""
+    if friction_velocity is None:
+        why = (
+            "a sliding element's friction lies just below its lock threshold (within a few percent), where its "
+            "equivalent damping passes what can be solved; docs/model.md section 40: move the friction away from "
+            "the threshold"
+        )
+    else:
+        why = (
+            "under the smoothed law (friction_velocity) an element's friction is so far beyond the forces its "
+            "suspension carries that its equivalent damping passes what can be solved, and that law never locks; "
+            "docs/model.md section 40: give less friction, or Coulomb friction (friction_velocity=None), which locks"
+        )
+    return UnstableDesignError(f"{error} (an iterate of the friction linearisation: {why})")
+
+
+def _halfway(trial, accepted, error, retreats, friction_velocity):
     """The point halfway from ``accepted`` to ``trial`` in logarithms, after a nearly rigid iterate ``error``.
 
     Raises
     ------
     UnstableDesignError
         After ``_MAX_RETREATS`` retreats of a design (or where the two points
-        meet): a sliding element's fixed point lies beyond the damping that
-        can be solved, which happens just below its lock threshold.
+        meet): an element's fixed point lies beyond the damping that can be
+        solved (:func:`_beyond_solvable` says why).
     """
     met = all(abs(_log(t) - _log(a)) <= 1e-12 for t, a in zip(trial, accepted) if t > 0.0 and a > 0.0)
     if met or retreats > _MAX_RETREATS:
-        raise UnstableDesignError(
-            f"{error} (an iterate of the friction linearisation: a sliding element's friction lies just below its "
-            "lock threshold, within a fraction of a percent, where its equivalent damping passes what can be "
-            "solved; docs/model.md section 40: move the friction a little away from the threshold)"
-        ) from error
+        raise _beyond_solvable(error, friction_velocity) from error
     return [math.sqrt(t * a) if t > 0.0 and a > 0.0 else a for t, a in zip(trial, accepted)]
 
 
 def _map_or_lock(
-    total_map, trial, accepted, first, has_friction, may_lock, friction_velocity, active, diverging, retreats
+    total_map,
+    trial,
+    accepted,
+    first,
+    has_friction,
+    may_lock,
+    friction_velocity,
+    active,
+    diverging,
+    retreats,
+    first_rigid,
 ):
     """``total_map`` (of the total damping) of the batch at ``trial``, around the designs an iterate leaves nearly rigid.
 
@@ -446,7 +484,8 @@ def _map_or_lock(
     design leaves the iteration (``active``, updated in place) at its last
     point; or the step overshot a sliding element's fixed point: it goes
     halfway back (in logarithms; ``retreats`` counts them per design, in
-    place) and is mapped again. Returns the trial
+    place; ``first_rigid[0]`` keeps the first such refusal) and is mapped
+    again. Returns the trial
     points and their map, or ``(trial, None)`` when no design is left.
     """
     may_lock = np.broadcast_to(may_lock, trial.shape)
@@ -473,8 +512,9 @@ def _map_or_lock(
                     return trial, None
             else:
                 retreats[position] += 1
+                first_rigid[0] = first_rigid[0] or error
                 trial[position] = _halfway(
-                    trial[position].tolist(), accepted[position].tolist(), error, retreats[position]
+                    trial[position].tolist(), accepted[position].tolist(), error, retreats[position], friction_velocity
                 )
 
 
@@ -553,6 +593,7 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
     picard_only = False
     reach = 1.0
     retreats = 0
+    first_rigid = None  # the first nearly rigid iterate's refusal, for the message if it never converges
     # _initial_inverse_jacobian: diagonal, p k_i / G_i - 1 (-1 without friction).
     diagonal = [p * _finite_or_clipped(_divide(m - c, m)) - 1.0 if h else -1.0 for m, c, h in zip(mapped, damping, has)]
     inverse = [[(1.0 / diagonal[i] if i == j else 0.0) for j in range(n)] for i in range(n)]
@@ -562,12 +603,22 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
         if all(abs(m - a) <= tolerance * abs(m) or not h for m, a, h in zip(mapped, accepted, has)):
             break
         if iterations >= max_iterations:
+            if retreats:
+                raise _beyond_solvable(first_rigid, friction_velocity)
             raise RuntimeError(
                 f"the friction linearisation did not converge in {max_iterations} covariance solves "
                 "(relative change of the equivalent damping still above "
                 f"{tolerance:g}); this should not happen: please report the design"
             )
         h_now = [m - a for m, a in zip(mapped, accepted)]
+        if iterations % _RESTART == 0:
+            # A slow or wandering iteration (coupled elements near their lock thresholds): start the quasi-Newton
+            # model afresh from the point reached (docs/model.md section 40).
+            previous, reach, picard_only = None, 1.0, False
+            diagonal = [
+                p * _finite_or_clipped(_divide(m - c, m)) - 1.0 if h else -1.0 for m, c, h in zip(mapped, damping, has)
+            ]
+            inverse = [[(1.0 / diagonal[i] if i == j else 0.0) for j in range(n)] for i in range(n)]
         if previous is None:
             step = []
             for a, m, c, h in zip(accepted, mapped, damping, has):
@@ -615,7 +666,8 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
                 if not any(diverging):
                     # A step past a sliding element's fixed point into damping too large to solve: halfway back.
                     retreats += 1
-                    trial = candidate = _halfway(trial, accepted, error, retreats)
+                    first_rigid = first_rigid or error
+                    trial = candidate = _halfway(trial, accepted, error, retreats, friction_velocity)
         if any(diverging):
             break
         iterations += 1

@@ -75,7 +75,9 @@ def check_stable(Av, vehicle_name="design", design_name=None):
     error = UnstableDesignError(f"{what} is not asymptotically stable: {advice}")
     # For the friction fixed point (friction.solve_fixed_point): an iterate whose equivalent damping has made an
     # element nearly rigid is an element heading for its lock, to be tested against the rigid limit.
-    error._nearly_rigid = lam.real < 0.0 and abs(lam.imag) <= 1e-9 * fastest
+    # A real mode within rounding of zero counts too: the slow mode of a nearly rigid element can round to a tiny
+    # positive rate (8.6e-9 1/s beside a fastest mode of 1e9 1/s).
+    error._nearly_rigid = abs(lam.imag) <= 1e-9 * fastest and lam.real <= 1e-9 * fastest
     error._position = tuple(int(i) for i in index[:-1])
     raise error
 

@@ -146,7 +146,8 @@ def rational_coherence(omega_p, p, path_spacing):
     omega_p : float
         ``Omega_p``, > 0 (rad: ``Omega B`` is dimensionless, as in Chrono's
         form with ``a = 1``); the coherence is ``2^(-p)`` at ``Omega =
-        Omega_p / B``.
+        Omega_p / B``, which must lie in :data:`RATIONAL_COHERENCE_CORNER`
+        (1e-3 to 1e3 rad/m).
     p : int
         The exponent, a whole number from 1 to :data:`RATIONAL_COHERENCE_MAX_P`.
     path_spacing : float
@@ -172,7 +173,19 @@ def rational_coherence(omega_p, p, path_spacing):
         f"{RATIONAL_COHERENCE_MAX_P}",
     )
     spacing = check.positive("path_spacing", path_spacing, "m")
+    corner = omega_p / spacing
+    if not RATIONAL_COHERENCE_CORNER[0] <= corner <= RATIONAL_COHERENCE_CORNER[1]:
+        # The factors' roots scale with the corner; far outside road wavelengths they overflow or vanish.
+        raise ValueError(
+            f"omega_p / path_spacing must lie in [{RATIONAL_COHERENCE_CORNER[0]:g}, {RATIONAL_COHERENCE_CORNER[1]:g}] "
+            f"rad/m (the coherence's corner, where it is 2^-p), got {omega_p:g} / {spacing:g} m = {corner:.3g} rad/m; "
+            "Chrono's classes have omega_p 0.8-8.5 over path spacings of 1-3 m"
+        )
     return _RationalCoherence(omega_p, p, spacing)
+
+
+RATIONAL_COHERENCE_CORNER = (1e-3, 1e3)
+"""The range of ``omega_p / path_spacing``, rad/m, that :func:`rational_coherence` takes (road wavelengths lie well inside)."""
 
 
 @dataclass(frozen=True)
