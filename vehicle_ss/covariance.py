@@ -1205,6 +1205,13 @@ def replace_namespace(namespace, **changes):
     return SimpleNamespace(**{**vars(namespace), **changes})
 
 
+def _larger_pade_error(pitch_plane, roll, names):
+    """The larger of the two systems' Pade errors ``(error, output)``: the same delays, other modes (or None)."""
+    if roll is not None and roll[1] not in names:
+        roll = (roll[0], f"{roll[1]} of the roll system")  # a roll-system coordinate that is no output here
+    return max((e for e in (pitch_plane, roll) if e is not None), key=lambda e: e[0], default=None)
+
+
 def _two_track_result(source, road, method, total, difference, combos, static_tyre_loads):
     """The :class:`TwoTrackResponse` of the half-sum's and the half-difference's responses combined by ``combos``."""
     names = tuple(combos)
@@ -1246,7 +1253,7 @@ def _two_track_result(source, road, method, total, difference, combos, static_ty
         road_holding=holding,
         friction=total.friction,
         road_holding_note=note,
-        pade_error=total.pade_error,
+        pade_error=_larger_pade_error(total.pade_error, getattr(difference, "pade_error", None), names),
         wheel_road_holding=wheels,
         coherence_fit_error=road.coherence_fit_error,
     )

@@ -418,7 +418,7 @@ def sensitivity(
         a mount or seat that friction locks; and for
         ``method="frequency"`` on a frequency-dependent
         coherence (that method applies the coherence directly, not the
-        fitted filters differentiated).
+        half filters differentiated).
     """
     if method not in SENSITIVITY_METHODS:
         raise ValueError(f"method must be one of {SENSITIVITY_METHODS}, got {method!r}")
@@ -585,7 +585,8 @@ def _check_three_dimensional(vehicle, road, method, parameters):
     if method == "frequency" and isinstance(road, TwoTrackRoad) and callable(road.coherence):
         raise NotImplementedError(
             "sensitivity with method='frequency' on a frequency-dependent coherence: that method applies the "
-            "coherence directly, not the fitted filters that are differentiated; use 'exact' or 'pade'"
+            "coherence directly, not the half filters that are differentiated (fitted, or exact spectral factors "
+            "for a rational coherence); use 'exact' or 'pade'"
         )
 
 

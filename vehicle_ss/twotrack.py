@@ -327,7 +327,8 @@ def half_solution(designs, road, speed, method, pade_order):
     Returns
     -------
     SimpleNamespace
-        ``names``, ``covariance``, ``covariance_names``, ``infinite_variance``.
+        ``names``, ``covariance``, ``covariance_names``, ``infinite_variance``,
+        ``pade_error`` (as :attr:`~vehicle_ss.RandomResponse.pade_error`).
     """
 
     from ._engine import solve
@@ -338,6 +339,7 @@ def half_solution(designs, road, speed, method, pade_order):
         covariance=solution.covariance,
         covariance_names=tuple(solution.names[i] for i in solution.finite_rows),
         infinite_variance=solution.causes,
+        pade_error=solution.pade_error,
     )
 
 
