@@ -8,6 +8,7 @@ differences of the whole random response and the scaling identity.
 """
 
 import dataclasses
+import pathlib
 
 import numpy as np
 import pytest
@@ -21,6 +22,7 @@ from vehicle_ss.covariance import quiet_response
 
 SPEED = 25.0
 ROAD_2D = vs.paper_road()
+EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples" / "vehicles"
 ROAD_3D = vs.TwoTrackRoad(vs.paper_road(), 0.6)
 # Every mass, inertia, stiffness, damping and friction force (pitch plane, roll, mounts, seat, groups): scaling
 # them all by one factor scales the equations of motion and the static loads, and leaves the motion unchanged.
@@ -376,3 +378,22 @@ def test_scaling_identity_with_three_dimensional_mount_and_seat_friction(rubbing
     frictions = tuple(f"mount_{j}.friction" for j in (1, 2, 3, 4)) + ("seat.friction",)
     parameters = vs.sensitivity(vehicle, ROAD_3D, SPEED, outputs=["tyre_force_1"]).parameters + frictions
     assert_scaling_identity(vs.sensitivity(vehicle, ROAD_3D, SPEED, parameters=parameters), 100)
+
+
+def test_windows_that_just_touch_have_the_one_sided_derivative():
+    # Contact lengths equal to the tridem's 1.3 m axle spacing: a window's end and the next window's start share
+    # one delay. The integrals' |tau_c - tau_c'| took sign(0) = 0 there while the cross terms took the delay
+    # order's side: d dlc_6 / d axle_5.x read +0.091 for the -0.0126 both one-sided differences give.
+    tridem = vs.load_vehicle(EXAMPLES / "tractor_6x4_tridem_semitrailer.toml")
+    vehicle = tridem.with_parameters({f"axle_{j + 1}.contact_length": 1.3 for j in range(len(tridem.axles))})
+    outputs, parameters = ["dlc_5", "dlc_6", "tyre_force_4"], ["axle_4.x", "axle_5.x", "axle_6.x"]
+    s = vs.sensitivity(vehicle, ROAD_2D, 25.0, outputs=outputs, parameters=parameters)
+    h = 1e-4  # m: central differences' truncation ~h^2 relative, the responses' rounding ~1e-12 / h
+    for q, name in enumerate(parameters):
+        x = s.parameter_values[q]
+        up, down = (quiet_response(vehicle.with_parameters({name: x + step}), ROAD_2D, 25.0) for step in (h, -h))
+        for i, output in enumerate(outputs):
+            j = int(output.rpartition("_")[2]) - 1
+            value = (lambda r: r.dlc[j]) if output.startswith("dlc_") else (lambda r: r.rms[output])
+            expected = (value(up) - value(down)) / (2 * h)
+            assert s.derivative[i, q] == pytest.approx(expected, rel=1e-5, abs=1e-7 * abs(s.values[i])), (output, name)

@@ -463,7 +463,11 @@ def _windowed_derivatives(A, B, C, tau, dA, dB, dC, dtau, integrators):
     gaps = tau[:, None] - tau[None, :]
     K = B_R @ (-0.5 * np.abs(gaps)) @ B_R.T
     dgaps = dtau[:, :, None] - dtau[:, None, :]
-    dK = B_R @ (-0.5 * np.sign(gaps)[None] * dgaps) @ B_R.T
+    # d|gap| = sign(gap) dgap; at a tie (windows that just touch: a contact length equal to an axle spacing)
+    # the side the delay order takes, as the cross terms and m do, so that the one-sided pieces match (a
+    # symmetric sign(0) = 0 there gave a wrong derivative: +0.091 for -0.0126 on the tridem file).
+    side = np.where(gaps != 0.0, np.sign(gaps), np.sign(position[:, None] - position[None, :]))
+    dK = B_R @ (-0.5 * side[None] * dgaps) @ B_R.T
     HK = H @ K
     variance = variance + 2.0 * np.sum(CM * H, axis=-1) + np.sum(HK * H, axis=-1)
     derivative = (
