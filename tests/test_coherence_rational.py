@@ -29,7 +29,7 @@ def targets(road, p, omega_p=3.0):
 
 
 @pytest.mark.parametrize("name", sorted(ROADS))
-@pytest.mark.parametrize("p", [1, 2, 3, 6])
+@pytest.mark.parametrize("p", range(1, 13))  # every p rational_coherence takes (RATIONAL_COHERENCE_MAX_P)
 def test_the_factorised_halves_are_the_target_psds(name, p):
     road = ROADS[name]
     two = vs.TwoTrackRoad(road, vs.rational_coherence(3.0, p, SPACING))

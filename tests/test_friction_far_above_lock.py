@@ -85,13 +85,14 @@ def test_a_friction_just_below_its_threshold_beyond_the_solvable_damping_says_so
 
 def test_coupled_sliding_elements_near_their_thresholds_converge(cab):
     # Mount 1 slides 2 % below its threshold (about 6.95 kN here) beside a sliding drive axle: the quasi-Newton
-    # model wandered for 500 solves before its restart (section 40); now 113 solves, the sweep's design the same.
+    # model wandered for 500 solves before its restart (section 40); now 208 solves, the sweep's design the same.
     vehicle = cab.with_parameters({"mount_2.friction": 8e3, "axle_2.suspension_friction": 2e4})
     one = vs.random_response(vehicle.with_parameters({"mount_1.friction": 6800.0}), ROAD, 10.0)
     assert one.element_locked.tolist() == [False, True, False] and not one.locked.any()
     swept = vs.sweep(vehicle, ROAD, 10.0, {"mount_1.friction": [6700.0, 6800.0]})
-    # The batch and the one-design loops take the same steps on other arithmetic: their fixed points agree to the
-    # iteration's tolerance (1e-10 of the damping).
+    # The batch and the one-design loops take the same steps on other arithmetic (numpy's against plain floats'):
+    # the same solves, and fixed points that agree to the iteration's tolerance (1e-10 of the damping).
+    assert swept.friction_iterations[1] == one.friction_iterations
     assert swept.rms["cab_acc"][1] == pytest.approx(one.rms["cab_acc"], rel=1e-8)
 
 

@@ -121,6 +121,8 @@ def test_the_sweep_with_the_kernel_matches_the_numpy_path(kind, monkeypatch):
         assert np.array_equal(np.isfinite(value), np.isfinite(other)), name
         # Rounding of a well-conditioned basis, as above (1e-12 is the project's rule).
         assert np.all(np.abs(other[finite] / value[finite] - 1.0) < 1e-12), name
+    # ... and the kernel did run (its sums in another order round some outputs differently).
+    assert any(not np.array_equal(np.asarray(v), np.asarray(compiled.rms[k])) for k, v in numpy_path.rms.items())
 
 
 def test_the_kernel_releases_the_gil_and_is_compiled_once():

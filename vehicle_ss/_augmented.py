@@ -394,7 +394,9 @@ def exact_variances(aug, vehicle_eig=None, filter_eig=None, infinite=None, limit
     ndim = len(batch)
     sub = _leading(aug, designs, batch[0], ndim)
     pick = _leading_picker(designs, batch[0], ndim)
-    variance[designs] = exact_covariance(sub, True, (pick(lam, 1), pick(Vv, 2)), filter_eig)
+    variance[designs] = exact_covariance(
+        sub, True, (pick(lam, 1), pick(Vv, 2)), (pick(filter_eig[0], 1), pick(filter_eig[1], 2))
+    )
     return variance
 
 

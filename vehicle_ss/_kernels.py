@@ -671,9 +671,11 @@ def nonlinear_steps(
 #   term twice;
 # - exp(L (tau_p - tau_e)) is the product of the steps between neighbouring axles (n - 1 complex exponentials
 #   per distinct eigenvalue, not one per pair);
-# - products are summed with fast-math contraction (fused multiply-add).
+# - products are summed with fast-math (fused multiply-adds, and sums that LLVM may reorder for the CPU's vector
+#   width, so the last digits may differ between machines).
 #
-# The rounding therefore differs from the numpy path's: _augmented.exact_variances keeps these numbers only
+# The rounding therefore differs from the numpy path's (any order of a sum stays within the unit roundoff times
+# its terms' magnitudes, the spread the gate reads): _augmented.exact_variances keeps these numbers only
 # where they agree with it to far below 1e-12 (section 38). A design whose axles are not in the order of their
 # delays gets an infinite condition estimate (the numpy path takes it).
 
@@ -745,7 +747,7 @@ def modal_variances(
         ordered = True
         for j in range(1, n):
             ordered = ordered and tau[d, j] >= tau[d, j - 1]
-        # The eigenvalues: LAPACK's pairs (a, a + 1 = conj a, exactly) or real; anything else, the numpy path.
+        # The eigenvalues as LAPACK returns them (real, or conjugate pairs): the sums need no pairing.
         for a in range(nx):
             Lr[a] = lam[d, a].real
             Li[a] = lam[d, a].imag

@@ -1142,8 +1142,8 @@ def _half_responses(
 ):
     """The responses of the half-sum's and the half-difference's models on their profiles.
 
-    By their rational filters (exact for a constant coherence, fitted
-    otherwise); for ``method="frequency"`` and a coherence that depends on
+    By their rational filters (exact for a constant coherence and for a
+    rational one on a rational road, fitted otherwise); for ``method="frequency"`` and a coherence that depends on
     ``n``, the coherence applied directly instead: each on the path's own
     filter with the PSD factor ``(1 +- gamma(n))/2`` in the integrand, the
     cross-check of the fitted filters (docs/model.md, three dimensions).

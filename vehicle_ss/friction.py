@@ -306,7 +306,7 @@ def solve_fixed_point(
     picard_only = np.zeros(batch, dtype=bool)
     reach = np.ones(batch)  # share of the quasi-Newton step taken, per design
     retreats = np.zeros(batch, dtype=int)  # steps taken halfway back from a nearly rigid iterate, per design
-    first_rigid = [None]  # the first nearly rigid iterate's refusal, for the message if it never converges
+    first_rigid = {}  # design position -> its first nearly rigid iterate's refusal, for the message if it never converges
     inverse = _initial_inverse_jacobian(mapped, damping, has_friction)
     # ln c, the residual in logarithms and the largest relative residual
     # |G(c) - c| / G(c) of the point kept, found once per point.
@@ -318,8 +318,9 @@ def solve_fixed_point(
         if not active.any():
             break
         if iterations.max(initial=0, where=active) >= max_iterations:
-            if (retreats[active] > 0).any():
-                raise _beyond_solvable(first_rigid[0], friction_velocity)
+            stuck = np.argwhere(active & (retreats > 0) & (iterations >= max_iterations))
+            if stuck.size:
+                raise _beyond_solvable(first_rigid[tuple(int(i) for i in stuck[0])], friction_velocity)
             raise RuntimeError(
                 f"the friction linearisation did not converge in {max_iterations} covariance solves "
                 "(relative change of the equivalent damping still above "
@@ -484,8 +485,8 @@ def _map_or_lock(
     design leaves the iteration (``active``, updated in place) at its last
     point; or the step overshot a sliding element's fixed point: it goes
     halfway back (in logarithms; ``retreats`` counts them per design, in
-    place; ``first_rigid[0]`` keeps the first such refusal) and is mapped
-    again. Returns the trial
+    place; ``first_rigid`` keeps each design's first such refusal) and is
+    mapped again. Returns the trial
     points and their map, or ``(trial, None)`` when no design is left.
     """
     may_lock = np.broadcast_to(may_lock, trial.shape)
@@ -512,7 +513,7 @@ def _map_or_lock(
                     return trial, None
             else:
                 retreats[position] += 1
-                first_rigid[0] = first_rigid[0] or error
+                first_rigid.setdefault(tuple(position), error)
                 trial[position] = _halfway(
                     trial[position].tolist(), accepted[position].tolist(), error, retreats[position], friction_velocity
                 )
@@ -594,9 +595,15 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
     reach = 1.0
     retreats = 0
     first_rigid = None  # the first nearly rigid iterate's refusal, for the message if it never converges
-    # _initial_inverse_jacobian: diagonal, p k_i / G_i - 1 (-1 without friction).
-    diagonal = [p * _finite_or_clipped(_divide(m - c, m)) - 1.0 if h else -1.0 for m, c, h in zip(mapped, damping, has)]
-    inverse = [[(1.0 / diagonal[i] if i == j else 0.0) for j in range(n)] for i in range(n)]
+
+    def initial_inverse(mapped):
+        # _initial_inverse_jacobian: diagonal, p k_i / G_i - 1 (-1 without friction).
+        diagonal = [
+            p * _finite_or_clipped(_divide(m - c, m)) - 1.0 if h else -1.0 for m, c, h in zip(mapped, damping, has)
+        ]
+        return [[(1.0 / diagonal[i] if i == j else 0.0) for j in range(n)] for i in range(n)]
+
+    inverse = initial_inverse(mapped)
     y, f = log_point(accepted, mapped)
     res = residual(mapped, accepted)
     while True:
@@ -613,12 +620,9 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
         h_now = [m - a for m, a in zip(mapped, accepted)]
         if iterations % _RESTART == 0:
             # A slow or wandering iteration (coupled elements near their lock thresholds): start the quasi-Newton
-            # model afresh from the point reached (docs/model.md section 40).
-            previous, reach, picard_only = None, 1.0, False
-            diagonal = [
-                p * _finite_or_clipped(_divide(m - c, m)) - 1.0 if h else -1.0 for m, c, h in zip(mapped, damping, has)
-            ]
-            inverse = [[(1.0 / diagonal[i] if i == j else 0.0) for j in range(n)] for i in range(n)]
+            # model afresh from the point reached (docs/model.md section 40), as the batch loop does.
+            reach, picard_only = 1.0, False
+            inverse = initial_inverse(mapped)
         if previous is None:
             step = []
             for a, m, c, h in zip(accepted, mapped, damping, has):

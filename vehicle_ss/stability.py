@@ -57,14 +57,18 @@ def check_stable(Av, vehicle_name="design", design_name=None):
         )
     frequency = abs(lam) / (2 * np.pi)
     fastest = float(size[index[:-1]][0])
-    if lam.real < 0.0 and abs(lam.imag) <= 1e-9 * fastest:
-        # A real, decaying but very slow mode: an (almost) rigid link, not a
-        # missing damper. A huge damper or stiffness locks its suspension and
-        # leaves the locked body creeping back with time constant ~ c / k.
+    if abs(lam.imag) <= 1e-9 * fastest and lam.real <= 1e-9 * fastest:
+        # A real, very slow mode (decaying, or rounded to a tiny rate of either sign): an (almost) rigid link,
+        # not a missing damper. A huge damper or stiffness locks its suspension and leaves the locked body
+        # creeping back with time constant ~ c / k.
+        rate = (
+            f"an overdamped mode with real part {lam.real:.3g} 1/s (time constant {-1 / lam.real:.3g} s)"
+            if lam.real < 0.0
+            else f"a real mode whose rate {lam.real:.3g} 1/s is zero to rounding"
+        )
         advice = (
-            f"it is an overdamped mode with real part {lam.real:.3g} 1/s (time constant {-1 / lam.real:.3g} s), "
-            f"{abs(lam.real) / fastest:.1e} of the fastest mode's rate: a nearly rigid suspension (a damping or "
-            "stiffness far beyond the others) leaves a mode too slow to solve for; use realistic values"
+            f"it is {rate}, {abs(lam.real) / fastest:.1e} of the fastest mode's rate: a nearly rigid suspension (a "
+            "damping or stiffness far beyond the others) leaves a mode too slow to solve for; use realistic values"
         )
     else:
         advice = (

@@ -146,10 +146,11 @@ def rational_coherence(omega_p, p, path_spacing):
     omega_p : float
         ``Omega_p``, > 0 (rad: ``Omega B`` is dimensionless, as in Chrono's
         form with ``a = 1``); the coherence is ``2^(-p)`` at ``Omega =
-        Omega_p / B``, which must lie in :data:`RATIONAL_COHERENCE_CORNER`
-        (1e-3 to 1e3 rad/m).
+        Omega_p / B``, which must lie in 1e-3 to 1e3 rad/m
+        (``vehicle_ss.wheelpaths.RATIONAL_COHERENCE_CORNER``).
     p : int
-        The exponent, a whole number from 1 to :data:`RATIONAL_COHERENCE_MAX_P`.
+        The exponent, a whole number from 1 to 12
+        (``vehicle_ss.wheelpaths.RATIONAL_COHERENCE_MAX_P``).
     path_spacing : float
         ``B``, the lateral distance between the wheel paths, m (> 0).
 
