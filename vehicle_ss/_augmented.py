@@ -470,7 +470,11 @@ def _leading_picker(index, size, ndim):
 
 def _leading(aug, index, size, ndim):
     """The designs ``index`` (the first of ``ndim`` batch axes) of a batched :class:`Augmented`."""
-    pick = _leading_picker(index, size, ndim)
+    return _each_array(aug, _leading_picker(index, size, ndim))
+
+
+def _each_array(aug, pick):
+    """``aug`` with every array taken through ``pick(array, core_ndim)`` (its core axes' count)."""
     return replace(
         aug,
         Av=pick(aug.Av, 2),
@@ -737,19 +741,7 @@ def _take(aug, index):
         offset = len(index) - len(batch_shape)
         return array[tuple(index[offset + i] if size > 1 else 0 for i, size in enumerate(batch_shape))]
 
-    return Augmented(
-        Av=pick(aug.Av, 2),
-        F=pick(aug.F, 3),
-        bv=pick(aug.bv, 2),
-        Af=pick(aug.Af, 2),
-        bf=pick(aug.bf, 1),
-        tau=pick(aug.tau, 1),
-        Cv=pick(aug.Cv, 2),
-        Cf=pick(aug.Cf, 3),
-        Dw=pick(aug.Dw, 2),
-        integrator=aug.integrator,
-        partner=aug.partner,
-    )
+    return _each_array(aug, pick)
 
 
 def direct_covariance(aug):
