@@ -673,21 +673,7 @@ def _three_dimensional_element_friction(
     rate = [asked.index(name) for name in rate_names]
     sigma = np.sqrt(variance[rate])
     gain, gain_sigma = _friction_law_slopes(friction, sigma, eps)
-    columns = [lin_parameters.index(p) for p in damping_names]
-    S_c = dlin[columns][:, rate].T / (2.0 * sigma[:, None])  # d sigma_e / d c_eq_i
-    system = np.identity(len(rate)) - gain_sigma[:, None] * S_c
-    T = np.zeros((len(parameters), len(lin_parameters)))
-    rhs = np.zeros((len(rate), len(parameters)))
-    for i, p in enumerate(parameters):
-        if p in friction_names:
-            rhs[friction_names.index(p), i] = gain[friction_names.index(p)]
-        elif p in damping_names:
-            rhs[damping_names.index(p), i] = 1.0
-        else:
-            q = lin_parameters.index(p)
-            T[i, q] = 1.0
-            rhs[:, i] = gain_sigma * dlin[q, rate] / (2.0 * sigma)
-    T[:, columns] += np.linalg.solve(system, rhs).T
+    T = _implicit_chain(parameters, lin_parameters, damping_names, friction_names, dlin, rate, sigma, gain, gain_sigma)
     keep = list(range(len(names)))  # the response's rows come first in `asked`
     total = {
         "Dw": combined["Dw"][keep],
@@ -897,22 +883,7 @@ def _friction_derivatives(
     rate = [names.index(f"susp_defl_rate_{j + 1}{suffix}") for j in range(n)]
     sigma = np.sqrt(variance[rate])
     gain, gain_sigma = _friction_law_slopes(friction, sigma, eps)
-    columns = [lin_parameters.index(p) for p in damping_names]
-    S_c = dlin[columns][:, rate].T / (2.0 * sigma[:, None])  # d sigma_j / d c_eq_i
-    system = np.identity(n) - gain_sigma[:, None] * S_c
-    # T maps the linear model's columns to the vehicle's: d/dp = sum_q T[p, q] d/dq_lin.
-    T = np.zeros((len(parameters), len(lin_parameters)))
-    rhs = np.zeros((n, len(parameters)))  # each parameter's right-hand side, solved together below
-    for i, p in enumerate(parameters):
-        if p in friction_names:
-            rhs[friction_names.index(p), i] = gain[friction_names.index(p)]
-        elif p in damping_names:
-            rhs[damping_names.index(p), i] = 1.0
-        else:
-            q = lin_parameters.index(p)
-            T[i, q] = 1.0
-            rhs[:, i] = gain_sigma * dlin[q, rate] / (2.0 * sigma)
-    T[:, columns] += np.linalg.solve(system, rhs).T
+    T = _implicit_chain(parameters, lin_parameters, damping_names, friction_names, dlin, rate, sigma, gain, gain_sigma)
     total = dict(arrays)
     for key in ("dDw", "dloads"):
         total[key] = np.tensordot(T, arrays[key], axes=1)
@@ -973,21 +944,7 @@ def _element_friction_derivatives(
     rate = [arrays["names"].index(name) for name in rate_names]
     sigma = np.sqrt(variance[rate])
     gain, gain_sigma = _friction_law_slopes(friction, sigma, eps)
-    columns = [lin_parameters.index(p) for p in damping_names]
-    S_c = dlin[columns][:, rate].T / (2.0 * sigma[:, None])  # d sigma_e / d c_eq_i
-    system = np.identity(len(rate)) - gain_sigma[:, None] * S_c
-    T = np.zeros((len(parameters), len(lin_parameters)))
-    for i, p in enumerate(parameters):
-        rhs = np.zeros(len(rate))
-        if p in friction_names:
-            rhs[friction_names.index(p)] = gain[friction_names.index(p)]
-        elif p in damping_names:
-            rhs[damping_names.index(p)] = 1.0
-        else:
-            q = lin_parameters.index(p)
-            T[i, q] = 1.0
-            rhs = gain_sigma * dlin[q, rate] / (2.0 * sigma)
-        T[i, columns] += np.linalg.solve(system, rhs)
+    T = _implicit_chain(parameters, lin_parameters, damping_names, friction_names, dlin, rate, sigma, gain, gain_sigma)
     # The response's rows only (the rate rows were for the fixed point), in its order.
     keep = [k for k, name in enumerate(arrays["names"]) if name in names]
     total = {key: value for key, value in arrays.items()}
@@ -1109,6 +1066,34 @@ def _row_friction_derivatives(
     total["dloads"] = np.tensordot(T, arrays["dloads"], axes=1)
     total["names"] = tuple(arrays["names"][k] for k in keep)
     return total, variance[keep], (T @ dlin)[:, keep]
+
+
+def _implicit_chain(parameters, lin_parameters, damping_names, friction_names, dlin, rate, sigma, gain, gain_sigma):
+    """The chain through the friction fixed point: ``d/dp = sum_q T[p, q] d/dq`` over the linear model's columns ``q``.
+
+    The implicit function theorem on ``c_eq = c + k_F(F, sigma(c_eq))``
+    (docs/model.md section 18): ``dlin`` the linear model's variance
+    derivatives (columns ``lin_parameters``), ``rate`` the rows of the
+    elements' rates (RMS ``sigma``), ``gain`` and ``gain_sigma`` the friction
+    law's slopes in ``F`` and in ``sigma``; every parameter's right-hand side
+    solved at once.
+    """
+    columns = [lin_parameters.index(p) for p in damping_names]
+    S_c = dlin[columns][:, rate].T / (2.0 * sigma[:, None])  # d sigma_e / d c_eq_i
+    system = np.identity(len(rate)) - gain_sigma[:, None] * S_c
+    T = np.zeros((len(parameters), len(lin_parameters)))
+    rhs = np.zeros((len(rate), len(parameters)))
+    for i, p in enumerate(parameters):
+        if p in friction_names:
+            rhs[friction_names.index(p), i] = gain[friction_names.index(p)]
+        elif p in damping_names:
+            rhs[damping_names.index(p), i] = 1.0
+        else:
+            q = lin_parameters.index(p)
+            T[i, q] = 1.0
+            rhs[:, i] = gain_sigma * dlin[q, rate] / (2.0 * sigma)
+    T[:, columns] += np.linalg.solve(system, rhs).T
+    return T
 
 
 def _friction_law_slopes(friction, sigma, eps):
