@@ -1,5 +1,6 @@
 """The rational coherence and its exact half filters (docs/model.md section 37)."""
 
+import dataclasses
 import json
 import math
 import pickle
@@ -177,3 +178,27 @@ def test_the_frequency_method_integrates_past_a_high_corner():
     frequency = vs.random_response(truck, road, 25.0, method="frequency")
     for name in ("load_transfer_1", "trailer_roll", "tyre_force_2_left"):
         assert frequency.rms[name] == pytest.approx(exact.rms[name], rel=1e-5), name
+
+
+def test_the_roads_parameters_are_columns_of_the_sensitivity_on_exact_factors():
+    # Each half is an exact spectral factor, formed again at a moved gd0, nc or nh (no fit to differentiate).
+    truck = vs.tractor_semitrailer("loaded", roll=True)
+    path, coherence = vs.paper_road(), vs.rational_coherence(3.0, 2, 1.9)
+    s = vs.sensitivity(truck, vs.TwoTrackRoad(path, coherence), 25.0)
+    outputs = ["load_transfer_1", "trailer_roll", "tyre_force_2_left", "driver_lat_acc"]
+    rows = [s.outputs.index(o) for o in outputs]
+    for name in ("gd0", "nc", "nh"):
+        q = s.parameters.index(name)
+        value = s.parameter_values[q]
+
+        def rms(step, name=name, value=value):
+            road = vs.TwoTrackRoad(dataclasses.replace(path, **{name: value + step}), coherence)
+            response = vs.random_response(truck, road, 25.0)
+            return np.array([response.rms[o] for o in outputs])
+
+        h = 1e-4 * value
+        # Richardson on central differences: truncation ~h^4, rounding ~1e-12 / 1e-4 (measured 3e-7 at worst, nh).
+        reference = (8.0 * (rms(h) - rms(-h)) - (rms(2 * h) - rms(-2 * h))) / (12.0 * h)
+        np.testing.assert_allclose(s.derivative[rows, q], reference, rtol=1e-6)
+    # The RMS is proportional to sqrt(gd0) (no friction): elasticity 1/2.
+    np.testing.assert_allclose(s.elasticity[rows, s.parameters.index("gd0")], 0.5, atol=1e-9)

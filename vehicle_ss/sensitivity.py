@@ -298,9 +298,12 @@ class _HalfProfile:
     Its filter is the half's (docs/model.md section 15); its parameters are
     those of the paths' road model for a constant coherence (each half is
     the path road scaled by ``sqrt((1 +- gamma)/2)``, so moving ``gd0``,
-    ``nc`` or ``nh`` moves both halves exactly). A coherence that depends
-    on the spatial frequency is fitted: refitting at a moved parameter
-    would differentiate the fit, so there only the speed is a column.
+    ``nc`` or ``nh`` moves both halves exactly), and for a rational
+    coherence on a rational road (each half an exact spectral factor,
+    docs/model.md section 37, formed again at the moved parameter). Any
+    other coherence that depends on the spatial frequency is fitted:
+    refitting at a moved parameter would differentiate the fit, so there
+    only the speed is a column.
     """
 
     def __init__(self, two_track, index):
@@ -309,7 +312,7 @@ class _HalfProfile:
 
     @property
     def parameters(self):
-        if callable(self.two_track.coherence):
+        if callable(self.two_track.coherence) and self.two_track.coherence_fit_error != 0.0:
             return ()
         return _road_parameters(self.two_track.road)
 
