@@ -1274,7 +1274,8 @@ class TwoTrackResponse(RandomResponse):
         axle's.
     coherence_fit_error : float
         RMS relative error of the fitted half-sum and half-difference
-        PSDs (0 for a constant coherence: the filters are exact).
+        PSDs (0 for a constant coherence, and for a rational one on a
+        rational road: the filters are exact).
     """
 
     wheel_road_holding: object = field(default=None, repr=False)
