@@ -105,3 +105,29 @@ def test_the_smoothed_law_is_unchanged_far_above_the_threshold(truck):
     # The smoothed law never locks (section 9): a large equivalent damping, as before.
     r = vs.random_response(truck, ROAD, SPEED, suspension_friction=[1e6, 0.0, 0.0], friction_velocity=0.01)
     assert not r.locked.any() and np.isfinite(r.equivalent_damping).all() and r.equivalent_damping[0] > 1e7
+
+
+@pytest.mark.parametrize("mount_2", [200.0, 1500.0])
+def test_a_lock_test_beside_other_elements_left_stiff_by_the_diverging_iterate(cab, mount_2):
+    # Mount 1 far above its threshold all but holds the cab still, so the diverging iterate gave mount 2 and the
+    # seat equivalent dampings that left mount 1's rigid check nearly rigid: the others are taken at their start
+    # there (section 40). The result is the one with mount 1 just above its threshold (8 kN), which never met it.
+    others = {"mount_2.friction": mount_2, "seat.friction": 3697.0}
+    far = vs.random_response(cab.with_parameters({"mount_1.friction": 59510.0, **others}), ROAD, 10.0)
+    near = vs.random_response(cab.with_parameters({"mount_1.friction": 8000.0, **others}), ROAD, 10.0)
+    assert far.element_locked.tolist() == near.element_locked.tolist()
+    _same(far, near)
+
+
+def test_an_iteration_at_its_maps_rounding_keeps_its_point():
+    # A stiff 3-D design (axle 2's equivalent damping 6.3e6 N s/m) whose rates repeat to ~1e-11 only: the per-side
+    # fixed point's 1e-12 was out of reach and it ran 500 solves into "please report"; it now stops at the map's
+    # rounding (largest relative residual below 1e-8 for 50 solves without halving; measured 4e-11).
+    cab = vs.tractor_semitrailer("loaded", cab=True, roll=True)
+    changes = {f"mount_{j}.friction": 2974.5 for j in (1, 3)} | {f"mount_{j}.friction": 392012.0 for j in (2, 4)}
+    changes |= {"seat.friction": 4123.0, "axle_1.suspension_friction": 2122.7}
+    changes |= {"axle_2.suspension_friction": 61981.0, "axle_3.suspension_friction": 5671.5}
+    road = vs.TwoTrackRoad(ROAD, vs.rational_coherence(3.0, 2, 1.903))
+    r = vs.random_response(cab.with_parameters(changes), road, 35.0)
+    assert r.element_locked.tolist() == [False, True, False, True, True]
+    assert all(np.isfinite(r.rms[name]) for name in ("cab_acc", "seat_acc", "tyre_force_2_left", "trailer_roll"))

@@ -321,6 +321,9 @@ def solve_fixed_point(
             stuck = np.argwhere(active & (retreats > 0) & (iterations >= max_iterations))
             if stuck.size:
                 raise _beyond_solvable(first_rigid[tuple(int(i) for i in stuck[0])], friction_velocity)
+            tested = has_friction & ~np.broadcast_to(may_lock, has_friction.shape)
+            if np.any(tested[active & (iterations >= max_iterations)]):
+                raise RuntimeError(_NEAR_THRESHOLD.format(max_iterations))
             raise RuntimeError(
                 f"the friction linearisation did not converge in {max_iterations} covariance solves "
                 "(relative change of the equivalent damping still above "
@@ -425,6 +428,17 @@ def _heading_for_lock(trial, first, has, may_lock, friction_velocity):
 # Steps taken halfway back from a nearly rigid iterate, per design, before the fixed point is taken to lie
 # beyond the solvable damping (a sliding element just below its lock threshold).
 _MAX_RETREATS = 20
+
+# A one-design iteration whose largest relative residual has stayed at or below this, without halving, for this
+# many solves has reached its map's rounding (a stiff design's rates repeat to ~1e-11 only): its point is kept.
+_STALL_RESIDUAL = 1e-8
+_STALL_SOLVES = 50
+
+_NEAR_THRESHOLD = (
+    "the friction linearisation did not converge in {} covariance solves: an element tested against its rigid "
+    "limit slides just below its lock threshold, where the fixed point converges slowly (docs/model.md section "
+    "40); move its friction a little away from the threshold"
+)
 
 # Solves after which a design's quasi-Newton model starts afresh (no converging design here has needed 60).
 _RESTART = 100
@@ -606,12 +620,19 @@ def _one_design_fixed_point(rate_rms, damping, friction, friction_velocity, may_
     inverse = initial_inverse(mapped)
     y, f = log_point(accepted, mapped)
     res = residual(mapped, accepted)
+    best, since = res, iterations  # the smallest residual kept and when it was last halved
     while True:
         if all(abs(m - a) <= tolerance * abs(m) or not h for m, a, h in zip(mapped, accepted, has)):
             break
+        if res < 0.5 * best:
+            best, since = res, iterations
+        elif res <= _STALL_RESIDUAL and iterations - since >= _STALL_SOLVES:
+            break  # at the map's own rounding (docs/model.md section 40): no solve brings it nearer
         if iterations >= max_iterations:
             if retreats:
                 raise _beyond_solvable(first_rigid, friction_velocity)
+            if any(h and not m for h, m in zip(has, may_lock)):
+                raise RuntimeError(_NEAR_THRESHOLD.format(max_iterations))
             raise RuntimeError(
                 f"the friction linearisation did not converge in {max_iterations} covariance solves "
                 "(relative change of the equivalent damping still above "
@@ -1421,11 +1442,17 @@ def _lock(mech, body_names, road_filter, tau, friction, variances, vehicle_name,
                 vm = damped_arrays(mech, body_names, extra, trial)
                 force_rms = _rms(vm, [lock_names[j]], road_filter, tau, variances, vehicle_name)[0]
             except UnstableDesignError as error:
-                # Another element heading for its lock, not yet tested, left nearly rigid by its diverged equivalent
-                # damping: it is tested beside the others held (docs/model.md section 40).
-                if not (getattr(error, "_nearly_rigid", False) and untested):
+                if not getattr(error, "_nearly_rigid", False):
                     raise
-                vm = damped_arrays(mech, body_names, extra, trial | untested)
+                if untested:
+                    # Another element heading for its lock, not yet tested, left nearly rigid by its diverged
+                    # equivalent damping: it is tested beside the others held (docs/model.md section 40).
+                    vm = damped_arrays(mech, body_names, extra, trial | untested)
+                else:
+                    # The others' equivalent damping of the diverging iterate (large where this element all but
+                    # held them still) leaves the rigid model nearly rigid: they are taken at their start, as the
+                    # fixed point of the rest begins (section 40).
+                    vm = damped_arrays(mech, body_names, starting_damping(damping, friction), trial)
                 force_rms = _rms(vm, [lock_names[j]], road_filter, tau, variances, vehicle_name)[0]
             if COULOMB_GAIN * friction[j] >= force_rms:
                 locked = trial

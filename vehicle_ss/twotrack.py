@@ -855,9 +855,15 @@ def side_friction_fixed_point(vehicle, friction, friction_velocity, respond, tol
                 # Another element heading for its lock, not yet tested, left nearly rigid by its diverged equivalent
                 # damping: this one is tested beside the others held (docs/model.md section 40).
                 untested = [k for k in np.flatnonzero(diverging) if may_lock[k] and k not in trial_index]
-                if not (getattr(error, "_nearly_rigid", False) and untested):
+                if not getattr(error, "_nearly_rigid", False):
                     raise
-                beside = trial_index | {m for k in untested for m in together(k)}
+                if untested:
+                    beside = trial_index | {m for k in untested for m in together(k)}
+                else:
+                    # The others' equivalent damping of the diverging iterate leaves the rigid model nearly rigid:
+                    # they are taken at their start, as the fixed point of the rest begins (section 40).
+                    beside = trial_index
+                    released = np.array(starting_damping(damping, friction), dtype=float)
                 released[[k for k in beside if k >= n]] = 0.0
                 rigid = respond(design(released), normal_locks(lock_key(k) for k in beside))
             if j < n:
