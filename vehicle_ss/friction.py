@@ -312,9 +312,14 @@ def solve_fixed_point(
     # |G(c) - c| / G(c) of the point kept, found once per point.
     y, f = _log_point(accepted, mapped, has_friction)
     residual = _residual(mapped, accepted, has_friction)
+    best, since = residual.copy(), iterations.copy()  # per design, as the one-design loop keeps them
     while True:
         change = np.abs(mapped - accepted) <= tolerance * np.abs(mapped)
         active &= ~np.all(change | ~has_friction, axis=-1)
+        improved = residual < 0.5 * best
+        best, since = np.where(improved, residual, best), np.where(improved, iterations, since)
+        # At the map's own rounding (docs/model.md section 40): no solve brings it nearer, its point is kept.
+        active &= ~(~improved & (residual <= _STALL_RESIDUAL) & (iterations - since >= _STALL_SOLVES))
         if not active.any():
             break
         if iterations.max(initial=0, where=active) >= max_iterations:
@@ -429,8 +434,8 @@ def _heading_for_lock(trial, first, has, may_lock, friction_velocity):
 # beyond the solvable damping (a sliding element just below its lock threshold).
 _MAX_RETREATS = 20
 
-# A one-design iteration whose largest relative residual has stayed at or below this, without halving, for this
-# many solves has reached its map's rounding (a stiff design's rates repeat to ~1e-11 only): its point is kept.
+# An iteration (one design's, or a design's of a batch) whose largest relative residual has stayed at or below
+# this, without halving, for this many solves has reached its map's rounding (a stiff design's rates repeat to ~1e-11 only): its point is kept.
 _STALL_RESIDUAL = 1e-8
 _STALL_SOLVES = 50
 
@@ -500,8 +505,8 @@ def _map_or_lock(
     point; or the step overshot a sliding element's fixed point: it goes
     halfway back (in logarithms; ``retreats`` counts them per design, in
     place; ``first_rigid`` keeps each design's first such refusal) and is
-    mapped again. Returns the trial
-    points and their map, or ``(trial, None)`` when no design is left.
+    mapped again. Returns the trial points and their map, or ``(trial,
+    None)`` when no design is left.
     """
     may_lock = np.broadcast_to(may_lock, trial.shape)
     while True:
